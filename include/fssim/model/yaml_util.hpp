@@ -1,0 +1,73 @@
+#pragma once
+/// @file yaml_util.hpp
+/// @brief Strict reading of YAML input files: every error names the file, the line and the key,
+/// unknown keys get a "did you mean", and numbers must be finite. Used by the testbed and the
+/// scenario loaders.
+
+#include <Eigen/Core>
+#include <yaml-cpp/yaml.h>
+
+#include <initializer_list>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace fssim {
+
+/// Bad user input. what() reads "FILE:LINE: key 'KEY': MESSAGE". CLI exit code 2.
+class InputError : public std::runtime_error {
+ public:
+  InputError(std::string file, int line, std::string key, const std::string& message);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string file_;
+  int line_;
+  std::string key_;
+};
+
+/// Levenshtein distance, for "did you mean" suggestions.
+int editDistance(const std::string& a, const std::string& b);
+/// The closest of `candidates` to `word` if it is close enough to be a likely typo, else "".
+std::string closestMatch(const std::string& word, const std::vector<std::string>& candidates);
+
+/// A position in a YAML file: the file name and a key path for messages ("arms[0].links[2]").
+struct YamlCtx {
+  std::string file;
+  std::string path;
+
+  /// Context of a child key / element.
+  YamlCtx operator/(const std::string& key) const;
+  YamlCtx operator[](std::size_t i) const;
+  /// 1-based line of `n` (0 when the node has no mark).
+  static int line(const YAML::Node& n);
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& message) const;
+};
+
+/// Loads a YAML file; a parse error becomes InputError with the parser's line.
+YAML::Node loadYamlFile(const std::string& path);
+
+/// Requires `n` to be a map whose keys are all in `allowed` (unknown key: error with a
+/// suggestion) and that contains every key in `required`.
+void checkMap(const YAML::Node& n, const YamlCtx& ctx, const std::vector<std::string>& allowed,
+              const std::vector<std::string>& required = {});
+
+double readDouble(const YAML::Node& n, const YamlCtx& ctx);
+double readPositive(const YAML::Node& n, const YamlCtx& ctx);
+double readNonNegative(const YAML::Node& n, const YamlCtx& ctx);
+int readInt(const YAML::Node& n, const YamlCtx& ctx);
+bool readBool(const YAML::Node& n, const YamlCtx& ctx);
+std::string readString(const YAML::Node& n, const YamlCtx& ctx);
+/// A fixed-size sequence of finite numbers.
+Eigen::VectorXd readVector(const YAML::Node& n, const YamlCtx& ctx, int size);
+Eigen::Vector3d readVector3(const YAML::Node& n, const YamlCtx& ctx);
+/// Reads `key` of map `m` if present, else returns `fallback`.
+double readDoubleOr(const YAML::Node& m, const std::string& key, const YamlCtx& ctx,
+                    double fallback);
+/// A value that must be one of `choices`.
+std::string readChoice(const YAML::Node& n, const YamlCtx& ctx,
+                       const std::vector<std::string>& choices);
+
+}  // namespace fssim

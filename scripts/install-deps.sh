@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package fssim needs to build, test, render and benchmark.
+# Used by the README's set-up commands and by .ci/run. Run as root.
+set -euo pipefail
+export DEBIAN_FRONTEND=noninteractive
+packages=(
+  build-essential cmake pkg-config git
+  libmujoco-dev libmujoco-samples   # physics engine (+ mujoco-simulate/-testspeed/-record samples)
+  libeigen3-dev                     # linear algebra for the analytic model
+  libyaml-cpp-dev                   # testbed and scenario files
+  libosmesa6-dev                    # offscreen OpenGL for renders without a display
+  libgtest-dev libgmock-dev         # unit tests
+  libbenchmark-dev                  # speed comparisons against MuJoCo
+  libcli11-dev                      # command-line parsing
+  libfmt-dev                        # formatting (shortest round-trip doubles)
+  nlohmann-json3-dev                # JSON outputs
+  libceres-dev                      # least squares for calibration
+  libpng-dev                        # PNG stills
+  ffmpeg                            # H.264 MP4 videos, ffprobe in tests
+  gnuplot-nox                       # comparison plots
+)
+if [[ $(id -u) -ne 0 ]]; then SUDO=sudo; else SUDO=; fi
+$SUDO apt-get update
+$SUDO apt-get install -y --no-install-recommends "${packages[@]}"

@@ -1,0 +1,172 @@
+#include "fssim/model/yaml_util.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace fssim {
+
+InputError::InputError(std::string file, int line, std::string key, const std::string& message)
+    : std::runtime_error(fmt::format("{}:{}: {}{}", file, line,
+                                     key.empty() ? std::string() : fmt::format("key '{}': ", key),
+                                     message)),
+      file_(std::move(file)),
+      line_(line),
+      key_(std::move(key)) {}
+
+int editDistance(const std::string& a, const std::string& b) {
+  std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = static_cast<int>(j);
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = static_cast<int>(i);
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const int sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string closestMatch(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  int best_d = 1 << 30;
+  for (const auto& c : candidates) {
+    const int d = editDistance(word, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  // A typo: at most a third of the word (and at least one edit) away.
+  const int budget = std::max<int>(2, static_cast<int>(word.size()) / 3);
+  return best_d <= budget ? best : std::string();
+}
+
+YamlCtx YamlCtx::operator/(const std::string& key) const {
+  return {file, path.empty() ? key : path + "." + key};
+}
+
+YamlCtx YamlCtx::operator[](std::size_t i) const {
+  return {file, fmt::format("{}[{}]", path, i)};
+}
+
+int YamlCtx::line(const YAML::Node& n) {
+  if (!n.IsDefined()) return 0;
+  const YAML::Mark m = n.Mark();
+  return m.line >= 0 ? m.line + 1 : 0;
+}
+
+void YamlCtx::fail(const YAML::Node& at, const std::string& message) const {
+  throw InputError(file, line(at), path, message);
+}
+
+YAML::Node loadYamlFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "", "cannot open file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  try {
+    return YAML::Load(ss.str());
+  } catch (const YAML::Exception& e) {
+    throw InputError(path, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
+  }
+}
+
+void checkMap(const YAML::Node& n, const YamlCtx& ctx, const std::vector<std::string>& allowed,
+              const std::vector<std::string>& required) {
+  if (!n.IsMap()) ctx.fail(n, "expected a map of keys");
+  for (const auto& kv : n) {
+    const std::string key = kv.first.as<std::string>();
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      const std::string hint = closestMatch(key, allowed);
+      throw InputError(ctx.file, YamlCtx::line(kv.first), (ctx / key).path,
+                       hint.empty() ? std::string("unknown key")
+                                    : fmt::format("unknown key (did you mean '{}'?)", hint));
+    }
+  }
+  for (const auto& r : required) {
+    if (!n[r]) ctx.fail(n, fmt::format("missing required key '{}'", r));
+  }
+}
+
+double readDouble(const YAML::Node& n, const YamlCtx& ctx) {
+  if (!n.IsScalar()) ctx.fail(n, "expected a number");
+  double v = 0.0;
+  try {
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    ctx.fail(n, fmt::format("expected a number, got '{}'", n.Scalar()));
+  }
+  if (!std::isfinite(v)) ctx.fail(n, fmt::format("number must be finite, got '{}'", n.Scalar()));
+  return v;
+}
+
+double readPositive(const YAML::Node& n, const YamlCtx& ctx) {
+  const double v = readDouble(n, ctx);
+  if (!(v > 0.0)) ctx.fail(n, fmt::format("must be positive, got {}", v));
+  return v;
+}
+
+double readNonNegative(const YAML::Node& n, const YamlCtx& ctx) {
+  const double v = readDouble(n, ctx);
+  if (v < 0.0) ctx.fail(n, fmt::format("must not be negative, got {}", v));
+  return v;
+}
+
+int readInt(const YAML::Node& n, const YamlCtx& ctx) {
+  if (!n.IsScalar()) ctx.fail(n, "expected an integer");
+  try {
+    return n.as<int>();
+  } catch (const YAML::Exception&) {
+    ctx.fail(n, fmt::format("expected an integer, got '{}'", n.Scalar()));
+  }
+}
+
+bool readBool(const YAML::Node& n, const YamlCtx& ctx) {
+  if (!n.IsScalar()) ctx.fail(n, "expected true or false");
+  try {
+    return n.as<bool>();
+  } catch (const YAML::Exception&) {
+    ctx.fail(n, fmt::format("expected true or false, got '{}'", n.Scalar()));
+  }
+}
+
+std::string readString(const YAML::Node& n, const YamlCtx& ctx) {
+  if (!n.IsScalar()) ctx.fail(n, "expected a string");
+  return n.Scalar();
+}
+
+Eigen::VectorXd readVector(const YAML::Node& n, const YamlCtx& ctx, int size) {
+  if (!n.IsSequence() || static_cast<int>(n.size()) != size)
+    ctx.fail(n, fmt::format("expected a list of {} numbers", size));
+  Eigen::VectorXd v(size);
+  for (int i = 0; i < size; ++i) v[i] = readDouble(n[i], ctx[static_cast<std::size_t>(i)]);
+  return v;
+}
+
+Eigen::Vector3d readVector3(const YAML::Node& n, const YamlCtx& ctx) {
+  return readVector(n, ctx, 3);
+}
+
+double readDoubleOr(const YAML::Node& m, const std::string& key, const YamlCtx& ctx,
+                    double fallback) {
+  const YAML::Node n = m[key];
+  return n ? readDouble(n, ctx / key) : fallback;
+}
+
+std::string readChoice(const YAML::Node& n, const YamlCtx& ctx,
+                       const std::vector<std::string>& choices) {
+  const std::string s = readString(n, ctx);
+  if (std::find(choices.begin(), choices.end(), s) != choices.end()) return s;
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+  const std::string hint = closestMatch(s, choices);
+  ctx.fail(n, fmt::format("'{}' is not one of {}{}", s, list,
+                          hint.empty() ? "" : fmt::format(" (did you mean '{}'?)", hint)));
+}
+
+}  // namespace fssim
