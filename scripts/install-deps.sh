@@ -6,6 +6,7 @@ export DEBIAN_FRONTEND=noninteractive
 packages=(
   build-essential cmake pkg-config git
   libmujoco-dev libmujoco-samples   # physics engine (+ mujoco-simulate/-testspeed/-record samples)
+  libqhull-dev                      # named by the MuJoCo CMake package's include path
   libeigen3-dev                     # linear algebra for the analytic model
   libyaml-cpp-dev                   # testbed and scenario files
   libosmesa6-dev                    # offscreen OpenGL for renders without a display

@@ -1,0 +1,52 @@
+#pragma once
+/// @file mjcf.hpp
+/// @brief MJCF generation from a testbed, and compiling it into a MuJoCo model.
+///
+/// Names in the generated model (stable; other parts look things up by them):
+/// - bodies: `base`, then one per link named after the link;
+/// - base joints: `base_x`, `base_y`, `base_yaw` (ideal) or `base_free` (contact, free);
+/// - link joints and their actuators (motor, torque at the output): the link's name;
+/// - sensors: `<link>_q` (jointpos), `<link>_qdot` (jointvel), `<link>_tau` (actuatorfrc);
+///   `base_pos`/`base_quat` and `<leaf>_ee_pos`/`<leaf>_ee_quat` (framepos/framequat);
+/// - sites: `base_marker` (VICON), `<leaf>_ee` at the distal end (a, 0, 0) of every leaf link,
+///   `<link>_pad` and `base_pad<k>` at the air pads' contact points;
+/// - cameras: `top` (table from above), `oblique`, `track` (follows the base).
+
+#include <mujoco/mujoco.h>
+
+#include <memory>
+#include <string>
+
+#include "fssim/model/testbed.hpp"
+
+namespace fssim {
+
+/// Choices for one generated model.
+struct MjcfOptions {
+  BearingModel bearing = BearingModel::Ideal;
+  std::string integrator = "RK4";  ///< MuJoCo integrator: Euler | RK4 | implicit
+  double timestep = 0.0;           ///< [s]; 0 = the testbed's default
+  int offwidth = 1280;             ///< offscreen framebuffer size for renders
+  int offheight = 720;
+};
+
+/// The MJCF text for `tb`. Deterministic: the same testbed and options give the same bytes.
+std::string generateMjcf(const Testbed& tb, const MjcfOptions& opt);
+
+struct MjModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct MjDataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+using MjModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
+using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
+
+/// Compiles MJCF text in memory. Throws std::runtime_error with MuJoCo's message on failure or
+/// on any compiler warning.
+MjModelPtr compileMjcf(const std::string& xml);
+
+/// generateMjcf + compileMjcf.
+MjModelPtr buildMujocoModel(const Testbed& tb, const MjcfOptions& opt);
+
+}  // namespace fssim

@@ -1,0 +1,53 @@
+// fssim: command-line entry. Subcommands live in sim/cli/cmd_*.cpp.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+
+#include "cli/command.hpp"
+#include "fssim/model/yaml_util.hpp"
+
+namespace fssim::cli {
+
+std::vector<Command>& registry() {
+  static std::vector<Command> commands;
+  return commands;
+}
+
+int guarded(const std::string& cmd, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "fssim %s: error: %s\n", cmd.c_str(), e.what());
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fssim %s: error: %s\n", cmd.c_str(), e.what());
+    return kFailure;
+  }
+}
+
+}  // namespace fssim::cli
+
+int main(int argc, char** argv) {
+  using namespace fssim::cli;
+  CLI::App app{"fssim: digital twin of the NPS Floating Spacecraft Simulator with MARSMAN arms"};
+  app.require_subcommand(1);
+  auto& cmds = registry();
+  std::sort(cmds.begin(), cmds.end(),
+            [](const Command& a, const Command& b) { return a.order < b.order; });
+  std::function<int()> action;
+  for (auto& c : cmds) {
+    CLI::App* sub = app.add_subcommand(c.name, c.help);
+    auto run = c.setup(*sub);
+    sub->callback([&action, run, name = c.name] { action = [run, name] { return guarded(name, run); }; });
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kOk : kBadInput;
+  }
+  return action ? action() : kBadInput;
+}
