@@ -131,9 +131,8 @@ Link readLink(const Layered& f, const std::string& file) {
     L.com = readVector3(n, c);
   }
   // Joint: type, axis, travel.
-  for (const YAML::Node& jn : {f.own["joint"], f.type ? f.type["joint"] : YAML::Node()}) {
-    if (jn) checkMap(jn, (jn == f.own["joint"] ? f.own_ctx : f.type_ctx) / "joint", kJointKeys);
-  }
+  if (f.own["joint"]) checkMap(f.own["joint"], f.own_ctx / "joint", kJointKeys);
+  if (f.type && f.type["joint"]) checkMap(f.type["joint"], f.type_ctx / "joint", kJointKeys);
   if (f.hasSub("joint", "type")) {
     auto [n, c] = f.getSub("joint", "type");
     L.joint = readChoice(n, c, {"revolute", "prismatic"}) == "revolute" ? JointType::Revolute

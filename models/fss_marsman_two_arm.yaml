@@ -1,0 +1,56 @@
+# FSS with two 4-link MARSMAN arms on opposite faces (+x and -x), nominal link values: the
+# thesis's "two arms" next step, and the mirror-symmetric test case (the base must not rotate).
+name: fss_marsman_two_arm
+bearing: ideal            # ideal | contact | free
+gravity: 9.80665          # [m/s^2]
+table_size: [4.0, 4.0]    # granite monolith [m]
+timestep: 0.001           # [s]
+
+base:
+  mass: 12.0                        # [kg]
+  inertia: [0.22, 0.22, 0.22]       # principal moments about the CoM [kg m^2]
+  footprint: [0.32, 0.32, 0.40]     # box x, y, z [m]
+  com_height: 0.25                  # CoM above the table [m]
+  faces:                            # joint-1 mount per face, in the face frame
+    +x: {mount: [0.2, 0.0, -0.13]}  # x out of the face, y, z relative to the base CoM [m]
+    -x: {mount: [0.2, 0.0, -0.13]}
+    +y: {mount: [0.2, 0.0, -0.13]}
+    -y: {mount: [0.2, 0.0, -0.13]}
+  pads:                             # air pads under the base, in the base frame [m]
+    - {position: [0.10, 0.0, -0.25], radius: 0.035}
+    - {position: [-0.05, 0.0866, -0.25], radius: 0.035}
+    - {position: [-0.05, -0.0866, -0.25], radius: 0.035}
+  marker: [0.0, 0.0, 0.20]          # VICON marker site [m]
+  rgba: [0.78, 0.78, 0.80, 1.0]
+
+link_types:
+  marsman:
+    mass: 2.88                      # [kg]
+    inertia: [0.04, 0.04, 0.04]     # about the CoM [kg m^2]
+    length: 0.39                    # DH a, joint to joint [m]
+    com: [0.195, 0.0, 0.0]          # CoM in the link frame (b = a/2) [m]
+    joint:
+      type: revolute
+      axis: [0, 0, 1]
+      lower_deg: -90                # mechanical travel; the firmware stops at 85 deg
+      upper_deg: 90
+    armature: 0.00261               # FHA-8C-30 rotor reflected to the output, N^2 J [kg m^2]
+    torque_limit: 13.0              # peak output torque [N m]
+    pad: {position: [0.195, 0.0, -0.12], radius: 0.03}
+    rgba: [0.16, 0.38, 0.75, 1.0]
+
+arms:
+  - name: right
+    face: +x
+    links:
+      - {name: A, type: marsman}
+      - {name: B, type: marsman, rgba: [0.90, 0.55, 0.15, 1.0]}
+      - {name: C, type: marsman}
+      - {name: D, type: marsman, rgba: [0.90, 0.55, 0.15, 1.0]}
+  - name: left
+    face: -x
+    links:
+      - {name: E, type: marsman, rgba: [0.20, 0.65, 0.35, 1.0]}
+      - {name: F, type: marsman, rgba: [0.85, 0.30, 0.30, 1.0]}
+      - {name: G, type: marsman, rgba: [0.20, 0.65, 0.35, 1.0]}
+      - {name: H, type: marsman, rgba: [0.85, 0.30, 0.30, 1.0]}
