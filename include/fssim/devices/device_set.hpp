@@ -1,0 +1,147 @@
+#pragma once
+/// @file device_set.hpp
+/// @brief All emulated devices of one testbed around a MuJoCo model: per link a firmware
+/// (10 Hz), a servo drive, a torque sensor and a telemetry UDP path; the bearing/table
+/// disturbances; the motion capture. Built once, preallocated: beforeStep() does no heap
+/// allocation.
+///
+/// Use (the scenario loop):
+/// ```cpp
+/// DeviceSet dev(tb, m, cfg, seed);
+/// dev.setVelocityCommand(link, 0.1, t);   // ground station -> UDP port 4097, at time t
+/// for (...) { dev.beforeStep(m, d); mj_step(m, d); }
+/// Telemetry tm; while (dev.receiveTelemetry(link, tm)) { ... }  // FSS side, after the UDP path
+/// ```
+///
+/// Timing. Firmware ticks and servo updates run on their own schedules (rate from ServoParams)
+/// against d->time: at each beforeStep, a firmware tick runs if due, then the servo update if
+/// due; the servo's torque is held (zero-order hold) in d->ctrl until its next update. With the
+/// physics step dt dividing the servo period, the servo runs exactly at its rate; otherwise on
+/// the first physics step at or after each due time, with the true elapsed time. When dt is
+/// larger than the servo period the servo runs once per physics step (period dt): it stays
+/// faithful only while that discrete loop is stable and well damped, which maxTimestep()
+/// bounds; checkTimestep() is the scenario validator's test.
+///
+/// Writes: d->ctrl of the link motors (output torque) and d->xfrc_applied of every body (the
+/// disturbance wrenches; DeviceSet owns xfrc_applied, overwriting it each step).
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <Eigen/Cholesky>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "fssim/devices/device_config.hpp"
+#include "fssim/devices/disturbances.hpp"
+#include "fssim/devices/firmware.hpp"
+#include "fssim/devices/mocap.hpp"
+#include "fssim/devices/servo_drive.hpp"
+#include "fssim/devices/telemetry.hpp"
+#include "fssim/devices/torque_sensor.hpp"
+#include "fssim/model/testbed.hpp"
+
+namespace fssim::devices {
+
+class DeviceSet {
+ public:
+  /// Looks up the joints, actuators, bodies and sites by their MJCF names (mjcf.hpp). Throws
+  /// std::runtime_error if the model does not match the testbed, fssim::InputError if a name in
+  /// the config is not in the testbed.
+  DeviceSet(const Testbed& tb, const mjModel* m, const DeviceConfig& cfg, uint64_t seed,
+            const YamlCtx& cfg_ctx = {});
+
+  /// The ground station sends `rad_per_s` to `link` at time t (as float32 on UDP port 4097);
+  /// the firmware takes it at its next tick at or after t. Commands are not lost.
+  void setVelocityCommand(int link, double rad_per_s, double t);
+
+  /// Runs everything that is due at d->time and writes d->ctrl and d->xfrc_applied. Call before
+  /// every mj_step. The first call tares the torque sensors and resets the encoders.
+  void beforeStep(const mjModel* m, mjData* d);
+
+  /// Next telemetry datagram of `link` that survived the UDP path and the checksum; false when
+  /// none is waiting. `t_sent` receives the firmware tick time.
+  bool receiveTelemetry(int link, Telemetry& out, double* t_sent = nullptr);
+  /// Datagrams of `link` rejected by the checksum so far.
+  int64_t rejectedPackets(int link) const { return rejected_[link]; }
+
+  /// The datagram the firmware of `link` emitted at its last tick (before the UDP path).
+  const Datagram& latestPacket(int link) const { return firmware_[link].state().last_packet; }
+  const FirmwareState& firmwareState(int link) const { return firmware_[link].state(); }
+  const ServoDrive& servo(int link) const { return servo_[link]; }
+  const UdpChannel& channel(int link) const { return channel_[link]; }
+  /// Torque the sensor of `link` carries now [N m]: actuator output minus the reflected rotor's
+  /// share (armature * qacc).
+  double sensorTorque(int link) const { return sensor_tau_[link]; }
+  /// Last torque reading of `link` through the HX711 chain and the firmware formula [N m].
+  double torqueReading(int link) const { return firmware_[link].state().torque; }
+  /// Velocity the driver of `link` is programmed with [rad/s].
+  double driverCommand(int link) const { return firmware_[link].state().driver_command; }
+  /// Output torque written to the motor of `link` at the last beforeStep [N m].
+  double outputTorque(int link) const { return torque_[link]; }
+
+  MocapSample capture(const mjModel* m, const mjData* d) { return mocap_.capture(m, d); }
+  Mocap& mocap() { return mocap_; }
+  const DisturbanceModel& disturbances() const { return dist_; }
+  /// Disturbance wrenches applied at the last beforeStep ([n; f] about each body's CoM, in I;
+  /// 0 = base, 1 + i = link i).
+  const std::vector<Wrench>& appliedWrenches() const { return wrench_; }
+
+  /// Servo period of the drives [s] (the smallest over the links).
+  double servoPeriod() const { return servo_period_; }
+  /// Largest physics step for which the emulated velocity loops stay stable and well damped
+  /// (K_p K_t dt / J_eff <= kLoopStepGain for every joint, J_eff from the model's mass matrix
+  /// at qpos0), and never above the firmware period. Infinite for the ideal servo except for
+  /// the firmware bound.
+  double maxTimestep() const { return max_dt_; }
+  /// "" when `dt` is acceptable, else the reason (for the scenario validator).
+  std::string checkTimestep(double dt) const;
+
+  int numLinks() const { return n_; }
+  const DeviceConfig& config() const { return cfg_; }
+
+  /// Bound on K_p K_t dt / J_eff (one-step gain of the discrete P loop) accepted by
+  /// maxTimestep(): below it the loop's pole 1 - gain stays in [0.7, 1], monotone and damped.
+  static constexpr double kLoopStepGain = 0.3;
+
+ private:
+  void start(const mjModel* m, mjData* d);
+  void idealServo(const mjModel* m, mjData* d);
+  void applyDisturbances(const mjModel* m, mjData* d);
+
+  int n_ = 0;
+  DeviceConfig cfg_;
+  bool started_ = false;
+  double servo_period_ = 0.0;
+  double max_dt_ = 0.0;
+
+  // Per link.
+  std::vector<LinkFirmware> firmware_;
+  std::vector<ServoDrive> servo_;
+  std::vector<TorqueSensor> sensor_;
+  std::vector<UdpChannel> channel_;
+  std::vector<int64_t> rejected_;
+  std::vector<double> servo_t_next_, servo_t_last_;
+  std::vector<double> sensor_tau_, torque_, armature_;
+  std::vector<int> qadr_, dadr_, act_;
+  std::vector<double> ctrl_lo_, ctrl_hi_;
+
+  // Ideal servo workspace: A = S M^-1 S^T, the previous step's velocity and torque.
+  Eigen::MatrixXd A_;
+  Eigen::LDLT<Eigen::MatrixXd> A_ldlt_;
+  Eigen::VectorXd v_prev_, tau_prev_, rhs_, dtau_;
+  std::vector<mjtNum> unit_, col_;
+  double t_prev_ = 0.0;
+  bool have_prev_ = false;
+
+  // Disturbances.
+  DisturbanceModel dist_;
+  std::vector<int> body_id_;  ///< MuJoCo body id of body index b
+  std::vector<BodyKinematics> kin_;
+  std::vector<Wrench> wrench_;
+
+  Mocap mocap_;
+};
+
+}  // namespace fssim::devices

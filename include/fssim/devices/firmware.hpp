@@ -1,0 +1,89 @@
+#pragma once
+/// @file firmware.hpp
+/// @brief One link's microcontroller program (thesis Ch. IV, Appendix C), re-expressed: a 10 Hz
+/// main loop that takes the next velocity command from the UDP port, applies the joint-limit
+/// rule, reads torque, position and velocity, and emits one telemetry datagram.
+///
+/// Per tick, in the firmware's order:
+/// 1. if a command datagram is waiting (one per tick, oldest first), run the joint-limit rule on
+///    it with the position read on the previous tick: forward it to the driver when
+///    |q| < limit, or when q is beyond the limit and the command points back toward zero;
+///    otherwise refuse it (the driver keeps its previous command);
+/// 2. if q (previous tick) is beyond +limit with positive velocity, or beyond -limit with
+///    negative velocity, command zero velocity (stop);
+/// 3. read torque (HX711), position (r0x32, counts / POS_Conversion) and velocity (r0x18, in
+///    0.1 counts/s, / 10 / VEL_Conversion), and send position, velocity, torque, checksum.
+/// A command sent to the driver is quantized to its 0.1 counts/s unit.
+
+#include <array>
+#include <cstdint>
+
+#include "fssim/devices/telemetry.hpp"
+
+namespace fssim::devices {
+
+/// Outcome of the joint-limit rule for one tick.
+struct LimitDecision {
+  bool forward = false;  ///< the received command goes to the driver
+  bool stop = false;     ///< the driver is then told zero velocity
+};
+
+/// The rule table: `has_command` says a command arrived this tick; q and qdot are the
+/// firmware's latest readings [rad, rad/s]; `limit` [rad]. Pure function.
+LimitDecision jointLimitRule(bool has_command, double command, double q, double qdot,
+                             double limit);
+
+/// Everything the firmware knows after a tick.
+struct FirmwareState {
+  double t_tick = -1.0;          ///< time of the last tick [s]; -1 before the first
+  int64_t ticks = 0;
+  double position = 0.0;         ///< last position reading [rad]
+  double velocity = 0.0;         ///< last velocity reading [rad/s]
+  double torque = 0.0;           ///< last torque reading [N m]
+  double driver_command = 0.0;   ///< last velocity sent to the driver [rad/s], quantized
+  double last_received = 0.0;    ///< last command taken from the port [rad/s]
+  int64_t commands_taken = 0;
+  int64_t commands_refused = 0;  ///< refused by the joint-limit rule
+  int64_t limit_stops = 0;       ///< stops issued by the joint-limit rule
+  int64_t commands_dropped = 0;  ///< arrived while the port buffer was full
+  Datagram last_packet{};        ///< the datagram emitted at the last tick
+};
+
+/// Readings the firmware takes from the driver and the torque sensor at a tick.
+struct FirmwareInputs {
+  int64_t position_counts = 0;      ///< r0x32
+  double velocity_counts_s = 0.0;   ///< encoder velocity [counts/s] (sent as 0.1 counts/s)
+  double torque_reading = 0.0;      ///< HX711 path already converted by the firmware [N m]
+};
+
+class LinkFirmware {
+ public:
+  static constexpr int kPortCapacity = 32;  ///< datagrams the UDP receive buffer holds
+
+  LinkFirmware() = default;
+  /// `phase` is the time of the first tick [s].
+  LinkFirmware(double rate_hz, double counts_per_rad, double joint_limit, double phase);
+
+  /// A command datagram arriving at time t (the ground station's UDP send to port 4097).
+  void receive(float rad_per_s, double t);
+  /// True when a tick is due at time t.
+  bool due(double t) const { return t + 1e-12 >= t_next_; }
+  /// Runs one tick at time t with the readings; returns the velocity the driver must now hold
+  /// [rad/s] (unchanged when nothing was forwarded).
+  double tick(double t, const FirmwareInputs& in);
+
+  const FirmwareState& state() const { return state_; }
+  double period() const { return period_; }
+
+ private:
+  double period_ = 0.1;
+  double counts_per_rad_ = 624339.0;
+  double limit_ = 1.4835;
+  double t_next_ = 0.0;
+  std::array<float, kPortCapacity> port_{};
+  std::array<double, kPortCapacity> port_t_{};
+  int head_ = 0, count_ = 0;
+  FirmwareState state_;
+};
+
+}  // namespace fssim::devices
