@@ -85,7 +85,12 @@ if(FSSIM_BUILD_TESTS)
       add_executable(test_${p} ${tsrcs})
       target_include_directories(test_${p} PRIVATE ${PROJECT_SOURCE_DIR}/sim
                                                    ${PROJECT_SOURCE_DIR}/tests)
-      target_link_libraries(test_${p} PRIVATE ${FSSIM_ALL_PARTS} GTest::gtest_main GTest::gmock)
+      # A part's tests link that part (and what it depends on); cli tests link everything.
+      if(TARGET fssim_${p})
+        target_link_libraries(test_${p} PRIVATE fssim_${p} GTest::gtest_main GTest::gmock)
+      else()
+        target_link_libraries(test_${p} PRIVATE ${FSSIM_ALL_PARTS} GTest::gtest_main GTest::gmock)
+      endif()
       target_compile_definitions(test_${p} PRIVATE FSSIM_BINARY="$<TARGET_FILE:fssim>")
       add_dependencies(test_${p} fssim)
       gtest_discover_tests(test_${p} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

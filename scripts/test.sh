@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Builds fssim in Release (build/) and runs the whole GoogleTest suite through ctest.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DFSSIM_BUILD_TESTS=ON -DFSSIM_BUILD_BENCH=ON
+cmake --build build -j"$(nproc)"
+ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600

@@ -1,0 +1,72 @@
+#pragma once
+// Paths and helpers shared by the tests: the source tree, the fssim binary, temporary folders,
+// and running the CLI with its exit code and output captured.
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+namespace fssim::test {
+
+inline std::filesystem::path sourceDir() { return FSSIM_SOURCE_DIR; }
+inline std::filesystem::path modelPath(const std::string& name) {
+  return sourceDir() / "models" / name;
+}
+
+/// A fresh temporary folder, removed when the object goes.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& tag) {
+    std::random_device rd;
+    path_ = std::filesystem::temp_directory_path() /
+            ("fssim_" + tag + "_" + std::to_string(rd()) + std::to_string(::getpid()));
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& f) const { return path_ / f; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline void writeText(const std::filesystem::path& p, const std::string& s) {
+  std::ofstream(p, std::ios::binary) << s;
+}
+inline std::string readText(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct CliResult {
+  int exit_code = -1;
+  std::string output;  ///< stdout and stderr together
+};
+
+/// Runs the fssim binary with `args` (a shell-quoted string), from the source folder.
+inline CliResult runFssim(const std::string& args) {
+  const std::string cmd =
+      "cd '" + sourceDir().string() + "' && '" + std::string(FSSIM_BINARY) + "' " + args + " 2>&1";
+  CliResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+}  // namespace fssim::test
