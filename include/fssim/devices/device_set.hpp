@@ -22,8 +22,11 @@
 /// faithful only while that discrete loop is stable and well damped, which maxTimestep()
 /// bounds; checkTimestep() is the scenario validator's test.
 ///
-/// Writes: d->ctrl of the link motors (output torque) and d->xfrc_applied of every body (the
-/// disturbance wrenches; DeviceSet owns xfrc_applied, overwriting it each step).
+/// Writes: d->ctrl of the link motors (output torque) and, when any bearing/table disturbance is
+/// on, d->xfrc_applied of the base and link bodies (DeviceSet then owns those rows and overwrites
+/// them each step). State-dependent disturbances (drag, misalignment, tubing) first bring
+/// d's kinematics to the current state (mj_kinematics, mj_comPos, mj_comVel), so the wrenches are
+/// exactly DisturbanceModel::wrenches() of (qpos, qvel) at d->time.
 
 #include <mujoco/mujoco.h>
 
@@ -123,6 +126,7 @@ class DeviceSet {
   std::vector<UdpChannel> channel_;
   std::vector<int64_t> rejected_;
   std::vector<double> servo_t_next_, servo_t_last_;
+  std::vector<double> fw_phase_;  ///< first firmware tick after the start [s]
   std::vector<double> sensor_tau_, torque_, armature_;
   std::vector<int> qadr_, dadr_, act_;
   std::vector<double> ctrl_lo_, ctrl_hi_;

@@ -66,6 +66,8 @@ class LinkFirmware {
 
   /// A command datagram arriving at time t (the ground station's UDP send to port 4097).
   void receive(float rad_per_s, double t);
+  /// Moves the schedule so that the next tick is at `t_first` [s].
+  void schedule(double t_first) { t_next_ = t_first; }
   /// True when a tick is due at time t.
   bool due(double t) const { return t + 1e-12 >= t_next_; }
   /// Runs one tick at time t with the readings; returns the velocity the driver must now hold

@@ -1,0 +1,243 @@
+#include "fssim/devices/device_set.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+namespace fssim::devices {
+
+namespace {
+// Schedules compare times with this slack so that k * period lands on its physics step.
+constexpr double kTimeEps = 1e-9;
+
+int requireId(const mjModel* m, mjtObj type, const std::string& name, const char* what) {
+  const int id = mj_name2id(m, type, name.c_str());
+  if (id < 0) throw std::runtime_error(fmt::format("model has no {} '{}'", what, name));
+  return id;
+}
+
+using RowMat3 = Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>;
+}  // namespace
+
+DeviceSet::DeviceSet(const Testbed& tb, const mjModel* m, const DeviceConfig& cfg, uint64_t seed,
+                     const YamlCtx& cfg_ctx)
+    : n_(tb.numJoints()), cfg_(cfg), dist_(tb, cfg, cfg_ctx), mocap_(tb, m, cfg.mocap, seed) {
+  if (m->nu < n_) throw std::runtime_error("model has fewer actuators than the testbed has links");
+  Rng phase_rng(seed, 0x7068617365ull);
+  servo_period_ = std::numeric_limits<double>::infinity();
+  double fw_period = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n_; ++i) {
+    const Link& L = tb.links[i];
+    const int j = requireId(m, mjOBJ_JOINT, L.name, "joint");
+    const int a = requireId(m, mjOBJ_ACTUATOR, L.name, "actuator");
+    if (m->actuator_trnid[2 * a] != j)
+      throw std::runtime_error(fmt::format("actuator '{}' does not drive joint '{}'", L.name, L.name));
+    qadr_.push_back(m->jnt_qposadr[j]);
+    dadr_.push_back(m->jnt_dofadr[j]);
+    act_.push_back(a);
+    const bool limited = m->actuator_ctrllimited[a];
+    ctrl_lo_.push_back(limited ? m->actuator_ctrlrange[2 * a] : -mjMAXVAL);
+    ctrl_hi_.push_back(limited ? m->actuator_ctrlrange[2 * a + 1] : mjMAXVAL);
+    armature_.push_back(m->dof_armature[m->jnt_dofadr[j]]);
+
+    const ServoSI si = servoSI(L.servo);
+    servo_.emplace_back(si);
+    servo_period_ = std::min(servo_period_, si.T);
+    const double period = 1.0 / L.servo.firmware_rate_hz;
+    fw_period = std::min(fw_period, period);
+    const double phase = cfg.random_firmware_phase ? period * phase_rng.uniform() : 0.0;
+    firmware_.emplace_back(L.servo.firmware_rate_hz, L.servo.encoder_counts_per_rad,
+                           L.servo.joint_limit, phase);
+    fw_phase_.push_back(phase);
+    sensor_.emplace_back(cfg.torque_sensor, seed, 0x100 + static_cast<uint64_t>(i));
+    channel_.emplace_back(cfg.telemetry_loss, cfg.telemetry_reorder, seed,
+                          0x200 + static_cast<uint64_t>(i));
+  }
+  rejected_.assign(n_, 0);
+  servo_t_next_.assign(n_, 0.0);
+  servo_t_last_.assign(n_, 0.0);
+  sensor_tau_.assign(n_, 0.0);
+  torque_.assign(n_, 0.0);
+
+  // Bodies for the disturbances: base, then the links.
+  body_id_.push_back(requireId(m, mjOBJ_BODY, "base", "body"));
+  for (const Link& L : tb.links) body_id_.push_back(requireId(m, mjOBJ_BODY, L.name, "body"));
+  kin_.assign(body_id_.size(), BodyKinematics{});
+  wrench_.assign(body_id_.size(), Wrench::Zero());
+
+  // Workspaces of the ideal servo.
+  A_.setZero(n_, n_);
+  A_ldlt_ = Eigen::LDLT<Eigen::MatrixXd>(n_);
+  v_prev_.setZero(n_);
+  tau_prev_.setZero(n_);
+  rhs_.setZero(n_);
+  dtau_.setZero(n_);
+  unit_.assign(m->nv, 0.0);
+  col_.assign(m->nv, 0.0);
+
+  // Timestep bound: one-step gain K_p K_t dt / J_eff of each emulated loop, J_eff = 1 / A_jj
+  // from the joint-space response at qpos0.
+  max_dt_ = fw_period;
+  if (cfg.servo == ServoMode::Emulated) {
+    std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(m), mj_deleteData);
+    mj_forward(m, d.get());
+    std::vector<mjtNum> e(m->nv, 0.0), x(m->nv, 0.0);
+    for (int i = 0; i < n_; ++i) {
+      std::fill(e.begin(), e.end(), 0.0);
+      e[dadr_[i]] = 1.0;
+      mj_solveM(m, d.get(), x.data(), e.data(), 1);
+      const double J_eff = 1.0 / x[dadr_[i]];
+      const ServoSI& si = servo_[i].si();
+      max_dt_ = std::min(max_dt_, kLoopStepGain * J_eff / (si.Kp * si.Kt));
+    }
+  }
+}
+
+std::string DeviceSet::checkTimestep(double dt) const {
+  if (!(dt > 0.0)) return fmt::format("timestep {} s must be positive", dt);
+  if (dt > max_dt_ * (1.0 + 1e-12))
+    return fmt::format(
+        "timestep {} s is too large for the devices: at most {:.6g} s (servo loop stability at "
+        "K_p K_t dt / J_eff <= {}, and the firmware period)",
+        dt, max_dt_, kLoopStepGain);
+  return "";
+}
+
+void DeviceSet::setVelocityCommand(int link, double rad_per_s, double t) {
+  // The datagram carries a float32, as the ground station sends it.
+  firmware_[link].receive(decodeCommand(encodeCommand(static_cast<float>(rad_per_s))), t);
+}
+
+void DeviceSet::start(const mjModel* m, mjData* d) {
+  // Derived quantities (mass matrix, sites) for the first step.
+  mj_forward(m, d);
+  const double t0 = d->time;
+  for (int i = 0; i < n_; ++i) {
+    servo_[i].reset(d->qpos[qadr_[i]]);
+    servo_t_next_[i] = t0;
+    servo_t_last_[i] = t0;
+    sensor_[i].tareAtStartup();
+    firmware_[i].schedule(t0 + fw_phase_[i]);  // phases are relative to the start
+  }
+  started_ = true;
+}
+
+bool DeviceSet::receiveTelemetry(int link, Telemetry& out, double* t_sent) {
+  Datagram dg;
+  while (channel_[link].receive(dg, t_sent)) {
+    if (const auto t = parseTelemetry(dg)) {
+      out = *t;
+      return true;
+    }
+    ++rejected_[link];
+  }
+  return false;
+}
+
+void DeviceSet::beforeStep(const mjModel* m, mjData* d) {
+  if (!started_) start(m, d);
+  const double t = d->time;
+  const bool ideal = cfg_.servo == ServoMode::Ideal;
+
+  for (int i = 0; i < n_; ++i) {
+    const double q = d->qpos[qadr_[i]];
+    // Firmware tick: readings from the driver (encoder) and the torque sensor, rule, packet.
+    if (firmware_[i].due(t)) {
+      const ServoDrive& s = servo_[i];
+      const double cpr = s.si().counts_per_rad;
+      FirmwareInputs in;
+      if (ideal) {
+        in.position_counts = std::llround(q * cpr);
+        in.velocity_counts_s = d->qvel[dadr_[i]] * cpr;
+      } else {
+        in.position_counts = s.encoderCounts();
+        in.velocity_counts_s = s.encoderVelocity() * cpr;
+      }
+      in.torque_reading = sensor_[i].read(sensor_tau_[i]);
+      const double cmd = firmware_[i].tick(t, in);
+      servo_[i].setCommand(cmd);
+      channel_[i].send(firmware_[i].state().last_packet, t);
+    }
+    // Servo update when due (zero-order hold in between).
+    if (!ideal && t + kTimeEps >= servo_t_next_[i]) {
+      const double T = servo_[i].si().T;
+      torque_[i] = std::clamp(servo_[i].update(q, t - servo_t_last_[i]), ctrl_lo_[i], ctrl_hi_[i]);
+      servo_t_last_[i] = t;
+      while (servo_t_next_[i] <= t + kTimeEps) servo_t_next_[i] += T;
+    }
+  }
+  if (ideal) idealServo(m, d);
+
+  for (int i = 0; i < n_; ++i) {
+    d->ctrl[act_[i]] = torque_[i];
+    // The sensor carries what reaches the link: output torque less the rotor's inertial share.
+    sensor_tau_[i] = torque_[i] - armature_[i] * d->qacc[dadr_[i]];
+  }
+  applyDisturbances(m, d);
+}
+
+void DeviceSet::idealServo(const mjModel* m, mjData* d) {
+  // Joint-space response A = S M^-1 S^T from the factorized mass matrix of the last forward.
+  for (int j = 0; j < n_; ++j) {
+    std::fill(unit_.begin(), unit_.end(), 0.0);
+    unit_[dadr_[j]] = 1.0;
+    mj_solveM(m, d, col_.data(), unit_.data(), 1);
+    for (int i = 0; i < n_; ++i) A_(i, j) = col_[dadr_[i]];
+  }
+  A_ldlt_.compute(A_);
+  const double dt = m->opt.timestep;
+  const double h = d->time - t_prev_;
+  // Deadbeat with a one-step disturbance observer: the last step's velocity change reveals the
+  // bias (coupling, drag) the last torque fought; the new torque cancels it and closes the
+  // velocity error in one step: tau = tau_prev + A^-1 [(v_cmd - v) / dt - (v - v_prev) / h].
+  for (int i = 0; i < n_; ++i) {
+    const double v = d->qvel[dadr_[i]];
+    const double v_cmd = firmware_[i].state().driver_command;
+    rhs_[i] = (v_cmd - v) / dt - (have_prev_ && h > 0.0 ? (v - v_prev_[i]) / h : 0.0);
+  }
+  dtau_ = A_ldlt_.solve(rhs_);
+  for (int i = 0; i < n_; ++i) {
+    const double base = have_prev_ ? tau_prev_[i] : 0.0;
+    torque_[i] = std::clamp(base + dtau_[i], ctrl_lo_[i], ctrl_hi_[i]);
+    tau_prev_[i] = torque_[i];
+    v_prev_[i] = d->qvel[dadr_[i]];
+  }
+  t_prev_ = d->time;
+  have_prev_ = true;
+}
+
+void DeviceSet::applyDisturbances(const mjModel* m, mjData* d) {
+  if (!dist_.active()) return;
+  if (dist_.stateDependent()) {
+    // Kinematics and CoM velocities at the current (qpos, qvel).
+    mj_kinematics(m, d);
+    mj_comPos(m, d);
+    mj_comVel(m, d);
+    mjtNum vel[6];
+    for (std::size_t b = 0; b < body_id_.size(); ++b) {
+      const int id = body_id_[b];
+      BodyKinematics& k = kin_[b];
+      k.R_IB = Eigen::Map<const RowMat3>(d->xmat + 9 * id);
+      k.p_I = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * id);
+      k.p_I_com = Eigen::Map<const Eigen::Vector3d>(d->xipos + 3 * id);
+      mj_objectVelocity(m, d, mjOBJ_BODY, id, vel, 0);  // [omega; v] at the CoM, in I
+      k.omega_I = Eigen::Vector3d(vel[0], vel[1], vel[2]);
+      k.v_I_com = Eigen::Vector3d(vel[3], vel[4], vel[5]);
+    }
+  }
+  dist_.wrenches(kin_, wrench_);
+  for (std::size_t b = 0; b < body_id_.size(); ++b) {
+    mjtNum* x = d->xfrc_applied + 6 * body_id_[b];  // MuJoCo order: force, torque
+    for (int k = 0; k < 3; ++k) {
+      x[k] = wrench_[b][3 + k];
+      x[3 + k] = wrench_[b][k];
+    }
+  }
+}
+
+}  // namespace fssim::devices

@@ -1,0 +1,142 @@
+#include "fssim/devices/disturbances.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace fssim::devices {
+
+namespace {
+void unknownName(const YamlCtx& ctx, int line, const std::string& key, const std::string& name,
+                 const std::vector<std::string>& known, const char* what) {
+  const std::string guess = closestMatch(name, known);
+  throw InputError(ctx.file, line, key,
+                   fmt::format("no {} called '{}'{}", what, name,
+                               guess.empty() ? "" : fmt::format(" (did you mean '{}'?)", guess)));
+}
+}  // namespace
+
+DisturbanceModel::DisturbanceModel(const Testbed& tb, const DeviceConfig& cfg,
+                                   const YamlCtx& ctx) {
+  // Bodies: the base, then the links; pads with their site names.
+  std::vector<std::string> pad_names, body_names;
+  std::vector<std::pair<int, int>> pad_index;  // (body, pad)
+  Body base;
+  base.name = "base";
+  base.mass = tb.base.mass;
+  for (std::size_t k = 0; k < tb.base.pads.size(); ++k) {
+    base.pads.push_back({tb.base.pads[k].position, 0.0, Eigen::Vector2d::Zero()});
+    pad_names.push_back(fmt::format("base_pad{}", k));
+    pad_index.emplace_back(0, static_cast<int>(k));
+  }
+  bodies_.push_back(base);
+  body_names.push_back("base");
+  for (std::size_t i = 0; i < tb.links.size(); ++i) {
+    const Link& L = tb.links[i];
+    Body b;
+    b.name = L.name;
+    b.mass = L.mass;
+    b.parent = L.parent + 1;  // link index -> body index; the base (-1) becomes 0
+    b.axis_B = L.axis;
+    b.tubing = cfg.tubing_damping;
+    b.pads.push_back({L.pad.position, 0.0, Eigen::Vector2d::Zero()});
+    pad_names.push_back(L.name + "_pad");
+    pad_index.emplace_back(static_cast<int>(i) + 1, 0);
+    bodies_.push_back(b);
+    body_names.push_back(L.name);
+  }
+
+  // Drag from a time constant: c_body = m / tau, shared evenly by the body's pads, so that a
+  // uniformly translating system slows as exp(-t / tau).
+  if (cfg.drag_time_constant > 0.0) {
+    for (Body& b : bodies_) {
+      if (b.pads.empty()) continue;
+      const double c = b.mass / cfg.drag_time_constant / static_cast<double>(b.pads.size());
+      for (Pad& p : b.pads) p.drag += c;
+    }
+  }
+
+  // Named imperfections: a body name applies to all of its pads, a pad name to that pad.
+  std::vector<std::string> all = body_names;
+  all.insert(all.end(), pad_names.begin(), pad_names.end());
+  for (const PadImperfection& imp : cfg.pads) {
+    bool found = false;
+    for (std::size_t b = 0; b < body_names.size() && !found; ++b) {
+      if (body_names[b] != imp.target) continue;
+      found = true;
+      for (Pad& p : bodies_[b].pads) {
+        p.drag += imp.drag;
+        p.f_B += imp.misalignment / static_cast<double>(bodies_[b].pads.size());
+      }
+    }
+    for (std::size_t k = 0; k < pad_names.size() && !found; ++k) {
+      if (pad_names[k] != imp.target) continue;
+      found = true;
+      Pad& p = bodies_[pad_index[k].first].pads[pad_index[k].second];
+      p.drag += imp.drag;
+      p.f_B += imp.misalignment;
+    }
+    if (!found)
+      unknownName(ctx, imp.line, ctx.path + ".bearings.pads." + imp.target, imp.target, all,
+                  "body or pad");
+  }
+  for (const auto& [name, c] : cfg.tubing_per_link) {
+    const int i = tb.linkIndex(name);
+    if (i < 0) {
+      std::vector<std::string> links(body_names.begin() + 1, body_names.end());
+      unknownName(ctx, 0, ctx.path + ".bearings.tubing_damping." + name, name, links, "link");
+    }
+    bodies_[i + 1].tubing = c;
+  }
+
+  // Tilt: the horizontal component of gravity on a table tilted by `angle` toward `direction`.
+  const double a = tb.gravity * std::sin(cfg.tilt.angle);
+  a_tilt_ = Eigen::Vector3d(a * std::cos(cfg.tilt.direction), a * std::sin(cfg.tilt.direction), 0);
+
+  for (const Body& b : bodies_) {
+    if (b.tubing > 0.0) state_dependent_ = true;
+    for (const Pad& p : b.pads)
+      if (p.drag > 0.0 || p.f_B.squaredNorm() > 0.0) state_dependent_ = true;
+  }
+  active_ = state_dependent_ || a_tilt_.squaredNorm() > 0.0;
+}
+
+void DisturbanceModel::wrenches(std::span<const BodyKinematics> state,
+                                std::span<Wrench> out) const {
+  const int nb = numBodies();
+  for (int b = 0; b < nb; ++b) {
+    const Body& body = bodies_[b];
+    const BodyKinematics& k = state[b];
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();
+    // Tilt: at the CoM, no moment.
+    Eigen::Vector3d f = body.mass * a_tilt_;
+    // Pads: drag on the pad point's horizontal velocity, misalignment fixed in the body frame.
+    for (const Pad& p : body.pads) {
+      const Eigen::Vector3d p_I = k.p_I + k.R_IB * p.p_B;
+      const Eigen::Vector3d r = p_I - k.p_I_com;
+      const Eigen::Vector3d v = k.v_I_com + k.omega_I.cross(r);
+      Eigen::Vector3d fp(-p.drag * v.x(), -p.drag * v.y(), 0.0);
+      if (p.f_B.squaredNorm() > 0.0) {
+        Eigen::Vector3d fm = k.R_IB * Eigen::Vector3d(p.f_B.x(), p.f_B.y(), 0.0);
+        fm.z() = 0.0;  // the film pushes along the table
+        fp += fm;
+      }
+      f += fp;
+      n += r.cross(fp);
+    }
+    out[b].head<3>() = n;
+    out[b].tail<3>() = f;
+  }
+  // Tubing: viscous torque along each joint axis, action on the link, reaction on the parent.
+  for (int b = 1; b < nb; ++b) {
+    const Body& body = bodies_[b];
+    if (body.tubing <= 0.0) continue;
+    const Eigen::Vector3d a = state[b].R_IB * body.axis_B;
+    const double w_rel = a.dot(state[b].omega_I - state[body.parent].omega_I);
+    const Eigen::Vector3d tau = -body.tubing * w_rel * a;
+    out[b].head<3>() += tau;
+    out[body.parent].head<3>() -= tau;
+  }
+}
+
+}  // namespace fssim::devices

@@ -1,0 +1,86 @@
+#include "fssim/devices/firmware.hpp"
+
+#include <cmath>
+
+namespace fssim::devices {
+
+LimitDecision jointLimitRule(bool has_command, double command, double q, double qdot,
+                             double limit) {
+  LimitDecision d;
+  // A received command runs inside the limits, or beyond them when it points back to zero.
+  if (has_command) {
+    d.forward = std::fabs(q) < limit || (q > limit && command < 0.0) ||
+                (q < -limit && command > 0.0);
+  }
+  // Beyond a limit and still moving away from zero: stop.
+  d.stop = (q > limit && qdot > 0.0) || (q < -limit && qdot < 0.0);
+  return d;
+}
+
+LinkFirmware::LinkFirmware(double rate_hz, double counts_per_rad, double joint_limit,
+                           double phase)
+    : period_(1.0 / rate_hz), counts_per_rad_(counts_per_rad), limit_(joint_limit),
+      t_next_(phase) {
+  state_.last_packet = encodeTelemetry(0.0f, 0.0f, 0.0f);
+}
+
+void LinkFirmware::receive(float rad_per_s, double t) {
+  if (count_ == kPortCapacity) {
+    ++state_.commands_dropped;
+    return;
+  }
+  const int i = (head_ + count_) % kPortCapacity;
+  port_[i] = rad_per_s;
+  port_t_[i] = t;
+  ++count_;
+}
+
+double LinkFirmware::tick(double t, const FirmwareInputs& in) {
+  // Take at most one datagram that has arrived by now (Udp.parsePacket once per loop).
+  bool has = false;
+  double cmd = 0.0;
+  if (count_ > 0 && port_t_[head_] <= t + 1e-12) {
+    has = true;
+    cmd = port_[head_];
+    head_ = (head_ + 1) % kPortCapacity;
+    --count_;
+    ++state_.commands_taken;
+    state_.last_received = cmd;
+  }
+
+  // Joint-limit rule on the readings of the previous tick.
+  const LimitDecision dec = jointLimitRule(has, cmd, state_.position, state_.velocity, limit_);
+  // execute(v): the driver takes v in 0.1 counts/s, sent as a rounded integer.
+  auto execute = [&](double v) {
+    state_.driver_command = std::round(v * counts_per_rad_ * 10.0) / (counts_per_rad_ * 10.0);
+  };
+  if (has) {
+    if (dec.forward) {
+      execute(cmd);
+    } else {
+      ++state_.commands_refused;
+    }
+  }
+  if (dec.stop) {
+    execute(0.0);
+    ++state_.limit_stops;
+  }
+
+  // Readings: torque (already through the HX711 chain), position r0x32, velocity r0x18 in
+  // 0.1 counts/s (an integer on the wire).
+  state_.torque = static_cast<float>(in.torque_reading);
+  state_.position = static_cast<float>(static_cast<double>(in.position_counts) / counts_per_rad_);
+  const double vel_raw = std::round(in.velocity_counts_s * 10.0);
+  state_.velocity = static_cast<float>(vel_raw / 10.0 / counts_per_rad_);
+  state_.last_packet =
+      encodeTelemetry(static_cast<float>(state_.position), static_cast<float>(state_.velocity),
+                      static_cast<float>(state_.torque));
+  state_.t_tick = t;
+  ++state_.ticks;
+  // Fixed-rate schedule (the firmware waits out LOOP_TIME from the start of each loop).
+  t_next_ += period_;
+  if (t_next_ <= t) t_next_ = t + period_;
+  return state_.driver_command;
+}
+
+}  // namespace fssim::devices
