@@ -151,6 +151,31 @@ TEST(Mjcf, GenerationIsDeterministicAndCommittedModelsAreCurrent) {
   }
 }
 
+TEST(Mjcf, GeneratedFilesLoadInMujocosOwnTools) {
+  // mujoco-compile (from libmujoco-samples) loads the file from disk exactly as
+  // mujoco-simulate does and prints any compiler warning.
+  test::TempDir dir("compile");
+  for (const char* f : kTestbeds) {
+    for (BearingModel b : kBearings) {
+      MjcfOptions opt;
+      opt.bearing = b;
+      const std::string stem = std::string(f) + "_" + toString(b);
+      const auto xml = dir / (stem + ".xml");
+      test::writeText(xml, generateMjcf(load(f), opt));
+      const std::string cmd = "mujoco-compile '" + xml.string() + "' '" +
+                              (dir / (stem + ".mjb")).string() + "' 2>&1 < /dev/null";
+      FILE* p = popen(cmd.c_str(), "r");
+      ASSERT_NE(p, nullptr);
+      std::string out;
+      char buf[512];
+      while (fgets(buf, sizeof buf, p)) out += buf;
+      EXPECT_EQ(pclose(p), 0) << f << " " << toString(b) << ": " << out;
+      EXPECT_EQ(out.find("arning"), std::string::npos) << f << " " << toString(b) << ": " << out;
+      EXPECT_NE(out.find("Done"), std::string::npos) << out;
+    }
+  }
+}
+
 TEST(Mjcf, ContactModelRefusesPadsOffTheTable) {
   Testbed tb = load("fss_marsman_nominal.yaml");
   tb.links[2].pad.position.z() += 0.01;

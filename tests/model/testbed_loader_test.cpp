@@ -138,6 +138,8 @@ const BadCase kBadCases[] = {
     {"not_a_number", "gravity: 9.80665", "gravity: strong", "expected a number, got 'strong'", 0},
 };
 
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.label; }
+
 class BadTestbed : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(BadTestbed, RefusedWithItsOwnMessage) {
