@@ -35,7 +35,9 @@ link_types:
       axis: [0, 0, 1]
       lower_deg: -90                # mechanical travel; the firmware stops at 85 deg
       upper_deg: 90
-    armature: 0.00261               # FHA-8C-30 rotor reflected to the output, N^2 J [kg m^2]
+    # armature (rotor inertia at the output) defaults to gear_ratio^2 x motor_inertia of the
+    # servo settings: 30^2 x 2.9e-6 = 2.61e-3 kg m^2 for the FHA-8C-30 (docs/DEVICES.md).
+    servo: {gear_ratio: 30, motor_inertia: 29000}
     torque_limit: 13.0              # peak output torque [N m]
     pad: {position: [0.191266, 0.0, -0.12], radius: 0.03}
     rgba: [0.16, 0.38, 0.75, 1.0]

@@ -193,6 +193,11 @@ Link readLink(const Layered& f, const std::string& file) {
   // Servo: type settings first, then the link's own overrides.
   if (f.type && f.type["servo"]) applyServoOverrides(f.type["servo"], f.type_ctx / "servo", L.servo);
   if (f.own["servo"]) applyServoOverrides(f.own["servo"], f.own_ctx / "servo", L.servo);
+  // Rotor inertia reflected through the gear, N^2 J_rotor, unless the file gives it directly.
+  if (!f.has("armature")) {
+    L.armature = L.servo.gear_ratio * L.servo.gear_ratio * L.servo.motor_inertia *
+                 L.servo.motor_inertia_unit;
+  }
   (void)file;
   return L;
 }
