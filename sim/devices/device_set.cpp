@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -80,21 +81,27 @@ DeviceSet::DeviceSet(const Testbed& tb, const mjModel* m, const DeviceConfig& cf
   unit_.assign(m->nv, 0.0);
   col_.assign(m->nv, 0.0);
 
-  // Timestep bound: one-step gain K_p K_t dt / J_eff of each emulated loop, J_eff = 1 / A_jj
-  // from the joint-space response at qpos0.
+  // Timestep bound: the loops of all joints act together through the joint-space response
+  // A = S M^-1 S^T (other joints free); the discrete P loops' one-step gain matrix is
+  // dt K_p K_t A, bounded by its largest eigenvalue at qpos0.
   max_dt_ = fw_period;
-  if (cfg.servo == ServoMode::Emulated) {
+  if (cfg.servo == ServoMode::Emulated && n_ > 0) {
     std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(m), mj_deleteData);
     mj_forward(m, d.get());
     std::vector<mjtNum> e(m->nv, 0.0), x(m->nv, 0.0);
-    for (int i = 0; i < n_; ++i) {
+    Eigen::MatrixXd A(n_, n_);
+    for (int j = 0; j < n_; ++j) {
       std::fill(e.begin(), e.end(), 0.0);
-      e[dadr_[i]] = 1.0;
+      e[dadr_[j]] = 1.0;
       mj_solveM(m, d.get(), x.data(), e.data(), 1);
-      const double J_eff = 1.0 / x[dadr_[i]];
-      const ServoSI& si = servo_[i].si();
-      max_dt_ = std::min(max_dt_, kLoopStepGain * J_eff / (si.Kp * si.Kt));
+      for (int i = 0; i < n_; ++i) A(i, j) = x[dadr_[i]];
     }
+    // Scale row i by joint i's gain so that different drives are weighed by their own gains.
+    Eigen::VectorXd g(n_);
+    for (int i = 0; i < n_; ++i) g[i] = std::sqrt(servo_[i].si().Kp * servo_[i].si().Kt);
+    const Eigen::MatrixXd G = g.asDiagonal() * A * g.asDiagonal();
+    const double lambda = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(G).eigenvalues().maxCoeff();
+    max_dt_ = std::min(max_dt_, kLoopStepGain / lambda);
   }
 }
 
@@ -102,8 +109,8 @@ std::string DeviceSet::checkTimestep(double dt) const {
   if (!(dt > 0.0)) return fmt::format("timestep {} s must be positive", dt);
   if (dt > max_dt_ * (1.0 + 1e-12))
     return fmt::format(
-        "timestep {} s is too large for the devices: at most {:.6g} s (servo loop stability at "
-        "K_p K_t dt / J_eff <= {}, and the firmware period)",
+        "timestep {} s is too large for the devices: at most {:.6g} s (one-step gain of the "
+        "velocity loops at most {}, and the firmware period)",
         dt, max_dt_, kLoopStepGain);
   return "";
 }

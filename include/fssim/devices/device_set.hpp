@@ -93,10 +93,11 @@ class DeviceSet {
 
   /// Servo period of the drives [s] (the smallest over the links).
   double servoPeriod() const { return servo_period_; }
-  /// Largest physics step for which the emulated velocity loops stay stable and well damped
-  /// (K_p K_t dt / J_eff <= kLoopStepGain for every joint, J_eff from the model's mass matrix
-  /// at qpos0), and never above the firmware period. Infinite for the ideal servo except for
-  /// the firmware bound.
+  /// Largest physics step for which the emulated velocity loops, when they must run once per
+  /// physics step, stay stable and well damped: the largest eigenvalue of the one-step gain
+  /// matrix dt K^1/2 A K^1/2 (K = K_p K_t per joint, A = S M^-1 S^T the joint-space response
+  /// at qpos0) at most kLoopStepGain; never above the firmware period. For the ideal servo only
+  /// the firmware bound applies.
   double maxTimestep() const { return max_dt_; }
   /// "" when `dt` is acceptable, else the reason (for the scenario validator).
   std::string checkTimestep(double dt) const;
@@ -104,9 +105,11 @@ class DeviceSet {
   int numLinks() const { return n_; }
   const DeviceConfig& config() const { return cfg_; }
 
-  /// Bound on K_p K_t dt / J_eff (one-step gain of the discrete P loop) accepted by
-  /// maxTimestep(): below it the loop's pole 1 - gain stays in [0.7, 1], monotone and damped.
-  static constexpr double kLoopStepGain = 0.3;
+  /// Bound on the one-step gain g of the discrete velocity loops accepted by maxTimestep().
+  /// With the encoder velocity being the mean over the last step, the P loop's poles solve
+  /// z^2 - (1 - g/2) z + g/2 = 0: stable for g < 2, and for g <= 1 every pole has magnitude
+  /// at most sqrt(1/2) (an error shrinks tenfold within 7 steps).
+  static constexpr double kLoopStepGain = 1.0;
 
  private:
   void start(const mjModel* m, mjData* d);

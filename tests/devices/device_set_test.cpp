@@ -1,0 +1,360 @@
+// Devices around the generated MuJoCo model: table tilt and pad drag against closed forms, the
+// servo and firmware in the loop (tracking, joint limit, telemetry), the ideal servo,
+// reproducibility, the timestep bound, and no heap allocation per step.
+
+#include "fssim/devices/device_set.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <vector>
+
+#include "fssim/model/mjcf.hpp"
+#include "fssim/model/testbed_loader.hpp"
+#include "support/mujoco_guard.hpp"
+#include "support/paths.hpp"
+
+// Heap allocation counter (alloc_counter.cpp replaces the global operator new).
+namespace fssim::test {
+void startCountingAllocations();
+long stopCountingAllocations();
+}  // namespace fssim::test
+
+namespace fssim::devices {
+namespace {
+
+// Closed-form agreement of the tilt acceleration and the drag decay (issue 4: 1 %).
+constexpr double kRelTol = 0.01;
+
+Testbed nominal() { return loadTestbed(test::modelPath("fss_marsman_nominal.yaml")); }
+
+MjModelPtr build(const Testbed& tb, BearingModel b) {
+  MjcfOptions opt;
+  opt.bearing = b;
+  return buildMujocoModel(tb, opt);
+}
+
+// Linear velocity of the base CoM in I, for any bearing model.
+Eigen::Vector3d baseVelocity(const mjModel* m, mjData* d) {
+  mj_forward(m, d);
+  mjtNum v[6];
+  mj_objectVelocity(m, d, mjOBJ_BODY, mj_name2id(m, mjOBJ_BODY, "base"), v, 0);
+  return {v[3], v[4], v[5]};
+}
+
+void run(DeviceSet& dev, const mjModel* m, mjData* d, double seconds) {
+  const int steps = static_cast<int>(std::lround(seconds / m->opt.timestep));
+  for (int k = 0; k < steps; ++k) {
+    dev.beforeStep(m, d);
+    mj_step(m, d);
+  }
+}
+
+class TiltTest : public ::testing::TestWithParam<BearingModel> {};
+
+TEST_P(TiltTest, FreeBaseAcceleratesAtGSinTilt) {
+  test::MujocoWarningGuard guard;
+  const Testbed tb = nominal();
+  const MjModelPtr m = build(tb, GetParam());
+  MjDataPtr d(mj_makeData(m.get()));
+  DeviceConfig cfg;
+  cfg.tilt.angle = 200e-6;
+  cfg.tilt.direction = 30.0 * M_PI / 180.0;
+  DeviceSet dev(tb, m.get(), cfg, 1);
+  // Uniform field: the system accelerates as one body; v(t) = a t from rest.
+  const double T = 2.0;
+  run(dev, m.get(), d.get(), T);
+  const Eigen::Vector3d v = baseVelocity(m.get(), d.get());
+  const double a = tb.gravity * std::sin(cfg.tilt.angle);
+  const Eigen::Vector3d expected(a * T * std::cos(cfg.tilt.direction),
+                                 a * T * std::sin(cfg.tilt.direction), 0.0);
+  EXPECT_NEAR(v.x(), expected.x(), kRelTol * expected.norm());
+  EXPECT_NEAR(v.y(), expected.y(), kRelTol * expected.norm());
+  EXPECT_NEAR(v.head<2>().norm() / T, a, kRelTol * a);
+  test::expectNoMujocoWarnings(d.get());
+}
+
+INSTANTIATE_TEST_SUITE_P(Bearings, TiltTest,
+                         ::testing::Values(BearingModel::Ideal, BearingModel::Contact));
+
+TEST(Drag, CoastingBaseDecaysWithTheTimeConstant) {
+  test::MujocoWarningGuard guard;
+  const Testbed tb = nominal();
+  const MjModelPtr m = build(tb, BearingModel::Ideal);
+  MjDataPtr d(mj_makeData(m.get()));
+  DeviceConfig cfg;
+  cfg.drag_time_constant = 4.0;
+  DeviceSet dev(tb, m.get(), cfg, 1);
+  // The whole system coasting along x at v0 (joints at rest relative to the base).
+  const double v0 = 0.05, T = 3.0;
+  d->qvel[0] = v0;
+  run(dev, m.get(), d.get(), T);
+  const Eigen::Vector3d v = baseVelocity(m.get(), d.get());
+  const double expected = v0 * std::exp(-T / cfg.drag_time_constant);
+  EXPECT_NEAR(v.x(), expected, kRelTol * expected);
+  EXPECT_NEAR(v.y(), 0.0, kRelTol * expected);
+  // The time constant read back from the decay.
+  EXPECT_NEAR(-T / std::log(v.x() / v0), cfg.drag_time_constant,
+              kRelTol * cfg.drag_time_constant);
+  test::expectNoMujocoWarnings(d.get());
+}
+
+TEST(Disturbances, PadDragOnASpinningBaseAndActionReaction) {
+  const Testbed tb = nominal();
+  DeviceConfig cfg;
+  PadImperfection base;
+  base.target = "base";
+  base.drag = 0.3;
+  cfg.pads.push_back(base);
+  cfg.tubing_damping = 0.02;
+  const DisturbanceModel dm(tb, cfg);
+  std::vector<BodyKinematics> k(dm.numBodies());
+  std::vector<Wrench> w(dm.numBodies());
+  // Base spinning about its CoM at omega, links carried along rigidly (no relative rotation).
+  const double omega = 0.4;
+  for (auto& b : k) b.omega_I = Eigen::Vector3d(0, 0, omega);
+  dm.wrenches(k, w);
+  double sum_r2 = 0.0;
+  for (const AirPad& p : tb.base.pads) sum_r2 += p.position.head<2>().squaredNorm();
+  const double kAlgTol = 1e-12;
+  EXPECT_NEAR(w[0][2], -base.drag * sum_r2 * omega, kAlgTol);
+  EXPECT_NEAR(w[0].tail<3>().norm(), 0.0, kAlgTol);  // symmetric pads: no net force
+  for (int b = 1; b < dm.numBodies(); ++b) EXPECT_NEAR(w[b].norm(), 0.0, kAlgTol);
+  // Tubing: a link turning relative to its parent feels -c w_rel, the parent the reaction.
+  k[2].omega_I.z() += 1.0;
+  dm.wrenches(k, w);
+  // Link B (body 2) turns against both its parent A and its child C.
+  EXPECT_NEAR(w[2][2], -2 * 0.02, kAlgTol);
+  EXPECT_NEAR(w[1][2], 0.02, kAlgTol);
+  EXPECT_NEAR(w[3][2], 0.02, kAlgTol);
+  EXPECT_NEAR(w[1][2] + w[2][2] + w[3][2], 0.0, kAlgTol);
+}
+
+TEST(Disturbances, MisalignmentForceTurnsWithTheBody) {
+  const Testbed tb = nominal();
+  DeviceConfig cfg;
+  PadImperfection p;
+  p.target = "base_pad0";
+  p.misalignment = Eigen::Vector2d(0.01, 0.0);
+  cfg.pads.push_back(p);
+  const DisturbanceModel dm(tb, cfg);
+  std::vector<BodyKinematics> k(dm.numBodies());
+  std::vector<Wrench> w(dm.numBodies());
+  k[0].R_IB = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  dm.wrenches(k, w);
+  const double kAlgTol = 1e-12;
+  EXPECT_NEAR(w[0][3], 0.0, kAlgTol);
+  EXPECT_NEAR(w[0][4], 0.01, kAlgTol);
+  // Moment about the CoM: r = R (0.10, 0, -0.25) = (0, 0.10, -0.25), f = (0, 0.01, 0).
+  EXPECT_NEAR(w[0][0], 0.25 * 0.01, kAlgTol);
+  EXPECT_NEAR(w[0][2], 0.0, kAlgTol);
+}
+
+TEST(DeviceSet, EmulatedServoTracksACommandAndReportsIt) {
+  test::MujocoWarningGuard guard;
+  const Testbed tb = nominal();
+  const MjModelPtr m = build(tb, BearingModel::Ideal);
+  MjDataPtr d(mj_makeData(m.get()));
+  DeviceSet dev(tb, m.get(), DeviceConfig{}, 3);
+  const int link = 1;
+  dev.setVelocityCommand(link, 0.2, 0.0);
+  run(dev, m.get(), d.get(), 1.5);
+  const int dof = m->jnt_dofadr[mj_name2id(m.get(), mjOBJ_JOINT, tb.links[link].name.c_str())];
+  // Within 1 % of the command once settled; the other joints hold still (within 1 mrad/s).
+  EXPECT_NEAR(d->qvel[dof], 0.2, 0.01 * 0.2);
+  for (int i = 0; i < tb.numJoints(); ++i) {
+    if (i == link) continue;
+    const int di = m->jnt_dofadr[mj_name2id(m.get(), mjOBJ_JOINT, tb.links[i].name.c_str())];
+    EXPECT_NEAR(d->qvel[di], 0.0, 1e-3) << tb.links[i].name;
+  }
+  // Telemetry: 10 Hz packets (15 ticks in 1.5 s, counting t = 0) that parse and report it.
+  EXPECT_EQ(dev.firmwareState(link).ticks, 15);
+  Telemetry tm, last;
+  int n = 0;
+  while (dev.receiveTelemetry(link, tm)) {
+    last = tm;
+    ++n;
+  }
+  EXPECT_EQ(n, 15);
+  EXPECT_NEAR(last.velocity, 0.2, 0.01 * 0.2);
+  EXPECT_EQ(last.position, static_cast<float>(dev.firmwareState(link).position));
+  EXPECT_GT(std::fabs(last.torque), 0.0);
+  test::expectNoMujocoWarnings(d.get());
+}
+
+TEST(DeviceSet, FirmwareStopsTheJointAtEightyFiveDegrees) {
+  test::MujocoWarningGuard guard;
+  const Testbed tb = nominal();
+  const MjModelPtr m = build(tb, BearingModel::Ideal);
+  MjDataPtr d(mj_makeData(m.get()));
+  DeviceSet dev(tb, m.get(), DeviceConfig{}, 3);
+  const int link = 3;
+  const double v = 0.5;
+  dev.setVelocityCommand(link, v, 0.0);
+  run(dev, m.get(), d.get(), 4.0);
+  const int qa = m->jnt_qposadr[mj_name2id(m.get(), mjOBJ_JOINT, tb.links[link].name.c_str())];
+  const double limit = tb.links[link].servo.joint_limit;
+  // Stopped beyond the limit by at most two firmware periods of travel at v (the rule sees the
+  // previous tick's reading) plus the deceleration distance.
+  const double decel = servoSI(tb.links[link].servo).decel;
+  EXPECT_GT(d->qpos[qa], limit);
+  EXPECT_LT(d->qpos[qa], limit + 2 * 0.1 * v + v * v / (2 * decel) + 0.01);
+  EXPECT_EQ(dev.driverCommand(link), 0.0);
+  EXPECT_GE(dev.firmwareState(link).limit_stops, 1);
+  // A command further out is refused; one back toward zero runs.
+  dev.setVelocityCommand(link, 0.3, d->time);
+  run(dev, m.get(), d.get(), 0.3);
+  EXPECT_EQ(dev.driverCommand(link), 0.0);
+  EXPECT_GE(dev.firmwareState(link).commands_refused, 1);
+  dev.setVelocityCommand(link, -0.3, d->time);
+  run(dev, m.get(), d.get(), 0.5);
+  EXPECT_LT(dev.driverCommand(link), 0.0);
+  EXPECT_LT(d->qpos[qa], limit);
+}
+
+TEST(DeviceSet, IdealServoFollowsTheProgrammedVelocity) {
+  test::MujocoWarningGuard guard;
+  const Testbed tb = nominal();
+  const MjModelPtr m = build(tb, BearingModel::Ideal);
+  MjDataPtr d(mj_makeData(m.get()));
+  DeviceConfig cfg;
+  cfg.servo = ServoMode::Ideal;
+  DeviceSet dev(tb, m.get(), cfg, 3);
+  const double cmd[4] = {0.1, -0.05, 0.08, 0.12};
+  for (int i = 0; i < 4; ++i) dev.setVelocityCommand(i, cmd[i], 0.0);
+  run(dev, m.get(), d.get(), 0.2);  // first tick at t = 0, then settle
+  double worst = 0.0;
+  for (int k = 0; k < 500; ++k) {
+    dev.beforeStep(m.get(), d.get());
+    mj_step(m.get(), d.get());
+    for (int i = 0; i < 4; ++i) {
+      const int di = m->jnt_dofadr[mj_name2id(m.get(), mjOBJ_JOINT, tb.links[i].name.c_str())];
+      worst = std::max(worst, std::fabs(d->qvel[di] - dev.driverCommand(i)));
+    }
+  }
+  // Tracking error per step stays at the level of the bias change over one step.
+  constexpr double kTrackTol = 1e-5;  // [rad/s]
+  EXPECT_LT(worst, kTrackTol);
+  test::expectNoMujocoWarnings(d.get());
+}
+
+std::vector<uint8_t> noisyRun(uint64_t seed) {
+  const Testbed tb = nominal();
+  const MjModelPtr m = build(tb, BearingModel::Ideal);
+  MjDataPtr d(mj_makeData(m.get()));
+  DeviceConfig cfg;
+  cfg.torque_sensor.noise_counts = 2000;
+  cfg.telemetry_loss = 0.1;
+  cfg.telemetry_reorder = 0.1;
+  cfg.random_firmware_phase = true;
+  cfg.mocap.position_sigma = 1e-3;
+  DeviceSet dev(tb, m.get(), cfg, seed);
+  dev.setVelocityCommand(0, 0.1, 0.0);
+  std::vector<uint8_t> bytes;
+  for (int k = 0; k < 1000; ++k) {
+    dev.beforeStep(m.get(), d.get());
+    mj_step(m.get(), d.get());
+    for (int i = 0; i < tb.numJoints(); ++i) {
+      Telemetry t;
+      while (dev.receiveTelemetry(i, t)) {
+        const Datagram g = encodeTelemetry(t.position, t.velocity, t.torque);
+        bytes.insert(bytes.end(), g.begin(), g.end());
+      }
+    }
+  }
+  const MocapSample s = dev.capture(m.get(), d.get());
+  const auto* p = reinterpret_cast<const uint8_t*>(&s.base.x);
+  bytes.insert(bytes.end(), p, p + sizeof(double));
+  return bytes;
+}
+
+TEST(DeviceSet, SameSeedSameBytes) {
+  const auto a = noisyRun(5), b = noisyRun(5), c = noisyRun(6);
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}
+
+TEST(DeviceSet, NoHeapAllocationPerStep) {
+  const Testbed tb = nominal();
+  for (ServoMode mode : {ServoMode::Emulated, ServoMode::Ideal}) {
+    const MjModelPtr m = build(tb, BearingModel::Contact);
+    MjDataPtr d(mj_makeData(m.get()));
+    DeviceConfig cfg;
+    cfg.servo = mode;
+    cfg.drag_time_constant = 30;
+    cfg.tubing_damping = 0.01;
+    cfg.tilt.angle = 1e-4;
+    cfg.torque_sensor.noise_counts = 100;
+    cfg.telemetry_loss = 0.1;
+    cfg.telemetry_reorder = 0.1;
+    DeviceSet dev(tb, m.get(), cfg, 1);
+    dev.setVelocityCommand(0, 0.1, 0.0);
+    dev.beforeStep(m.get(), d.get());  // start-up (tare, first forward)
+    mj_step(m.get(), d.get());
+    test::startCountingAllocations();
+    for (int k = 0; k < 500; ++k) {
+      dev.beforeStep(m.get(), d.get());
+      mj_step(m.get(), d.get());
+      Telemetry t;
+      while (dev.receiveTelemetry(0, t)) {
+      }
+    }
+    const long allocs = test::stopCountingAllocations();
+    EXPECT_EQ(allocs, 0) << (mode == ServoMode::Ideal ? "ideal" : "emulated");
+  }
+}
+
+TEST(DeviceSet, TimestepBound) {
+  const Testbed tb = nominal();
+  const MjModelPtr m = build(tb, BearingModel::Ideal);
+  DeviceSet dev(tb, m.get(), DeviceConfig{}, 1);
+  EXPECT_NEAR(dev.servoPeriod(), 1.0 / 3000.0, 1e-15);
+  EXPECT_EQ(dev.checkTimestep(tb.timestep), "");
+  EXPECT_GT(dev.maxTimestep(), tb.timestep);
+  EXPECT_LE(dev.maxTimestep(), 0.1);
+  EXPECT_NE(dev.checkTimestep(0.1), "");
+  EXPECT_NE(dev.checkTimestep(0.0), "");
+  // The bound is the one-step loop gain: a stiffer loop lowers it in proportion.
+  Testbed stiff = tb;
+  for (Link& L : stiff.links) L.servo.vel_vp *= 10.0;
+  DeviceSet dev_stiff(stiff, m.get(), DeviceConfig{}, 1);
+  if (dev.maxTimestep() < 0.1) {
+    EXPECT_NEAR(dev_stiff.maxTimestep(), dev.maxTimestep() / 10.0, 1e-12);
+  }
+}
+
+TEST(Mocap, CapturesSitePosesWithSeededNoise) {
+  const Testbed tb = nominal();
+  const MjModelPtr m = build(tb, BearingModel::Ideal);
+  MjDataPtr d(mj_makeData(m.get()));
+  d->qpos[0] = 0.3;
+  d->qpos[2] = 0.5;
+  mj_forward(m.get(), d.get());
+  Mocap exact(tb, m.get(), MocapConfig{}, 1);
+  const MocapSample s = exact.capture(m.get(), d.get());
+  const int site = mj_name2id(m.get(), mjOBJ_SITE, "base_marker");
+  EXPECT_EQ(s.base.x, d->site_xpos[3 * site]);
+  EXPECT_NEAR(s.base.theta, 0.5, 1e-12);
+  ASSERT_EQ(s.ee.size(), 1u);
+  EXPECT_EQ(s.ee_names[0], "D");
+  MocapConfig noisy{2e-3, 0.01};
+  Mocap a(tb, m.get(), noisy, 9), b(tb, m.get(), noisy, 9);
+  double sx = 0, sxx = 0;
+  const int n = 4000;
+  for (int k = 0; k < n; ++k) {
+    const MocapSample sa = a.capture(m.get(), d.get()), sb = b.capture(m.get(), d.get());
+    EXPECT_EQ(sa.base.x, sb.base.x);
+    const double e = sa.base.x - s.base.x;
+    sx += e;
+    sxx += e * e;
+  }
+  // Sample standard deviation within 5 % of sigma (n = 4000: 1 sigma of the estimate is 1.1 %).
+  EXPECT_NEAR(std::sqrt(sxx / n - (sx / n) * (sx / n)), noisy.position_sigma,
+              0.05 * noisy.position_sigma);
+  EXPECT_TRUE(Mocap::atRest(m.get(), d.get(), 1e-9));
+}
+
+}  // namespace
+}  // namespace fssim::devices
