@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "fssim/devices/disturbances.hpp"
+#include "fssim/devices/servo_drive.hpp"
 #include "fssim/model/testbed_loader.hpp"
 #include "support/paths.hpp"
 
@@ -94,6 +95,20 @@ TEST(ServoParams, OverridesAreStrictAndValidated) {
   EXPECT_THROW(applyServoOverrides(YAML::Load("{loop_rate_hz: 0}"), ctx, p), InputError);
   ServoParams q;
   EXPECT_THROW(applyServoOverrides(YAML::Load("{continuous_current: 5}"), ctx, q), InputError);
+}
+
+}  // namespace
+}  // namespace fssim::devices
+
+namespace fssim::devices {
+namespace {
+
+TEST(ServoParams, ReflectedRotorInertiaIsTheTestbedArmature) {
+  // 29000 x 1e-6 kg cm^2 x 30^2 against `armature: 0.00261` of the shipped testbeds.
+  constexpr double kArmatureRel = 0.001;
+  const Testbed tb = loadTestbed(test::modelPath("fss_marsman_nominal.yaml"));
+  for (const Link& L : tb.links)
+    EXPECT_NEAR(reflectedInertia(L.servo), L.armature, kArmatureRel * L.armature) << L.name;
 }
 
 }  // namespace

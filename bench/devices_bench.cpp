@@ -1,0 +1,125 @@
+// Steps per second of a scenario-like loop with every device on (emulated servos, firmware,
+// torque sensor noise, lossy telemetry read back, pad drag, misalignment, tubing, tilt) beside
+// bare mj_step of the same model in the same run (mujoco-testspeed style). Prints the ratio
+// devices / bare per bearing model; the target is at least 0.75.
+//
+//   bench_devices [--benchmark_min_time=2]
+
+#include <benchmark/benchmark.h>
+#include <fmt/format.h>
+
+#include <map>
+#include <string>
+
+#include "fssim/devices/device_set.hpp"
+#include "fssim/model/mjcf.hpp"
+#include "fssim/model/testbed_loader.hpp"
+
+namespace {
+
+using namespace fssim;
+using namespace fssim::devices;
+
+const Testbed& testbed() {
+  static const Testbed tb = loadTestbed(std::string(FSSIM_SOURCE_DIR) +
+                                        "/models/fss_marsman_nominal.yaml");
+  return tb;
+}
+
+MjModelPtr model(BearingModel b) {
+  MjcfOptions opt;
+  opt.bearing = b;
+  return buildMujocoModel(testbed(), opt);
+}
+
+DeviceConfig allOn() {
+  DeviceConfig c;
+  c.servo = ServoMode::Emulated;
+  c.random_firmware_phase = true;
+  c.torque_sensor.noise_counts = 2000;
+  c.telemetry_loss = 0.02;
+  c.telemetry_reorder = 0.01;
+  c.drag_time_constant = 60;
+  PadImperfection p;
+  p.target = "base";
+  p.misalignment = Eigen::Vector2d(0.002, 0.001);
+  c.pads.push_back(p);
+  c.tubing_damping = 0.001;
+  c.tilt.angle = 50e-6;
+  c.tilt.direction = 0.5;
+  return c;
+}
+
+void BM_Bare(benchmark::State& st, BearingModel b) {
+  const MjModelPtr m = model(b);
+  MjDataPtr d(mj_makeData(m.get()));
+  for (auto _ : st) {
+    mj_step(m.get(), d.get());
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
+void BM_Devices(benchmark::State& st, BearingModel b) {
+  const MjModelPtr m = model(b);
+  MjDataPtr d(mj_makeData(m.get()));
+  DeviceSet dev(testbed(), m.get(), allOn(), 1);
+  const int n = testbed().numJoints();
+  long k = 0;
+  Telemetry t;
+  for (auto _ : st) {
+    // The ground station: a new velocity for every joint each second, alternating sign.
+    if (k % 1000 == 0) {
+      const double v = (k / 1000) % 2 == 0 ? 0.1 : -0.1;
+      for (int i = 0; i < n; ++i) dev.setVelocityCommand(i, v, d->time);
+    }
+    dev.beforeStep(m.get(), d.get());
+    mj_step(m.get(), d.get());
+    for (int i = 0; i < n; ++i)
+      while (dev.receiveTelemetry(i, t)) benchmark::DoNotOptimize(t);
+    ++k;
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
+BENCHMARK_CAPTURE(BM_Bare, ideal, BearingModel::Ideal);
+BENCHMARK_CAPTURE(BM_Devices, ideal, BearingModel::Ideal);
+BENCHMARK_CAPTURE(BM_Bare, contact, BearingModel::Contact);
+BENCHMARK_CAPTURE(BM_Devices, contact, BearingModel::Contact);
+
+// Console output plus the ratio of each BM_Devices/x to BM_Bare/x.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs) {
+      const std::string name = r.benchmark_name();
+      const auto it = r.counters.find("items_per_second");
+      if (it != r.counters.end()) rate_[name] = it->second.value;
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  void printRatios() const {
+    for (const char* b : {"ideal", "contact"}) {
+      const auto bare = rate_.find(fmt::format("BM_Bare/{}", b));
+      const auto dev = rate_.find(fmt::format("BM_Devices/{}", b));
+      if (bare == rate_.end() || dev == rate_.end()) continue;
+      fmt::print("{:8s} bare {:10.0f} steps/s  devices {:10.0f} steps/s  ratio {:.3f} "
+                 "(target >= 0.75)\n",
+                 b, bare->second, dev->second, dev->second / bare->second);
+    }
+  }
+
+ private:
+  std::map<std::string, double> rate_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  reporter.printRatios();
+  benchmark::Shutdown();
+  return 0;
+}
