@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
@@ -36,9 +37,19 @@ std::string quat(const Eigen::Matrix3d& R) {
 std::string rgba(const std::array<double, 4>& c) {
   return fmt::format("{} {} {} {}", num(c[0]), num(c[1]), num(c[2]), num(c[3]));
 }
+// Inertia attributes. A diagonal tensor is written as fullinertia; a full one as its principal
+// axes (quat) and moments (diaginertia), decomposed here in double precision, because MuJoCo
+// 2.2's own decomposition of fullinertia is only good to about 1e-7 relative.
 std::string fullinertia(const Eigen::Matrix3d& I) {
-  return fmt::format("{} {} {} {} {} {}", num(I(0, 0)), num(I(1, 1)), num(I(2, 2)), num(I(0, 1)),
-                     num(I(0, 2)), num(I(1, 2)));
+  if (I(0, 1) == 0.0 && I(0, 2) == 0.0 && I(1, 2) == 0.0)
+    return fmt::format("fullinertia=\"{} {} {} {} {} {}\"", num(I(0, 0)), num(I(1, 1)),
+                       num(I(2, 2)), num(I(0, 1)), num(I(0, 2)), num(I(1, 2)));
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(I);
+  Eigen::Matrix3d V = es.eigenvectors();
+  if (V.determinant() < 0) V.col(2) *= -1.0;
+  const Eigen::Vector3d d = es.eigenvalues();
+  return fmt::format("quat=\"{}\" diaginertia=\"{} {} {}\"", quat(V), num(d[0]), num(d[1]),
+                     num(d[2]));
 }
 
 // Link frame at q = 0 in the parent frame: joint frame moved by the joint offset.
@@ -154,7 +165,7 @@ class Writer {
       line(3, "<joint name=\"base_y\" type=\"slide\" axis=\"0 1 0\"/>");
       line(3, "<joint name=\"base_yaw\" type=\"hinge\" axis=\"0 0 1\"/>");
     }
-    line(3, fmt::format("<inertial pos=\"0 0 0\" mass=\"{}\" fullinertia=\"{}\"/>", num(B.mass),
+    line(3, fmt::format("<inertial pos=\"0 0 0\" mass=\"{}\" {}/>", num(B.mass),
                         fullinertia(B.inertia)));
     line(3, fmt::format("<geom name=\"base_box\" type=\"box\" size=\"{}\" material=\"base\" "
                         "contype=\"0\" conaffinity=\"0\"/>",
@@ -191,7 +202,7 @@ class Writer {
          fmt::format("<joint name=\"{}\" type=\"{}\" axis=\"{}\" range=\"{} {}\" armature=\"{}\"/>",
                      L.name, rev ? "hinge" : "slide", vec(L.axis), num(L.lower), num(L.upper),
                      num(L.armature)));
-    line(depth + 1, fmt::format("<inertial pos=\"{}\" mass=\"{}\" fullinertia=\"{}\"/>",
+    line(depth + 1, fmt::format("<inertial pos=\"{}\" mass=\"{}\" {}/>",
                                 vec(L.com), num(L.mass), fullinertia(L.inertia)));
     // Visuals: the link's bar from its joint to its distal joint, the servo housing, the pad.
     if (L.length > 0) {
