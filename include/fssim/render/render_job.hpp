@@ -1,0 +1,44 @@
+#pragma once
+/// @file render_job.hpp
+/// @brief Carries out render requests on a recorded trajectory: poses the model at each frame
+/// time, feeds every recorded sample up to that time into the trails, renders, and writes PNG
+/// stills or an MP4 video. `fssim render` and the scenario runner are thin layers over this.
+
+#include <mujoco/mujoco.h>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fssim/render/gl_context.hpp"
+#include "fssim/render/render_request.hpp"
+#include "fssim/render/state_csv.hpp"
+#include "fssim/render/video_writer.hpp"
+
+namespace fssim {
+
+struct RenderJobOptions {
+  std::filesystem::path out_dir = ".";
+  /// Base poses drawn as the ghost (the analytic model's run); required by overlays.ghost.
+  const StateTable* ghost = nullptr;
+  VideoOptions video;
+  bool progress = true;             ///< progress bar on stderr when it is a terminal
+  std::shared_ptr<OffscreenGl> gl;  ///< default: OffscreenGl::shared()
+};
+
+struct RenderResult {
+  std::vector<std::filesystem::path> files;  ///< PNGs, the MP4, or the PNG-sequence folder
+  int frames = 0;
+  std::string notice;  ///< e.g. why a video became a PNG sequence
+};
+
+/// Renders `req` from `states` on model `m`. Times outside the recorded span are an InputError
+/// attributed to the request. Files appear atomically.
+RenderResult runRenderRequest(const mjModel* m, const StateTable& states, const RenderRequest& req,
+                              const RenderJobOptions& opt);
+
+/// The still file name for time `t`: `<name>_t<seconds, 3 decimals>.png`.
+std::string stillFileName(const std::string& name, double t);
+
+}  // namespace fssim

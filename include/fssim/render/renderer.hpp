@@ -1,0 +1,116 @@
+#pragma once
+/// @file renderer.hpp
+/// @brief Offscreen frames of a MuJoCo model with overlays that make the physics visible: the
+/// simulated time, the paths of the base and of the end effectors as trails on the table, and
+/// a translucent ghost of a second base pose (the analytic model's, for the compare tool).
+///
+/// Uses MuJoCo's renderer (mjv_updateScene, mjr_render, mjr_readPixels) on the shared OSMesa
+/// context (fssim/render/gl_context.hpp). Trails (line segments) and the ghost are extra geoms
+/// added to the abstract scene, so they are depth-tested with the model's own geoms.
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fssim/render/gl_context.hpp"
+#include "fssim/render/image.hpp"
+
+namespace fssim {
+
+/// A camera: one of the model's (the generated model has `top`, `oblique`, `track`), or a free
+/// camera orbiting `lookat`.
+struct CameraSpec {
+  std::string name = "top";  ///< model camera; empty = free camera from the fields below
+  Eigen::Vector3d lookat = Eigen::Vector3d(0, 0, 0.2);  ///< [m], in I
+  double distance = 3.0;                                ///< [m]
+  double azimuth_deg = 90.0;                            ///< MuJoCo's azimuth [deg]
+  double elevation_deg = -45.0;                         ///< [deg], negative looks down
+
+  static CameraSpec named(std::string name);
+  static CameraSpec free(const Eigen::Vector3d& lookat, double distance, double azimuth_deg,
+                         double elevation_deg);
+  bool isFree() const { return name.empty(); }
+  /// "top", or "free(lookat 0 0 0.2, distance 3, azimuth 90, elevation -45)".
+  std::string describe() const;
+};
+
+/// Which overlays are drawn.
+struct OverlayOptions {
+  bool time = true;        ///< simulated time in the top-left corner
+  bool base_trail = true;  ///< path of the base CoM projected on the table
+  bool ee_trail = true;    ///< path of every end effector (`<leaf>_ee` sites)
+  bool ghost = false;      ///< translucent base at FrameOverlay::ghost
+};
+
+struct RenderOptions {
+  int width = 640;
+  int height = 480;
+  CameraSpec camera;
+  OverlayOptions overlays;
+  /// Segmentation colours instead of shading: pixel (r + 256 g + 65536 b) - 1 is the index of
+  /// the scene geom seen there, -1 for background (see Renderer::segmentId). For tests/masks.
+  bool segmentation = false;
+  int trail_capacity = 2048;      ///< points kept per trail; when full, every other is dropped
+  double trail_min_step = 0.004;  ///< [m] a trail point is added once the point moved this far
+};
+
+/// A base pose in I (the ghost): position of the base body and its orientation.
+struct BasePose {
+  Eigen::Vector3d p_I_B = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_IB = Eigen::Quaterniond::Identity();
+};
+
+/// What changes from frame to frame besides the mjData.
+struct FrameOverlay {
+  double time = 0.0;              ///< [s] shown when OverlayOptions::time
+  std::optional<BasePose> ghost;  ///< drawn when OverlayOptions::ghost and set
+};
+
+/// Renders frames of one model with one camera at one size. Construction makes the MuJoCo
+/// scene and GL resources (not cheap: fonts, textures, shadow map); renderFrame is the hot path
+/// and allocates nothing when given an Image of the right size.
+class Renderer {
+ public:
+  /// Throws std::invalid_argument for an unknown camera or a bad size, std::runtime_error when
+  /// GL fails. `gl` defaults to OffscreenGl::shared().
+  Renderer(const mjModel* m, RenderOptions opt, std::shared_ptr<OffscreenGl> gl = nullptr);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// Renders the state in `d` (kinematics and camera poses must be current: mj_forward or
+  /// mj_kinematics + mj_comPos + mj_camlight).
+  Image renderFrame(const mjData* d, const FrameOverlay& overlay);
+  /// As above into `out`, reusing its storage.
+  void renderFrame(const mjData* d, const FrameOverlay& overlay, Image& out);
+
+  /// Appends the current base and end-effector positions (kinematics current in `d`) to the
+  /// trails. Call it for every recorded sample, also between rendered frames.
+  void recordTrail(const mjData* d);
+  void clearTrails();
+  /// Number of points in the base trail, and in end-effector trail k.
+  int baseTrailSize() const;
+  int eeTrailSize(int k) const;
+  int numEeTrails() const;
+
+  /// Scene geom index drawn at a segmentation colour (see RenderOptions::segmentation), or -1.
+  static int segmentId(const std::uint8_t* rgb);
+  /// The segmentation index of model geom `geom_id` in the last rendered frame, or -1.
+  int segmentOfGeom(int geom_id) const;
+
+  const RenderOptions& options() const { return opt_; }
+  const mjModel* model() const { return m_; }
+
+ private:
+  struct Impl;
+  const mjModel* m_;
+  RenderOptions opt_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fssim

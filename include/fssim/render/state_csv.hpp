@@ -1,0 +1,75 @@
+#pragma once
+/// @file state_csv.hpp
+/// @brief Recorded states (the scenario runner's states CSV) and posing a MuJoCo model from them,
+/// so renders can be made from a recorded run without simulating again.
+///
+/// CSV: a header row, then one row per sample. Columns are found by name: `t`, `base_x`,
+/// `base_y`, `base_z`, `base_qw`, `base_qx`, `base_qy`, `base_qz` (base body pose in I) and
+/// `q_<link>` for every link (joint coordinate without offset); other columns are ignored.
+
+#include <mujoco/mujoco.h>
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "fssim/render/renderer.hpp"
+
+namespace fssim {
+
+/// A recorded trajectory.
+struct StateTable {
+  std::string source;              ///< file name, for messages
+  std::vector<std::string> links;  ///< from the q_<link> columns, in column order
+  std::vector<double> t;           ///< [s], non-decreasing
+  /// Base pose per row: x, y, z [m], qw, qx, qy, qz (unit quaternion, R_IB).
+  std::vector<std::array<double, 7>> base;
+  std::vector<double> q;  ///< rows x links.size(), row-major [rad or m]
+
+  int rows() const { return static_cast<int>(t.size()); }
+  double qAt(int row, int j) const { return q[static_cast<std::size_t>(row) * links.size() + j]; }
+  double tBegin() const { return t.front(); }
+  double tEnd() const { return t.back(); }
+};
+
+/// Parses states CSV text; `file` names it in fssim::InputError messages (file, line, column).
+StateTable parseStateCsv(const std::string& text, const std::string& file);
+/// Reads and parses a states CSV file.
+StateTable loadStateCsv(const std::filesystem::path& path);
+
+/// Base pose at time `t` (clamped to the table's span): position interpolated linearly,
+/// orientation by normalised linear interpolation of the quaternions.
+BasePose interpolateBasePose(const StateTable& s, double t);
+
+/// Sets an mjData's qpos from a state table for any bearing model of the generated model:
+/// `base_free` (contact, free) takes the pose as it stands; `base_x`, `base_y`, `base_yaw`
+/// (ideal) take x, y and yaw = 2 atan2(qz, qw). Link joints are matched to q_<link> by name.
+class StatePoser {
+ public:
+  /// Throws fssim::InputError (naming the CSV) when a link joint of the model has no column or a
+  /// column names no joint of the model, std::invalid_argument when the model has no base joint.
+  StatePoser(const mjModel* m, const StateTable& s);
+
+  /// qpos from row `row` (qvel, qacc untouched).
+  void setRow(int row, mjData* d) const;
+  /// qpos at time `t` (clamped to the span), interpolated between the neighbouring rows.
+  void setTime(double t, mjData* d) const;
+  /// setTime + mj_forward: positions, camera poses and the rest current for rendering.
+  void poseAt(double t, mjData* d) const;
+  /// Index of the last row with time <= t (0 before the start).
+  int rowAtOrBefore(double t) const;
+
+  const StateTable& table() const { return s_; }
+
+ private:
+  void setBase(const std::array<double, 7>& pose, mjData* d) const;
+  const mjModel* m_;
+  const StateTable& s_;
+  bool free_base_ = false;
+  int adr_free_ = -1, adr_x_ = -1, adr_y_ = -1, adr_yaw_ = -1;
+  std::array<double, 3> p0_{};  ///< base body position at qpos = 0 (ideal model)
+  std::vector<int> link_adr_;   ///< qpos address per CSV link column
+};
+
+}  // namespace fssim

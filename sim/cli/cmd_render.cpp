@@ -1,0 +1,121 @@
+// `fssim render TESTBED.yaml --states states.csv [--still T ...] [--video] ... -o DIR`: stills and
+// videos of a recorded run, without simulating again.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <sstream>
+
+#include "cli/command.hpp"
+#include "fssim/model/mjcf.hpp"
+#include "fssim/model/testbed_loader.hpp"
+#include "fssim/model/yaml_util.hpp"
+#include "fssim/render/render_job.hpp"
+
+namespace fssim::cli {
+namespace {
+
+struct RenderArgs {
+  std::string testbed;
+  std::string states;
+  std::string ghost;
+  std::vector<double> stills;
+  bool video = false;
+  std::vector<double> span;
+  std::string camera = "oblique";
+  std::string size = "640x480";
+  double fps = 30.0;
+  std::string bearing;
+  std::string name;
+  std::string out_dir = ".";
+  bool no_time = false;
+  bool no_trails = false;
+};
+
+// "640x480" -> (640, 480).
+std::pair<int, int> parseSize(const std::string& s) {
+  int w = 0, h = 0;
+  char x = 0, rest = 0;
+  std::istringstream in(s);
+  if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || (in >> rest))
+    throw InputError("command line", 0, "--size", fmt::format("'{}' is not WIDTHxHEIGHT", s));
+  return {w, h};
+}
+
+std::function<int()> setupRender(CLI::App& app) {
+  auto a = std::make_shared<RenderArgs>();
+  app.add_option("testbed", a->testbed, "testbed description (models/*.yaml)")->required();
+  app.add_option("--states", a->states, "recorded states CSV (t, base_*, q_<link>)")->required();
+  app.add_option("--still", a->stills, "simulated time of a still [s] (repeatable)");
+  app.add_flag("--video", a->video, "render a video over the span (MP4, or PNGs without ffmpeg)");
+  app.add_option("--span", a->span, "video time span T0 T1 [s] (default: whole run)")->expected(2);
+  app.add_option("--camera", a->camera, "camera: top | oblique | track | any model camera");
+  app.add_option("--size", a->size, "image size WIDTHxHEIGHT");
+  app.add_option("--fps", a->fps, "video frame rate")->check(CLI::PositiveNumber);
+  app.add_option("--bearing", a->bearing, "bearing model (default: the testbed file's)")
+      ->check(CLI::IsMember({"ideal", "contact", "free"}));
+  app.add_option("--ghost", a->ghost, "states CSV whose base is drawn as a ghost (analytic run)");
+  app.add_option("--name", a->name, "output file stem (default: still_CAMERA / video_CAMERA)");
+  app.add_flag("--no-time", a->no_time, "no simulated-time overlay");
+  app.add_flag("--no-trails", a->no_trails, "no base / end-effector trails");
+  app.add_option("-o,--out", a->out_dir, "output folder");
+  return [a] {
+    if (a->stills.empty() && !a->video)
+      throw InputError("command line", 0, "", "nothing to render: give --still T and/or --video");
+    const auto [w, h] = parseSize(a->size);
+    const Testbed tb = loadTestbed(a->testbed);
+    const StateTable states = loadStateCsv(a->states);
+    StateTable ghost;
+    if (!a->ghost.empty()) ghost = loadStateCsv(a->ghost);
+
+    MjcfOptions mo;
+    mo.bearing = a->bearing.empty() ? tb.bearing : parseBearingModel(a->bearing);
+    mo.offwidth = w;
+    mo.offheight = h;
+    const MjModelPtr m = buildMujocoModel(tb, mo);
+
+    std::vector<RenderRequest> reqs;
+    RenderRequest base;
+    base.file = "command line";
+    base.width = w;
+    base.height = h;
+    base.fps = a->fps;
+    base.camera = CameraSpec::named(a->camera);
+    base.overlays.time = !a->no_time;
+    base.overlays.base_trail = base.overlays.ee_trail = !a->no_trails;
+    base.overlays.ghost = !a->ghost.empty();
+    if (!a->stills.empty()) {
+      RenderRequest r = base;
+      r.kind = RenderKind::Still;
+      r.times = a->stills;
+      r.name = a->name.empty() ? "still_" + a->camera : a->name;
+      reqs.push_back(r);
+    }
+    if (a->video) {
+      RenderRequest r = base;
+      r.kind = RenderKind::Video;
+      if (a->span.size() == 2) {
+        r.t_begin = a->span[0];
+        r.t_end = a->span[1];
+      }
+      r.name = a->name.empty() ? "video_" + a->camera : a->name;
+      reqs.push_back(r);
+    }
+
+    RenderJobOptions jo;
+    jo.out_dir = a->out_dir;
+    jo.ghost = a->ghost.empty() ? nullptr : &ghost;
+    jo.gl = OffscreenGl::shared();  // one context for every request of this run
+    for (const RenderRequest& r : reqs) {
+      const RenderResult res = runRenderRequest(m.get(), states, r, jo);
+      if (!res.notice.empty()) std::fprintf(stderr, "fssim render: %s\n", res.notice.c_str());
+      for (const auto& f : res.files) std::printf("wrote %s\n", f.string().c_str());
+    }
+    return kOk;
+  };
+}
+
+const Registrar reg{
+    {"render", "render stills and videos of a recorded run (OSMesa, offscreen)", 60, setupRender}};
+
+}  // namespace
+}  // namespace fssim::cli

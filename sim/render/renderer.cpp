@@ -1,0 +1,353 @@
+#include "fssim/render/renderer.hpp"
+
+#include <GL/gl.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+namespace fssim {
+
+namespace {
+
+// Extra scene geoms beyond the model's own (sites, joints, decor) [count].
+constexpr int kSceneMargin = 256;
+// Trails float this far above the table so they are not z-fighting with it [m].
+constexpr double kTrailLift = 0.01;
+// Colours of the overlays (RGBA).
+constexpr float kBaseTrailRgba[4] = {0.98f, 0.78f, 0.18f, 1.0f};
+constexpr float kEeTrailRgba[4] = {0.20f, 0.92f, 0.40f, 1.0f};
+constexpr float kGhostRgba[4] = {0.35f, 0.75f, 1.0f, 0.35f};
+
+int fontScaleFor(int height) {
+  if (height >= 1000) return mjFONTSCALE_200;
+  if (height >= 600) return mjFONTSCALE_150;
+  return mjFONTSCALE_100;
+}
+
+// A polyline whose points are at least `min_step` apart, holding at most `capacity` points:
+// when full, every other point is dropped, so the whole path stays, at half the resolution.
+struct Trail {
+  std::vector<Eigen::Vector3d> pts;
+  double min_step = 0.0;
+  std::size_t capacity = 0;
+
+  void init(std::size_t cap, double step) {
+    capacity = std::max<std::size_t>(cap, 2);
+    min_step = step;
+    pts.clear();
+    pts.reserve(capacity);
+  }
+  void add(const Eigen::Vector3d& p) {
+    if (!pts.empty() && (p - pts.back()).norm() < min_step) return;
+    if (pts.size() == capacity) {
+      // Decimate in place: keep points 0, 2, 4, ... (no allocation: capacity is reserved).
+      std::size_t k = 0;
+      for (std::size_t i = 0; i < pts.size(); i += 2) pts[k++] = pts[i];
+      pts.resize(k);
+    }
+    pts.push_back(p);
+  }
+};
+
+}  // namespace
+
+CameraSpec CameraSpec::named(std::string name) {
+  CameraSpec c;
+  c.name = std::move(name);
+  return c;
+}
+
+CameraSpec CameraSpec::free(const Eigen::Vector3d& lookat, double distance, double azimuth_deg,
+                            double elevation_deg) {
+  CameraSpec c;
+  c.name.clear();
+  c.lookat = lookat;
+  c.distance = distance;
+  c.azimuth_deg = azimuth_deg;
+  c.elevation_deg = elevation_deg;
+  return c;
+}
+
+std::string CameraSpec::describe() const {
+  if (!isFree()) return name;
+  return fmt::format("free(lookat {} {} {}, distance {}, azimuth {}, elevation {})", lookat.x(),
+                     lookat.y(), lookat.z(), distance, azimuth_deg, elevation_deg);
+}
+
+struct Renderer::Impl {
+  std::shared_ptr<OffscreenGl> gl;
+  mjvScene scn;
+  mjvCamera cam;
+  mjvOption vopt;
+  mjrContext con;
+  mjrRect viewport{0, 0, 0, 0};
+  std::vector<unsigned char> bottom_up;  // mjr_readPixels output: row 0 at the bottom
+  int base_body = -1;
+  std::vector<int> base_geoms;
+  std::vector<int> ee_sites;
+  Trail base_trail;
+  std::vector<Trail> ee_trails;
+  bool scene_made = false;
+  bool context_made = false;
+
+  ~Impl() {
+    if (context_made) mjr_freeContext(&con);
+    if (scene_made) mjv_freeScene(&scn);
+  }
+
+  // Next free scene geom, or nullptr when the scene is full (then the overlay is cut short).
+  mjvGeom* nextGeom() {
+    if (scn.ngeom >= scn.maxgeom) return nullptr;
+    return scn.geoms + scn.ngeom;
+  }
+
+  // Trails are drawn with OpenGL directly, one line strip each, after mjr_render and into the
+  // same (depth-tested) framebuffer: as scene geoms every segment would be a separate draw in
+  // each of MuJoCo's passes (shadow, reflection, main), which the software rasteriser pays
+  // dearly for. The projection and view are rebuilt from the scene's camera as mjr_render does.
+  void drawTrails(const RenderOptions& opt) {
+    mjvGLCamera cam = mjv_averageCamera(scn.camera, scn.camera + 1);
+    const float half_h = 0.5f * (cam.frustum_top - cam.frustum_bottom);
+    const float half_w = half_h * static_cast<float>(viewport.width) / viewport.height;
+    // View matrix (column-major for GL): rows s, u, -f and translation -R pos.
+    const Eigen::Vector3f f =
+        Eigen::Vector3f(cam.forward[0], cam.forward[1], cam.forward[2]).normalized();
+    const Eigen::Vector3f up(cam.up[0], cam.up[1], cam.up[2]);
+    const Eigen::Vector3f sv = f.cross(up).normalized();
+    const Eigen::Vector3f u = sv.cross(f);
+    const Eigen::Vector3f pos(cam.pos[0], cam.pos[1], cam.pos[2]);
+    Eigen::Matrix4f view = Eigen::Matrix4f::Identity();
+    view.block<1, 3>(0, 0) = sv.transpose();
+    view.block<1, 3>(1, 0) = u.transpose();
+    view.block<1, 3>(2, 0) = -f.transpose();
+    view.block<3, 1>(0, 3) = -view.block<3, 3>(0, 0) * pos;
+
+    glPushAttrib(GL_ALL_ATTRIB_BITS);
+    glMatrixMode(GL_PROJECTION);
+    glPushMatrix();
+    glLoadIdentity();
+    glFrustum(cam.frustum_center - half_w, cam.frustum_center + half_w, cam.frustum_bottom,
+              cam.frustum_top, cam.frustum_near, cam.frustum_far);
+    glMatrixMode(GL_MODELVIEW);
+    glPushMatrix();
+    glLoadMatrixf(view.data());
+    glViewport(viewport.left, viewport.bottom, viewport.width, viewport.height);
+    glDisable(GL_LIGHTING);
+    glDisable(GL_TEXTURE_2D);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    glDepthMask(GL_FALSE);
+    glEnable(GL_LINE_SMOOTH);
+    glLineWidth(static_cast<float>(std::max(2.0, opt.height / 160.0)));
+    auto strip = [](const Trail& t, const float rgba[4]) {
+      if (t.pts.size() < 2) return;
+      glColor4fv(rgba);
+      glBegin(GL_LINE_STRIP);
+      for (const Eigen::Vector3d& p : t.pts) glVertex3d(p.x(), p.y(), p.z());
+      glEnd();
+    };
+    if (opt.overlays.base_trail) strip(base_trail, kBaseTrailRgba);
+    if (opt.overlays.ee_trail) {
+      for (const Trail& t : ee_trails) strip(t, kEeTrailRgba);
+    }
+    glPopMatrix();
+    glMatrixMode(GL_PROJECTION);
+    glPopMatrix();
+    glMatrixMode(GL_MODELVIEW);
+    glPopAttrib();
+  }
+
+  // The base body's primitive geoms placed at `pose` instead of the base's own pose.
+  void addGhost(const mjModel* m, const BasePose& pose) {
+    const Eigen::Matrix3d R_IB = pose.q_IB.normalized().toRotationMatrix();
+    for (int gid : base_geoms) {
+      mjvGeom* g = nextGeom();
+      if (!g) return;
+      const Eigen::Vector3d p_B(m->geom_pos[3 * gid], m->geom_pos[3 * gid + 1],
+                                m->geom_pos[3 * gid + 2]);
+      const mjtNum* qg = m->geom_quat + 4 * gid;
+      const Eigen::Matrix3d R_BG =
+          Eigen::Quaterniond(qg[0], qg[1], qg[2], qg[3]).toRotationMatrix();
+      const Eigen::Vector3d p_I = pose.p_I_B + R_IB * p_B;
+      // mjvGeom.mat is row-major; Eigen's default storage is column-major.
+      const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> R_IG = R_IB * R_BG;
+      mjtNum size[3] = {m->geom_size[3 * gid], m->geom_size[3 * gid + 1],
+                        m->geom_size[3 * gid + 2]};
+      mjv_initGeom(g, m->geom_type[gid], size, p_I.data(), R_IG.data(), kGhostRgba);
+      g->category = mjCAT_DECOR;
+      g->segid = scn.ngeom;
+      ++scn.ngeom;
+    }
+  }
+};
+
+Renderer::Renderer(const mjModel* m, RenderOptions opt, std::shared_ptr<OffscreenGl> gl)
+    : m_(m), opt_(std::move(opt)), impl_(std::make_unique<Impl>()) {
+  if (!m_) throw std::invalid_argument("Renderer: no model");
+  if (opt_.width <= 0 || opt_.height <= 0 || opt_.width > 8192 || opt_.height > 8192)
+    throw std::invalid_argument(
+        fmt::format("Renderer: bad image size {}x{}", opt_.width, opt_.height));
+  Impl& I = *impl_;
+  I.gl = gl ? std::move(gl) : OffscreenGl::shared();
+  I.gl->makeCurrent();
+
+  // Camera: a model camera by name, or a free camera.
+  mjv_defaultCamera(&I.cam);
+  if (opt_.camera.isFree()) {
+    if (!(opt_.camera.distance > 0))
+      throw std::invalid_argument("Renderer: free camera distance must be positive");
+    I.cam.type = mjCAMERA_FREE;
+    for (int k = 0; k < 3; ++k) I.cam.lookat[k] = opt_.camera.lookat[k];
+    I.cam.distance = opt_.camera.distance;
+    I.cam.azimuth = opt_.camera.azimuth_deg;
+    I.cam.elevation = opt_.camera.elevation_deg;
+  } else {
+    const int id = mj_name2id(m_, mjOBJ_CAMERA, opt_.camera.name.c_str());
+    if (id < 0) {
+      std::string names;
+      for (int c = 0; c < m_->ncam; ++c) {
+        if (c) names += ", ";
+        names += mj_id2name(m_, mjOBJ_CAMERA, c);
+      }
+      throw std::invalid_argument(fmt::format("no camera '{}' in the model (cameras: {})",
+                                              opt_.camera.name, names.empty() ? "none" : names));
+    }
+    I.cam.type = mjCAMERA_FIXED;
+    I.cam.fixedcamid = id;
+  }
+
+  // What the overlays follow: the base body, its geoms (ghost), the end-effector sites.
+  I.base_body = mj_name2id(m_, mjOBJ_BODY, "base");
+  for (int g = 0; g < m_->ngeom; ++g) {
+    const int type = m_->geom_type[g];
+    if (m_->geom_bodyid[g] == I.base_body && I.base_body >= 0 && type != mjGEOM_MESH &&
+        type != mjGEOM_PLANE && type != mjGEOM_HFIELD && m_->geom_group[g] < 3)
+      I.base_geoms.push_back(g);
+  }
+  for (int s = 0; s < m_->nsite; ++s) {
+    const char* name = mj_id2name(m_, mjOBJ_SITE, s);
+    const std::size_t n = name ? std::strlen(name) : 0;
+    if (n > 3 && std::strcmp(name + n - 3, "_ee") == 0) I.ee_sites.push_back(s);
+  }
+  const std::size_t cap = static_cast<std::size_t>(std::max(opt_.trail_capacity, 2));
+  I.base_trail.init(cap, opt_.trail_min_step);
+  I.ee_trails.resize(I.ee_sites.size());
+  for (auto& t : I.ee_trails) t.init(cap, opt_.trail_min_step);
+
+  // Options: no frames or labels; the model's groups decide what is shown.
+  mjv_defaultOption(&I.vopt);
+  I.vopt.frame = mjFRAME_NONE;
+  I.vopt.label = mjLABEL_NONE;
+
+  // Scene with room for the model, the trails and the ghost.
+  const int max_geom = m_->ngeom + m_->nsite + m_->njnt + m_->nbody + m_->ncam + m_->nlight +
+                       static_cast<int>(I.base_geoms.size()) + kSceneMargin;
+  mjv_defaultScene(&I.scn);
+  mjv_makeScene(m_, &I.scn, max_geom);
+  I.scene_made = true;
+  if (opt_.segmentation) {
+    I.scn.flags[mjRND_SEGMENT] = 1;
+    I.scn.flags[mjRND_IDCOLOR] = 1;
+  }
+
+  // GL resources. The offscreen buffer is sized from the model; a copy with a larger buffer is
+  // used when the request is bigger than the model's.
+  mjr_defaultContext(&I.con);
+  const mjModel* mgl = m_;
+  mjModel* bigger = nullptr;
+  if (opt_.width > m_->vis.global.offwidth || opt_.height > m_->vis.global.offheight) {
+    bigger = mj_copyModel(nullptr, m_);
+    bigger->vis.global.offwidth = std::max(opt_.width, m_->vis.global.offwidth);
+    bigger->vis.global.offheight = std::max(opt_.height, m_->vis.global.offheight);
+    mgl = bigger;
+  }
+  mjr_makeContext(mgl, &I.con, fontScaleFor(opt_.height));
+  I.context_made = true;
+  if (bigger) mj_deleteModel(bigger);
+  mjr_setBuffer(mjFB_OFFSCREEN, &I.con);
+  if (I.con.currentBuffer != mjFB_OFFSCREEN)
+    throw std::runtime_error("the GL context has no offscreen framebuffer for MuJoCo");
+  I.viewport = mjrRect{0, 0, opt_.width, opt_.height};
+  I.bottom_up.assign(static_cast<std::size_t>(opt_.width) * opt_.height * 3, 0);
+}
+
+Renderer::~Renderer() = default;
+
+Image Renderer::renderFrame(const mjData* d, const FrameOverlay& overlay) {
+  Image out(opt_.width, opt_.height);
+  renderFrame(d, overlay, out);
+  return out;
+}
+
+void Renderer::renderFrame(const mjData* d, const FrameOverlay& overlay, Image& out) {
+  Impl& I = *impl_;
+  if (out.width != opt_.width || out.height != opt_.height) out = Image(opt_.width, opt_.height);
+
+  // Abstract scene from the state (mjv_updateScene only reads the mjData; its signature is not
+  // const-correct).
+  mjv_updateScene(m_, const_cast<mjData*>(d), &I.vopt, nullptr, &I.cam, mjCAT_ALL, &I.scn);
+  if (opt_.overlays.ghost && overlay.ghost) I.addGhost(m_, *overlay.ghost);
+  if (opt_.segmentation) {
+    // Segment id = scene geom index, so segmentOfGeom() can map pixels back to model geoms.
+    for (int i = 0; i < I.scn.ngeom; ++i) I.scn.geoms[i].segid = i;
+  }
+
+  mjr_render(I.viewport, &I.scn, &I.con);
+  if (!opt_.segmentation && (opt_.overlays.base_trail || opt_.overlays.ee_trail))
+    I.drawTrails(opt_);
+  if (opt_.overlays.time && !opt_.segmentation) {
+    char text[48];
+    std::snprintf(text, sizeof(text), "%.2f s", overlay.time);
+    mjr_overlay(mjFONT_BIG, mjGRID_TOPLEFT, I.viewport, "t", text, &I.con);
+  }
+  mjr_readPixels(I.bottom_up.data(), nullptr, I.viewport, &I.con);
+
+  // OpenGL rows run bottom-up; images run top-down.
+  const std::size_t row = static_cast<std::size_t>(opt_.width) * 3;
+  for (int y = 0; y < opt_.height; ++y)
+    std::memcpy(out.rgb.data() + y * row, I.bottom_up.data() + (opt_.height - 1 - y) * row, row);
+}
+
+void Renderer::recordTrail(const mjData* d) {
+  Impl& I = *impl_;
+  if (I.base_body >= 0) {
+    const mjtNum* p = d->xipos + 3 * I.base_body;  // base CoM, dropped onto the table
+    I.base_trail.add(Eigen::Vector3d(p[0], p[1], kTrailLift));
+  }
+  for (std::size_t k = 0; k < I.ee_sites.size(); ++k) {
+    const mjtNum* p = d->site_xpos + 3 * I.ee_sites[k];
+    I.ee_trails[k].add(Eigen::Vector3d(p[0], p[1], p[2]));
+  }
+}
+
+void Renderer::clearTrails() {
+  impl_->base_trail.pts.clear();
+  for (auto& t : impl_->ee_trails) t.pts.clear();
+}
+
+int Renderer::baseTrailSize() const { return static_cast<int>(impl_->base_trail.pts.size()); }
+int Renderer::eeTrailSize(int k) const {
+  return static_cast<int>(impl_->ee_trails.at(k).pts.size());
+}
+int Renderer::numEeTrails() const { return static_cast<int>(impl_->ee_trails.size()); }
+
+int Renderer::segmentId(const std::uint8_t* rgb) {
+  return static_cast<int>(rgb[0]) + 256 * static_cast<int>(rgb[1]) +
+         65536 * static_cast<int>(rgb[2]) - 1;
+}
+
+int Renderer::segmentOfGeom(int geom_id) const {
+  const mjvScene& s = impl_->scn;
+  for (int i = 0; i < s.ngeom; ++i) {
+    if (s.geoms[i].objtype == mjOBJ_GEOM && s.geoms[i].objid == geom_id) return s.geoms[i].segid;
+  }
+  return -1;
+}
+
+}  // namespace fssim

@@ -1,0 +1,252 @@
+#include "fssim/render/state_csv.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "fssim/model/yaml_util.hpp"
+#include "fssim/util/atomic_file.hpp"
+
+namespace fssim {
+
+namespace {
+
+// A non-unit quaternion in the file is an error beyond this deviation of its norm from 1.
+constexpr double kQuatNormTol = 1e-3;
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> splitCells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = line.find(',', start);
+    cells.push_back(trim(line.substr(start, comma == std::string::npos ? comma : comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return cells;
+}
+
+const char* kBaseColumns[7] = {"base_x",  "base_y",  "base_z", "base_qw",
+                               "base_qx", "base_qy", "base_qz"};
+
+}  // namespace
+
+StateTable parseStateCsv(const std::string& text, const std::string& file) {
+  StateTable s;
+  s.source = file;
+  std::istringstream in(text);
+  std::string line;
+  int lineno = 0;
+  // Header: column indices by name.
+  std::vector<std::string> header;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (!trim(line).empty()) {
+      header = splitCells(line);
+      break;
+    }
+  }
+  if (header.empty()) throw InputError(file, 0, "", "empty states file (no header row)");
+  auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end())
+      throw InputError(file, lineno, name,
+                       "missing column (a states CSV needs t, base_x, base_y, base_z, base_qw, "
+                       "base_qx, base_qy, base_qz and q_<link> for each link)");
+    return static_cast<int>(it - header.begin());
+  };
+  const int col_t = column("t");
+  std::array<int, 7> col_base{};
+  for (int k = 0; k < 7; ++k) col_base[k] = column(kBaseColumns[k]);
+  std::vector<int> col_q;
+  for (std::size_t c = 0; c < header.size(); ++c) {
+    if (header[c].size() > 2 && header[c].compare(0, 2, "q_") == 0) {
+      s.links.push_back(header[c].substr(2));
+      col_q.push_back(static_cast<int>(c));
+    }
+  }
+  const int header_line = lineno;
+
+  // Rows.
+  std::vector<double> row_values(header.size());
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (trim(line).empty()) continue;
+    const auto cells = splitCells(line);
+    if (cells.size() != header.size())
+      throw InputError(file, lineno, "",
+                       fmt::format("{} cells, the header (line {}) has {}", cells.size(),
+                                   header_line, header.size()));
+    auto value = [&](int c) {
+      const std::string& cell = cells[c];
+      char* end = nullptr;
+      const double v = std::strtod(cell.c_str(), &end);
+      if (cell.empty() || *end != '\0' || !std::isfinite(v))
+        throw InputError(file, lineno, header[c], fmt::format("'{}' is not a finite number", cell));
+      return v;
+    };
+    const double t = value(col_t);
+    if (!s.t.empty() && t < s.t.back())
+      throw InputError(file, lineno, "t",
+                       fmt::format("time goes backwards ({} after {})", t, s.t.back()));
+    std::array<double, 7> b{};
+    for (int k = 0; k < 7; ++k) b[k] = value(col_base[k]);
+    const double qn = std::sqrt(b[3] * b[3] + b[4] * b[4] + b[5] * b[5] + b[6] * b[6]);
+    if (std::abs(qn - 1.0) > kQuatNormTol)
+      throw InputError(file, lineno, "base_qw",
+                       fmt::format("base quaternion has norm {} (must be a unit quaternion)", qn));
+    for (int k = 3; k < 7; ++k) b[k] /= qn;
+    s.t.push_back(t);
+    s.base.push_back(b);
+    for (int c : col_q) s.q.push_back(value(c));
+  }
+  if (s.t.empty()) throw InputError(file, lineno, "", "no samples after the header row");
+  return s;
+}
+
+StateTable loadStateCsv(const std::filesystem::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path.string(), 0, "", "cannot open file");
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return parseStateCsv(ss.str(), path.string());
+}
+
+namespace {
+
+// Row index i and weight w so that time t lies between rows i and i+1: value = (1-w) a + w b.
+void bracket(const StateTable& s, double t, int* i, double* w) {
+  const int n = s.rows();
+  if (n == 1 || t <= s.t.front()) {
+    *i = 0;
+    *w = 0.0;
+    return;
+  }
+  if (t >= s.t.back()) {
+    *i = n - 1;
+    *w = 0.0;
+    return;
+  }
+  // First row with time > t, minus one: t[i] <= t < t[i+1].
+  const auto it = std::upper_bound(s.t.begin(), s.t.end(), t);
+  *i = static_cast<int>(it - s.t.begin()) - 1;
+  const double dt = s.t[*i + 1] - s.t[*i];
+  *w = dt > 0 ? (t - s.t[*i]) / dt : 0.0;
+}
+
+// Interpolated base pose: lerp of the position, nlerp of the quaternion (sign-aligned).
+std::array<double, 7> basePoseRow(const StateTable& s, int i, double w) {
+  std::array<double, 7> b = s.base[i];
+  if (w == 0.0) return b;
+  const auto& c = s.base[i + 1];
+  for (int k = 0; k < 3; ++k) b[k] += w * (c[k] - b[k]);
+  const double dot = b[3] * c[3] + b[4] * c[4] + b[5] * c[5] + b[6] * c[6];
+  const double sgn = dot < 0 ? -1.0 : 1.0;
+  double n2 = 0.0;
+  for (int k = 3; k < 7; ++k) {
+    b[k] = (1 - w) * b[k] + w * sgn * c[k];
+    n2 += b[k] * b[k];
+  }
+  const double n = std::sqrt(n2);
+  for (int k = 3; k < 7; ++k) b[k] /= n;
+  return b;
+}
+
+}  // namespace
+
+BasePose interpolateBasePose(const StateTable& s, double t) {
+  int i = 0;
+  double w = 0.0;
+  bracket(s, t, &i, &w);
+  const auto b = basePoseRow(s, i, w);
+  BasePose p;
+  p.p_I_B = Eigen::Vector3d(b[0], b[1], b[2]);
+  p.q_IB = Eigen::Quaterniond(b[3], b[4], b[5], b[6]);
+  return p;
+}
+
+StatePoser::StatePoser(const mjModel* m, const StateTable& s) : m_(m), s_(s) {
+  auto joint = [&](const char* name) { return mj_name2id(m_, mjOBJ_JOINT, name); };
+  const int j_free = joint("base_free");
+  const int j_x = joint("base_x"), j_y = joint("base_y"), j_yaw = joint("base_yaw");
+  const int base = mj_name2id(m_, mjOBJ_BODY, "base");
+  if (j_free >= 0) {
+    free_base_ = true;
+    adr_free_ = m_->jnt_qposadr[j_free];
+  } else if (j_x >= 0 && j_y >= 0 && j_yaw >= 0 && base >= 0) {
+    adr_x_ = m_->jnt_qposadr[j_x];
+    adr_y_ = m_->jnt_qposadr[j_y];
+    adr_yaw_ = m_->jnt_qposadr[j_yaw];
+    for (int k = 0; k < 3; ++k) p0_[k] = m_->body_pos[3 * base + k];
+  } else {
+    throw std::invalid_argument(
+        "the model has neither a base_free joint nor base_x, base_y, base_yaw joints on body "
+        "'base'");
+  }
+  // Link columns <-> model joints, both ways.
+  for (const std::string& link : s_.links) {
+    const int j = joint(link.c_str());
+    if (j < 0 || j == j_free || j == j_x || j == j_y || j == j_yaw)
+      throw InputError(s_.source, 1, "q_" + link, "names no link joint of the model");
+    link_adr_.push_back(m_->jnt_qposadr[j]);
+  }
+  for (int j = 0; j < m_->njnt; ++j) {
+    if (j == j_free || j == j_x || j == j_y || j == j_yaw) continue;
+    const std::string name = mj_id2name(m_, mjOBJ_JOINT, j) ? mj_id2name(m_, mjOBJ_JOINT, j) : "";
+    if (std::find(s_.links.begin(), s_.links.end(), name) == s_.links.end())
+      throw InputError(s_.source, 1, "q_" + name,
+                       "missing column: the model's joint '" + name + "' has no recorded state");
+  }
+}
+
+void StatePoser::setBase(const std::array<double, 7>& b, mjData* d) const {
+  if (free_base_) {
+    for (int k = 0; k < 7; ++k) d->qpos[adr_free_ + k] = b[k];
+    return;
+  }
+  // Ideal bearings: slides measure the displacement from the body's rest position; the hinge
+  // about z takes yaw = 2 atan2(qz, qw) (base_qx = base_qy = 0 in a planar run).
+  d->qpos[adr_x_] = b[0] - p0_[0];
+  d->qpos[adr_y_] = b[1] - p0_[1];
+  d->qpos[adr_yaw_] = 2.0 * std::atan2(b[6], b[3]);
+}
+
+void StatePoser::setRow(int row, mjData* d) const {
+  setBase(s_.base.at(row), d);
+  for (std::size_t j = 0; j < link_adr_.size(); ++j) d->qpos[link_adr_[j]] = s_.qAt(row, j);
+}
+
+void StatePoser::setTime(double t, mjData* d) const {
+  int i = 0;
+  double w = 0.0;
+  bracket(s_, t, &i, &w);
+  setBase(basePoseRow(s_, i, w), d);
+  for (std::size_t j = 0; j < link_adr_.size(); ++j) {
+    const double a = s_.qAt(i, j);
+    d->qpos[link_adr_[j]] = w == 0.0 ? a : a + w * (s_.qAt(i + 1, j) - a);
+  }
+}
+
+void StatePoser::poseAt(double t, mjData* d) const {
+  setTime(t, d);
+  mj_forward(m_, d);
+}
+
+int StatePoser::rowAtOrBefore(double t) const {
+  const auto it = std::upper_bound(s_.t.begin(), s_.t.end(), t);
+  return std::max(0, static_cast<int>(it - s_.t.begin()) - 1);
+}
+
+}  // namespace fssim

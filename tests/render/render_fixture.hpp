@@ -1,0 +1,69 @@
+#pragma once
+// Shared setup of the render tests: the nominal testbed's MuJoCo model at a small size, a
+// synthetic recorded trajectory, and a scratch folder.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "fssim/model/mjcf.hpp"
+#include "fssim/model/testbed_loader.hpp"
+#include "fssim/render/state_csv.hpp"
+
+namespace fssim::test {
+
+inline const Testbed& nominalTestbed() {
+  static const Testbed tb = loadTestbed(FSSIM_SOURCE_DIR "/models/fss_marsman_nominal.yaml");
+  return tb;
+}
+
+inline MjModelPtr nominalModel(BearingModel bearing = BearingModel::Ideal, int off = 320) {
+  MjcfOptions mo;
+  mo.bearing = bearing;
+  mo.offwidth = off;
+  mo.offheight = off;
+  MjModelPtr m = buildMujocoModel(nominalTestbed(), mo);
+  // A small shadow map keeps the software-rendered tests fast; the look is not under test.
+  m->vis.quality.shadowsize = 512;
+  return m;
+}
+
+/// A states CSV of `n` samples at `dt`: the base drifts along x and turns; the joints swing.
+/// Columns deliberately out of the canonical order, with an extra column.
+inline std::string syntheticStatesCsv(int n, double dt) {
+  std::string s = "extra,q_B,t,base_x,base_y,base_z,base_qw,base_qx,base_qy,base_qz,q_A,q_C,q_D\n";
+  for (int i = 0; i < n; ++i) {
+    const double t = i * dt;
+    const double yaw = 0.3 * std::sin(0.5 * t);
+    char row[512];
+    std::snprintf(row, sizeof(row), "%d,%.9f,%.9f,%.9f,%.9f,0.25,%.12f,0,0,%.12f,%.9f,%.9f,%.9f\n",
+                  i, 0.8 * std::sin(0.7 * t), t, -0.2 + 0.1 * t, 0.15 * std::sin(0.4 * t),
+                  std::cos(yaw / 2), std::sin(yaw / 2), 0.5 * std::sin(0.6 * t),
+                  -0.6 * std::sin(0.8 * t), 0.9 * std::sin(1.1 * t));
+    s += row;
+  }
+  return s;
+}
+
+/// A fresh scratch folder, removed on destruction.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& tag)
+      : path_(std::filesystem::temp_directory_path() /
+              ("fssim_render_" + tag + "_" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+}  // namespace fssim::test

@@ -1,0 +1,89 @@
+// Render jobs on a recorded trajectory: stills named by time, a video of the span's frame count,
+// times outside the recording rejected.
+#include "fssim/render/render_job.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "render/render_fixture.hpp"
+#include "support/mujoco_guard.hpp"
+
+namespace fssim {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(RenderJob, StillsAndVideoFromRecordedStates) {
+  test::MujocoWarningGuard guard;
+  const MjModelPtr m = test::nominalModel();
+  const StateTable s = parseStateCsv(test::syntheticStatesCsv(21, 0.05), "s.csv");  // 0..1 s
+  test::ScratchDir dir("job");
+  RenderJobOptions opt;
+  opt.out_dir = dir.path();
+  opt.progress = false;
+  opt.ghost = &s;
+
+  RenderRequest still;
+  still.kind = RenderKind::Still;
+  still.name = "snap";
+  still.times = {1.0, 0.25};
+  still.width = 96;
+  still.height = 64;
+  still.camera = CameraSpec::named("oblique");
+  const RenderResult rs = runRenderRequest(m.get(), s, still, opt);
+  EXPECT_EQ(rs.frames, 2);
+  ASSERT_EQ(rs.files.size(), 2u);
+  EXPECT_EQ(rs.files[0], dir.path() / "snap_t0.250.png");
+  EXPECT_EQ(rs.files[1], dir.path() / "snap_t1.000.png");
+  const Image a = readPng(rs.files[0]), b = readPng(rs.files[1]);
+  EXPECT_EQ(a.width, 96);
+  EXPECT_FALSE(a == b);  // the arm moved
+
+  RenderRequest video;
+  video.kind = RenderKind::Video;
+  video.name = "clip";
+  video.t_begin = 0.2;
+  video.fps = 10.0;
+  video.width = 64;
+  video.height = 48;
+  video.overlays.ghost = true;
+  VideoOptions vo;
+  vo.ffmpeg = "/nonexistent/ffmpeg";  // the PNG sequence: frames are countable files
+  opt.video = vo;
+  const RenderResult rv = runRenderRequest(m.get(), s, video, opt);
+  EXPECT_EQ(rv.frames, 9);  // 0.2, 0.3, ..., 1.0
+  EXPECT_THAT(rv.notice, ::testing::HasSubstr("ffmpeg not found"));
+  ASSERT_EQ(rv.files.size(), 1u);
+  EXPECT_EQ(std::distance(fs::directory_iterator(rv.files[0]), fs::directory_iterator()), 9);
+}
+
+TEST(RenderJob, RejectsTimesOutsideTheRecordingAndMissingGhost) {
+  const MjModelPtr m = test::nominalModel();
+  const StateTable s = parseStateCsv(test::syntheticStatesCsv(11, 0.1), "s.csv");
+  test::ScratchDir dir("job_bad");
+  RenderJobOptions opt;
+  opt.out_dir = dir.path();
+  RenderRequest r;
+  r.file = "scn.yaml";
+  r.line = 7;
+  r.kind = RenderKind::Still;
+  r.name = "late";
+  r.times = {2.0};
+  try {
+    runRenderRequest(m.get(), s, r, opt);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 7);
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("outside the recorded span"));
+  }
+  r.times = {0.5};
+  r.overlays.ghost = true;
+  EXPECT_THROW(runRenderRequest(m.get(), s, r, opt), InputError);
+  r.overlays.ghost = false;
+  r.camera = CameraSpec::named("side");
+  EXPECT_THROW(runRenderRequest(m.get(), s, r, opt), InputError);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()), 0);
+}
+
+}  // namespace
+}  // namespace fssim
