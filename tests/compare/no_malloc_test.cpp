@@ -1,0 +1,66 @@
+// The disturbed drift propagator does not allocate per integration step: a run over many steps
+// makes exactly as many heap allocations as a run over a few (the output vector only).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+
+#include "fssim/compare/disturbed_drift.hpp"
+#include "fssim/devices/device_config.hpp"
+#include "fssim/model/testbed_loader.hpp"
+
+// Counting malloc: glibc lets a program define malloc; forward to the real allocator.
+extern "C" void* __libc_malloc(std::size_t);
+namespace {
+std::atomic<long> g_mallocs{0};
+std::atomic<bool> g_counting{false};
+}  // namespace
+extern "C" void* malloc(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1);
+  return __libc_malloc(n);
+}
+
+namespace fssim::compare {
+namespace {
+
+long allocationsOfRun(DisturbedDriftPropagator& p, const dyn::BasePose& pose0, double t_end) {
+  const std::vector<double> times = {t_end};
+  g_mallocs = 0;
+  g_counting = true;
+  const auto out = p.run(0.0, pose0, 0.0, dyn::Vec6::Zero(), times);
+  g_counting = false;
+  EXPECT_EQ(out.size(), 1u);
+  return g_mallocs.load();
+}
+
+TEST(DisturbedDriftNoMalloc, StepsDoNotAllocate) {
+  const Testbed tb =
+      loadTestbed(std::string(FSSIM_SOURCE_DIR) + "/models/fss_marsman_nominal.yaml");
+  const dyn::Model m(tb, dyn::gravityFor(tb, BearingModel::Ideal));
+  devices::DeviceConfig cfg;
+  cfg.drag_time_constant = 30.0;
+  cfg.tubing_damping = 0.01;
+  cfg.tilt.angle = 1e-4;
+  const devices::DisturbanceModel dist(tb, cfg);
+  const dyn::FunctionTrajectory traj(m.n, [](double t, Eigen::Ref<Eigen::VectorXd> q,
+                                             Eigen::Ref<Eigen::VectorXd> qd) {
+    for (Eigen::Index i = 0; i < q.size(); ++i) {
+      q[i] = 0.3 * std::sin((1.0 + 0.2 * i) * t);
+      qd[i] = 0.3 * (1.0 + 0.2 * i) * std::cos((1.0 + 0.2 * i) * t);
+    }
+  });
+  dyn::DriftOptions o;
+  o.dof = dyn::BaseDof::Planar;
+  DisturbedDriftPropagator p(m, traj, &dist, o);
+  const dyn::BasePose pose0 = dyn::planarPose(0, 0, 0, tb.base.com_height);
+  const long few = allocationsOfRun(p, pose0, 0.01);
+  const long steps_few = p.stats().accepted;
+  const long many = allocationsOfRun(p, pose0, 3.0);
+  EXPECT_GT(p.stats().accepted, 20 * steps_few);  // many more steps ...
+  EXPECT_EQ(many, few);                           // ... no more allocations
+  EXPECT_GE(few, 1);  // the counting hook is live (the output vector)
+}
+
+}  // namespace
+}  // namespace fssim::compare
