@@ -158,11 +158,13 @@ BENCHMARK(BM_RecordReference)
     ->Args({640, 480})
     ->Args({1280, 720})
     ->Iterations(1)
+    ->UseRealTime()
     ->Unit(benchmark::kSecond);
 BENCHMARK(BM_FssimVideo)
     ->Args({640, 480})
     ->Args({1280, 720})
     ->Iterations(1)
+    ->UseRealTime()
     ->Unit(benchmark::kSecond);
 
 // Console output plus the ratio of fssim's frame rate to the reference's at each size.
@@ -178,8 +180,9 @@ class RatioReporter : public benchmark::ConsoleReporter {
   }
   void printRatios() const {
     for (const char* size : {"640/480", "1280/720"}) {
-      const auto ref = rate_.find(fmt::format("BM_RecordReference/{}/iterations:1", size));
-      const auto our = rate_.find(fmt::format("BM_FssimVideo/{}/iterations:1", size));
+      const auto ref =
+          rate_.find(fmt::format("BM_RecordReference/{}/iterations:1/real_time", size));
+      const auto our = rate_.find(fmt::format("BM_FssimVideo/{}/iterations:1/real_time", size));
       if (ref == rate_.end() || our == rate_.end()) continue;
       fmt::print(
           "{:9s} record-style raw {:6.1f} frames/s  fssim MP4 {:6.1f} frames/s  ratio {:.3f} "
