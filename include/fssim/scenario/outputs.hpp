@@ -1,0 +1,32 @@
+#pragma once
+/// @file outputs.hpp
+/// @brief The files a scenario run writes (docs/SCENARIOS.md, "Outputs"). Numbers are printed
+/// shortest round-trip (fmt "{}"), nothing depends on the wall clock or the machine, so the same
+/// scenario and seed give the same bytes.
+///
+/// - `state.csv`: StateSampler's columns (state_sampler.hpp), one row per recorded sample;
+/// - `telemetry.csv`: `t,link,position,velocity,torque,checksum,accepted,t_received`, one row
+///   per datagram a firmware emitted (accepted 1/0; t_received empty when it never arrived);
+/// - `captures.csv`: `t,label,at_rest,base_x,base_y,base_theta`, then `<leaf>_x,<leaf>_y,
+///   <leaf>_theta` per leaf link (VICON), `q_<link>` (telemetry readings) and `qtrue_<link>`
+///   (simulated) per link: the input of a kinematic calibration;
+/// - `summary.json`: what ran and what came out (nlohmann-json, 2-space indent).
+
+#include <filesystem>
+#include <string>
+
+#include "fssim/scenario/runner.hpp"
+#include "fssim/scenario/scenario.hpp"
+
+namespace fssim {
+
+std::string stateCsv(const StateSamples& s);
+std::string telemetryCsv(const Scenario& s, const RunResult& r);
+std::string capturesCsv(const Scenario& s, const RunResult& r);
+std::string summaryJson(const Scenario& s, const RunResult& r);
+
+/// Writes the enabled files into `dir` atomically; returns their paths.
+std::vector<std::filesystem::path> writeRunOutputs(const Scenario& s, const RunResult& r,
+                                                   const std::filesystem::path& dir);
+
+}  // namespace fssim

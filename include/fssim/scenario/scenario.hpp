@@ -1,0 +1,100 @@
+#pragma once
+/// @file scenario.hpp
+/// @brief A scenario: which testbed, how it is simulated, what the ground station commands,
+/// when captures are taken and what is written. Read from a scenario YAML file
+/// (scenarios/*.yaml; the format is documented in docs/SCENARIOS.md) and validated in full on
+/// load: every problem is an fssim::InputError naming the file, the line and the key, before
+/// anything runs or is written.
+///
+/// A Scenario is immutable once loaded; runScenario() (runner.hpp) executes it.
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "fssim/devices/device_config.hpp"
+#include "fssim/model/testbed.hpp"
+#include "fssim/render/render_request.hpp"
+#include "fssim/scenario/command_plan.hpp"
+
+namespace fssim {
+
+/// One entry of the scenario's `commands:` list, as written (for messages and the summary).
+struct ScenarioCommand {
+  std::string type;          ///< step | ramp | sequence | move | target
+  std::vector<int> links;    ///< links it commands
+  double t0 = 0.0;           ///< start [s]
+  double t1 = 0.0;           ///< end [s] (for an open-ended target: the end of its hold)
+  int line = 0;              ///< YAML line
+  bool capture = false;      ///< move: capture at rest after it
+  double q_from = 0.0;       ///< move: planned start position [rad]
+  double q_to = 0.0;         ///< move: planned end position [rad]
+};
+
+/// When the system counts as "at rest" for a capture.
+struct RestCriteria {
+  double qvel_tol = 1e-3;  ///< every generalized velocity below this [rad/s or m/s]
+  double hold = 0.2;       ///< ... continuously for this long [s]
+  double timeout = 5.0;    ///< capture anyway (flagged not at rest) this long after the request
+};
+
+/// A capture request: at a fixed time, or at the first rest after a time.
+struct CaptureRequest {
+  enum class Trigger { Time, Rest };
+  Trigger trigger = Trigger::Time;
+  double t = 0.0;     ///< [s]
+  std::string label;  ///< "t=0", "after move 3 (B)", ...
+};
+
+/// What is written, and where.
+struct OutputOptions {
+  std::filesystem::path dir;  ///< default out/<scenario name>
+  bool telemetry = true;      ///< telemetry.csv
+  bool state = true;          ///< state.csv
+  bool captures = true;       ///< captures.csv
+  int state_every = 1;        ///< one state row every N physics steps
+};
+
+struct Scenario {
+  std::string name;
+  std::string file;               ///< the scenario file
+  std::string testbed_file;       ///< the testbed it names (resolved path)
+  Testbed testbed;                ///< with the scenario's overrides applied
+  BearingModel bearing = BearingModel::Ideal;
+  std::string integrator = "RK4"; ///< Euler | RK4 | implicit
+  double timestep = 0.001;        ///< [s]
+  double duration = 0.0;          ///< [s]
+  long steps = 0;                 ///< duration / timestep, a whole number
+  uint64_t seed = 0;
+  devices::DeviceConfig devices;
+  YamlCtx devices_ctx;            ///< where `devices:` was written (for name checks)
+  double ground_rate_hz = 10.0;   ///< ground-station loop rate (default: the firmware's)
+  long steps_per_tick = 100;      ///< physics steps per ground-station tick
+
+  Eigen::VectorXd q_initial;      ///< initial joint positions [rad], link order
+  Eigen::Vector3d base_initial = Eigen::Vector3d::Zero();  ///< x, y [m], yaw [rad]
+
+  std::vector<ScenarioCommand> commands;
+  CommandPlan plan;
+  std::vector<CaptureRequest> captures;  ///< sorted by time
+  RestCriteria rest;
+  OutputOptions outputs;
+  std::vector<RenderRequest> render;
+};
+
+/// Reads and validates a scenario file. A relative testbed path is looked up beside the scenario
+/// file first, then in the source tree (FSSIM_SOURCE_DIR).
+Scenario loadScenario(const std::filesystem::path& path);
+
+/// Same, from a parsed document; `file` names it in messages and anchors relative paths.
+Scenario parseScenario(const YAML::Node& root, const std::filesystem::path& file);
+
+/// The default scenario (`fssim run` with no argument): scenarios/default.yaml of the source
+/// tree.
+std::filesystem::path defaultScenarioPath();
+
+}  // namespace fssim

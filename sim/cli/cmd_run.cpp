@@ -1,0 +1,50 @@
+// `fssim run [SCENARIO.yaml] [-o DIR]`: runs a scenario (default: scenarios/default.yaml).
+#include <cstdio>
+
+#include "cli/command.hpp"
+#include "fssim/scenario/runner.hpp"
+#include "fssim/scenario/scenario.hpp"
+
+namespace fssim::cli {
+namespace {
+
+struct RunArgs {
+  std::string scenario;
+  std::string out_dir;
+  double max_duration = 0.0;
+  bool no_render = false;
+};
+
+std::function<int()> setupRun(CLI::App& app) {
+  auto a = std::make_shared<RunArgs>();
+  app.add_option("scenario", a->scenario,
+                 "scenario file (scenarios/*.yaml; default: scenarios/default.yaml)");
+  app.add_option("-o,--output", a->out_dir, "output folder (default: out/<scenario name>)");
+  app.add_option("--max-duration", a->max_duration,
+                 "stop after this much simulated time [s] (shortened runs)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--no-render", a->no_render, "skip the scenario's render requests");
+  return [a] {
+    // Everything is validated before anything runs or is written.
+    const Scenario s = loadScenario(a->scenario.empty() ? defaultScenarioPath()
+                                                        : std::filesystem::path(a->scenario));
+    RunOptions opt;
+    opt.out_dir = a->out_dir;
+    opt.max_duration = a->max_duration;
+    opt.render = !a->no_render;
+    const RunResult r = runScenario(s, opt);
+    const std::string text = formatSummary(s, r);
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    if (!r.complete) {
+      std::fprintf(stderr, "fssim run: error: %s (outputs kept, marked incomplete)\n",
+                   r.error.c_str());
+      return kFailure;
+    }
+    return kOk;
+  };
+}
+
+const Registrar reg({"run", "run a scenario (default: scenarios/default.yaml)", 20, setupRun});
+
+}  // namespace
+}  // namespace fssim::cli

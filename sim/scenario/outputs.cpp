@@ -1,0 +1,156 @@
+#include "fssim/scenario/outputs.hpp"
+
+#include <fmt/format.h>
+
+#include <nlohmann/json.hpp>
+
+#include "fssim/util/atomic_file.hpp"
+
+namespace fssim {
+
+namespace {
+
+const char* servoName(devices::ServoMode m) {
+  return m == devices::ServoMode::Ideal ? "ideal" : "emulated";
+}
+
+nlohmann::json pose(double x, double y, double yaw) {
+  return {{"x", x}, {"y", y}, {"yaw", yaw}};
+}
+
+}  // namespace
+
+std::string stateCsv(const StateSamples& s) {
+  std::string out;
+  out.reserve(static_cast<std::size_t>(s.rows() + 1) * s.cols() * 12);
+  for (int c = 0; c < s.cols(); ++c) {
+    if (c) out += ',';
+    out += s.columns[c];
+  }
+  out += '\n';
+  for (int r = 0; r < s.rows(); ++r) {
+    for (int c = 0; c < s.cols(); ++c) {
+      if (c) out += ',';
+      fmt::format_to(std::back_inserter(out), "{}", s.at(r, c));
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+std::string telemetryCsv(const Scenario& s, const RunResult& r) {
+  std::string out = "t,link,position,velocity,torque,checksum,accepted,t_received\n";
+  for (const auto& p : r.telemetry) {
+    fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{},", p.t,
+                   s.testbed.links[p.link].name, p.position, p.velocity, p.torque, p.checksum,
+                   p.accepted ? 1 : 0);
+    if (p.t_received >= 0) fmt::format_to(std::back_inserter(out), "{}", p.t_received);
+    out += '\n';
+  }
+  return out;
+}
+
+std::string capturesCsv(const Scenario& s, const RunResult& r) {
+  std::string out = "t,label,at_rest,base_x,base_y,base_theta";
+  std::vector<std::string> leaves;
+  for (const auto& L : s.testbed.links)
+    if (L.isLeaf()) leaves.push_back(L.name);
+  for (const auto& l : leaves) out += fmt::format(",{0}_x,{0}_y,{0}_theta", l);
+  for (const auto& L : s.testbed.links) out += ",q_" + L.name;
+  for (const auto& L : s.testbed.links) out += ",qtrue_" + L.name;
+  out += '\n';
+  for (const auto& c : r.captures) {
+    fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{}", c.t, c.label, c.at_rest ? 1 : 0,
+                   c.mocap.base.x, c.mocap.base.y, c.mocap.base.theta);
+    for (const auto& e : c.mocap.ee) fmt::format_to(std::back_inserter(out), ",{},{},{}", e.x, e.y, e.theta);
+    for (double q : c.q_reading) fmt::format_to(std::back_inserter(out), ",{}", q);
+    for (double q : c.q_true) fmt::format_to(std::back_inserter(out), ",{}", q);
+    out += '\n';
+  }
+  return out;
+}
+
+std::string summaryJson(const Scenario& s, const RunResult& r) {
+  using nlohmann::json;
+  json j;
+  j["scenario"] = s.name;
+  j["scenario_file"] = std::filesystem::path(s.file).filename().string();
+  j["testbed"] = s.testbed.name;
+  j["testbed_file"] = std::filesystem::path(s.testbed_file).filename().string();
+  j["complete"] = r.complete;
+  j["error"] = r.complete ? json(nullptr) : json(r.error);
+  j["bearing"] = toString(s.bearing);
+  j["integrator"] = s.integrator;
+  j["timestep"] = s.timestep;
+  j["duration"] = s.duration;
+  j["t_end"] = r.t_end;
+  j["steps"] = r.steps;
+  j["seed"] = s.seed;
+  j["ground_rate_hz"] = s.ground_rate_hz;
+  j["state_every"] = s.outputs.state_every;
+  j["devices"] = {{"servo", servoName(s.devices.servo)},
+                  {"random_firmware_phase", s.devices.random_firmware_phase},
+                  {"torque_noise_counts", s.devices.torque_sensor.noise_counts},
+                  {"telemetry_loss", s.devices.telemetry_loss},
+                  {"telemetry_reorder", s.devices.telemetry_reorder},
+                  {"disturbances", s.devices.hasDisturbances()},
+                  {"table_tilt_rad", s.devices.tilt.angle},
+                  {"mocap_position_sigma", s.devices.mocap.position_sigma},
+                  {"mocap_angle_sigma_rad", s.devices.mocap.angle_sigma}};
+  const Eigen::Vector3d drift = r.base_end - r.base_start;
+  j["base"] = {{"start", pose(r.base_start.x(), r.base_start.y(), r.base_start.z())},
+               {"end", pose(r.base_end.x(), r.base_end.y(), r.base_end.z())},
+               {"drift", pose(drift.x(), drift.y(), drift.z())}};
+  json ee = json::array();
+  for (std::size_t i = 0; i < r.ee_end.size(); ++i)
+    ee.push_back({{"link", r.ee_names[i]},
+                  {"x", r.ee_end[i].x},
+                  {"y", r.ee_end[i].y},
+                  {"theta", r.ee_end[i].theta}});
+  j["end_effectors"] = ee;
+  json links = json::array();
+  for (const auto& L : r.links)
+    links.push_back({{"link", L.name},
+                     {"q_end", L.q_end},
+                     {"peak_torque", L.peak_torque},
+                     {"peak_speed", L.peak_speed},
+                     {"telemetry_sent", L.packets_sent},
+                     {"telemetry_accepted", L.packets_accepted},
+                     {"telemetry_lost", L.packets_lost},
+                     {"telemetry_rejected", L.packets_rejected},
+                     {"commands_refused", L.commands_refused},
+                     {"limit_stops", L.limit_stops}});
+  j["links"] = links;
+  const auto& p = r.momentum_max_abs;
+  j["momentum_max_abs"] = {{"P_x", p[0]}, {"P_y", p[1]}, {"P_z", p[2]},
+                           {"L_x", p[3]}, {"L_y", p[4]}, {"L_z", p[5]}};
+  j["com_drift"] = r.com_drift;
+  json cmds = json::array();
+  for (const auto& c : s.commands) {
+    json names = json::array();
+    for (int l : c.links) names.push_back(s.testbed.links[l].name);
+    cmds.push_back({{"type", c.type}, {"links", names}, {"start", c.t0}, {"end", c.t1}});
+  }
+  j["commands"] = cmds;
+  j["captures"] = r.captures.size();
+  j["state_rows"] = r.state.rows();
+  j["telemetry_rows"] = r.telemetry.size();
+  return j.dump(2) + "\n";
+}
+
+std::vector<std::filesystem::path> writeRunOutputs(const Scenario& s, const RunResult& r,
+                                                   const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> files;
+  const auto put = [&](const char* name, const std::string& text) {
+    const std::filesystem::path p = dir / name;
+    writeFileAtomic(p, text);
+    files.push_back(p);
+  };
+  if (s.outputs.state) put("state.csv", stateCsv(r.state));
+  if (s.outputs.telemetry) put("telemetry.csv", telemetryCsv(s, r));
+  if (s.outputs.captures) put("captures.csv", capturesCsv(s, r));
+  put("summary.json", summaryJson(s, r));
+  return files;
+}
+
+}  // namespace fssim

@@ -1,0 +1,257 @@
+// Running scenarios: conservation laws on ideal bearings, the mirror-symmetric two-arm case,
+// the path-only property of single-joint maneuvers, every shipped scenario, reproducibility,
+// divergence handling and the `fssim run` command.
+#include "fssim/scenario/runner.hpp"
+
+#include <fmt/format.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "fssim/render/state_csv.hpp"
+#include "fssim/scenario/scenario.hpp"
+#include "support/mujoco_guard.hpp"
+#include "support/paths.hpp"
+
+namespace fssim {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::filesystem::path scenarioPath(const std::string& name) {
+  return test::sourceDir() / "scenarios" / (name + ".yaml");
+}
+
+RunResult runInMemory(const Scenario& s, double max_duration = 0.0) {
+  RunOptions o;
+  o.write_files = false;
+  o.progress = false;
+  o.max_duration = max_duration;
+  return runScenario(s, o);
+}
+
+double maxAbs(const StateSamples& st, const std::string& col) {
+  double m = 0.0;
+  for (double v : st.series(col)) m = std::max(m, std::abs(v));
+  return m;
+}
+
+double maxDeviation(const StateSamples& st, const std::string& col) {
+  const auto v = st.series(col);
+  double m = 0.0;
+  for (double x : v) m = std::max(m, std::abs(x - v.front()));
+  return m;
+}
+
+// Total momentum of an internally actuated system starting at rest stays zero (RK4 at 1 ms
+// keeps it to ~1e-11 on smooth motions; the bound is 1e-9).
+constexpr double kMomentumTol = 1e-9;
+constexpr double kComTol = 1e-9;  // [m]
+
+TEST(RunScenario, IdealBearingsConserveMomentumAndKeepTheComStill) {
+  test::MujocoWarningGuard guard;
+  // The default scenario: ideal bearings, no device imperfections, RK4, emulated servos; every
+  // joint moves.
+  const Scenario s = loadScenario(scenarioPath("default"));
+  ASSERT_EQ(s.integrator, "RK4");
+  ASSERT_FALSE(s.devices.hasDisturbances());
+  const RunResult r = runInMemory(s);
+  ASSERT_TRUE(r.complete) << r.error;
+  // With ideal bearings the table carries the moments about horizontal axes: P_x, P_y, P_z
+  // (identically 0) and L_z are the conserved components.
+  for (const char* c : {"P_x", "P_y", "P_z", "L_z"}) EXPECT_LE(maxAbs(r.state, c), kMomentumTol) << c;
+  for (const char* c : {"com_x", "com_y", "com_z"}) EXPECT_LE(maxDeviation(r.state, c), kComTol) << c;
+  // ... while the base itself moved and turned.
+  EXPECT_GT(maxAbs(r.state, "base_yaw"), 1e-3);
+  EXPECT_GT(maxAbs(r.state, "base_x"), 1e-3);
+}
+
+TEST(RunScenario, FreeFloatingConservesAllSixMomentumComponents) {
+  test::MujocoWarningGuard guard;
+  YAML::Node doc = loadYamlFile(scenarioPath("default").string());
+  doc["bearing"] = "free";
+  const Scenario s = parseScenario(doc, scenarioPath("default"));
+  const RunResult r = runInMemory(s, 10.0);
+  ASSERT_TRUE(r.complete) << r.error;
+  for (const char* c : {"P_x", "P_y", "P_z", "L_x", "L_y", "L_z"})
+    EXPECT_LE(maxAbs(r.state, c), kMomentumTol) << c;
+  for (const char* c : {"com_x", "com_y", "com_z"}) EXPECT_LE(maxDeviation(r.state, c), kComTol) << c;
+}
+
+TEST(RunScenario, MirrorSymmetricArmsLeaveBaseYawAndXAtZero) {
+  test::MujocoWarningGuard guard;
+  // Arms on +x and -x, the -x joints the negatives of the +x ones: a mirror image about x = 0.
+  // The reactions cancel in x and yaw; y is free to move.
+  constexpr double kMirrorTol = 1e-9;
+  const Scenario s = loadScenario(scenarioPath("two_arm_mirror"));
+  const RunResult r = runInMemory(s);
+  ASSERT_TRUE(r.complete) << r.error;
+  EXPECT_LE(maxAbs(r.state, "base_yaw"), kMirrorTol);
+  EXPECT_LE(maxAbs(r.state, "base_x"), kMirrorTol);
+  EXPECT_GT(maxAbs(r.state, "base_y"), 1e-2);  // the symmetric motion does move the base in y
+  // The joints really mirror each other.
+  for (const auto& [a, b] : {std::pair{"A", "E"}, {"B", "F"}, {"C", "G"}, {"D", "H"}}) {
+    const auto qa = r.state.series(std::string("q_") + a);
+    const auto qb = r.state.series(std::string("q_") + b);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < qa.size(); ++i) worst = std::max(worst, std::abs(qa[i] + qb[i]));
+    EXPECT_LE(worst, kMirrorTol) << a << " vs " << b;
+  }
+}
+
+// One joint moved 0 -> 40 deg over `duration` seconds, ideal servo, RK4, then left to rest.
+// Smooth (cosine) profiles keep the ideal servo inside the actuators' torque range: at the
+// 10 Hz command steps it changes the joint speed within one physics step, and a saturated
+// motor would lag the command and end the joint elsewhere.
+Scenario singleJointManeuver(double duration, const std::string& profile) {
+  const std::string text = fmt::format(
+      "name: path_only\n"
+      "testbed: models/fss_marsman_nominal.yaml\n"
+      "bearing: ideal\nintegrator: RK4\ntimestep: 0.001\nduration: 17\n"
+      "devices: {{servo: ideal}}\n"
+      "commands:\n"
+      "  - {{type: move, link: B, start: 0.5, to_deg: 40, duration: {}, profile: {}}}\n",
+      duration, profile);
+  return parseScenario(YAML::Load(text), test::sourceDir() / "scenarios" / "path_only.yaml");
+}
+
+TEST(RunScenario, SingleJointManeuverEndsWhereverItsSpeedWas) {
+  test::MujocoWarningGuard guard;
+  // Thesis Ch. V: with zero momentum a single-joint maneuver's end state depends on the joint's
+  // path only, not on its timing. Needs the ideal servo (the joint follows its command) and RK4.
+  constexpr double kPathOnlyTol = 1e-6;
+  const RunResult slow = runInMemory(singleJointManeuver(15.0, "cosine"));
+  const RunResult fast = runInMemory(singleJointManeuver(5.0, "cosine"));
+  ASSERT_TRUE(slow.complete && fast.complete);
+  const int last_s = slow.state.rows() - 1, last_f = fast.state.rows() - 1;
+  for (const char* c : {"base_x", "base_y", "base_yaw", "q_B"}) {
+    const int col = slow.state.column(c);
+    EXPECT_NEAR(slow.state.at(last_s, col), fast.state.at(last_f, col), kPathOnlyTol) << c;
+  }
+  EXPECT_GT(std::abs(slow.base_end.z()), 1e-2);  // the maneuver turned the base noticeably
+}
+
+TEST(RunScenario, EveryShippedScenarioRunsAndItsOutputsParse) {
+  test::MujocoWarningGuard guard;
+  int count = 0;
+  for (const auto& e : std::filesystem::directory_iterator(test::sourceDir() / "scenarios")) {
+    if (e.path().extension() != ".yaml") continue;
+    // Files with a `reactionless:` section are inputs of `fssim reactionless`, which plans the
+    // commands itself (sim/reactionless); they are not plain scenarios.
+    if (loadYamlFile(e.path().string())["reactionless"]) continue;
+    ++count;
+    SCOPED_TRACE(e.path().filename().string());
+    const Scenario s = loadScenario(e.path());
+    test::TempDir dir("run");
+    RunOptions o;
+    o.out_dir = dir.path();
+    o.progress = false;
+    o.render = false;
+    o.max_duration = 1.0;  // shortened: the full runs are what `fssim run` does
+    const RunResult r = runScenario(s, o);
+    ASSERT_TRUE(r.complete) << r.error;
+    // The state CSV honours the contract the render part reads.
+    ASSERT_TRUE(s.outputs.state);
+    const StateTable st = loadStateCsv(dir / "state.csv");
+    EXPECT_EQ(st.rows(), r.state.rows());
+    EXPECT_EQ(st.links.size(), s.testbed.links.size());
+    EXPECT_NEAR(st.tEnd(), 1.0, 1e-12);
+    // Telemetry: one row per emitted datagram, header first.
+    if (s.outputs.telemetry) {
+      const std::string tel = test::readText(dir / "telemetry.csv");
+      EXPECT_EQ(tel.rfind("t,link,position,velocity,torque,checksum,accepted,t_received\n", 0), 0u);
+      EXPECT_EQ(static_cast<std::size_t>(std::count(tel.begin(), tel.end(), '\n')),
+                r.telemetry.size() + 1);
+    }
+    if (s.outputs.captures) {
+      const std::string cap = test::readText(dir / "captures.csv");
+      EXPECT_EQ(static_cast<std::size_t>(std::count(cap.begin(), cap.end(), '\n')),
+                r.captures.size() + 1);
+    }
+    const auto j = nlohmann::json::parse(test::readText(dir / "summary.json"));
+    EXPECT_TRUE(j.at("complete").get<bool>());
+    EXPECT_EQ(j.at("scenario").get<std::string>(), s.name);
+    EXPECT_EQ(j.at("state_rows").get<int>(), r.state.rows());
+  }
+  EXPECT_GE(count, 10);
+}
+
+TEST(RunScenario, SameScenarioAndSeedGiveIdenticalFiles) {
+  test::MujocoWarningGuard guard;
+  // The campaign has noise on the VICON and the torque sensors: the seed fixes it.
+  const Scenario s = loadScenario(scenarioPath("calibration_campaign"));
+  test::TempDir a("rep_a"), b("rep_b");
+  for (const auto* d : {&a, &b}) {
+    RunOptions o;
+    o.out_dir = d->path();
+    o.progress = false;
+    o.max_duration = 8.0;
+    ASSERT_TRUE(runScenario(s, o).complete);
+  }
+  for (const char* f : {"state.csv", "telemetry.csv", "captures.csv", "summary.json"})
+    EXPECT_EQ(test::readText(a / f), test::readText(b / f)) << f;
+  // At least two captures with noise are in there.
+  EXPECT_GE(std::count(test::readText(a / "captures.csv").begin(),
+                       test::readText(a / "captures.csv").end(), '\n'),
+            3);
+}
+
+TEST(RunScenario, DivergenceStopsTheRunAndKeepsWhatWasRecorded) {
+  // Almost massless links driven at full torque, Euler at 50 ms: MuJoCo flags a bad QACC.
+  const std::string text =
+      "name: diverge\n"
+      "testbed:\n"
+      "  file: models/fss_marsman_nominal.yaml\n"
+      "  overrides:\n"
+      "    link_types: {marsman: {mass: 0.001, inertia: [1.0e-9, 1.0e-9, 1.0e-9], armature: 0}}\n"
+      "bearing: free\nintegrator: Euler\ntimestep: 0.05\nduration: 5\n"
+      "devices: {servo: ideal}\n"
+      "commands:\n  - {type: step, link: A, start: 0, duration: 4, velocity_deg_s: 80}\n";
+  const Scenario s = parseScenario(YAML::Load(text), test::sourceDir() / "scenarios" / "d.yaml");
+  test::TempDir dir("div");
+  RunOptions o;
+  o.out_dir = dir.path();
+  o.progress = false;
+  const auto previous = mju_user_warning;
+  mju_user_warning = [](const char*) {};  // expected here
+  const RunResult r = runScenario(s, o);
+  mju_user_warning = previous;
+  EXPECT_FALSE(r.complete);
+  EXPECT_THAT(r.error, HasSubstr("diverged at t ="));
+  EXPECT_LT(r.t_end, s.duration);
+  ASSERT_GT(r.state.rows(), 0);
+  for (double v : r.state.values) EXPECT_TRUE(std::isfinite(v));
+  const auto j = nlohmann::json::parse(test::readText(dir / "summary.json"));
+  EXPECT_FALSE(j.at("complete").get<bool>());
+  EXPECT_THAT(j.at("error").get<std::string>(), HasSubstr("diverged"));
+  EXPECT_EQ(loadStateCsv(dir / "state.csv").rows(), r.state.rows());
+}
+
+TEST(FssimRun, BadInputExitsWithTwoAndWritesNothing) {
+  test::TempDir dir("cli_bad");
+  const auto file = dir / "bad.yaml";
+  test::writeText(file, "testbed: models/fss_marsman_nominal.yaml\nduration: 2\n"
+                        "commands:\n  - {type: step, link: Z, start: 0, end: 1, velocity: 1}\n");
+  const auto out = dir / "out";
+  const test::CliResult r = test::runFssim("run '" + file.string() + "' -o '" + out.string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("bad.yaml:4: key 'commands[0].link': no link 'Z'"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(FssimRun, RunsAScenarioAndPrintsTheSummary) {
+  test::TempDir dir("cli_ok");
+  const test::CliResult r =
+      test::runFssim("run scenarios/joint_B.yaml --max-duration 1 -o '" + dir.path().string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  for (const char* s : {"base drift", "end effector D", "peak torque", "momentum", "wall time",
+                        "real-time factor"})
+    EXPECT_THAT(r.output, HasSubstr(s));
+  for (const char* f : {"state.csv", "telemetry.csv", "captures.csv", "summary.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+}
+
+}  // namespace
+}  // namespace fssim
