@@ -90,10 +90,11 @@ BENCHMARK_CAPTURE(BM_Devices, contact, BearingModel::Contact);
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
+    // Plain runs, or the median when repetitions are asked for.
     for (const Run& r : runs) {
-      const std::string name = r.benchmark_name();
+      if (r.run_type == Run::RT_Aggregate && r.aggregate_name != "median") continue;
       const auto it = r.counters.find("items_per_second");
-      if (it != r.counters.end()) rate_[name] = it->second.value;
+      if (it != r.counters.end()) rate_[r.run_name.str()] = it->second.value;
     }
     ConsoleReporter::ReportRuns(runs);
   }

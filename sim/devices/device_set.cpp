@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -69,6 +70,8 @@ DeviceSet::DeviceSet(const Testbed& tb, const mjModel* m, const DeviceConfig& cf
   body_id_.push_back(requireId(m, mjOBJ_BODY, "base", "body"));
   for (const Link& L : tb.links) body_id_.push_back(requireId(m, mjOBJ_BODY, L.name, "body"));
   kin_.assign(body_id_.size(), BodyKinematics{});
+  bw_.assign(3 * m->nbody, 0.0);
+  bv_.assign(3 * m->nbody, 0.0);
   wrench_.assign(body_id_.size(), Wrench::Zero());
 
   // Workspaces of the ideal servo.
@@ -221,20 +224,48 @@ void DeviceSet::idealServo(const mjModel* m, mjData* d) {
 void DeviceSet::applyDisturbances(const mjModel* m, mjData* d) {
   if (!dist_.active()) return;
   if (dist_.stateDependent()) {
-    // Kinematics and CoM velocities at the current (qpos, qvel).
+    // Poses at the current qpos; velocities from qvel by summing the joints' world twists down
+    // the tree (exact: a body's twist is the sum of its ancestors' joint twists).
     mj_kinematics(m, d);
-    mj_comPos(m, d);
-    mj_comVel(m, d);
-    mjtNum vel[6];
+    for (int b = 1; b < m->nbody; ++b) {
+      const int p = m->body_parentid[b];
+      Eigen::Map<Eigen::Vector3d> w(bw_.data() + 3 * b), v(bv_.data() + 3 * b);
+      const Eigen::Map<const Eigen::Vector3d> xb(d->xpos + 3 * b), xp(d->xpos + 3 * p);
+      w = Eigen::Map<const Eigen::Vector3d>(bw_.data() + 3 * p);
+      v = Eigen::Map<const Eigen::Vector3d>(bv_.data() + 3 * p) + w.cross(xb - xp);
+      for (int j = m->body_jntadr[b]; j < m->body_jntadr[b] + m->body_jntnum[b]; ++j) {
+        const int da = m->jnt_dofadr[j];
+        const Eigen::Map<const Eigen::Vector3d> a(d->xaxis + 3 * j), anchor(d->xanchor + 3 * j);
+        const Eigen::Map<const RowMat3> R(d->xmat + 9 * b);
+        switch (m->jnt_type[j]) {
+          case mjJNT_HINGE: {
+            const Eigen::Vector3d wj = a * d->qvel[da];
+            w += wj;
+            v += wj.cross(xb - anchor);
+            break;
+          }
+          case mjJNT_SLIDE:
+            v += a * d->qvel[da];
+            break;
+          case mjJNT_BALL:
+            w += R * Eigen::Map<const Eigen::Vector3d>(d->qvel + da);
+            break;
+          case mjJNT_FREE:
+            v = Eigen::Map<const Eigen::Vector3d>(d->qvel + da);
+            w = R * Eigen::Map<const Eigen::Vector3d>(d->qvel + da + 3);
+            break;
+        }
+      }
+    }
     for (std::size_t b = 0; b < body_id_.size(); ++b) {
       const int id = body_id_[b];
       BodyKinematics& k = kin_[b];
       k.R_IB = Eigen::Map<const RowMat3>(d->xmat + 9 * id);
       k.p_I = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * id);
       k.p_I_com = Eigen::Map<const Eigen::Vector3d>(d->xipos + 3 * id);
-      mj_objectVelocity(m, d, mjOBJ_BODY, id, vel, 0);  // [omega; v] at the CoM, in I
-      k.omega_I = Eigen::Vector3d(vel[0], vel[1], vel[2]);
-      k.v_I_com = Eigen::Vector3d(vel[3], vel[4], vel[5]);
+      k.omega_I = Eigen::Map<const Eigen::Vector3d>(bw_.data() + 3 * id);
+      k.v_I_com = Eigen::Map<const Eigen::Vector3d>(bv_.data() + 3 * id) +
+                  k.omega_I.cross(k.p_I_com - k.p_I);
     }
   }
   dist_.wrenches(kin_, wrench_);

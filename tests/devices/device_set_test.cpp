@@ -358,3 +358,49 @@ TEST(Mocap, CapturesSitePosesWithSeededNoise) {
 
 }  // namespace
 }  // namespace fssim::devices
+
+namespace fssim::devices {
+namespace {
+
+// The wrenches DeviceSet applies equal the pure function of the state, with the state taken
+// from MuJoCo's own body velocities (mj_objectVelocity), for a moving, turning system.
+TEST(DeviceSet, AppliedWrenchesAreThePureFunctionOfTheState) {
+  const Testbed tb = nominal();
+  for (BearingModel b : {BearingModel::Ideal, BearingModel::Contact}) {
+    const MjModelPtr m = build(tb, b);
+    MjDataPtr d(mj_makeData(m.get()));
+    DeviceConfig cfg;
+    cfg.drag_time_constant = 10;
+    cfg.tubing_damping = 0.01;
+    PadImperfection p;
+    p.target = "C";
+    p.misalignment = Eigen::Vector2d(0.003, -0.002);
+    cfg.pads.push_back(p);
+    DeviceSet dev(tb, m.get(), cfg, 1);
+    Rng rng(3, 0);
+    for (int i = 0; i < m->nv; ++i) d->qvel[i] = 0.2 * (rng.uniform() - 0.5);
+    const int j0 = b == BearingModel::Ideal ? 3 : 1;  // joints before the links
+    for (int i = 0; i < tb.numJoints(); ++i) d->qpos[m->jnt_qposadr[j0 + i]] = 0.3 * (i + 1);
+    dev.beforeStep(m.get(), d.get());
+    mj_forward(m.get(), d.get());
+    std::vector<BodyKinematics> k(tb.numJoints() + 1);
+    for (int bi = 0; bi <= tb.numJoints(); ++bi) {
+      const int id = bi + 1;
+      k[bi].R_IB = Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * id);
+      k[bi].p_I = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * id);
+      k[bi].p_I_com = Eigen::Map<const Eigen::Vector3d>(d->xipos + 3 * id);
+      mjtNum v[6];
+      mj_objectVelocity(m.get(), d.get(), mjOBJ_BODY, id, v, 0);
+      k[bi].omega_I = Eigen::Vector3d(v[0], v[1], v[2]);
+      k[bi].v_I_com = Eigen::Vector3d(v[3], v[4], v[5]);
+    }
+    std::vector<Wrench> w(k.size());
+    dev.disturbances().wrenches(k, w);
+    constexpr double kAgreeTol = 1e-12;  // [N, N m]
+    for (std::size_t bi = 0; bi < w.size(); ++bi)
+      EXPECT_LT((w[bi] - dev.appliedWrenches()[bi]).norm(), kAgreeTol) << bi;
+  }
+}
+
+}  // namespace
+}  // namespace fssim::devices

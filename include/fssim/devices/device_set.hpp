@@ -25,8 +25,8 @@
 /// Writes: d->ctrl of the link motors (output torque) and, when any bearing/table disturbance is
 /// on, d->xfrc_applied of the base and link bodies (DeviceSet then owns those rows and overwrites
 /// them each step). State-dependent disturbances (drag, misalignment, tubing) first bring
-/// d's kinematics to the current state (mj_kinematics, mj_comPos, mj_comVel), so the wrenches are
-/// exactly DisturbanceModel::wrenches() of (qpos, qvel) at d->time.
+/// d's poses to the current state (mj_kinematics) and sum the joint twists for the velocities,
+/// so the wrenches are exactly DisturbanceModel::wrenches() of (qpos, qvel) at d->time.
 
 #include <mujoco/mujoco.h>
 
@@ -146,6 +146,7 @@ class DeviceSet {
   DisturbanceModel dist_;
   std::vector<int> body_id_;  ///< MuJoCo body id of body index b
   std::vector<BodyKinematics> kin_;
+  std::vector<double> bw_, bv_;  ///< per MuJoCo body: angular velocity, frame-origin velocity
   std::vector<Wrench> wrench_;
 
   Mocap mocap_;
