@@ -28,3 +28,6 @@ captures:
 
 outputs:
   state_every: 10       # 100 Hz rows
+
+render:     # the table from above at the end: the base's and the end effector's trails
+  - {kind: still, name: top, times: [20.0], camera: top, width: 640, height: 480}

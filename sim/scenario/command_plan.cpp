@@ -112,8 +112,7 @@ double CommandPlan::end() const {
   return e;
 }
 
-double groundStationCommand(const CommandPlan& plan, int link, double t, double h,
-                            double q_meas) {
+double groundStationCommand(const CommandPlan& plan, int link, double t, double h, double q_meas) {
   if (const PositionTarget* g = plan.activeTarget(link, t)) {
     return std::clamp(g->gain * (g->q_target - q_meas), -g->max_speed, g->max_speed);
   }

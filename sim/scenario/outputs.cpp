@@ -14,9 +14,7 @@ const char* servoName(devices::ServoMode m) {
   return m == devices::ServoMode::Ideal ? "ideal" : "emulated";
 }
 
-nlohmann::json pose(double x, double y, double yaw) {
-  return {{"x", x}, {"y", y}, {"yaw", yaw}};
-}
+nlohmann::json pose(double x, double y, double yaw) { return {{"x", x}, {"y", y}, {"yaw", yaw}}; }
 
 }  // namespace
 
@@ -62,7 +60,8 @@ std::string capturesCsv(const Scenario& s, const RunResult& r) {
   for (const auto& c : r.captures) {
     fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{}", c.t, c.label, c.at_rest ? 1 : 0,
                    c.mocap.base.x, c.mocap.base.y, c.mocap.base.theta);
-    for (const auto& e : c.mocap.ee) fmt::format_to(std::back_inserter(out), ",{},{},{}", e.x, e.y, e.theta);
+    for (const auto& e : c.mocap.ee)
+      fmt::format_to(std::back_inserter(out), ",{},{},{}", e.x, e.y, e.theta);
     for (double q : c.q_reading) fmt::format_to(std::back_inserter(out), ",{}", q);
     for (double q : c.q_true) fmt::format_to(std::back_inserter(out), ",{}", q);
     out += '\n';

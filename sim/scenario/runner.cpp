@@ -236,8 +236,10 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
       record(t);
     }
     const bool at_rest = devices::Mocap::atRest(m, d, s.rest.qvel_tol);
-    if (!at_rest) rest_since = -1.0;
-    else if (rest_since < 0) rest_since = t;
+    if (!at_rest)
+      rest_since = -1.0;
+    else if (rest_since < 0)
+      rest_since = t;
     for (std::size_t c = next_capture; c < s.captures.size(); ++c) {
       const CaptureRequest& req = s.captures[c];
       if (req.t > t + 1e-9) break;
@@ -304,7 +306,8 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
             std::max(r.momentum_max_abs[c], std::abs(r.state.at(row2, sampler.colP() + c)));
       double d2 = 0.0;
       for (int c = 0; c < 3; ++c) {
-        const double e = r.state.at(row2, sampler.colCom() + c) - r.state.at(0, sampler.colCom() + c);
+        const double e =
+            r.state.at(row2, sampler.colCom() + c) - r.state.at(0, sampler.colCom() + c);
         d2 += e * e;
       }
       r.com_drift = std::max(r.com_drift, std::sqrt(d2));
@@ -335,8 +338,7 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
     r.files = writeRunOutputs(s, r, r.out_dir);
     if (opt.render && !s.render.empty() && r.state.rows() > 0) renderRequests(s, r, r.out_dir, opt);
   }
-  r.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return r;
 }
 
@@ -360,9 +362,10 @@ std::string formatSummary(const Scenario& s, const RunResult& r) {
   for (const auto& L : r.links) torques += fmt::format("  {} {:.3f}", L.name, L.peak_torque);
   line("  peak torque [N m]" + torques);
   const auto& p = r.momentum_max_abs;
-  line(fmt::format("  momentum max |P| ({:.2e}, {:.2e}, {:.2e}) kg m/s  |L_z| {:.2e} kg m^2/s; "
-                   "CoM moved {:.2e} m",
-                   p[0], p[1], p[2], p[5], r.com_drift));
+  line(
+      fmt::format("  momentum max |P| ({:.2e}, {:.2e}, {:.2e}) kg m/s  |L_z| {:.2e} kg m^2/s; "
+                  "CoM moved {:.2e} m",
+                  p[0], p[1], p[2], p[5], r.com_drift));
   long sent = 0, acc = 0;
   for (const auto& L : r.links) {
     sent += L.packets_sent;

@@ -23,10 +23,10 @@ constexpr double kTimeTol = 1e-9;
 // Relative slack on "a whole number of timesteps".
 constexpr double kStepRatioTol = 1e-6;
 
-const std::vector<std::string> kTopKeys = {
-    "name",     "description", "testbed", "bearing",        "integrator", "timestep",
-    "duration", "seed",        "devices", "ground_station", "initial",    "commands",
-    "captures", "outputs",     "render"};
+const std::vector<std::string> kTopKeys = {"name",       "description",    "testbed",  "bearing",
+                                           "integrator", "timestep",       "duration", "seed",
+                                           "devices",    "ground_station", "initial",  "commands",
+                                           "captures",   "outputs",        "render"};
 const std::vector<std::string> kCommandTypes = {"step", "ramp", "sequence", "move", "target"};
 
 // ---- Small readers ---------------------------------------------------------------------------
@@ -236,7 +236,8 @@ class CommandReader {
       (ctx / "delay").fail(n["delay"], "give either 'start' or 'delay', not both");
     if (n["start"]) {
       const double t = readDouble(n["start"], ctx / "start");
-      if (t < 0) (ctx / "start").fail(n["start"], fmt::format("time must not be negative, got {}", t));
+      if (t < 0)
+        (ctx / "start").fail(n["start"], fmt::format("time must not be negative, got {}", t));
       return t;
     }
     const double delay = n["delay"] ? readNonNegative(n["delay"], ctx / "delay") : 0.0;
@@ -251,7 +252,8 @@ class CommandReader {
       (ctx / "duration").fail(n["duration"], "give either 'end' or 'duration', not both");
     if (n["end"]) {
       const double t1 = readDouble(n["end"], ctx / "end");
-      if (t1 < 0) (ctx / "end").fail(n["end"], fmt::format("time must not be negative, got {}", t1));
+      if (t1 < 0)
+        (ctx / "end").fail(n["end"], fmt::format("time must not be negative, got {}", t1));
       if (!(t1 > t0))
         (ctx / "end").fail(n["end"], fmt::format("end {} s is not after the start {} s", t1, t0));
       return t1;
@@ -311,8 +313,8 @@ class CommandReader {
     c.line = YamlCtx::line(n);
 
     if (type == "step") {
-      checkMap(n, ctx, {"type", "link", "start", "delay", "end", "duration", "velocity",
-                        "velocity_deg_s"},
+      checkMap(n, ctx,
+               {"type", "link", "start", "delay", "end", "duration", "velocity", "velocity_deg_s"},
                {"link"});
       const int link = readLink(n["link"], ctx / "link");
       VelocitySegment s;
@@ -327,8 +329,9 @@ class CommandReader {
       c.t0 = s.t0;
       c.t1 = s.t1;
     } else if (type == "ramp") {
-      checkMap(n, ctx, {"type", "link", "start", "delay", "end", "duration", "from", "from_deg_s",
-                        "to", "to_deg_s"},
+      checkMap(n, ctx,
+               {"type", "link", "start", "delay", "end", "duration", "from", "from_deg_s", "to",
+                "to_deg_s"},
                {"link"});
       const int link = readLink(n["link"], ctx / "link");
       VelocitySegment s;
@@ -351,13 +354,14 @@ class CommandReader {
       const YAML::Node steps = n["steps"];
       const YamlCtx sc = ctx / "steps";
       if (!steps.IsSequence() || steps.size() == 0)
-        sc.fail(steps, "expected a non-empty list of {duration, velocity_deg_s} or "
-                       "{duration, from_deg_s, to_deg_s}");
+        sc.fail(steps,
+                "expected a non-empty list of {duration, velocity_deg_s} or "
+                "{duration, from_deg_s, to_deg_s}");
       for (std::size_t k = 0; k < steps.size(); ++k) {
         const YAML::Node sn = steps[k];
         const YamlCtx kc = sc[k];
-        checkMap(sn, kc, {"duration", "velocity", "velocity_deg_s", "from", "from_deg_s", "to",
-                          "to_deg_s"},
+        checkMap(sn, kc,
+                 {"duration", "velocity", "velocity_deg_s", "from", "from_deg_s", "to", "to_deg_s"},
                  {"duration"});
         VelocitySegment s;
         s.t0 = t;
@@ -375,7 +379,8 @@ class CommandReader {
           s.v = *from;
           s.v_end = *to;
         } else {
-          kc.fail(sn, "give 'velocity_deg_s' (constant) or both 'from_deg_s' and 'to_deg_s' (ramp)");
+          kc.fail(sn,
+                  "give 'velocity_deg_s' (constant) or both 'from_deg_s' and 'to_deg_s' (ramp)");
         }
         addSegment(link, s, cmd);
         t = s.t1;
@@ -394,9 +399,9 @@ class CommandReader {
   // Single-joint maneuver: from the planned position to `to`, with a profile and either a peak
   // speed or a duration.
   void readMove(const YAML::Node& n, const YamlCtx& ctx, int cmd, ScenarioCommand& c) {
-    checkMap(n, ctx, {"type", "link", "start", "delay", "from", "from_deg", "to", "to_deg",
-                      "speed", "speed_deg_s", "duration", "profile", "accel", "accel_deg_s2",
-                      "capture"},
+    checkMap(n, ctx,
+             {"type", "link", "start", "delay", "from", "from_deg", "to", "to_deg", "speed",
+              "speed_deg_s", "duration", "profile", "accel", "accel_deg_s2", "capture"},
              {"link"});
     const int link = readLink(n["link"], ctx / "link");
     const double t0 = readStart(n, ctx);
@@ -413,9 +418,9 @@ class CommandReader {
     if (std::abs(delta) < 1e-12)
       ctx.fail(n, fmt::format("link {} is already planned to be at {}: nothing to move",
                               tb_.links[link].name, fmtDeg(q_to)));
-    const std::string profile =
-        n["profile"] ? readChoice(n["profile"], ctx / "profile", {"constant", "trapezoid", "cosine"})
-                     : std::string("constant");
+    const std::string profile = n["profile"] ? readChoice(n["profile"], ctx / "profile",
+                                                          {"constant", "trapezoid", "cosine"})
+                                             : std::string("constant");
     const auto speed = readEither(n, ctx, "speed", "speed_deg_s");
     if (speed && n["duration"])
       (ctx / "duration").fail(n["duration"], "give either a speed or a duration, not both");
@@ -429,7 +434,8 @@ class CommandReader {
     const auto accel = readEither(n, ctx, "accel", "accel_deg_s2");
     if (profile != "trapezoid" && accel)
       (ctx / (n["accel"] ? "accel" : "accel_deg_s2"))
-          .fail(n["accel"] ? n["accel"] : n["accel_deg_s2"], "only a trapezoid profile takes an accel");
+          .fail(n["accel"] ? n["accel"] : n["accel_deg_s2"],
+                "only a trapezoid profile takes an accel");
     if (profile == "trapezoid" && !accel)
       ctx.fail(n, "a trapezoid profile needs 'accel_deg_s2' (or 'accel')");
     if (accel && !(*accel > 0))
@@ -483,20 +489,22 @@ class CommandReader {
     c.capture = n["capture"] ? readBool(n["capture"], ctx / "capture") : false;
     if (c.capture) {
       rest_captures.push_back({CaptureRequest::Trigger::Rest, s.t1,
-                               fmt::format("after command {} ({} to {})", cmd + 1, tb_.links[link].name,
-                                           fmtDeg(q_to))});
+                               fmt::format("after command {} ({} to {})", cmd + 1,
+                                           tb_.links[link].name, fmtDeg(q_to))});
     }
   }
 
   // Joint-space position targets for one or more links, closed on telemetry.
   void readTarget(const YAML::Node& n, const YamlCtx& ctx, int cmd, ScenarioCommand c) {
-    checkMap(n, ctx, {"type", "start", "delay", "end", "duration", "position", "position_deg",
-                      "gain", "max_speed", "max_speed_deg_s"});
+    checkMap(n, ctx,
+             {"type", "start", "delay", "end", "duration", "position", "position_deg", "gain",
+              "max_speed", "max_speed_deg_s"});
     const double t0 = readStart(n, ctx);
     const auto t1 = readEnd(n, ctx, t0);
     auto [pos, scale] = eitherNode(n, ctx, "position", "position_deg");
     const std::string pkey = n["position"] ? "position" : "position_deg";
-    if (!pos) ctx.fail(n, "missing required key 'position_deg' (or 'position'): a map link -> angle");
+    if (!pos)
+      ctx.fail(n, "missing required key 'position_deg' (or 'position'): a map link -> angle");
     if (!pos.IsMap() || pos.size() == 0)
       (ctx / pkey).fail(pos, "expected a map of link names to target positions");
     PositionTarget g;
@@ -506,8 +514,7 @@ class CommandReader {
     g.gain = n["gain"] ? readPositive(n["gain"], ctx / "gain") : 1.0;
     const auto ms = readEither(n, ctx, "max_speed", "max_speed_deg_s");
     g.max_speed = ms ? *ms : 10.0 * kDeg;
-    if (!(g.max_speed > 0))
-      ctx.fail(n, "max_speed must be positive");
+    if (!(g.max_speed > 0)) ctx.fail(n, "max_speed must be positive");
     for (const auto& kv : pos) {
       const YamlCtx lc = ctx / pkey / kv.first.as<std::string>();
       const int link = readLink(kv.first, lc);
@@ -586,9 +593,10 @@ void readInitial(const YAML::Node& n, const YamlCtx& ctx, const Testbed& tb, Sce
       const int i = tb.linkIndex(name);
       if (i < 0) {
         const std::string hint = closestMatch(name, names);
-        throw InputError(ctx.file, YamlCtx::line(kv.first), (qc / name).path,
-                         fmt::format("no link '{}' in testbed '{}'{}", name, tb.name,
-                                     hint.empty() ? "" : fmt::format(" (did you mean '{}'?)", hint)));
+        throw InputError(
+            ctx.file, YamlCtx::line(kv.first), (qc / name).path,
+            fmt::format("no link '{}' in testbed '{}'{}", name, tb.name,
+                        hint.empty() ? "" : fmt::format(" (did you mean '{}'?)", hint)));
       }
       const double q = readDouble(kv.second, qc / name) * scale;
       const Link& L = tb.links[i];
@@ -622,8 +630,8 @@ void readCaptures(const YAML::Node& n, const YamlCtx& ctx, Scenario& s) {
       const double t = readDouble(l[i], c[i]);
       if (t < 0) c[i].fail(l[i], fmt::format("time must not be negative, got {}", t));
       if (t > s.duration + kTimeTol)
-        c[i].fail(l[i], fmt::format("time {} s is after the scenario's duration {} s", t,
-                                    s.duration));
+        c[i].fail(l[i],
+                  fmt::format("time {} s is after the scenario's duration {} s", t, s.duration));
       s.captures.push_back({trig, t,
                             trig == CaptureRequest::Trigger::Time
                                 ? fmt::format("t={}", t)
@@ -660,7 +668,8 @@ long wholeSteps(double span, double dt, const YAML::Node& at, const YamlCtx& ctx
   const double r = span / dt;
   const long k = std::lround(r);
   if (k < 1 || std::abs(r - static_cast<double>(k)) > kStepRatioTol * std::max(1.0, r))
-    ctx.fail(at, fmt::format("{} ({} s) is not a whole number of timesteps ({} s)", what, span, dt));
+    ctx.fail(at,
+             fmt::format("{} ({} s) is not a whole number of timesteps ({} s)", what, span, dt));
   return k;
 }
 
@@ -702,7 +711,8 @@ Scenario parseScenario(const YAML::Node& root, const std::filesystem::path& file
     try {
       s.seed = sn.as<uint64_t>();
     } catch (const YAML::Exception&) {
-      (top / "seed").fail(sn, fmt::format("expected a non-negative integer, got '{}'", sn.Scalar()));
+      (top / "seed")
+          .fail(sn, fmt::format("expected a non-negative integer, got '{}'", sn.Scalar()));
     }
   }
 
@@ -723,8 +733,8 @@ Scenario parseScenario(const YAML::Node& root, const std::filesystem::path& file
       rate_ctx = gc / "rate_hz";
     }
   }
-  s.steps_per_tick =
-      wholeSteps(1.0 / s.ground_rate_hz, s.timestep, rate_at, rate_ctx, "the ground-station period");
+  s.steps_per_tick = wholeSteps(1.0 / s.ground_rate_hz, s.timestep, rate_at, rate_ctx,
+                                "the ground-station period");
 
   s.q_initial = Eigen::VectorXd::Zero(tb.numJoints());
   if (root["initial"]) readInitial(root["initial"], top / "initial", tb, s);
@@ -749,9 +759,9 @@ Scenario parseScenario(const YAML::Node& root, const std::filesystem::path& file
       const YamlCtx rc = (top / "render")[i];
       for (double t : r.times)
         if (t > s.duration + kTimeTol)
-          throw InputError(s.file, r.line, (rc / "times").path,
-                           fmt::format("time {} s is after the scenario's duration {} s", t,
-                                       s.duration));
+          throw InputError(
+              s.file, r.line, (rc / "times").path,
+              fmt::format("time {} s is after the scenario's duration {} s", t, s.duration));
       if (r.t_end > s.duration + kTimeTol)
         throw InputError(s.file, r.line, (rc / "span").path,
                          fmt::format("the span ends at {} s, after the scenario's duration {} s",

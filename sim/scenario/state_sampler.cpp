@@ -23,8 +23,9 @@ std::vector<double> StateSamples::series(const std::string& name) const {
 StateSampler::StateSampler(const Testbed& tb, const mjModel* m) : n_(tb.numJoints()) {
   base_body_ = mj_name2id(m, mjOBJ_BODY, "base");
   if (base_body_ < 0) throw std::runtime_error("model has no body 'base'");
-  columns_ = {"t",       "base_x",  "base_y",  "base_z",  "base_qw", "base_qx", "base_qy", "base_qz",
-              "base_yaw", "base_wx", "base_wy", "base_wz", "base_vx", "base_vy", "base_vz"};
+  columns_ = {"t",       "base_x",  "base_y",  "base_z",   "base_qw",
+              "base_qx", "base_qy", "base_qz", "base_yaw", "base_wx",
+              "base_wy", "base_wz", "base_vx", "base_vy",  "base_vz"};
   for (const auto& L : tb.links) {
     const int j = mj_name2id(m, mjOBJ_JOINT, L.name.c_str());
     if (j < 0) throw std::runtime_error("model has no joint '" + L.name + "'");

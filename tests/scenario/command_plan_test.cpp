@@ -98,8 +98,7 @@ TEST(CommandPlan, TickMeansReproduceThePlannedDisplacementExactly) {
   const double h = 0.1;
   double sum = 0.0, total = 0.0;
   for (const auto& s : plan_segs) total += s.total();
-  for (int k = 0; k * h < plan.end() + h; ++k)
-    sum += plan.meanVelocity(0, k * h, (k + 1) * h) * h;
+  for (int k = 0; k * h < plan.end() + h; ++k) sum += plan.meanVelocity(0, k * h, (k + 1) * h) * h;
   constexpr double kSumTol = 1e-14;
   EXPECT_NEAR(sum, total, kSumTol);
   EXPECT_FALSE(plan.commanded(0, plan.end(), plan.end() + 1.0));

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "fssim/render/image.hpp"
+#include "fssim/render/render_job.hpp"
 #include "fssim/render/state_csv.hpp"
 #include "fssim/scenario/scenario.hpp"
 #include "support/mujoco_guard.hpp"
@@ -61,8 +63,10 @@ TEST(RunScenario, IdealBearingsConserveMomentumAndKeepTheComStill) {
   ASSERT_TRUE(r.complete) << r.error;
   // With ideal bearings the table carries the moments about horizontal axes: P_x, P_y, P_z
   // (identically 0) and L_z are the conserved components.
-  for (const char* c : {"P_x", "P_y", "P_z", "L_z"}) EXPECT_LE(maxAbs(r.state, c), kMomentumTol) << c;
-  for (const char* c : {"com_x", "com_y", "com_z"}) EXPECT_LE(maxDeviation(r.state, c), kComTol) << c;
+  for (const char* c : {"P_x", "P_y", "P_z", "L_z"})
+    EXPECT_LE(maxAbs(r.state, c), kMomentumTol) << c;
+  for (const char* c : {"com_x", "com_y", "com_z"})
+    EXPECT_LE(maxDeviation(r.state, c), kComTol) << c;
   // ... while the base itself moved and turned.
   EXPECT_GT(maxAbs(r.state, "base_yaw"), 1e-3);
   EXPECT_GT(maxAbs(r.state, "base_x"), 1e-3);
@@ -77,7 +81,8 @@ TEST(RunScenario, FreeFloatingConservesAllSixMomentumComponents) {
   ASSERT_TRUE(r.complete) << r.error;
   for (const char* c : {"P_x", "P_y", "P_z", "L_x", "L_y", "L_z"})
     EXPECT_LE(maxAbs(r.state, c), kMomentumTol) << c;
-  for (const char* c : {"com_x", "com_y", "com_z"}) EXPECT_LE(maxDeviation(r.state, c), kComTol) << c;
+  for (const char* c : {"com_x", "com_y", "com_z"})
+    EXPECT_LE(maxDeviation(r.state, c), kComTol) << c;
 }
 
 TEST(RunScenario, MirrorSymmetricArmsLeaveBaseYawAndXAtZero) {
@@ -193,9 +198,8 @@ TEST(RunScenario, SameScenarioAndSeedGiveIdenticalFiles) {
   for (const char* f : {"state.csv", "telemetry.csv", "captures.csv", "summary.json"})
     EXPECT_EQ(test::readText(a / f), test::readText(b / f)) << f;
   // At least two captures with noise are in there.
-  EXPECT_GE(std::count(test::readText(a / "captures.csv").begin(),
-                       test::readText(a / "captures.csv").end(), '\n'),
-            3);
+  const std::string cap = test::readText(a / "captures.csv");
+  EXPECT_GE(std::count(cap.begin(), cap.end(), '\n'), 3);
 }
 
 TEST(RunScenario, DivergenceStopsTheRunAndKeepsWhatWasRecorded) {
@@ -229,11 +233,33 @@ TEST(RunScenario, DivergenceStopsTheRunAndKeepsWhatWasRecorded) {
   EXPECT_EQ(loadStateCsv(dir / "state.csv").rows(), r.state.rows());
 }
 
+TEST(RunScenario, RenderRequestsAreCarriedOutFromTheRecordedRows) {
+  test::MujocoWarningGuard guard;
+  const std::string text =
+      "name: render\ntestbed: models/fss_marsman_nominal.yaml\nduration: 1\n"
+      "commands:\n  - {type: move, link: A, start: 0.1, to_deg: 10, speed_deg_s: 20}\n"
+      "outputs: {state_every: 10}\n"
+      "render:\n  - {kind: still, name: top, times: [0.9], camera: top, width: 160, height: 120}\n";
+  const Scenario s = parseScenario(YAML::Load(text), test::sourceDir() / "scenarios" / "r.yaml");
+  test::TempDir dir("render");
+  RunOptions o;
+  o.out_dir = dir.path();
+  o.progress = false;
+  const RunResult r = runScenario(s, o);
+  ASSERT_TRUE(r.complete) << r.error;
+  const auto png = dir / stillFileName("top", 0.9);
+  ASSERT_TRUE(std::filesystem::exists(png));
+  const Image img = readPng(png);
+  EXPECT_EQ(img.width, 160);
+  EXPECT_EQ(img.height, 120);
+}
+
 TEST(FssimRun, BadInputExitsWithTwoAndWritesNothing) {
   test::TempDir dir("cli_bad");
   const auto file = dir / "bad.yaml";
-  test::writeText(file, "testbed: models/fss_marsman_nominal.yaml\nduration: 2\n"
-                        "commands:\n  - {type: step, link: Z, start: 0, end: 1, velocity: 1}\n");
+  test::writeText(file,
+                  "testbed: models/fss_marsman_nominal.yaml\nduration: 2\n"
+                  "commands:\n  - {type: step, link: Z, start: 0, end: 1, velocity: 1}\n");
   const auto out = dir / "out";
   const test::CliResult r = test::runFssim("run '" + file.string() + "' -o '" + out.string() + "'");
   EXPECT_EQ(r.exit_code, 2) << r.output;
@@ -243,11 +269,11 @@ TEST(FssimRun, BadInputExitsWithTwoAndWritesNothing) {
 
 TEST(FssimRun, RunsAScenarioAndPrintsTheSummary) {
   test::TempDir dir("cli_ok");
-  const test::CliResult r =
-      test::runFssim("run scenarios/joint_B.yaml --max-duration 1 -o '" + dir.path().string() + "'");
+  const test::CliResult r = test::runFssim("run scenarios/joint_B.yaml --max-duration 1 -o '" +
+                                           dir.path().string() + "'");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  for (const char* s : {"base drift", "end effector D", "peak torque", "momentum", "wall time",
-                        "real-time factor"})
+  for (const char* s :
+       {"base drift", "end effector D", "peak torque", "momentum", "wall time", "real-time factor"})
     EXPECT_THAT(r.output, HasSubstr(s));
   for (const char* f : {"state.csv", "telemetry.csv", "captures.csv", "summary.json"})
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;

@@ -48,13 +48,14 @@ InputError loadError(const std::string& text, std::string* file = nullptr) {
 
 TEST(ScenarioLoad, MovesChainFromThePlannedPositionAndDelaysFollowThePreviousCommand) {
   Loaded l;
-  const Scenario s = l.load(std::string(kHeader) +
-                            "initial: {q_deg: {B: 10}}\n"
-                            "commands:\n"
-                            "  - {type: move, link: B, start: 1, to_deg: 40, speed_deg_s: 10}\n"
-                            "  - {type: move, link: B, delay: 0.5, to_deg: -20, duration: 2,\n"
-                            "     profile: cosine, capture: true}\n"
-                            "  - {type: step, link: A, delay: 0.25, duration: 1, velocity_deg_s: 5}\n");
+  const Scenario s =
+      l.load(std::string(kHeader) +
+             "initial: {q_deg: {B: 10}}\n"
+             "commands:\n"
+             "  - {type: move, link: B, start: 1, to_deg: 40, speed_deg_s: 10}\n"
+             "  - {type: move, link: B, delay: 0.5, to_deg: -20, duration: 2,\n"
+             "     profile: cosine, capture: true}\n"
+             "  - {type: step, link: A, delay: 0.25, duration: 1, velocity_deg_s: 5}\n");
   ASSERT_EQ(s.commands.size(), 3u);
   constexpr double kTimeTol = 1e-12;
   EXPECT_NEAR(s.commands[0].t0, 1.0, kTimeTol);
@@ -112,8 +113,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadCase{"UnknownKey", H + "seeed: 3\n", 5, "seeed", "did you mean 'seed'"},
         BadCase{"UnknownLink",
-                H + "commands:\n  - {type: step, link: Q, start: 0, end: 1, velocity_deg_s: 1}\n", 6,
-                "commands[0].link", "no link 'Q'"},
+                H + "commands:\n  - {type: step, link: Q, start: 0, end: 1, velocity_deg_s: 1}\n",
+                6, "commands[0].link", "no link 'Q'"},
         BadCase{"NegativeTime",
                 H + "commands:\n  - {type: step, link: A, start: -1, end: 1, velocity_deg_s: 1}\n",
                 6, "commands[0].start", "must not be negative"},
@@ -132,12 +133,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"MoveBeyondTheFirmwareLimit",
                 H + "commands:\n  - {type: move, link: C, start: 0, to_deg: 88, speed_deg_s: 5}\n",
                 6, "commands[0].to_deg", "outside its reach"},
-        BadCase{"MoveFromTheWrongPlace",
-                H + "commands:\n  - {type: move, link: C, from_deg: 5, to_deg: 8, speed_deg_s: 5}\n",
-                6, "commands[0]", "planned to be at 0 deg"},
+        BadCase{
+            "MoveFromTheWrongPlace",
+            H + "commands:\n  - {type: move, link: C, from_deg: 5, to_deg: 8, speed_deg_s: 5}\n", 6,
+            "commands[0]", "planned to be at 0 deg"},
         BadCase{"UnknownCommandType",
-                H + "commands:\n  - {type: stpe, link: A, start: 0, end: 1, velocity_deg_s: 1}\n", 6,
-                "commands[0].type", "did you mean 'step'"},
+                H + "commands:\n  - {type: stpe, link: A, start: 0, end: 1, velocity_deg_s: 1}\n",
+                6, "commands[0].type", "did you mean 'step'"},
         BadCase{"DurationNotWholeSteps",
                 "testbed: models/fss_marsman_nominal.yaml\ntimestep: 0.003\nduration: 1\n", 3,
                 "duration", "not a whole number of timesteps"},

@@ -30,9 +30,9 @@ enum class VelocityProfile {
 
 /// One open-loop segment of one link's planned joint velocity.
 struct VelocitySegment {
-  int link = -1;      ///< index into Testbed::links
-  double t0 = 0.0;    ///< start [s]
-  double t1 = 0.0;    ///< end [s]
+  int link = -1;    ///< index into Testbed::links
+  double t0 = 0.0;  ///< start [s]
+  double t1 = 0.0;  ///< end [s]
   VelocityProfile profile = VelocityProfile::Constant;
   double v = 0.0;          ///< constant, start (ramp), peak (cosine) or cruise (trapezoid) [rad/s]
   double v_end = 0.0;      ///< ramp: velocity at t1 [rad/s]
@@ -54,10 +54,10 @@ struct VelocitySegment {
 struct PositionTarget {
   int link = -1;
   double t0 = 0.0;
-  double t1 = 0.0;          ///< [s]
-  double q_target = 0.0;    ///< [rad]
-  double gain = 1.0;        ///< [1/s]
-  double max_speed = 0.2;   ///< [rad/s]
+  double t1 = 0.0;         ///< [s]
+  double q_target = 0.0;   ///< [rad]
+  double gain = 1.0;       ///< [1/s]
+  double max_speed = 0.2;  ///< [rad/s]
   int command = -1;
 };
 

@@ -39,9 +39,9 @@ struct RunOptions {
 
 /// One telemetry datagram emitted by a link's firmware.
 struct TelemetryRecord {
-  double t = 0.0;            ///< firmware tick time [s]
+  double t = 0.0;  ///< firmware tick time [s]
   int link = 0;
-  float position = 0.0f;     ///< packet fields, as sent (float32)
+  float position = 0.0f;  ///< packet fields, as sent (float32)
   float velocity = 0.0f;
   float torque = 0.0f;
   float checksum = 0.0f;
@@ -53,27 +53,27 @@ struct TelemetryRecord {
 struct CaptureRecord {
   double t = 0.0;
   std::string label;
-  bool at_rest = false;              ///< the rest criteria held (false: timed out / time trigger)
-  devices::MocapSample mocap;        ///< VICON poses (with the configured noise)
-  std::vector<double> q_reading;     ///< last accepted telemetry position per link [rad]
-  std::vector<double> q_true;        ///< simulated joint positions [rad]
+  bool at_rest = false;           ///< the rest criteria held (false: timed out / time trigger)
+  devices::MocapSample mocap;     ///< VICON poses (with the configured noise)
+  std::vector<double> q_reading;  ///< last accepted telemetry position per link [rad]
+  std::vector<double> q_true;     ///< simulated joint positions [rad]
 };
 
 /// Per-link figures of a run.
 struct LinkSummary {
   std::string name;
   double q_end = 0.0;
-  double peak_torque = 0.0;   ///< max |tau| over the recorded rows [N m]
-  double peak_speed = 0.0;    ///< max |qdot| over the recorded rows [rad/s]
+  double peak_torque = 0.0;  ///< max |tau| over the recorded rows [N m]
+  double peak_speed = 0.0;   ///< max |qdot| over the recorded rows [rad/s]
   long packets_sent = 0, packets_accepted = 0, packets_lost = 0, packets_rejected = 0;
   long commands_refused = 0, limit_stops = 0;
 };
 
 struct RunResult {
   bool complete = false;
-  std::string error;          ///< why the run stopped early
-  double t_end = 0.0;         ///< last simulated time [s]
-  long steps = 0;             ///< physics steps done
+  std::string error;   ///< why the run stopped early
+  double t_end = 0.0;  ///< last simulated time [s]
+  long steps = 0;      ///< physics steps done
   StateSamples state;
   std::vector<TelemetryRecord> telemetry;
   std::vector<CaptureRecord> captures;
@@ -84,7 +84,7 @@ struct RunResult {
   std::vector<std::string> ee_names;
   std::vector<LinkSummary> links;
   Eigen::Matrix<double, 6, 1> momentum_max_abs = Eigen::Matrix<double, 6, 1>::Zero();  ///< P, L
-  double com_drift = 0.0;     ///< max |c(t) - c(0)| over the rows [m]
+  double com_drift = 0.0;  ///< max |c(t) - c(0)| over the rows [m]
 
   double wall_seconds = 0.0;  ///< never written to a file
   std::filesystem::path out_dir;

@@ -25,14 +25,14 @@ namespace fssim {
 
 /// One entry of the scenario's `commands:` list, as written (for messages and the summary).
 struct ScenarioCommand {
-  std::string type;          ///< step | ramp | sequence | move | target
-  std::vector<int> links;    ///< links it commands
-  double t0 = 0.0;           ///< start [s]
-  double t1 = 0.0;           ///< end [s] (for an open-ended target: the end of its hold)
-  int line = 0;              ///< YAML line
-  bool capture = false;      ///< move: capture at rest after it
-  double q_from = 0.0;       ///< move: planned start position [rad]
-  double q_to = 0.0;         ///< move: planned end position [rad]
+  std::string type;        ///< step | ramp | sequence | move | target
+  std::vector<int> links;  ///< links it commands
+  double t0 = 0.0;         ///< start [s]
+  double t1 = 0.0;         ///< end [s] (for an open-ended target: the end of its hold)
+  int line = 0;            ///< YAML line
+  bool capture = false;    ///< move: capture at rest after it
+  double q_from = 0.0;     ///< move: planned start position [rad]
+  double q_to = 0.0;       ///< move: planned end position [rad]
 };
 
 /// When the system counts as "at rest" for a capture.
@@ -61,21 +61,21 @@ struct OutputOptions {
 
 struct Scenario {
   std::string name;
-  std::string file;               ///< the scenario file
-  std::string testbed_file;       ///< the testbed it names (resolved path)
-  Testbed testbed;                ///< with the scenario's overrides applied
+  std::string file;          ///< the scenario file
+  std::string testbed_file;  ///< the testbed it names (resolved path)
+  Testbed testbed;           ///< with the scenario's overrides applied
   BearingModel bearing = BearingModel::Ideal;
-  std::string integrator = "RK4"; ///< Euler | RK4 | implicit
-  double timestep = 0.001;        ///< [s]
-  double duration = 0.0;          ///< [s]
-  long steps = 0;                 ///< duration / timestep, a whole number
+  std::string integrator = "RK4";  ///< Euler | RK4 | implicit
+  double timestep = 0.001;         ///< [s]
+  double duration = 0.0;           ///< [s]
+  long steps = 0;                  ///< duration / timestep, a whole number
   uint64_t seed = 0;
   devices::DeviceConfig devices;
-  YamlCtx devices_ctx;            ///< where `devices:` was written (for name checks)
-  double ground_rate_hz = 10.0;   ///< ground-station loop rate (default: the firmware's)
-  long steps_per_tick = 100;      ///< physics steps per ground-station tick
+  YamlCtx devices_ctx;           ///< where `devices:` was written (for name checks)
+  double ground_rate_hz = 10.0;  ///< ground-station loop rate (default: the firmware's)
+  long steps_per_tick = 100;     ///< physics steps per ground-station tick
 
-  Eigen::VectorXd q_initial;      ///< initial joint positions [rad], link order
+  Eigen::VectorXd q_initial;  ///< initial joint positions [rad], link order
   Eigen::Vector3d base_initial = Eigen::Vector3d::Zero();  ///< x, y [m], yaw [rad]
 
   std::vector<ScenarioCommand> commands;

@@ -60,8 +60,22 @@ class StateSampler {
 
   /// Column indices of the fixed part.
   enum Col : int {
-    kT = 0, kBaseX, kBaseY, kBaseZ, kBaseQw, kBaseQx, kBaseQy, kBaseQz, kBaseYaw,
-    kBaseWx, kBaseWy, kBaseWz, kBaseVx, kBaseVy, kBaseVz, kLinks
+    kT = 0,
+    kBaseX,
+    kBaseY,
+    kBaseZ,
+    kBaseQw,
+    kBaseQx,
+    kBaseQy,
+    kBaseQz,
+    kBaseYaw,
+    kBaseWx,
+    kBaseWy,
+    kBaseWz,
+    kBaseVx,
+    kBaseVy,
+    kBaseVz,
+    kLinks
   };
   /// Index of q_<link i>, qdot_<link i>, tau_<link i>, and of the momentum and CoM columns.
   int colQ(int i) const { return kLinks + i; }
