@@ -10,6 +10,7 @@
 #include "cli/command.hpp"
 #include "fssim/compare/baseline.hpp"
 #include "fssim/compare/comparison.hpp"
+#include "fssim/compare/ghost_video.hpp"
 #include "fssim/compare/report.hpp"
 #include "fssim/model/yaml_util.hpp"
 #include "fssim/scenario/scenario.hpp"
@@ -24,6 +25,8 @@ struct CompareArgs {
   std::string write_baseline;
   double max_duration = 0.0;
   bool no_plots = false;
+  bool video = false;
+  std::string ghost = "analytic";
 };
 
 std::function<int()> setupCompare(CLI::App& app) {
@@ -40,6 +43,10 @@ std::function<int()> setupCompare(CLI::App& app) {
                  "stop the run after this much simulated time [s] (shortened runs)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--no-plots", a->no_plots, "do not run gnuplot");
+  app.add_flag("--video", a->video,
+               "also render compare_ghost.mp4: the run with the predicted base as a ghost");
+  app.add_option("--ghost", a->ghost, "prediction drawn as the ghost (with --video)")
+      ->check(CLI::IsMember({"analytic", "frozen", "informed"}));
   return [a] {
     const Scenario s = loadScenario(a->scenario);
     // A bad baseline file is bad input: found before anything runs.
@@ -54,11 +61,21 @@ std::function<int()> setupCompare(CLI::App& app) {
       if (a->max_duration == 0) a->max_duration = base->max_duration;
     }
 
+    if (a->video && a->ghost == "informed" && !s.devices.hasDisturbances())
+      throw InputError(a->scenario, 0, "devices",
+                       "--ghost informed needs bearing/table disturbances in the scenario");
     const RunResult r = compare::runForComparison(s, a->max_duration, isatty(STDERR_FILENO) != 0);
     const compare::Comparison c = compare::compareRun(s, r);
     const std::filesystem::path dir =
         a->out_dir.empty() ? s.outputs.dir / "compare" : std::filesystem::path(a->out_dir);
     const compare::WrittenOutputs w = compare::writeComparison(c, dir, !a->no_plots);
+    if (a->video) {
+      compare::GhostVideoOptions vo;
+      vo.prediction = a->ghost;
+      vo.progress = isatty(STDERR_FILENO) != 0;
+      const RenderResult rr = compare::renderGhostVideo(s, r, c, dir, vo);
+      if (!rr.notice.empty()) std::fprintf(stderr, "fssim compare: %s\n", rr.notice.c_str());
+    }
     std::fputs(compare::formatTable(c).c_str(), stdout);
     for (const auto& n : w.notices) std::fprintf(stderr, "fssim compare: %s\n", n.c_str());
     std::fprintf(stdout, "  wrote %s\n", dir.string().c_str());

@@ -193,6 +193,27 @@ TEST(CompareAgreement, DisturbanceGapClosesWhenTheModelIsToldAboutTheDisturbance
   EXPECT_LT(told.max_pos, 1e-2 * ideal.max_pos);
 }
 
+TEST(CompareOutputs, SameScenarioGivesTheSameBytes) {
+  test::MujocoWarningGuard guard;
+  const Scenario s = scenario(R"(
+name: cmp_repeat
+testbed: models/fss_marsman_nominal.yaml
+integrator: RK4
+duration: 1.0
+seed: 7
+devices:
+  table_tilt: {angle_urad: 40, direction_deg: 10}
+  bearings: {drag_time_constant: 30}
+commands:
+  - {type: move, link: B, to_deg: 15, duration: 0.8, profile: cosine, start: 0.1}
+)");
+  const Comparison a = compareRun(s, runForComparison(s));
+  const Comparison b = compareRun(s, runForComparison(s));
+  EXPECT_EQ(reportJson(a).dump(2), reportJson(b).dump(2));
+  EXPECT_EQ(trajectoryCsv(a, 1), trajectoryCsv(b, 1));
+  EXPECT_EQ(a.tracks.size(), 3u);  // analytic, frozen, informed
+}
+
 TEST(CompareWindows, OverlappingCommandsFormOneManeuverAndWindowsReachTheNextStart) {
   const Scenario s = scenario(R"(
 name: cmp_windows
