@@ -55,9 +55,10 @@ std::function<int()> setupCompare(CLI::App& app) {
       base = compare::readBaseline(a->baseline);
       // The check runs the run the baseline was made from.
       if (a->max_duration > 0 && base->max_duration != a->max_duration)
-        throw InputError(a->baseline, 0, "max_duration",
-                         fmt::format("the baseline is for a run of {} (0: full), not --max-duration {}",
-                                     base->max_duration, a->max_duration));
+        throw InputError(
+            a->baseline, 0, "max_duration",
+            fmt::format("the baseline is for a run of {} (0: full), not --max-duration {}",
+                        base->max_duration, a->max_duration));
       if (a->max_duration == 0) a->max_duration = base->max_duration;
     }
 

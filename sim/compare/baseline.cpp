@@ -113,9 +113,13 @@ Baseline readBaseline(const std::filesystem::path& path) {
     q.value = v["value"].get<double>();
     q.tol = v["tol"].get<double>();
     const std::string check = v["check"].get<std::string>();
-    if (check == "equal") q.check = Check::Equal;
-    else if (check == "at_most") q.check = Check::AtMost;
-    else throw InputError(file, 0, key + ".check", fmt::format("unknown check '{}' (equal, at_most)", check));
+    if (check == "equal")
+      q.check = Check::Equal;
+    else if (check == "at_most")
+      q.check = Check::AtMost;
+    else
+      throw InputError(file, 0, key + ".check",
+                       fmt::format("unknown check '{}' (equal, at_most)", check));
     if (!(q.tol >= 0) || !std::isfinite(q.value))
       throw InputError(file, 0, key, "value must be finite and tol non-negative");
     out.push_back(q);
@@ -136,9 +140,10 @@ BaselineCheck checkBaseline(const Comparison& c, const std::vector<Quantity>& ba
     r.baseline = b.value;
     r.tol = b.tol;
     if (it == now.end()) {
-      r.message = fmt::format("{}: in the baseline ({:.6e}) but not in this run (the scenario's "
-                              "maneuvers changed? rewrite the baseline)",
-                              b.name, b.value);
+      r.message = fmt::format(
+          "{}: in the baseline ({:.6e}) but not in this run (the scenario's "
+          "maneuvers changed? rewrite the baseline)",
+          b.name, b.value);
       res.regressions.push_back(r);
       continue;
     }
@@ -154,10 +159,10 @@ BaselineCheck checkBaseline(const Comparison& c, const std::vector<Quantity>& ba
       }
     } else if (!(r.value <= b.value + b.tol)) {
       r.excess = r.value - (b.value + b.tol);
-      r.message = fmt::format("{} = {:.6e} grew beyond baseline {:.6e} + tolerance {:.3e} (by "
-                              "{:.3e}, {:.3g}x the baseline)",
-                              b.name, r.value, b.value, b.tol, r.excess,
-                              b.value > 0 ? r.value / b.value : INFINITY);
+      r.message = fmt::format(
+          "{} = {:.6e} grew beyond baseline {:.6e} + tolerance {:.3e} (by "
+          "{:.3e}, {:.3g}x the baseline)",
+          b.name, r.value, b.value, b.tol, r.excess, b.value > 0 ? r.value / b.value : INFINITY);
       res.regressions.push_back(r);
     }
   }
@@ -166,9 +171,10 @@ BaselineCheck checkBaseline(const Comparison& c, const std::vector<Quantity>& ba
     Regression r;
     r.name = name;
     r.value = v;
-    r.message = fmt::format("{} = {:.6e} is not in the baseline (the scenario's maneuvers "
-                            "changed? rewrite the baseline)",
-                            name, v);
+    r.message = fmt::format(
+        "{} = {:.6e} is not in the baseline (the scenario's maneuvers "
+        "changed? rewrite the baseline)",
+        name, v);
     res.regressions.push_back(r);
   }
   return res;

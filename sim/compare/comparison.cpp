@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -28,10 +27,10 @@ double wrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
 // The recorded run as the comparison needs it.
 struct Recording {
   std::vector<double> t;
-  std::vector<Eigen::Vector3d> sim;   // x, y, yaw
+  std::vector<Eigen::Vector3d> sim;  // x, y, yaw
   std::vector<dyn::BasePose> pose;
-  std::vector<dyn::Vec6> twist;       // [omega; v] at the base CoM, in I
-  Eigen::MatrixXd q, qdot;            // n x K
+  std::vector<dyn::Vec6> twist;  // [omega; v] at the base CoM, in I
+  Eigen::MatrixXd q, qdot;       // n x K
 
   // Row whose time is `t` (nearest).
   int row(double time) const {
@@ -80,10 +79,10 @@ Recording readRecording(const Scenario& s, const RunResult& r, dyn::BaseDof dof)
       rec.pose[k] = dyn::planarPose(st.at(k, cx), st.at(k, cy), yaw, st.at(k, cz));
     } else {
       rec.pose[k].p_I_B = Eigen::Vector3d(st.at(k, cx), st.at(k, cy), st.at(k, cz));
-      rec.pose[k].R_IB = Eigen::Quaterniond(st.at(k, cqw), st.at(k, cqw + 1), st.at(k, cqw + 2),
-                                            st.at(k, cqw + 3))
-                             .normalized()
-                             .toRotationMatrix();
+      rec.pose[k].R_IB =
+          Eigen::Quaterniond(st.at(k, cqw), st.at(k, cqw + 1), st.at(k, cqw + 2), st.at(k, cqw + 3))
+              .normalized()
+              .toRotationMatrix();
     }
     for (int j = 0; j < 3; ++j) {
       rec.twist[k][j] = st.at(k, cw + j);
@@ -157,8 +156,8 @@ class Predictor {
 
   // Predictions at rec.t[i0..i1] from `pose0`, `yaw0`, momentum `h` at rec.t[i0]; `h` is
   // updated to the momentum at rec.t[i1] (unchanged when it is conserved).
-  std::vector<dyn::DriftSample> run(const Recording& rec, int i0, int i1, const dyn::BasePose& pose0,
-                                    double yaw0, dyn::Vec6& h) {
+  std::vector<dyn::DriftSample> run(const Recording& rec, int i0, int i1,
+                                    const dyn::BasePose& pose0, double yaw0, dyn::Vec6& h) {
     const std::vector<double> times(rec.t.begin() + i0, rec.t.begin() + i1 + 1);
     if (disturbed_) {
       auto out = disturbed_->run(rec.t[i0], pose0, yaw0, h, times);

@@ -31,9 +31,11 @@ DisturbedDriftPropagator::DisturbedDriftPropagator(const dyn::Model& model,
       kin_(static_cast<std::size_t>(model.n + 1)),
       wrench_(static_cast<std::size_t>(model.n + 1), devices::Wrench::Zero()) {
   if (traj.size() != model.n)
-    throw std::invalid_argument("DisturbedDriftPropagator: trajectory and model joint counts differ");
+    throw std::invalid_argument(
+        "DisturbedDriftPropagator: trajectory and model joint counts differ");
   if (dist_ != nullptr && dist_->numBodies() != model.n + 1)
-    throw std::invalid_argument("DisturbedDriftPropagator: disturbance model and model bodies differ");
+    throw std::invalid_argument(
+        "DisturbedDriftPropagator: disturbance model and model bodies differ");
 }
 
 dyn::Vec6 DisturbedDriftPropagator::momentum(double t, const dyn::BasePose& pose,
@@ -96,7 +98,8 @@ dyn::Vec6 DisturbedDriftPropagator::externalWrenchAboutOrigin() {
       k.v_I_com = bs.v;
       k.omega_I = bs.omega;
     }
-    dist_->wrenches(std::span<const devices::BodyKinematics>(kin_), std::span<devices::Wrench>(wrench_));
+    dist_->wrenches(std::span<const devices::BodyKinematics>(kin_),
+                    std::span<devices::Wrench>(wrench_));
     for (int b = 0; b < nb; ++b) {
       const devices::Wrench& w = wrench_[static_cast<std::size_t>(b)];
       const Eigen::Vector3d& r = ws_.body[static_cast<std::size_t>(b)].r_I;
@@ -173,8 +176,8 @@ std::vector<dyn::DriftSample> DisturbedDriftPropagator::run(double t_begin,
     dyn::DriftSample s;
     s.t = t_out;
     s.pose = poseOf(y);
-    s.yaw = opt_.dof == dyn::BaseDof::Planar ? y[2]
-                                              : std::atan2(s.pose.R_IB(1, 0), s.pose.R_IB(0, 0));
+    s.yaw =
+        opt_.dof == dyn::BaseDof::Planar ? y[2] : std::atan2(s.pose.R_IB(1, 0), s.pose.R_IB(0, 0));
     s.t0 = twistAt(t_out, y);
     out.push_back(s);
   }

@@ -41,8 +41,8 @@ StateTable predictedStates(const Comparison& c, const StateTable& sim, const std
   g.base.reserve(sim.t.size());
   for (std::size_t i = 0; i < sim.t.size(); ++i) {
     const double yaw = tr.pose[i].z();
-    g.base.push_back({tr.pose[i].x(), tr.pose[i].y(), sim.base[i][2], std::cos(0.5 * yaw), 0.0,
-                      0.0, std::sin(0.5 * yaw)});
+    g.base.push_back({tr.pose[i].x(), tr.pose[i].y(), sim.base[i][2], std::cos(0.5 * yaw), 0.0, 0.0,
+                      std::sin(0.5 * yaw)});
   }
   return g;
 }

@@ -32,8 +32,10 @@ double missedShare(double err, double drift) { return drift > 0.0 ? err / drift 
 std::string shellQuote(const std::string& s) {
   std::string out = "'";
   for (char ch : s) {
-    if (ch == '\'') out += "'\\''";
-    else out += ch;
+    if (ch == '\'')
+      out += "'\\''";
+    else
+      out += ch;
   }
   return out + "'";
 }
@@ -61,8 +63,8 @@ nlohmann::ordered_json reportJson(const Comparison& c) {
   j["complete"] = c.complete;
   j["disturbances"] = c.disturbances;
   j["samples"] = c.t.size();
-  j["sim"] = {{"start", xyz(c.sim.front())}, {"end", xyz(c.sim.back())},
-              {"drift", xyz(c.sim_drift)}};
+  j["sim"] = {
+      {"start", xyz(c.sim.front())}, {"end", xyz(c.sim.back())}, {"drift", xyz(c.sim_drift)}};
   const double drift_pos = std::hypot(c.sim_drift.x(), c.sim_drift.y());
   nlohmann::ordered_json preds = nlohmann::ordered_json::object();
   for (const Track& t : c.tracks) {
@@ -144,8 +146,8 @@ std::string gnuplotScript(const Comparison& c) {
   g += "set terminal pngcairo noenhanced size 1200,900 font ',11'\n";
   g += "set grid\nset key outside right top\n";
   g += "csv = 'compare.csv'\n";
-  const std::string title = gpString(fmt::format("{}: {} bearings, {}, dt {} s", c.scenario,
-                                                 c.bearing, c.integrator, c.timestep));
+  const std::string title = gpString(
+      fmt::format("{}: {} bearings, {}, dt {} s", c.scenario, c.bearing, c.integrator, c.timestep));
   // Over time.
   g += "set output 'compare_drift.png.tmp'\n";
   g += fmt::format("set multiplot layout 3,1 title '{} - base drift'\n", title);
@@ -154,9 +156,10 @@ std::string gnuplotScript(const Comparison& c) {
   for (int a = 0; a < 3; ++a) {
     if (a == 2) g += "set xlabel 't [s]'\n";
     g += fmt::format("set ylabel '{}'\n", units[a]);
-    g += fmt::format("plot csv using 't':'sim_{0}' with lines lw 4 lc rgb '#1f77b4' title "
-                     "'MuJoCo'",
-                     axes[a]);
+    g += fmt::format(
+        "plot csv using 't':'sim_{0}' with lines lw 4 lc rgb '#1f77b4' title "
+        "'MuJoCo'",
+        axes[a]);
     for (const Track& t : c.tracks)
       g += fmt::format(", csv using 't':'{0}_{1}' with lines {2} title '{0}'", t.name, axes[a],
                        style(t.name));
@@ -193,9 +196,9 @@ std::string gnuplotScript(const Comparison& c) {
 std::string formatTable(const Comparison& c) {
   std::string o;
   fmt::format_to(std::back_inserter(o),
-                 "fssim compare {}: {} bearings, {} at {} s, {:.6g} s{}, {} maneuver(s)\n", c.scenario,
-                 c.bearing, c.integrator, c.timestep, c.t_end, c.complete ? "" : " (INCOMPLETE)",
-                 c.maneuvers.size());
+                 "fssim compare {}: {} bearings, {} at {} s, {:.6g} s{}, {} maneuver(s)\n",
+                 c.scenario, c.bearing, c.integrator, c.timestep, c.t_end,
+                 c.complete ? "" : " (INCOMPLETE)", c.maneuvers.size());
   fmt::format_to(std::back_inserter(o), "  {:<18}{:>13}{:>13}{:>13}{:>15}{:>16}\n", "whole run",
                  "x [m]", "y [m]", "yaw [rad]", "max|pos| [m]", "max|yaw| [rad]");
   fmt::format_to(std::back_inserter(o), "  {:<18}{:>13.4e}{:>13.4e}{:>13.4e}\n", "simulated drift",

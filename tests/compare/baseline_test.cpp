@@ -38,13 +38,15 @@ Comparison sample() {
   m.t0 = 0.2;
   m.t1 = 2.0;
   m.sim_drift = c.sim_drift;
-  for (const Track& t : c.tracks) m.predictions.push_back({t.name, Eigen::Vector3d::Zero(), t.error});
+  for (const Track& t : c.tracks)
+    m.predictions.push_back({t.name, Eigen::Vector3d::Zero(), t.error});
   c.maneuvers.push_back(m);
   return c;
 }
 
 fs::path tmpFile(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("fssim_baseline_test_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("fssim_baseline_test_" + std::to_string(::getpid()));
   fs::create_directories(d);
   return d / name;
 }

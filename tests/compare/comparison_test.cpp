@@ -40,7 +40,8 @@ std::string singleJointYaml(const std::string& bearing) {
   return R"(
 name: cmp_single_joint
 testbed: models/fss_marsman_nominal.yaml
-bearing: )" + bearing + R"(
+bearing: )" +
+         bearing + R"(
 integrator: RK4
 timestep: 0.001
 duration: 8.5
@@ -57,7 +58,8 @@ std::string campaignYaml(const std::string& bearing) {
   return R"(
 name: cmp_campaign
 testbed: models/fss_marsman_nominal.yaml
-bearing: )" + bearing + R"(
+bearing: )" +
+         bearing + R"(
 integrator: RK4
 timestep: 0.001
 duration: 26.4

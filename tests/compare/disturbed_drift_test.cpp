@@ -25,23 +25,23 @@ Testbed nominal() {
 
 // Smooth motion of all four joints (different frequencies, so the base translates and turns).
 dyn::FunctionTrajectory wavingJoints(int n) {
-  return dyn::FunctionTrajectory(n, [n](double t, Eigen::Ref<Eigen::VectorXd> q,
-                                        Eigen::Ref<Eigen::VectorXd> qd) {
-    for (int i = 0; i < n; ++i) {
-      const double w = 0.7 + 0.3 * i, a = 0.4 / (1 + i);
-      q[i] = a * std::sin(w * t) + 0.1 * i;
-      qd[i] = a * w * std::cos(w * t);
-    }
-  });
+  return dyn::FunctionTrajectory(
+      n, [n](double t, Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> qd) {
+        for (int i = 0; i < n; ++i) {
+          const double w = 0.7 + 0.3 * i, a = 0.4 / (1 + i);
+          q[i] = a * std::sin(w * t) + 0.1 * i;
+          qd[i] = a * w * std::cos(w * t);
+        }
+      });
 }
 
 dyn::FunctionTrajectory heldJoints(int n, double q0) {
-  return dyn::FunctionTrajectory(n, [n, q0](double, Eigen::Ref<Eigen::VectorXd> q,
-                                            Eigen::Ref<Eigen::VectorXd> qd) {
-    q.setConstant(q0);
-    qd.setZero();
-    (void)n;
-  });
+  return dyn::FunctionTrajectory(
+      n, [n, q0](double, Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> qd) {
+        q.setConstant(q0);
+        qd.setZero();
+        (void)n;
+      });
 }
 
 std::vector<double> times(double T, int k) {
@@ -138,8 +138,7 @@ TEST(DisturbedDrift, UniformPadDragDecaysATranslationExponentially) {
   const dyn::Vec6 h = p.momentum(0.0, pose0, t0);
   const auto out = p.run(0.0, pose0, 0.4, h, times(6.0, 6));
   for (const auto& s : out) {
-    const Eigen::Vector2d expect =
-        pose0.p_I_B.head<2>() + v0 * tau * (1.0 - std::exp(-s.t / tau));
+    const Eigen::Vector2d expect = pose0.p_I_B.head<2>() + v0 * tau * (1.0 - std::exp(-s.t / tau));
     EXPECT_LT((s.pose.p_I_B.head<2>() - expect).norm(), kIntegrationTol) << "t = " << s.t;
     EXPECT_NEAR(s.yaw, 0.4, kIntegrationTol) << "t = " << s.t;
     EXPECT_LT((s.t0.segment<2>(3) - v0 * std::exp(-s.t / tau)).norm(), kIntegrationTol);

@@ -48,7 +48,8 @@ commands:
                                    std::string(FSSIM_SOURCE_DIR) + "/tests/compare/inline.yaml");
   const RunResult r = runForComparison(s);
   const Comparison c = compareRun(s, r);
-  const fs::path dir = fs::temp_directory_path() / ("fssim_ghost_test_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("fssim_ghost_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   GhostVideoOptions o;
   o.width = 160;

@@ -43,13 +43,13 @@ TEST(DisturbedDriftNoMalloc, StepsDoNotAllocate) {
   cfg.tubing_damping = 0.01;
   cfg.tilt.angle = 1e-4;
   const devices::DisturbanceModel dist(tb, cfg);
-  const dyn::FunctionTrajectory traj(m.n, [](double t, Eigen::Ref<Eigen::VectorXd> q,
-                                             Eigen::Ref<Eigen::VectorXd> qd) {
-    for (Eigen::Index i = 0; i < q.size(); ++i) {
-      q[i] = 0.3 * std::sin((1.0 + 0.2 * i) * t);
-      qd[i] = 0.3 * (1.0 + 0.2 * i) * std::cos((1.0 + 0.2 * i) * t);
-    }
-  });
+  const dyn::FunctionTrajectory traj(
+      m.n, [](double t, Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> qd) {
+        for (Eigen::Index i = 0; i < q.size(); ++i) {
+          q[i] = 0.3 * std::sin((1.0 + 0.2 * i) * t);
+          qd[i] = 0.3 * (1.0 + 0.2 * i) * std::cos((1.0 + 0.2 * i) * t);
+        }
+      });
   dyn::DriftOptions o;
   o.dof = dyn::BaseDof::Planar;
   DisturbedDriftPropagator p(m, traj, &dist, o);
@@ -59,7 +59,7 @@ TEST(DisturbedDriftNoMalloc, StepsDoNotAllocate) {
   const long many = allocationsOfRun(p, pose0, 3.0);
   EXPECT_GT(p.stats().accepted, 20 * steps_few);  // many more steps ...
   EXPECT_EQ(many, few);                           // ... no more allocations
-  EXPECT_GE(few, 1);  // the counting hook is live (the output vector)
+  EXPECT_GE(few, 1);                              // the counting hook is live (the output vector)
 }
 
 }  // namespace

@@ -96,7 +96,8 @@ TEST(CompareCommand, RegressionModeExitsOneAndNamesTheQuantity) {
   const fs::path scen = dir / "short.yaml";
   writeFileAtomic(scen, std::string(R"(
 name: cmp_cli
-testbed: )") + (kSource / "models/fss_marsman_nominal.yaml").string() + R"(
+testbed: )") + (kSource / "models/fss_marsman_nominal.yaml").string() +
+                            R"(
 integrator: RK4
 duration: 1.0
 commands:
@@ -104,12 +105,12 @@ commands:
 )");
   const fs::path base = dir / "base.json";
   const CliRun w2 = runFssim("compare " + scen.string() + " -o " + (dir / "out").string() +
-                          " --no-plots --write-baseline " + base.string());
+                             " --no-plots --write-baseline " + base.string());
   ASSERT_EQ(w2.code, 0) << w2.out;
   EXPECT_NE(w2.out.find("analytic error"), std::string::npos) << w2.out;
   EXPECT_TRUE(fs::exists(dir / "out" / "compare.json"));
   const CliRun ok = runFssim("compare " + scen.string() + " -o " + (dir / "out").string() +
-                          " --no-plots --baseline " + base.string());
+                             " --no-plots --baseline " + base.string());
   EXPECT_EQ(ok.code, 0) << ok.out;
   EXPECT_NE(ok.out.find("within tolerance"), std::string::npos) << ok.out;
 
@@ -121,8 +122,8 @@ commands:
   text.insert(at + key.size(), "1.0e-3 + ");
   // Not valid JSON any more: that is bad input (exit 2), and nothing runs.
   writeFileAtomic(base, text);
-  const CliRun bad = runFssim("compare " + scen.string() + " --no-plots -o " + (dir / "out").string() +
-                           " --baseline " + base.string());
+  const CliRun bad = runFssim("compare " + scen.string() + " --no-plots -o " +
+                              (dir / "out").string() + " --baseline " + base.string());
   EXPECT_EQ(bad.code, 2) << bad.out;
   // A valid but different value: exit 1, naming the quantity.
   text.replace(at + key.size(), std::string("1.0e-3 + ").size(), "1.0e-3");
@@ -130,8 +131,8 @@ commands:
   text.erase(at + key.size() + std::string("1.0e-3").size(),
              end - (at + key.size() + std::string("1.0e-3").size()));
   writeFileAtomic(base, text);
-  const CliRun reg = runFssim("compare " + scen.string() + " --no-plots -o " + (dir / "out").string() +
-                           " --baseline " + base.string());
+  const CliRun reg = runFssim("compare " + scen.string() + " --no-plots -o " +
+                              (dir / "out").string() + " --baseline " + base.string());
   EXPECT_EQ(reg.code, 1) << reg.out;
   EXPECT_NE(reg.out.find("REGRESSED maneuver[0].sim_drift.x"), std::string::npos) << reg.out;
   fs::remove_all(dir);

@@ -41,7 +41,8 @@ Comparison sample() {
   Maneuver m;
   m.label = "move A to 30 deg";
   m.t1 = 0.1;
-  for (const Track& t : c.tracks) m.predictions.push_back({t.name, Eigen::Vector3d::Zero(), t.error});
+  for (const Track& t : c.tracks)
+    m.predictions.push_back({t.name, Eigen::Vector3d::Zero(), t.error});
   c.maneuvers.push_back(m);
   return c;
 }
@@ -81,7 +82,8 @@ TEST(Report, TableNamesEveryPrediction) {
 
 TEST(Report, GnuplotDrawsThreePngs) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "no gnuplot";
-  const fs::path dir = fs::temp_directory_path() / ("fssim_report_test_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("fssim_report_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const WrittenOutputs w = writeComparison(sample(), dir, true);
   EXPECT_TRUE(w.notices.empty()) << (w.notices.empty() ? "" : w.notices[0]);

@@ -14,9 +14,8 @@
 /// max_yaw}` and the same per maneuver (`maneuver[i].sim_drift.x`, `maneuver[i].analytic.
 /// final_pos`, ...); yaw errors as magnitudes. Units: m, rad, s.
 
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -42,8 +41,8 @@ struct Regression {
   double value = 0.0;     ///< now
   double baseline = 0.0;  ///< in the baseline
   double tol = 0.0;
-  double excess = 0.0;    ///< by how much the check fails (beyond the tolerance)
-  std::string message;    ///< one line saying which quantity regressed by how much
+  double excess = 0.0;  ///< by how much the check fails (beyond the tolerance)
+  std::string message;  ///< one line saying which quantity regressed by how much
 };
 
 struct BaselineCheck {

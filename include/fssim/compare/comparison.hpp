@@ -40,8 +40,8 @@ struct ErrorStats {
 
 /// One prediction over the whole run.
 struct Track {
-  std::string name;                    ///< analytic | frozen | informed
-  std::vector<Eigen::Vector3d> pose;   ///< x, y, yaw at each sample time
+  std::string name;                   ///< analytic | frozen | informed
+  std::vector<Eigen::Vector3d> pose;  ///< x, y, yaw at each sample time
   ErrorStats error;
 };
 
@@ -55,9 +55,9 @@ struct ManeuverPrediction {
 /// A maneuver: one scenario command, or several whose schedules overlap; its window runs from
 /// its start to the next maneuver's start (or the end of the run), settling included.
 struct Maneuver {
-  std::string label;         ///< e.g. "move B to 30 deg", "step A + step B"
-  std::vector<int> commands; ///< indices into Scenario::commands
-  double t0 = 0.0, t1 = 0.0; ///< window [s]
+  std::string label;          ///< e.g. "move B to 30 deg", "step A + step B"
+  std::vector<int> commands;  ///< indices into Scenario::commands
+  double t0 = 0.0, t1 = 0.0;  ///< window [s]
   Eigen::Vector3d sim_drift = Eigen::Vector3d::Zero();  ///< simulated change of x, y, yaw
   std::vector<ManeuverPrediction> predictions;          ///< same order as Comparison::tracks
 };
@@ -74,12 +74,12 @@ struct Comparison {
   std::string scenario, file, testbed, bearing, integrator;
   double timestep = 0.0;
   double t_end = 0.0;
-  bool complete = true;       ///< the run reached its duration
-  bool disturbances = false;  ///< bearing/table disturbances were on
-  std::vector<double> t;                ///< sample times [s]
-  std::vector<Eigen::Vector3d> sim;     ///< simulated x, y, yaw
+  bool complete = true;                                 ///< the run reached its duration
+  bool disturbances = false;                            ///< bearing/table disturbances were on
+  std::vector<double> t;                                ///< sample times [s]
+  std::vector<Eigen::Vector3d> sim;                     ///< simulated x, y, yaw
   Eigen::Vector3d sim_drift = Eigen::Vector3d::Zero();  ///< sim at t_end minus at t = 0
-  std::vector<Track> tracks;            ///< analytic, frozen[, informed]
+  std::vector<Track> tracks;                            ///< analytic, frozen[, informed]
   std::vector<Maneuver> maneuvers;
   std::vector<CaptureComparison> captures;
 

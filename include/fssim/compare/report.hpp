@@ -5,9 +5,8 @@
 /// Numbers are printed shortest round-trip; nothing depends on the wall clock, so the same
 /// scenario gives the same bytes.
 
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
