@@ -1,0 +1,158 @@
+// `fssim calibrate kinematic CAPTURES.csv --testbed X.yaml` and
+// `fssim calibrate dynamic MANEUVERS.csv --testbed X.yaml`: calibration from motion-capture
+// campaigns (docs/CALIBRATION.md).
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include "cli/command.hpp"
+#include "fssim/calibrate/dynamic.hpp"
+#include "fssim/calibrate/kinematic.hpp"
+#include "fssim/model/testbed_loader.hpp"
+#include "fssim/util/atomic_file.hpp"
+
+namespace fssim::cli {
+namespace {
+
+struct CalibrateArgs {
+  std::string input;
+  std::string testbed;
+  std::string output;
+  std::string json;
+  std::string truth;
+  std::string group = "thesis";
+  std::string robust;
+  std::string arm;
+  std::string ee;
+  double sigma_position = 0.5e-3;
+  double sigma_angle_deg = 0.05;
+  bool masses = false;
+  double step = 1e-6;
+};
+
+void addCommon(CLI::App& sub, CalibrateArgs& a, const std::string& what) {
+  sub.add_option("input", a.input, what + " CSV (format: docs/CALIBRATION.md)")->required();
+  sub.add_option("--testbed", a.testbed, "testbed to start from (models/*.yaml)")->required();
+  sub.add_option("-o,--output", a.output, "calibrated testbed YAML to write");
+  sub.add_option("--json", a.json, "report as JSON (default: beside --output, .report.json)");
+  sub.add_option("--truth", a.truth, "testbed with the true values, shown beside the estimates");
+  sub.add_option("--group", a.group, "parameter grouping")
+      ->check(CLI::IsMember({"thesis", "per-link"}));
+  sub.add_option("--robust", a.robust, "robust loss huber:SCALE or cauchy:SCALE (noise sigmas)");
+  sub.add_option("--arm", a.arm, "arm to calibrate (default: the only arm)");
+  sub.add_option("--sigma-pos", a.sigma_position, "motion-capture position noise, 1 sigma [m]")
+      ->check(CLI::PositiveNumber);
+  sub.add_option("--sigma-angle-deg", a.sigma_angle_deg,
+                 "motion-capture angle noise, 1 sigma [deg]")
+      ->check(CLI::PositiveNumber);
+}
+
+calib::SolveSettings settingsOf(const CalibrateArgs& a) {
+  calib::SolveSettings s;
+  s.robust = calib::parseRobust(a.robust);
+  s.sigma_position = a.sigma_position;
+  s.sigma_angle = a.sigma_angle_deg * M_PI / 180.0;
+  return s;
+}
+
+// Report on stdout; JSON and calibrated testbed written atomically, only after success.
+int finish(const CalibrateArgs& a, const calib::CalibrationReport& rep, const Testbed& tb,
+           calib::TestbedEdits edits, const std::string& what) {
+  std::fputs(calib::formatReport(rep).c_str(), stdout);
+  std::string text;
+  if (!a.output.empty()) {
+    edits.comment = {fmt::format("{} calibration by `fssim calibrate {}` from {} ({} {}),", what,
+                                 rep.kind, rep.input, rep.observations,
+                                 rep.kind == "kinematic" ? "captures" : "maneuvers"),
+                     fmt::format("starting from {}. Calibrated keys are per-link overrides.", a.testbed)};
+    text = calib::editTestbedYaml(a.testbed, tb, edits);
+  }
+  std::string json = a.json;
+  if (json.empty() && !a.output.empty())
+    json = std::filesystem::path(a.output).replace_extension(".report.json").string();
+  if (!json.empty()) {
+    writeFileAtomic(json, calib::reportJson(rep));
+    std::fprintf(stderr, "wrote %s\n", json.c_str());
+  }
+  if (!a.output.empty()) {
+    writeFileAtomic(a.output, text);
+    std::fprintf(stderr, "wrote %s\n", a.output.c_str());
+  }
+  return kOk;
+}
+
+int runKinematic(const CalibrateArgs& a) {
+  const Testbed tb = loadTestbed(a.testbed);
+  std::optional<Testbed> truth;
+  if (!a.truth.empty()) truth = loadTestbed(a.truth);
+  calib::KinematicOptions opt;
+  opt.arm = a.arm;
+  opt.ee = a.ee;
+  opt.group = calib::parseGroup(a.group);
+  opt.solve = settingsOf(a);
+  const std::vector<int> chain = calib::calibrationChain(tb, opt.arm, opt.ee);
+  const calib::CaptureSet caps =
+      calib::readCaptures(calib::readCsv(a.input), tb, chain.back(), chain);
+  const calib::KinematicResult r =
+      calib::calibrateKinematic(tb, caps, opt, truth ? &*truth : nullptr);
+  calib::CalibrationReport rep = r.report;
+  rep.truth_file = a.truth;
+  return finish(a, rep, tb, r.edits, "Kinematic");
+}
+
+int runDynamic(const CalibrateArgs& a) {
+  const Testbed tb = loadTestbed(a.testbed);
+  std::optional<Testbed> truth;
+  if (!a.truth.empty()) truth = loadTestbed(a.truth);
+  calib::DynamicOptions opt;
+  opt.arm = a.arm;
+  opt.group = calib::parseGroup(a.group);
+  opt.masses = a.masses;
+  opt.solve = settingsOf(a);
+  opt.relative_step = a.step;
+  std::vector<int> all;
+  for (int i = 0; i < tb.numJoints(); ++i) all.push_back(i);
+  // The maneuver format, or consecutive captures (a scenario's captures.csv).
+  const calib::CsvTable table = calib::readCsv(a.input);
+  const calib::ManeuverSet man = calib::isManeuverTable(table)
+                                     ? calib::readManeuvers(table, tb, all)
+                                     : calib::maneuversFromCaptures(table, tb, all);
+  const calib::DynamicResult r =
+      calib::calibrateDynamic(tb, man, opt, truth ? &*truth : nullptr);
+  calib::CalibrationReport rep = r.report;
+  rep.truth_file = a.truth;
+  return finish(a, rep, tb, r.edits, "Dynamic");
+}
+
+std::function<int()> setupCalibrate(CLI::App& app) {
+  auto k = std::make_shared<CalibrateArgs>();
+  auto d = std::make_shared<CalibrateArgs>();
+  app.require_subcommand(1);
+  CLI::App* kin = app.add_subcommand(
+      "kinematic", "DH lengths, joint offsets and base-to-joint-1 from motion-capture captures");
+  addCommon(*kin, *k, "captures");
+  kin->add_option("--ee", k->ee, "end-effector link (default: the arm's only leaf)");
+  CLI::App* dyn = app.add_subcommand(
+      "dynamic", "link Izz and CoM b (optionally masses) from single-joint maneuvers");
+  addCommon(*dyn, *d, "maneuvers");
+  dyn->add_flag("--masses", d->masses, "also estimate the link masses");
+  dyn->add_option("--step", d->step, "central-difference step, relative to each parameter")
+      ->check(CLI::PositiveNumber);
+  return [k, d, kin]() -> int {
+    try {
+      return kin->parsed() ? runKinematic(*k) : runDynamic(*d);
+    } catch (const calib::UndeterminedError& e) {
+      std::fprintf(stderr, "fssim calibrate: error: %s\n", e.what());
+      return kBadInput;
+    }
+  };
+}
+
+const Registrar reg({"calibrate", "kinematic and dynamic calibration from motion-capture campaigns",
+                     60, setupCalibrate});
+
+}  // namespace
+}  // namespace fssim::cli

@@ -1,0 +1,86 @@
+// `fssim calibrate`: end to end through the binary. A simulated campaign written in the
+// documented CSV formats calibrates the nominal testbed; the written testbed runs (loads, and
+// the dynamic calibration starts from it); JSON report; bad input exits 2 naming the line;
+// nothing is written on failure.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "calibrate/campaign.hpp"
+#include "fssim/model/testbed_loader.hpp"
+#include "support/paths.hpp"
+
+namespace fssim {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::vector<int> kChain = {0, 1, 2, 3};
+
+TEST(CalibrateCommand, KinematicThenDynamicOnASimulatedCampaign) {
+  test::MujocoWarningGuard guard;
+  const Testbed truth = loadTestbed(test::modelPath("fss_marsman_calibrated.yaml"));
+  test::TempDir dir("calcli");
+  test::writeText(dir / "caps.csv",
+                  calib::capturesCsv(truth, kChain,
+                                     test::kinematicCampaign(truth, 3, 30, test::labNoise(), 41)));
+  test::writeText(dir / "man.csv",
+                  calib::maneuversCsv(truth, kChain,
+                                      test::dynamicCampaign(truth, 12, test::labNoise(), 42)));
+  const std::string kin_yaml = (dir / "kin.yaml").string();
+  test::CliResult r = test::runFssim("calibrate kinematic '" + (dir / "caps.csv").string() +
+                                     "' --testbed models/fss_marsman_nominal.yaml -o '" + kin_yaml +
+                                     "' --truth models/fss_marsman_calibrated.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("length[A,B,C]"));
+  EXPECT_THAT(r.output, HasSubstr("0.382532"));  // the thesis column
+  const Testbed kin = loadTestbed(kin_yaml);
+  EXPECT_NEAR(kin.links[0].length, truth.links[0].length, 1e-3);
+  const nlohmann::json j = nlohmann::json::parse(test::readText(dir / "kin.report.json"));
+  EXPECT_EQ(j["kind"], "kinematic");
+  EXPECT_EQ(j["parameters"].size(), 8u);  // 2 lengths, 3 offsets, x, y, theta
+
+  r = test::runFssim("calibrate dynamic '" + (dir / "man.csv").string() + "' --testbed '" +
+                     kin_yaml + "' --json '" + (dir / "dyn.json").string() +
+                     "' --truth models/fss_marsman_calibrated.yaml -o '" +
+                     (dir / "dyn.yaml").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("Izz[A,B,C,D]"));
+  // 12 maneuvers determine Izz to about 10%: the written value is the reported estimate, within
+  // 4 of its sigmas of the truth.
+  const Testbed dyn = loadTestbed((dir / "dyn.yaml").string());
+  const nlohmann::json jd = nlohmann::json::parse(test::readText(dir / "dyn.json"));
+  const nlohmann::json& izz = jd["parameters"][0];
+  ASSERT_EQ(izz["name"], "Izz[A,B,C,D]");
+  ASSERT_TRUE(izz["determined"].get<bool>());
+  EXPECT_EQ(dyn.links[0].inertia(2, 2), izz["estimate"].get<double>());
+  EXPECT_LT(std::abs(izz["estimate"].get<double>() - 0.034634), 4 * izz["sigma"].get<double>());
+  EXPECT_EQ(dyn.links[0].length, kin.links[0].length);  // the kinematics are kept
+}
+
+TEST(CalibrateCommand, BadInputExitsTwoAndWritesNothing) {
+  test::TempDir dir("calbad");
+  test::writeText(dir / "caps.csv",
+                  "base_x,base_y,base_theta_deg,ee_x,ee_y,ee_theta_deg,q_A_deg,q_B_deg,q_C_deg,"
+                  "q_D_deg\n0,0,0,1,0,0,0,0,0,0\n0,0,0,1,0,0,0,0,x,0\n");
+  const std::string out = (dir / "out.yaml").string();
+  test::CliResult r = test::runFssim("calibrate kinematic '" + (dir / "caps.csv").string() +
+                                     "' --testbed models/fss_marsman_nominal.yaml -o '" + out + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("caps.csv:3: key 'q_C_deg': 'x' is not a number"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+
+  // Too few captures: refused naming the parameters.
+  test::writeText(dir / "few.csv",
+                  "base_x,base_y,base_theta_deg,ee_x,ee_y,ee_theta_deg,q_A_deg,q_B_deg,q_C_deg,"
+                  "q_D_deg\n0,0,0,1,0,0,0,0,0,0\n");
+  r = test::runFssim("calibrate kinematic '" + (dir / "few.csv").string() +
+                     "' --testbed models/fss_marsman_nominal.yaml -o '" + out + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("cannot determine"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+}  // namespace
+}  // namespace fssim
