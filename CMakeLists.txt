@@ -57,7 +57,7 @@ fssim_part(scenario fssim_devices fssim_dynamics)
 if(TARGET fssim_scenario AND TARGET fssim_render)
   target_link_libraries(fssim_scenario PUBLIC fssim_render)
 endif()
-fssim_part(compare fssim_scenario fssim_dynamics)
+fssim_part(compare fssim_scenario fssim_dynamics fssim_reactionless)
 fssim_part(calibrate fssim_scenario fssim_dynamics Ceres::ceres)
 fssim_part(reactionless fssim_scenario fssim_dynamics)
 

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "cli/command.hpp"
+#include "fssim/reactionless/maneuver.hpp"
 #include "fssim/compare/baseline.hpp"
 #include "fssim/compare/comparison.hpp"
 #include "fssim/compare/ghost_video.hpp"
@@ -48,7 +49,7 @@ std::function<int()> setupCompare(CLI::App& app) {
   app.add_option("--ghost", a->ghost, "prediction drawn as the ghost (with --video)")
       ->check(CLI::IsMember({"analytic", "frozen", "informed"}));
   return [a] {
-    const Scenario s = loadScenario(a->scenario);
+    const Scenario s = reactionless::loadAnyScenario(a->scenario);
     // A bad baseline file is bad input: found before anything runs.
     std::optional<compare::Baseline> base;
     if (!a->baseline.empty()) {

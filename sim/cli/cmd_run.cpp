@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "cli/command.hpp"
+#include "fssim/reactionless/maneuver.hpp"
 #include "fssim/scenario/runner.hpp"
 #include "fssim/scenario/scenario.hpp"
 
@@ -26,7 +27,7 @@ std::function<int()> setupRun(CLI::App& app) {
   app.add_flag("--no-render", a->no_render, "skip the scenario's render requests");
   return [a] {
     // Everything is validated before anything runs or is written.
-    const Scenario s = loadScenario(a->scenario.empty() ? defaultScenarioPath()
+    const Scenario s = reactionless::loadAnyScenario(a->scenario.empty() ? defaultScenarioPath()
                                                         : std::filesystem::path(a->scenario));
     RunOptions opt;
     opt.out_dir = a->out_dir;

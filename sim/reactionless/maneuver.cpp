@@ -308,4 +308,10 @@ std::string maneuverJson(const ManeuverScenario& ms, const MoveMetrics& rl,
   return j.dump(2) + "\n";
 }
 
+Scenario loadAnyScenario(const std::filesystem::path& path) {
+  const YAML::Node root = loadYamlFile(path.string());
+  if (root.IsMap() && root["reactionless"]) return parseManeuverScenario(root, path).scenario;
+  return parseScenario(root, path);
+}
+
 }  // namespace fssim::reactionless

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "fssim/reactionless/maneuver.hpp"
 #include "fssim/compare/baseline.hpp"
 #include "fssim/compare/comparison.hpp"
 #include "fssim/util/atomic_file.hpp"
@@ -50,7 +51,7 @@ TEST_P(ScenarioRegression, WithinBaselineTolerances) {
   if (!fs::is_regular_file(baselineOf(stem))) GTEST_SKIP() << "no baseline (reported above)";
   test::MujocoWarningGuard guard;
   const Baseline base = readBaseline(baselineOf(stem));
-  const Scenario s = loadScenario(kSource / "scenarios" / (stem + ".yaml"));
+  const Scenario s = reactionless::loadAnyScenario(kSource / "scenarios" / (stem + ".yaml"));
   // The same (possibly shortened) run the baseline was made from.
   const RunResult r = runForComparison(s, base.max_duration);
   EXPECT_TRUE(r.complete) << r.error;

@@ -60,6 +60,11 @@ struct ManeuverScenario {
 ManeuverScenario loadManeuverScenario(const std::filesystem::path& path);
 ManeuverScenario parseManeuverScenario(YAML::Node root, const std::filesystem::path& file);
 
+/// Any shipped scenario file: one with a `reactionless:` key is planned (the planned move, as in
+/// loadManeuverScenario), any other is read by loadScenario. Used by `fssim run` and
+/// `fssim compare`, so every scenario file runs through the same commands.
+Scenario loadAnyScenario(const std::filesystem::path& path);
+
 /// What one run did.
 struct MoveMetrics {
   double base_shift_max = 0.0;     ///< max |(x, y) - start| over the recorded rows [m]
