@@ -1,15 +1,22 @@
 // `fssim render TESTBED.yaml --states states.csv [--still T ...] [--video] ... -o DIR`: stills and
 // videos of a recorded run, without simulating again.
+// `fssim render SCENARIO.yaml [--states states.csv] [...]`: the scenario's `render:` requests (or
+// the ones given on the command line); without --states the scenario is run first, and its
+// recording is written beside the renders so that they can be made again without simulating.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
 #include "cli/command.hpp"
 #include "fssim/model/mjcf.hpp"
 #include "fssim/model/testbed_loader.hpp"
 #include "fssim/model/yaml_util.hpp"
+#include "fssim/reactionless/maneuver.hpp"
 #include "fssim/render/render_job.hpp"
+#include "fssim/scenario/runner.hpp"
 
 namespace fssim::cli {
 namespace {
@@ -43,8 +50,10 @@ std::pair<int, int> parseSize(const std::string& s) {
 
 std::function<int()> setupRender(CLI::App& app) {
   auto a = std::make_shared<RenderArgs>();
-  app.add_option("testbed", a->testbed, "testbed description (models/*.yaml)")->required();
-  app.add_option("--states", a->states, "recorded states CSV (t, base_*, q_<link>)")->required();
+  app.add_option("file", a->testbed, "testbed description (models/*.yaml) or scenario (scenarios/*.yaml)")
+      ->required();
+  app.add_option("--states", a->states,
+                 "recorded states CSV (t, base_*, q_<link>); required with a testbed file");
   app.add_option("--still", a->stills, "simulated time of a still [s] (repeatable)");
   app.add_flag("--video", a->video, "render a video over the span (MP4, or PNGs without ffmpeg)");
   app.add_option("--span", a->span, "video time span T0 T1 [s] (default: whole run)")->expected(2);
@@ -59,19 +68,24 @@ std::function<int()> setupRender(CLI::App& app) {
   app.add_flag("--no-trails", a->no_trails, "no base / end-effector trails");
   app.add_option("-o,--out", a->out_dir, "output folder");
   return [a] {
-    if (a->stills.empty() && !a->video)
-      throw InputError("command line", 0, "", "nothing to render: give --still T and/or --video");
+    const bool cli_requests = !a->stills.empty() || a->video;
     const auto [w, h] = parseSize(a->size);
-    const Testbed tb = loadTestbed(a->testbed);
-    const StateTable states = loadStateCsv(a->states);
+    // A scenario file names its testbed at the top level; a testbed file has a base.
+    const YAML::Node doc = loadYamlFile(a->testbed);
+    const bool is_scenario = doc.IsMap() && doc["testbed"];
+    std::optional<Scenario> scenario;
+    if (is_scenario) scenario = reactionless::loadAnyScenario(a->testbed);
+    if (!cli_requests && !(scenario && !scenario->render.empty()))
+      throw InputError("command line", 0, "",
+                       is_scenario ? "the scenario has no render: requests; give --still T and/or "
+                                     "--video"
+                                   : "nothing to render: give --still T and/or --video");
+    if (!is_scenario && a->states.empty())
+      throw InputError("command line", 0, "--states",
+                       "a testbed file needs the recorded states CSV to render (--states)");
+    const Testbed tb = is_scenario ? scenario->testbed : parseTestbed(doc, a->testbed);
     StateTable ghost;
     if (!a->ghost.empty()) ghost = loadStateCsv(a->ghost);
-
-    MjcfOptions mo;
-    mo.bearing = a->bearing.empty() ? tb.bearing : parseBearingModel(a->bearing);
-    mo.offwidth = w;
-    mo.offheight = h;
-    const MjModelPtr m = buildMujocoModel(tb, mo);
 
     std::vector<RenderRequest> reqs;
     RenderRequest base;
@@ -100,6 +114,32 @@ std::function<int()> setupRender(CLI::App& app) {
       r.name = a->name.empty() ? "video_" + a->camera : a->name;
       reqs.push_back(r);
     }
+
+    if (!cli_requests) reqs = scenario->render;
+    if (scenario && a->states.empty()) {
+      // Simulate, keep the recording beside the renders, render from it.
+      Scenario sc = *scenario;
+      sc.render = reqs;
+      RunOptions ro;
+      ro.out_dir = a->out_dir;
+      const RunResult r = runScenario(sc, ro);
+      for (const auto& f : r.files) std::printf("wrote %s\n", f.string().c_str());
+      for (const auto& n : r.notices) std::fprintf(stderr, "fssim render: %s\n", n.c_str());
+      if (!r.complete) throw std::runtime_error("the run stopped: " + r.error);
+      return kOk;
+    }
+    const StateTable states = loadStateCsv(a->states);
+    int fb_w = w, fb_h = h;
+    for (const auto& r : reqs) {
+      fb_w = std::max(fb_w, r.width);
+      fb_h = std::max(fb_h, r.height);
+    }
+    MjcfOptions mo;
+    mo.bearing = a->bearing.empty() ? (scenario ? scenario->bearing : tb.bearing)
+                                    : parseBearingModel(a->bearing);
+    mo.offwidth = fb_w;
+    mo.offheight = fb_h;
+    const MjModelPtr m = buildMujocoModel(tb, mo);
 
     RenderJobOptions jo;
     jo.out_dir = a->out_dir;
