@@ -2,36 +2,24 @@
 // makes exactly as many heap allocations as a run over a few (the output vector only).
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 
 #include "fssim/compare/disturbed_drift.hpp"
 #include "fssim/devices/device_config.hpp"
 #include "fssim/model/testbed_loader.hpp"
-
-// Counting malloc: glibc lets a program define malloc; forward to the real allocator.
-extern "C" void* __libc_malloc(std::size_t);
-namespace {
-std::atomic<long> g_mallocs{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-extern "C" void* malloc(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1);
-  return __libc_malloc(n);
-}
+#include "support/malloc_counter.hpp"
 
 namespace fssim::compare {
 namespace {
 
 long allocationsOfRun(DisturbedDriftPropagator& p, const dyn::BasePose& pose0, double t_end) {
   const std::vector<double> times = {t_end};
-  g_mallocs = 0;
-  g_counting = true;
+  fssim::test::startCountingAllocations();
   const auto out = p.run(0.0, pose0, 0.0, dyn::Vec6::Zero(), times);
-  g_counting = false;
+  const long n = fssim::test::stopCountingAllocations();
   EXPECT_EQ(out.size(), 1u);
-  return g_mallocs.load();
+  return n;
 }
 
 TEST(DisturbedDriftNoMalloc, StepsDoNotAllocate) {

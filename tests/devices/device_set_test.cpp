@@ -12,14 +12,10 @@
 
 #include "fssim/model/mjcf.hpp"
 #include "fssim/model/testbed_loader.hpp"
+#include "support/malloc_counter.hpp"
 #include "support/mujoco_guard.hpp"
 #include "support/paths.hpp"
 
-// Heap allocation counter (alloc_counter.cpp replaces the global operator new).
-namespace fssim::test {
-void startCountingAllocations();
-long stopCountingAllocations();
-}  // namespace fssim::test
 
 namespace fssim::devices {
 namespace {

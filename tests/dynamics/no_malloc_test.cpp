@@ -5,25 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
-#include <atomic>
 #include <cstdlib>
 
 #include "dynamics/dyn_test_util.hpp"
+#include "support/malloc_counter.hpp"
 #include "fssim/dynamics/forward_dynamics.hpp"
 #include "fssim/dynamics/inverse_dynamics.hpp"
 #include "fssim/dynamics/kinematics.hpp"
 #include "fssim/dynamics/mass_matrix.hpp"
-
-// Counting malloc: glibc lets a program define malloc; forward to the real allocator.
-extern "C" void* __libc_malloc(std::size_t);
-namespace {
-std::atomic<long> g_mallocs{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-extern "C" void* malloc(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1);
-  return __libc_malloc(n);
-}
 
 namespace fssim::dyn {
 namespace {
@@ -32,14 +21,13 @@ class NoMalloc {
  public:
   NoMalloc() {
     Eigen::internal::set_is_malloc_allowed(false);
-    g_mallocs = 0;
-    g_counting = true;
+    fssim::test::startCountingAllocations();
   }
   ~NoMalloc() {
-    g_counting = false;
+    fssim::test::stopCountingAllocations();
     Eigen::internal::set_is_malloc_allowed(true);
   }
-  long count() const { return g_mallocs.load(); }
+  long count() const { return fssim::test::allocationsSoFar(); }
 };
 
 TEST(NoMalloc, CountingHookSeesAllocations) {
