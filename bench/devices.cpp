@@ -11,6 +11,7 @@
 #include <map>
 #include <string>
 
+#include "rate_reporter.hpp"
 #include "fssim/devices/device_set.hpp"
 #include "fssim/model/mjcf.hpp"
 #include "fssim/model/testbed_loader.hpp"
@@ -86,41 +87,26 @@ BENCHMARK_CAPTURE(BM_Devices, ideal, BearingModel::Ideal);
 BENCHMARK_CAPTURE(BM_Bare, contact, BearingModel::Contact);
 BENCHMARK_CAPTURE(BM_Devices, contact, BearingModel::Contact);
 
-// Console output plus the ratio of each BM_Devices/x to BM_Bare/x.
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    // Plain runs, or the median when repetitions are asked for.
-    for (const Run& r : runs) {
-      if (r.run_type == Run::RT_Aggregate && r.aggregate_name != "median") continue;
-      const auto it = r.counters.find("items_per_second");
-      if (it != r.counters.end()) rate_[r.run_name.str()] = it->second.value;
-    }
-    ConsoleReporter::ReportRuns(runs);
+// The ratio of each BM_Devices/x to BM_Bare/x.
+void printRatios(const fssim::bench::RateReporter& rep) {
+  for (const char* b : {"ideal", "contact"}) {
+    const auto bare = rep.rate(fmt::format("BM_Bare/{}", b));
+    const auto dev = rep.rate(fmt::format("BM_Devices/{}", b));
+    if (!bare || !dev) continue;
+    fmt::print("{:8s} bare {:10.0f} steps/s  devices {:10.0f} steps/s  ratio {:.3f} "
+               "(target >= 0.75)\n",
+               b, *bare, *dev, *dev / *bare);
   }
-  void printRatios() const {
-    for (const char* b : {"ideal", "contact"}) {
-      const auto bare = rate_.find(fmt::format("BM_Bare/{}", b));
-      const auto dev = rate_.find(fmt::format("BM_Devices/{}", b));
-      if (bare == rate_.end() || dev == rate_.end()) continue;
-      fmt::print("{:8s} bare {:10.0f} steps/s  devices {:10.0f} steps/s  ratio {:.3f} "
-                 "(target >= 0.75)\n",
-                 b, bare->second, dev->second, dev->second / bare->second);
-    }
-  }
-
- private:
-  std::map<std::string, double> rate_;
-};
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  RatioReporter reporter;
+  fssim::bench::RateReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  reporter.printRatios();
+  printRatios(reporter);
   benchmark::Shutdown();
   return 0;
 }

@@ -15,6 +15,7 @@
 #include <map>
 #include <vector>
 
+#include "rate_reporter.hpp"
 #include "fssim/model/mjcf.hpp"
 #include "fssim/model/testbed_loader.hpp"
 #include "fssim/render/render_job.hpp"
@@ -167,33 +168,18 @@ BENCHMARK(BM_FssimVideo)
     ->UseRealTime()
     ->Unit(benchmark::kSecond);
 
-// Console output plus the ratio of fssim's frame rate to the reference's at each size.
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) {
-      if (r.run_type == Run::RT_Aggregate && r.aggregate_name != "median") continue;
-      const auto it = r.counters.find("items_per_second");
-      if (it != r.counters.end()) rate_[r.run_name.str()] = it->second.value;
-    }
-    ConsoleReporter::ReportRuns(runs);
+// The ratio of fssim's frame rate to the reference's at each size.
+void printRatios(const bench::RateReporter& rep) {
+  for (const char* size : {"640/480", "1280/720"}) {
+    const auto ref = rep.rate(fmt::format("BM_RecordReference/{}/iterations:1/real_time", size));
+    const auto our = rep.rate(fmt::format("BM_FssimVideo/{}/iterations:1/real_time", size));
+    if (!ref || !our) continue;
+    fmt::print(
+        "{:9s} record-style raw {:6.1f} frames/s  fssim MP4 {:6.1f} frames/s  ratio {:.3f} "
+        "(target >= 0.80)\n",
+        size, *ref, *our, *our / *ref);
   }
-  void printRatios() const {
-    for (const char* size : {"640/480", "1280/720"}) {
-      const auto ref =
-          rate_.find(fmt::format("BM_RecordReference/{}/iterations:1/real_time", size));
-      const auto our = rate_.find(fmt::format("BM_FssimVideo/{}/iterations:1/real_time", size));
-      if (ref == rate_.end() || our == rate_.end()) continue;
-      fmt::print(
-          "{:9s} record-style raw {:6.1f} frames/s  fssim MP4 {:6.1f} frames/s  ratio {:.3f} "
-          "(target >= 0.80)\n",
-          size, ref->second, our->second, our->second / ref->second);
-    }
-  }
-
- private:
-  std::map<std::string, double> rate_;
-};
+}
 
 }  // namespace
 }  // namespace fssim
@@ -201,9 +187,9 @@ class RatioReporter : public benchmark::ConsoleReporter {
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  fssim::RatioReporter reporter;
+  fssim::bench::RateReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  reporter.printRatios();
+  fssim::printRatios(reporter);
   benchmark::Shutdown();
   std::error_code ec;
   std::filesystem::remove_all(fssim::scratch(), ec);
