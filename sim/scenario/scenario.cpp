@@ -312,40 +312,33 @@ class CommandReader {
     c.type = type;
     c.line = YamlCtx::line(n);
 
+    // step and ramp: one velocity segment on one link over [start, end].
+    auto singleSegment = [&](std::vector<std::string> keys, VelocityProfile profile,
+                             const char* v, const char* v_deg, const char* v_end,
+                             const char* v_end_deg) {
+      for (const char* k : {"type", "link", "start", "delay", "end", "duration"})
+        keys.emplace_back(k);
+      checkMap(n, ctx, keys, {"link"});
+      const int link = readLink(n["link"], ctx / "link");
+      VelocitySegment seg;
+      seg.t0 = readStart(n, ctx);
+      const auto t1 = readEnd(n, ctx, seg.t0);
+      if (!t1) ctx.fail(n, "missing required key 'end' (or 'duration')");
+      seg.t1 = *t1;
+      seg.profile = profile;
+      seg.v = requireEither(n, ctx, v, v_deg);
+      if (v_end) seg.v_end = requireEither(n, ctx, v_end, v_end_deg);
+      addSegment(link, seg, cmd);
+      c.links = {link};
+      c.t0 = seg.t0;
+      c.t1 = seg.t1;
+    };
     if (type == "step") {
-      checkMap(n, ctx,
-               {"type", "link", "start", "delay", "end", "duration", "velocity", "velocity_deg_s"},
-               {"link"});
-      const int link = readLink(n["link"], ctx / "link");
-      VelocitySegment s;
-      s.t0 = readStart(n, ctx);
-      const auto t1 = readEnd(n, ctx, s.t0);
-      if (!t1) ctx.fail(n, "missing required key 'end' (or 'duration')");
-      s.t1 = *t1;
-      s.profile = VelocityProfile::Constant;
-      s.v = requireEither(n, ctx, "velocity", "velocity_deg_s");
-      addSegment(link, s, cmd);
-      c.links = {link};
-      c.t0 = s.t0;
-      c.t1 = s.t1;
+      singleSegment({"velocity", "velocity_deg_s"}, VelocityProfile::Constant, "velocity",
+                    "velocity_deg_s", nullptr, nullptr);
     } else if (type == "ramp") {
-      checkMap(n, ctx,
-               {"type", "link", "start", "delay", "end", "duration", "from", "from_deg_s", "to",
-                "to_deg_s"},
-               {"link"});
-      const int link = readLink(n["link"], ctx / "link");
-      VelocitySegment s;
-      s.t0 = readStart(n, ctx);
-      const auto t1 = readEnd(n, ctx, s.t0);
-      if (!t1) ctx.fail(n, "missing required key 'end' (or 'duration')");
-      s.t1 = *t1;
-      s.profile = VelocityProfile::Ramp;
-      s.v = requireEither(n, ctx, "from", "from_deg_s");
-      s.v_end = requireEither(n, ctx, "to", "to_deg_s");
-      addSegment(link, s, cmd);
-      c.links = {link};
-      c.t0 = s.t0;
-      c.t1 = s.t1;
+      singleSegment({"from", "from_deg_s", "to", "to_deg_s"}, VelocityProfile::Ramp, "from",
+                    "from_deg_s", "to", "to_deg_s");
     } else if (type == "sequence") {
       checkMap(n, ctx, {"type", "link", "start", "delay", "steps"}, {"link", "steps"});
       const int link = readLink(n["link"], ctx / "link");
