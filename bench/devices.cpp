@@ -1,20 +1,29 @@
-// Steps per second of a scenario-like loop with every device on (emulated servos, firmware,
-// torque sensor noise, lossy telemetry read back, pad drag, misalignment, tubing, tilt) beside
-// bare mj_step of the same model in the same run (mujoco-testspeed style). Prints the ratio
-// devices / bare per bearing model; the target is at least 0.75.
+// Steps per second with every device on (emulated servos, firmware, torque sensor noise, lossy
+// telemetry read back, pad drag, misalignment, tubing, tilt) beside bare mj_step of the same model
+// in the same run (mujoco-testspeed style), two ways:
+// - BM_Devices: the device layer alone in a bare loop (DeviceSet::beforeStep + mj_step);
+// - BM_Scenario: the whole `fssim run` of scenarios/default.yaml (20 s) with those devices on,
+//   as runScenario does it in memory (model build, recording every 10 steps, telemetry log,
+//   captures and summary included; no files, no renders).
+// Prints the ratio
+// devices / bare per bearing model (medians of 9 interleaved repetitions unless
+// --benchmark_repetitions is given); the target is at least 0.75.
 //
-//   bench_devices [--benchmark_min_time=2]
+//   bench_devices [--benchmark_repetitions=N]
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
 #include <map>
 #include <string>
+#include <vector>
 
-#include "rate_reporter.hpp"
 #include "fssim/devices/device_set.hpp"
 #include "fssim/model/mjcf.hpp"
 #include "fssim/model/testbed_loader.hpp"
+#include "fssim/scenario/runner.hpp"
+#include "fssim/scenario/scenario.hpp"
+#include "rate_reporter.hpp"
 
 namespace {
 
@@ -22,8 +31,8 @@ using namespace fssim;
 using namespace fssim::devices;
 
 const Testbed& testbed() {
-  static const Testbed tb = loadTestbed(std::string(FSSIM_SOURCE_DIR) +
-                                        "/models/fss_marsman_nominal.yaml");
+  static const Testbed tb =
+      loadTestbed(std::string(FSSIM_SOURCE_DIR) + "/models/fss_marsman_nominal.yaml");
   return tb;
 }
 
@@ -82,6 +91,32 @@ void BM_Devices(benchmark::State& st, BearingModel b) {
   st.SetItemsProcessed(st.iterations());
 }
 
+// The default scenario with every device on, under bearing model b.
+Scenario scenarioWithAllDevices(BearingModel b) {
+  Scenario s = loadScenario(std::string(FSSIM_SOURCE_DIR) + "/scenarios/default.yaml");
+  s.devices = allOn();
+  s.bearing = b;
+  s.render.clear();
+  return s;
+}
+
+void BM_Scenario(benchmark::State& st, BearingModel b) {
+  const Scenario s = scenarioWithAllDevices(b);
+  RunOptions opt;
+  opt.write_files = false;
+  opt.render = false;
+  opt.progress = false;
+  long steps = 0;
+  for (auto _ : st) {
+    const RunResult r = runScenario(s, opt);
+    if (!r.complete) st.SkipWithError(r.error.c_str());
+    steps += r.steps;
+  }
+  st.SetItemsProcessed(steps);
+}
+
+BENCHMARK_CAPTURE(BM_Scenario, ideal, BearingModel::Ideal)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Scenario, contact, BearingModel::Contact)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Bare, ideal, BearingModel::Ideal);
 BENCHMARK_CAPTURE(BM_Devices, ideal, BearingModel::Ideal);
 BENCHMARK_CAPTURE(BM_Bare, contact, BearingModel::Contact);
@@ -91,19 +126,26 @@ BENCHMARK_CAPTURE(BM_Devices, contact, BearingModel::Contact);
 void printRatios(const fssim::bench::RateReporter& rep) {
   for (const char* b : {"ideal", "contact"}) {
     const auto bare = rep.rate(fmt::format("BM_Bare/{}", b));
-    const auto dev = rep.rate(fmt::format("BM_Devices/{}", b));
-    if (!bare || !dev) continue;
-    fmt::print("{:8s} bare {:10.0f} steps/s  devices {:10.0f} steps/s  ratio {:.3f} "
-               "(target >= 0.75)\n",
-               b, *bare, *dev, *dev / *bare);
+    if (!bare) continue;
+    for (const char* what : {"Devices", "Scenario"}) {
+      const auto dev = rep.rate(fmt::format("BM_{}/{}", what, b));
+      if (!dev) continue;
+      fmt::print(
+          "{:8s} bare {:10.0f} steps/s  {:8s} {:10.0f} steps/s  ratio {:.3f} "
+          "(target >= 0.75)\n",
+          b, *bare, what == std::string("Devices") ? "devices" : "scenario", *dev, *dev / *bare);
+    }
   }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  std::vector<char*> args;
+  const std::vector<std::string> own = fssim::bench::interleavedArgs(argc, argv, args);
+  int n = static_cast<int>(own.size());
+  benchmark::Initialize(&n, args.data());
+  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
   fssim::bench::RateReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   printRatios(reporter);

@@ -5,12 +5,32 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cstring>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace fssim::bench {
+
+/// The command line with the defaults for a ratio on a shared machine: 9 repetitions in random
+/// interleaving (the run and its reference alternate, so a slow spell hits both) and medians.
+/// Anything given on the command line wins; an explicit --benchmark_repetitions turns the
+/// defaults off. The returned vector owns the strings that `args` points into.
+inline std::vector<std::string> interleavedArgs(int argc, char** argv, std::vector<char*>& args) {
+  std::vector<std::string> own(argv, argv + argc);
+  bool repetitions = false;
+  for (const std::string& a : own) repetitions |= a.rfind("--benchmark_repetitions", 0) == 0;
+  if (!repetitions) {
+    own.insert(own.begin() + 1,
+               {"--benchmark_repetitions=9", "--benchmark_enable_random_interleaving=true",
+                "--benchmark_min_time=0.3"});
+  }
+  args.clear();
+  for (std::string& a : own) args.push_back(a.data());
+  args.push_back(nullptr);
+  return own;
+}
 
 class RateReporter : public benchmark::ConsoleReporter {
  public:

@@ -11,6 +11,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "fssim/devices/wrench_projection.hpp"
+
 namespace fssim::devices {
 
 namespace {
@@ -22,8 +24,6 @@ int requireId(const mjModel* m, mjtObj type, const std::string& name, const char
   if (id < 0) throw std::runtime_error(fmt::format("model has no {} '{}'", what, name));
   return id;
 }
-
-using RowMat3 = Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>;
 }  // namespace
 
 DeviceSet::DeviceSet(const Testbed& tb, const mjModel* m, const DeviceConfig& cfg, uint64_t seed,
@@ -38,7 +38,8 @@ DeviceSet::DeviceSet(const Testbed& tb, const mjModel* m, const DeviceConfig& cf
     const int j = requireId(m, mjOBJ_JOINT, L.name, "joint");
     const int a = requireId(m, mjOBJ_ACTUATOR, L.name, "actuator");
     if (m->actuator_trnid[2 * a] != j)
-      throw std::runtime_error(fmt::format("actuator '{}' does not drive joint '{}'", L.name, L.name));
+      throw std::runtime_error(
+          fmt::format("actuator '{}' does not drive joint '{}'", L.name, L.name));
     qadr_.push_back(m->jnt_qposadr[j]);
     dadr_.push_back(m->jnt_dofadr[j]);
     act_.push_back(a);
@@ -70,9 +71,8 @@ DeviceSet::DeviceSet(const Testbed& tb, const mjModel* m, const DeviceConfig& cf
   body_id_.push_back(requireId(m, mjOBJ_BODY, "base", "body"));
   for (const Link& L : tb.links) body_id_.push_back(requireId(m, mjOBJ_BODY, L.name, "body"));
   kin_.assign(body_id_.size(), BodyKinematics{});
-  bw_.assign(3 * m->nbody, 0.0);
-  bv_.assign(3 * m->nbody, 0.0);
   wrench_.assign(body_id_.size(), Wrench::Zero());
+  cfrc_.assign(6 * m->nbody, 0.0);
 
   // Workspaces of the ideal servo.
   A_.setZero(n_, n_);
@@ -103,7 +103,8 @@ DeviceSet::DeviceSet(const Testbed& tb, const mjModel* m, const DeviceConfig& cf
     Eigen::VectorXd g(n_);
     for (int i = 0; i < n_; ++i) g[i] = std::sqrt(servo_[i].si().Kp * servo_[i].si().Kt);
     const Eigen::MatrixXd G = g.asDiagonal() * A * g.asDiagonal();
-    const double lambda = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(G).eigenvalues().maxCoeff();
+    const double lambda =
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(G).eigenvalues().maxCoeff();
     max_dt_ = std::min(max_dt_, kLoopStepGain / lambda);
   }
 }
@@ -124,7 +125,9 @@ void DeviceSet::setVelocityCommand(int link, double rad_per_s, double t) {
 }
 
 void DeviceSet::start(const mjModel* m, mjData* d) {
-  // Derived quantities (mass matrix, sites) for the first step.
+  // Disturbances from now on in every evaluation of d; derived quantities (mass matrix, sites)
+  // for the first step.
+  if (dist_.active()) hook_.attach(d, &DeviceSet::passiveForces, this);
   mj_forward(m, d);
   const double t0 = d->time;
   for (int i = 0; i < n_; ++i) {
@@ -188,7 +191,6 @@ void DeviceSet::beforeStep(const mjModel* m, mjData* d) {
     // The sensor carries what reaches the link: output torque less the rotor's inertial share.
     sensor_tau_[i] = torque_[i] - armature_[i] * d->qacc[dadr_[i]];
   }
-  applyDisturbances(m, d);
 }
 
 void DeviceSet::idealServo(const mjModel* m, mjData* d) {
@@ -221,61 +223,13 @@ void DeviceSet::idealServo(const mjModel* m, mjData* d) {
   have_prev_ = true;
 }
 
-void DeviceSet::applyDisturbances(const mjModel* m, mjData* d) {
-  if (!dist_.active()) return;
-  if (dist_.stateDependent()) {
-    // Poses at the current qpos; velocities from qvel by summing the joints' world twists down
-    // the tree (exact: a body's twist is the sum of its ancestors' joint twists).
-    mj_kinematics(m, d);
-    for (int b = 1; b < m->nbody; ++b) {
-      const int p = m->body_parentid[b];
-      Eigen::Map<Eigen::Vector3d> w(bw_.data() + 3 * b), v(bv_.data() + 3 * b);
-      const Eigen::Map<const Eigen::Vector3d> xb(d->xpos + 3 * b), xp(d->xpos + 3 * p);
-      w = Eigen::Map<const Eigen::Vector3d>(bw_.data() + 3 * p);
-      v = Eigen::Map<const Eigen::Vector3d>(bv_.data() + 3 * p) + w.cross(xb - xp);
-      for (int j = m->body_jntadr[b]; j < m->body_jntadr[b] + m->body_jntnum[b]; ++j) {
-        const int da = m->jnt_dofadr[j];
-        const Eigen::Map<const Eigen::Vector3d> a(d->xaxis + 3 * j), anchor(d->xanchor + 3 * j);
-        const Eigen::Map<const RowMat3> R(d->xmat + 9 * b);
-        switch (m->jnt_type[j]) {
-          case mjJNT_HINGE: {
-            const Eigen::Vector3d wj = a * d->qvel[da];
-            w += wj;
-            v += wj.cross(xb - anchor);
-            break;
-          }
-          case mjJNT_SLIDE:
-            v += a * d->qvel[da];
-            break;
-          case mjJNT_BALL:
-            w += R * Eigen::Map<const Eigen::Vector3d>(d->qvel + da);
-            break;
-          case mjJNT_FREE:
-            v = Eigen::Map<const Eigen::Vector3d>(d->qvel + da);
-            w = R * Eigen::Map<const Eigen::Vector3d>(d->qvel + da + 3);
-            break;
-        }
-      }
-    }
-    for (std::size_t b = 0; b < body_id_.size(); ++b) {
-      const int id = body_id_[b];
-      BodyKinematics& k = kin_[b];
-      k.R_IB = Eigen::Map<const RowMat3>(d->xmat + 9 * id);
-      k.p_I = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * id);
-      k.p_I_com = Eigen::Map<const Eigen::Vector3d>(d->xipos + 3 * id);
-      k.omega_I = Eigen::Map<const Eigen::Vector3d>(bw_.data() + 3 * id);
-      k.v_I_com = Eigen::Map<const Eigen::Vector3d>(bv_.data() + 3 * id) +
-                  k.omega_I.cross(k.p_I_com - k.p_I);
-    }
-  }
-  dist_.wrenches(kin_, wrench_);
-  for (std::size_t b = 0; b < body_id_.size(); ++b) {
-    mjtNum* x = d->xfrc_applied + 6 * body_id_[b];  // MuJoCo order: force, torque
-    for (int k = 0; k < 3; ++k) {
-      x[k] = wrench_[b][3 + k];
-      x[3 + k] = wrench_[b][k];
-    }
-  }
+void DeviceSet::passiveForces(void* self, const mjModel* m, mjData* d) {
+  DeviceSet& ds = *static_cast<DeviceSet*>(self);
+  // Poses and twists of the state being evaluated, wrenches, then J^T w into qfrc_passive.
+  for (std::size_t b = 0; b < ds.body_id_.size(); ++b)
+    ds.kin_[b] = bodyKinematics(m, d, ds.body_id_[b]);
+  ds.dist_.wrenches(ds.kin_, ds.wrench_);
+  addBodyWrenches(m, d, ds.body_id_, ds.wrench_, ds.cfrc_, d->qfrc_passive);
 }
 
 }  // namespace fssim::devices

@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "fssim/devices/device_set.hpp"
+#include "fssim/scenario/physics_step.hpp"
 #include "fssim/model/mjcf.hpp"
 #include "fssim/render/progress.hpp"
 #include "fssim/render/render_job.hpp"
@@ -261,8 +262,8 @@ RunResult runScenario(const Scenario& s, const RunOptions& opt) {
     while (next_capture < s.captures.size() && taken[next_capture]) ++next_capture;
     if (k == steps) break;
 
-    // 4. Physics.
-    mj_step(m, d);
+    // 4. Physics: d holds the forward pass of this state, so only the new controls are redone.
+    stepAfterForward(m, d);
     d->time = static_cast<double>(k + 1) * dt;
     mj_forward(m, d);
     // 5. Divergence.

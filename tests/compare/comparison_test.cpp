@@ -26,6 +26,10 @@ constexpr double kContactPosTol = 1e-3;   // [m]
 constexpr double kContactYawTol = 1e-3;   // [rad]
 // "Orders of magnitude": the shortcut's error at least 100 times the correct model's.
 constexpr double kShortcutFactor = 100.0;
+// The informed model against MuJoCo with the disturbances on: both integrate them as part of the
+// ODE (MuJoCo in every RK4 stage through the passive-force hook, the propagator with Dopri5), so
+// they agree to integration accuracy, as the undisturbed comparison does (measured 6e-14 m).
+constexpr double kInformedTol = 1e-9;  // [m] and [rad]
 // A maneuver "rotates the base noticeably" above this yaw drift [rad] (about 3 deg).
 constexpr double kNoticeableYaw = 0.05;
 
@@ -190,8 +194,8 @@ TEST(CompareAgreement, DisturbanceGapClosesWhenTheModelIsToldAboutTheDisturbance
   // The ideal model misses a visible share of the drift ...
   EXPECT_GT(ideal.final_pos, 0.01 * drift);
   // ... the informed one agrees as well as the undisturbed comparison does.
-  EXPECT_LE(told.max_pos, kSingleJointTol);
-  EXPECT_LE(told.max_yaw, kSingleJointTol);
+  EXPECT_LE(told.max_pos, kInformedTol);
+  EXPECT_LE(told.max_yaw, kInformedTol);
   EXPECT_LT(told.max_pos, 1e-2 * ideal.max_pos);
 }
 

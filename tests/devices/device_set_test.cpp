@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "fssim/model/mjcf.hpp"
@@ -22,6 +23,9 @@ namespace {
 
 // Closed-form agreement of the tilt acceleration and the drag decay (issue 4: 1 %).
 constexpr double kRelTol = 0.01;
+// Relative accuracy of a decay integrated with the drag in every RK4 stage: the floor is the
+// rounding of a few thousand steps, not the method.
+constexpr double kRk4DecayRelTol = 1e-12;
 
 Testbed nominal() { return loadTestbed(test::modelPath("fss_marsman_nominal.yaml")); }
 
@@ -93,6 +97,12 @@ TEST(Drag, CoastingBaseDecaysWithTheTimeConstant) {
   // The time constant read back from the decay.
   EXPECT_NEAR(-T / std::log(v.x() / v0), cfg.drag_time_constant,
               kRelTol * cfg.drag_time_constant);
+  // The drag is part of the ODE, evaluated in every RK4 stage: the decay is integrated to RK4's
+  // accuracy, a relative error of about (T / tau) (dt / tau)^4 / 120 (here 2e-17), far inside
+  // kRk4DecayRelTol. Held constant over each step it would be first order, about
+  // (T / tau) dt / (2 tau) = 1e-4.
+  EXPECT_NEAR(v.x(), expected, kRk4DecayRelTol * expected);
+  std::printf("coasting decay: relative error %.3g after %.1f s\n", v.x() / expected - 1.0, T);
   test::expectNoMujocoWarnings(d.get());
 }
 

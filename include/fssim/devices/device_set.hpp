@@ -22,16 +22,18 @@
 /// faithful only while that discrete loop is stable and well damped, which maxTimestep()
 /// bounds; checkTimestep() is the scenario validator's test.
 ///
-/// Writes: d->ctrl of the link motors (output torque) and, when any bearing/table disturbance is
-/// on, d->xfrc_applied of the base and link bodies (DeviceSet then owns those rows and overwrites
-/// them each step). State-dependent disturbances (drag, misalignment, tubing) first bring
-/// d's poses to the current state (mj_kinematics) and sum the joint twists for the velocities,
-/// so the wrenches are exactly DisturbanceModel::wrenches() of (qpos, qvel) at d->time.
+/// Writes: d->ctrl of the link motors (output torque). When any bearing/table disturbance is on,
+/// the first beforeStep attaches a passive-force hook (passive_hook.hpp) to d: in every
+/// evaluation of the dynamics (each RK4 stage too) the wrenches DisturbanceModel::wrenches() of
+/// the state being evaluated, read from MuJoCo's fresh poses and com-based twists, are added to
+/// d->qfrc_passive as J^T w (wrench_projection.hpp). The disturbances are thus a right-hand side
+/// of the ODE, integrated as such, and cost no extra kinematics pass. d->xfrc_applied is left to
+/// the caller. A DeviceSet drives one mjData at a time (the one of its first beforeStep).
 
 #include <mujoco/mujoco.h>
 
-#include <Eigen/Core>
 #include <Eigen/Cholesky>
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -40,6 +42,7 @@
 #include "fssim/devices/disturbances.hpp"
 #include "fssim/devices/firmware.hpp"
 #include "fssim/devices/mocap.hpp"
+#include "fssim/devices/passive_hook.hpp"
 #include "fssim/devices/servo_drive.hpp"
 #include "fssim/devices/telemetry.hpp"
 #include "fssim/devices/torque_sensor.hpp"
@@ -54,13 +57,17 @@ class DeviceSet {
   /// the config is not in the testbed.
   DeviceSet(const Testbed& tb, const mjModel* m, const DeviceConfig& cfg, uint64_t seed,
             const YamlCtx& cfg_ctx = {});
+  /// Not copyable or movable: the passive-force hook holds its address.
+  DeviceSet(const DeviceSet&) = delete;
+  DeviceSet& operator=(const DeviceSet&) = delete;
 
   /// The ground station sends `rad_per_s` to `link` at time t (as float32 on UDP port 4097);
   /// the firmware takes it at its next tick at or after t. Commands are not lost.
   void setVelocityCommand(int link, double rad_per_s, double t);
 
-  /// Runs everything that is due at d->time and writes d->ctrl and d->xfrc_applied. Call before
-  /// every mj_step. The first call tares the torque sensors and resets the encoders.
+  /// Runs everything that is due at d->time and writes d->ctrl. Call before every mj_step, always
+  /// with the same d. The first call tares the torque sensors, resets the encoders and attaches
+  /// the disturbances to d.
   void beforeStep(const mjModel* m, mjData* d);
 
   /// Next telemetry datagram of `link` that survived the UDP path and the checksum; false when
@@ -87,8 +94,9 @@ class DeviceSet {
   MocapSample capture(const mjModel* m, const mjData* d) { return mocap_.capture(m, d); }
   Mocap& mocap() { return mocap_; }
   const DisturbanceModel& disturbances() const { return dist_; }
-  /// Disturbance wrenches applied at the last beforeStep ([n; f] about each body's CoM, in I;
-  /// 0 = base, 1 + i = link i).
+  /// Disturbance wrenches of the last evaluation of d's dynamics (the last RK4 stage after an
+  /// mj_step; the current state after an mj_forward): [n; f] about each body's CoM, in I;
+  /// 0 = base, 1 + i = link i.
   const std::vector<Wrench>& appliedWrenches() const { return wrench_; }
 
   /// Servo period of the drives [s] (the smallest over the links).
@@ -114,7 +122,8 @@ class DeviceSet {
  private:
   void start(const mjModel* m, mjData* d);
   void idealServo(const mjModel* m, mjData* d);
-  void applyDisturbances(const mjModel* m, mjData* d);
+  // The passive-force handler: disturbance wrenches of d's state, into d->qfrc_passive.
+  static void passiveForces(void* self, const mjModel* m, mjData* d);
 
   int n_ = 0;
   DeviceConfig cfg_;
@@ -146,8 +155,9 @@ class DeviceSet {
   DisturbanceModel dist_;
   std::vector<int> body_id_;  ///< MuJoCo body id of body index b
   std::vector<BodyKinematics> kin_;
-  std::vector<double> bw_, bv_;  ///< per MuJoCo body: angular velocity, frame-origin velocity
   std::vector<Wrench> wrench_;
+  std::vector<mjtNum> cfrc_;  ///< 6 * nbody scratch of the projection
+  PassiveForceHook hook_;
 
   Mocap mocap_;
 };

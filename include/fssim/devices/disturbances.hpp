@@ -1,8 +1,8 @@
 #pragma once
 /// @file disturbances.hpp
 /// @brief Air-bearing and table imperfections as external wrenches on the bodies, a pure
-/// function of the bodies' poses and velocities, so that MuJoCo (through DeviceSet, into
-/// xfrc_applied) and the analytic model get the same forces.
+/// function of the bodies' poses and velocities, so that MuJoCo (through DeviceSet's passive-force
+/// hook, in every evaluation of the dynamics) and the analytic model get the same forces.
 ///
 /// Bodies are indexed 0 = base, 1 + i = link i (docs/NOTATION.md link order). Per body:
 /// - table tilt: f = m g sin(angle) (cos dir, sin dir, 0) at the CoM (the horizontal component

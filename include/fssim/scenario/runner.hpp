@@ -8,11 +8,13 @@
 /// Per physics step k (t = k dt, kept exact by setting d->time = k dt):
 /// 1. ground-station tick (every steps_per_tick steps): one velocity command per link
 ///    (command_plan.hpp) sent through DeviceSet::setVelocityCommand;
-/// 2. DeviceSet::beforeStep (firmware ticks, servo loops, disturbances -> d->ctrl,
-///    d->xfrc_applied); telemetry emitted this step is recorded and what survives the UDP path
+/// 2. DeviceSet::beforeStep (firmware ticks, servo loops -> d->ctrl; the disturbances act through
+///    the devices' passive-force hook); telemetry emitted this step is recorded and what survives the UDP path
 ///    is received (the ground station keeps the newest accepted position per link);
 /// 3. state row (every state_every steps, and at the end) and due captures, from the state at t;
-/// 4. mj_step, then mj_forward so that devices and recording see current derived quantities;
+/// 4. stepAfterForward (physics_step.hpp: mj_step's result, without redoing the position and
+///    velocity stages of the forward pass that d already holds), then mj_forward so that devices
+///    and recording see current derived quantities;
 /// 5. divergence check: non-finite qpos/qvel or any MuJoCo warning counter stops the run,
 ///    keeping what was recorded (RunResult::complete = false).
 
