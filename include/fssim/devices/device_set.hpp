@@ -67,7 +67,8 @@ class DeviceSet {
 
   /// Runs everything that is due at d->time and writes d->ctrl. Call before every mj_step, always
   /// with the same d. The first call tares the torque sensors, resets the encoders and attaches
-  /// the disturbances to d.
+  /// the disturbances to d, which must then outlive this DeviceSet (the hook is keyed on d's
+  /// address and detached by the destructor).
   void beforeStep(const mjModel* m, mjData* d);
 
   /// Next telemetry datagram of `link` that survived the UDP path and the checksum; false when
