@@ -29,7 +29,8 @@ double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
 std::string linkList(const Testbed& tb, const std::vector<int>& links) {
   std::string s;
-  for (int i : links) s += fmt::format("{}{}", s.empty() ? "" : ",", tb.links[static_cast<std::size_t>(i)].name);
+  for (int i : links)
+    s += fmt::format("{}{}", s.empty() ? "" : ",", tb.links[static_cast<std::size_t>(i)].name);
   return s;
 }
 
@@ -38,8 +39,9 @@ const Arm& findArm(const Testbed& tb, const std::string& arm) {
     if (tb.arms.size() == 1) return tb.arms[0];
     std::string names;
     for (const Arm& a : tb.arms) names += fmt::format("{}{}", names.empty() ? "" : ", ", a.name);
-    throw InputError(tb.source, 0, "arms",
-                     fmt::format("the testbed has {} arms ({}): name one with --arm", tb.arms.size(), names));
+    throw InputError(
+        tb.source, 0, "arms",
+        fmt::format("the testbed has {} arms ({}): name one with --arm", tb.arms.size(), names));
   }
   for (const Arm& a : tb.arms)
     if (a.name == arm) return a;
@@ -71,8 +73,8 @@ std::vector<int> calibrationChain(const Testbed& tb, const std::string& arm_name
   if (ee.empty()) {
     if (leaves.size() != 1)
       throw InputError(tb.source, 0, "arms",
-                       fmt::format("arm '{}' has {} end effectors ({}): name one with --ee", arm.name,
-                                   leaves.size(), linkList(tb, leaves)));
+                       fmt::format("arm '{}' has {} end effectors ({}): name one with --ee",
+                                   arm.name, leaves.size(), linkList(tb, leaves)));
     leaf = leaves[0];
   } else {
     for (int i : leaves)
@@ -111,7 +113,8 @@ PlanarChain kinematicChain(const Testbed& tb, const KinematicOptions& opt, Eigen
                            std::vector<Parameter>& params) {
   PlanarChain c;
   c.links = calibrationChain(tb, opt.arm, opt.ee);
-  const Arm& arm = tb.arms[static_cast<std::size_t>(tb.links[static_cast<std::size_t>(c.links[0])].arm)];
+  const Arm& arm =
+      tb.arms[static_cast<std::size_t>(tb.links[static_cast<std::size_t>(c.links[0])].arm)];
   const Face& F = tb.base.faces[static_cast<std::size_t>(arm.face)];
   c.face_yaw = F.yaw;
   c.marker_x = tb.base.marker.x();
@@ -214,7 +217,11 @@ KinematicResult calibrateKinematic(const Testbed& tb, const CaptureSet& captures
   rep.kind = "kinematic";
   rep.input = captures.file;
   rep.testbed = tb.source;
-  rep.prediction = "planar forward kinematics of the chain (fssim/calibrate/planar_fk.hpp)";
+  rep.prediction = opt.base.estimate
+                       ? "planar forward kinematics of the chain (fssim/calibrate/planar_fk.hpp) "
+                         "from each capture's estimated base pose"
+                       : "planar forward kinematics of the chain (fssim/calibrate/planar_fk.hpp) "
+                         "from the measured base pose";
   rep.derivatives = "automatic (Ceres Jets)";
   if (captures.captures.empty())
     throw InputError(captures.file, 0, "", "no captures to calibrate from");
@@ -250,13 +257,15 @@ KinematicResult calibrateKinematic(const Testbed& tb, const CaptureSet& captures
   }
   rep.observations = static_cast<int>(obs.size());
 
-  const SolveOutcome out = solveKinematic(c, obs, x0, opt.solve);
+  const SolveOutcome out = solveKinematic(c, obs, x0, opt.solve, opt.base);
   rep.residuals = out.residuals;
   rep.ident = out.ident;
   rep.iterations = out.iterations;
   rep.termination = out.termination;
   rep.converged = out.converged;
   rep.sigma0 = out.sigma0;
+  rep.base_pose = opt.base.estimate ? "estimated" : "measured";
+  rep.nuisance = static_cast<int>(out.base.size());
 
   // Joints whose readings barely change: the usual reason for an undetermined parameter.
   std::vector<std::string> still;
@@ -267,9 +276,10 @@ KinematicResult calibrateKinematic(const Testbed& tb, const CaptureSet& captures
       hi = std::max(hi, o.q[static_cast<std::size_t>(k)]);
     }
     if (hi - lo < kMovedThreshold)
-      still.push_back(fmt::format("joint {} never moved (readings span {:.3f} deg)",
-                                  tb.links[static_cast<std::size_t>(c.links[static_cast<std::size_t>(k)])].name,
-                                  (hi - lo) / kDeg));
+      still.push_back(
+          fmt::format("joint {} never moved (readings span {:.3f} deg)",
+                      tb.links[static_cast<std::size_t>(c.links[static_cast<std::size_t>(k)])].name,
+                      (hi - lo) / kDeg));
   }
   auto why = [&] {
     std::string s = fmt::format("{} captures give {} residuals for {} parameters", obs.size(),
@@ -280,10 +290,12 @@ KinematicResult calibrateKinematic(const Testbed& tb, const CaptureSet& captures
   if (out.refused) {
     const std::vector<std::string> names = rep.undeterminedNames();
     std::string msg = "the captures cannot determine ";
-    for (std::size_t i = 0; i < names.size(); ++i) msg += fmt::format("{}{}", i ? ", " : "", names[i]);
-    msg += fmt::format(" (Jacobian rank {} of {}: {}). Take captures that move every joint over "
-                       "its range, or group the lengths (--group thesis)",
-                       out.ident_start.rank, p, why());
+    for (std::size_t i = 0; i < names.size(); ++i)
+      msg += fmt::format("{}{}", i ? ", " : "", names[i]);
+    msg += fmt::format(
+        " (Jacobian rank {} of {}: {}). Take captures that move every joint over "
+        "its range, or group the lengths (--group thesis)",
+        out.ident_start.rank, p, why());
     throw UndeterminedError(msg, names);
   }
 
@@ -304,10 +316,12 @@ KinematicResult calibrateKinematic(const Testbed& tb, const CaptureSet& captures
     if (!q.determined) weak.push_back(q.name);
   if (!weak.empty()) {
     std::string msg = "the captures are too alike to determine ";
-    for (std::size_t i = 0; i < weak.size(); ++i) msg += fmt::format("{}{}", i ? ", " : "", weak[i]);
-    msg += fmt::format(" (standard deviation above 10% of the parameter's scale; condition {:.3g}; "
-                       "{})",
-                       rep.ident.condition, why());
+    for (std::size_t i = 0; i < weak.size(); ++i)
+      msg += fmt::format("{}{}", i ? ", " : "", weak[i]);
+    msg += fmt::format(
+        " (standard deviation above 10% of the parameter's scale; condition {:.3g}; "
+        "{})",
+        rep.ident.condition, why());
     throw UndeterminedError(msg, weak);
   }
 
@@ -321,11 +335,25 @@ KinematicResult calibrateKinematic(const Testbed& tb, const CaptureSet& captures
   }
   rep.position = residualStats(pos);
   rep.angle = residualStats(ang);
+  // How far the estimated base poses moved from the measured ones.
+  res.base = out.base;
+  if (out.base.size()) {
+    std::vector<double> bpos, bang;
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      const Eigen::Index r = static_cast<Eigen::Index>(i);
+      bpos.push_back(std::hypot(out.base(r, 0) - obs[i].base[0], out.base(r, 1) - obs[i].base[1]));
+      bang.push_back(wrap(out.base(r, 2) - obs[i].base[2]));
+    }
+    rep.base_position = residualStats(bpos);
+    rep.base_angle = residualStats(bang);
+  }
   if (captures.skipped_not_at_rest > 0)
-    rep.notes.push_back(fmt::format("{} captures not at rest were left out", captures.skipped_not_at_rest));
+    rep.notes.push_back(
+        fmt::format("{} captures not at rest were left out", captures.skipped_not_at_rest));
   const Link& L1 = tb.links[static_cast<std::size_t>(c.links[0])];
-  rep.notes.push_back(fmt::format("joint {}'s offset is kept at {} deg: base_to_joint1.theta carries it",
-                                  L1.name, L1.offset / kDeg));
+  rep.notes.push_back(
+      fmt::format("joint {}'s offset is kept at {} deg: base_to_joint1.theta carries it", L1.name,
+                  L1.offset / kDeg));
   if (!opt.solve.robust.kind.empty())
     rep.notes.push_back(fmt::format("robust loss {} at {} noise sigmas", opt.solve.robust.kind,
                                     opt.solve.robust.scale));
@@ -335,7 +363,8 @@ KinematicResult calibrateKinematic(const Testbed& tb, const CaptureSet& captures
     LinkEdit e;
     e.name = tb.links[static_cast<std::size_t>(c.links[static_cast<std::size_t>(k)])].name;
     e.length = out.x[c.length_param[static_cast<std::size_t>(k)]];
-    if (c.offset_param[static_cast<std::size_t>(k)] >= 0) e.offset = out.x[c.offset_param[static_cast<std::size_t>(k)]];
+    if (c.offset_param[static_cast<std::size_t>(k)] >= 0)
+      e.offset = out.x[c.offset_param[static_cast<std::size_t>(k)]];
     res.edits.links.push_back(e);
   }
   ArmEdit a;

@@ -27,7 +27,9 @@ std::string shown(const Parameter& p, double v) {
   return fmt::format("{:.6f}", v * p.display);
 }
 
-nlohmann::json jsonNumber(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json jsonNumber(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
 }  // namespace
 
 Group parseGroup(const std::string& s) {
@@ -42,7 +44,8 @@ RobustLoss parseRobust(const std::string& s) {
   const auto colon = s.find(':');
   r.kind = s.substr(0, colon);
   if (r.kind != "huber" && r.kind != "cauchy")
-    throw InputError("--robust", 0, "", fmt::format("unknown loss '{}' (huber:SCALE, cauchy:SCALE)", r.kind));
+    throw InputError("--robust", 0, "",
+                     fmt::format("unknown loss '{}' (huber:SCALE, cauchy:SCALE)", r.kind));
   if (colon == std::string::npos)
     throw InputError("--robust", 0, "", fmt::format("'{}' needs a scale, e.g. {}:3", s, r.kind));
   std::size_t used = 0;
@@ -81,7 +84,8 @@ Identifiability analyzeJacobian(const Eigen::MatrixXd& J, double tolerance) {
   id.rank = 0;
   for (Eigen::Index k = 0; k < p; ++k)
     if (s[k] > tolerance * smax) ++id.rank;
-  id.condition = (p > 0 && s[p - 1] > 0) ? smax / s[p - 1] : std::numeric_limits<double>::infinity();
+  id.condition =
+      (p > 0 && s[p - 1] > 0) ? smax / s[p - 1] : std::numeric_limits<double>::infinity();
   for (int j : ignored) id.null_directions.push_back({j});
   for (Eigen::Index k = id.rank; k < p; ++k) {
     const Eigen::VectorXd v = svd.matrixV().col(k);
@@ -134,8 +138,8 @@ std::string formatReport(const CalibrationReport& r) {
                    "unit", "initial", "estimate", "std dev", "truth", "err/sd", "thesis",
                    "determined");
   for (const Parameter& p : r.params) {
-    const double z = (std::isfinite(p.truth) && p.sigma > 0) ? (p.estimate - p.truth) / p.sigma
-                                                              : kNaN;
+    const double z =
+        (std::isfinite(p.truth) && p.sigma > 0) ? (p.estimate - p.truth) / p.sigma : kNaN;
     s += fmt::format("  {:<24} {:>7} {:>12} {:>12} {:>11} {:>12} {:>8} {:>12}  {}\n", p.name,
                      p.unit, shown(p, p.initial), shown(p, p.estimate), shown(p, p.sigma),
                      shown(p, p.truth), std::isfinite(z) ? fmt::format("{:.2f}", z) : "-",
@@ -146,6 +150,14 @@ std::string formatReport(const CalibrationReport& r) {
   s += fmt::format("  angle residuals [deg]: mean {:.6f}, std {:.6f}, max {:.6f}\n",
                    r.angle.mean * 180 / M_PI, r.angle.std * 180 / M_PI,
                    r.angle.max_abs * 180 / M_PI);
+  if (r.nuisance > 0)
+    s += fmt::format(
+        "  base poses estimated ({} nuisance parameters), minus measured: position "
+        "mean {:.6f} m, max {:.6f} m; angle std {:.6f} deg, max {:.6f} deg\n",
+        r.nuisance, r.base_position.mean, r.base_position.max_abs, r.base_angle.std * 180 / M_PI,
+        r.base_angle.max_abs * 180 / M_PI);
+  else if (!r.base_pose.empty())
+    s += fmt::format("  base poses: {} (taken as exact)\n", r.base_pose);
   std::string sv;
   for (Eigen::Index k = 0; k < r.ident.singular_values.size(); ++k)
     sv += fmt::format("{}{:.3g}", k ? " " : "", r.ident.singular_values[k]);
@@ -201,6 +213,18 @@ std::string reportJson(const CalibrationReport& r) {
   j["angle_residual_rad"] = {{"mean", jsonNumber(r.angle.mean)},
                              {"std", jsonNumber(r.angle.std)},
                              {"max", jsonNumber(r.angle.max_abs)}};
+  if (!r.base_pose.empty()) {
+    j["base_pose"] = r.base_pose;
+    j["nuisance_parameters"] = r.nuisance;
+    if (r.nuisance > 0) {
+      j["base_correction_position_m"] = {{"mean", jsonNumber(r.base_position.mean)},
+                                         {"std", jsonNumber(r.base_position.std)},
+                                         {"max", jsonNumber(r.base_position.max_abs)}};
+      j["base_correction_angle_rad"] = {{"mean", jsonNumber(r.base_angle.mean)},
+                                        {"std", jsonNumber(r.base_angle.std)},
+                                        {"max", jsonNumber(r.base_angle.max_abs)}};
+    }
+  }
   nlohmann::ordered_json id;
   id["rank"] = r.ident.rank;
   id["condition"] = jsonNumber(r.ident.condition);

@@ -29,6 +29,9 @@ struct CalibrateArgs {
   std::string ee;
   double sigma_position = 0.5e-3;
   double sigma_angle_deg = 0.05;
+  std::string base_pose = "estimated";
+  double sigma_base_position = -1.0;   // < 0: --sigma-pos
+  double sigma_base_angle_deg = -1.0;  // < 0: --sigma-angle-deg
   bool masses = false;
   double step = 1e-6;
 };
@@ -64,10 +67,11 @@ int finish(const CalibrateArgs& a, const calib::CalibrationReport& rep, const Te
   std::fputs(calib::formatReport(rep).c_str(), stdout);
   std::string text;
   if (!a.output.empty()) {
-    edits.comment = {fmt::format("{} calibration by `fssim calibrate {}` from {} ({} {}),", what,
-                                 rep.kind, rep.input, rep.observations,
-                                 rep.kind == "kinematic" ? "captures" : "maneuvers"),
-                     fmt::format("starting from {}. Calibrated keys are per-link overrides.", a.testbed)};
+    edits.comment = {
+        fmt::format("{} calibration by `fssim calibrate {}` from {} ({} {}),", what, rep.kind,
+                    rep.input, rep.observations,
+                    rep.kind == "kinematic" ? "captures" : "maneuvers"),
+        fmt::format("starting from {}. Calibrated keys are per-link overrides.", a.testbed)};
     text = calib::editTestbedYaml(a.testbed, tb, edits);
   }
   std::string json = a.json;
@@ -93,6 +97,10 @@ int runKinematic(const CalibrateArgs& a) {
   opt.ee = a.ee;
   opt.group = calib::parseGroup(a.group);
   opt.solve = settingsOf(a);
+  opt.base.estimate = a.base_pose == "estimated";
+  opt.base.sigma_position = a.sigma_base_position > 0 ? a.sigma_base_position : a.sigma_position;
+  opt.base.sigma_angle =
+      (a.sigma_base_angle_deg > 0 ? a.sigma_base_angle_deg : a.sigma_angle_deg) * M_PI / 180.0;
   const std::vector<int> chain = calib::calibrationChain(tb, opt.arm, opt.ee);
   const calib::CaptureSet caps =
       calib::readCaptures(calib::readCsv(a.input), tb, chain.back(), chain);
@@ -120,8 +128,7 @@ int runDynamic(const CalibrateArgs& a) {
   const calib::ManeuverSet man = calib::isManeuverTable(table)
                                      ? calib::readManeuvers(table, tb, all)
                                      : calib::maneuversFromCaptures(table, tb, all);
-  const calib::DynamicResult r =
-      calib::calibrateDynamic(tb, man, opt, truth ? &*truth : nullptr);
+  const calib::DynamicResult r = calib::calibrateDynamic(tb, man, opt, truth ? &*truth : nullptr);
   calib::CalibrationReport rep = r.report;
   rep.truth_file = a.truth;
   return finish(a, rep, tb, r.edits, "Dynamic");
@@ -135,6 +142,16 @@ std::function<int()> setupCalibrate(CLI::App& app) {
       "kinematic", "DH lengths, joint offsets and base-to-joint-1 from motion-capture captures");
   addCommon(*kin, *k, "captures");
   kin->add_option("--ee", k->ee, "end-effector link (default: the arm's only leaf)");
+  kin->add_option("--base-pose", k->base_pose,
+                  "estimated: each capture's base pose is estimated with the parameters, the "
+                  "captured one as its measurement (default); measured: taken as exact")
+      ->check(CLI::IsMember({"estimated", "measured"}));
+  kin->add_option("--sigma-base-pos", k->sigma_base_position,
+                  "base marker position noise, 1 sigma [m] (default: --sigma-pos)")
+      ->check(CLI::PositiveNumber);
+  kin->add_option("--sigma-base-angle-deg", k->sigma_base_angle_deg,
+                  "base marker angle noise, 1 sigma [deg] (default: --sigma-angle-deg)")
+      ->check(CLI::PositiveNumber);
   CLI::App* dyn = app.add_subcommand(
       "dynamic", "link Izz and CoM b (optionally masses) from single-joint maneuvers");
   addCommon(*dyn, *d, "maneuvers");

@@ -59,10 +59,11 @@ inline double reading(double q, const CampaignNoise& n) {
   return n.float_readings ? static_cast<double>(static_cast<float>(q)) : q;
 }
 
-// `count` captures of the end effector of leaf `ee` at random poses.
-inline std::vector<calib::Capture> kinematicCampaign(const Testbed& truth, int ee, int count,
-                                                      const CampaignNoise& noise,
-                                                      unsigned seed) {
+// `count` captures of the end effector of leaf `ee` at random poses; `true_base` (optional)
+// receives the noise-free base marker poses.
+inline std::vector<calib::Capture> kinematicCampaign(
+    const Testbed& truth, int ee, int count, const CampaignNoise& noise, unsigned seed,
+    std::vector<calib::Pose2d>* true_base = nullptr) {
   MujocoRig rig(truth);
   devices::MocapConfig mc{noise.position_sigma, noise.angle_sigma};
   devices::Mocap mocap(truth, rig.m.get(), mc, seed);
@@ -85,6 +86,12 @@ inline std::vector<calib::Capture> kinematicCampaign(const Testbed& truth, int e
     mj_forward(rig.m.get(), rig.d.get());
     const devices::MocapSample s = mocap.capture(rig.m.get(), rig.d.get());
     c.base = calib::Pose2d(s.base.x, s.base.y, s.base.theta);
+    if (true_base) {
+      const int site = mj_name2id(rig.m.get(), mjOBJ_SITE, "base_marker");
+      const mjtNum* p = rig.d->site_xpos + 3 * site;
+      const mjtNum* R = rig.d->site_xmat + 9 * site;
+      true_base->emplace_back(p[0], p[1], std::atan2(R[3], R[0]));
+    }
     const devices::Pose2& e = s.ee[static_cast<std::size_t>(ee_slot)];
     c.ee = calib::Pose2d(e.x, e.y, e.theta);
     caps.push_back(c);
@@ -97,16 +104,16 @@ struct ManeuverDrive {
   // The torque is held over each 1 ms step (zero-order hold): kd dt / I must stay well below 2
   // for the lightest effective joint inertia (~0.02 kg m^2 for the last link on the floating
   // base), or the held joints chatter.
-  double kp = 200.0;  // [N m / rad]
-  double kd = 6.0;    // [N m s / rad]
+  double kp = 200.0;                          // [N m / rad]
+  double kd = 6.0;                            // [N m s / rad]
   double move_time = 5.0, settle_time = 2.0;  // [s]
 };
 
 // `count` single-joint maneuvers, joints in turn, from a random start; the base starts at rest
 // at the origin. Checks that MuJoCo raised no warning.
 inline std::vector<calib::Maneuver> dynamicCampaign(const Testbed& truth, int count,
-                                                     const CampaignNoise& noise, unsigned seed,
-                                                     const ManeuverDrive& drive = {}) {
+                                                    const CampaignNoise& noise, unsigned seed,
+                                                    const ManeuverDrive& drive = {}) {
   MujocoRig rig(truth);
   mjModel* m = rig.m.get();
   mjData* d = rig.d.get();
@@ -126,7 +133,8 @@ inline std::vector<calib::Maneuver> dynamicCampaign(const Testbed& truth, int co
     const devices::MocapSample s = mocap.capture(m, d);
     base = calib::Pose2d(s.base.x, s.base.y, s.base.theta);
     q.resize(n);
-    for (int i = 0; i < n; ++i) q[i] = reading(d->qpos[rig.qadr[static_cast<std::size_t>(i)]], noise);
+    for (int i = 0; i < n; ++i)
+      q[i] = reading(d->qpos[rig.qadr[static_cast<std::size_t>(i)]], noise);
   };
   std::vector<calib::Maneuver> out;
   long saturated = 0;
@@ -160,8 +168,8 @@ inline std::vector<calib::Maneuver> dynamicCampaign(const Testbed& truth, int co
         if (std::abs(tau_cmd) > truth.links[static_cast<std::size_t>(i)].torque_limit) {
           if (saturated == 0)
             ADD_FAILURE() << "first saturation: maneuver " << k << " joint " << i << " t "
-                          << d->time - t0 << " tau " << tau_cmd << " err " << ref - qa
-                          << " verr " << ref_dot - va;
+                          << d->time - t0 << " tau " << tau_cmd << " err " << ref - qa << " verr "
+                          << ref_dot - va;
           ++saturated;
         }
         d->ctrl[rig.act[static_cast<std::size_t>(i)]] = tau_cmd;

@@ -25,9 +25,9 @@ TEST(CalibrateCommand, KinematicThenDynamicOnASimulatedCampaign) {
   test::writeText(dir / "caps.csv",
                   calib::capturesCsv(truth, kChain,
                                      test::kinematicCampaign(truth, 3, 30, test::labNoise(), 41)));
-  test::writeText(dir / "man.csv",
-                  calib::maneuversCsv(truth, kChain,
-                                      test::dynamicCampaign(truth, 12, test::labNoise(), 42)));
+  test::writeText(
+      dir / "man.csv",
+      calib::maneuversCsv(truth, kChain, test::dynamicCampaign(truth, 12, test::labNoise(), 42)));
   const std::string kin_yaml = (dir / "kin.yaml").string();
   test::CliResult r = test::runFssim("calibrate kinematic '" + (dir / "caps.csv").string() +
                                      "' --testbed models/fss_marsman_nominal.yaml -o '" + kin_yaml +
@@ -40,6 +40,26 @@ TEST(CalibrateCommand, KinematicThenDynamicOnASimulatedCampaign) {
   const nlohmann::json j = nlohmann::json::parse(test::readText(dir / "kin.report.json"));
   EXPECT_EQ(j["kind"], "kinematic");
   EXPECT_EQ(j["parameters"].size(), 8u);  // 2 lengths, 3 offsets, x, y, theta
+  // Each capture's base pose estimated: the noise model fits (sigma0 near 1; 82 degrees of
+  // freedom: within 3 / sqrt(164)).
+  EXPECT_EQ(j["base_pose"], "estimated");
+  EXPECT_EQ(j["nuisance_parameters"], 90);
+  EXPECT_NEAR(j["solver"]["sigma0"].get<double>(), 1.0, 0.25);
+  EXPECT_LT(j["base_correction_position_m"]["max"].get<double>(), 5 * 0.5e-3);
+  EXPECT_THAT(r.output, HasSubstr("base poses estimated (90 nuisance parameters)"));
+
+  // The measured base poses taken as exact: the same columns, no nuisance, and the
+  // unmodelled base noise shows in sigma0.
+  r = test::runFssim("calibrate kinematic '" + (dir / "caps.csv").string() +
+                     "' --testbed models/fss_marsman_nominal.yaml --base-pose measured --json '" +
+                     (dir / "kin_measured.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json jm = nlohmann::json::parse(test::readText(dir / "kin_measured.json"));
+  EXPECT_EQ(jm["base_pose"], "measured");
+  EXPECT_EQ(jm["nuisance_parameters"], 0);
+  EXPECT_FALSE(jm.contains("base_correction_position_m"));
+  EXPECT_GT(jm["solver"]["sigma0"].get<double>(), 1.5);
+  EXPECT_EQ(jm["residuals"], j["residuals"]);
 
   r = test::runFssim("calibrate dynamic '" + (dir / "man.csv").string() + "' --testbed '" +
                      kin_yaml + "' --json '" + (dir / "dyn.json").string() +
@@ -65,8 +85,9 @@ TEST(CalibrateCommand, BadInputExitsTwoAndWritesNothing) {
                   "base_x,base_y,base_theta_deg,ee_x,ee_y,ee_theta_deg,q_A_deg,q_B_deg,q_C_deg,"
                   "q_D_deg\n0,0,0,1,0,0,0,0,0,0\n0,0,0,1,0,0,0,0,x,0\n");
   const std::string out = (dir / "out.yaml").string();
-  test::CliResult r = test::runFssim("calibrate kinematic '" + (dir / "caps.csv").string() +
-                                     "' --testbed models/fss_marsman_nominal.yaml -o '" + out + "'");
+  test::CliResult r =
+      test::runFssim("calibrate kinematic '" + (dir / "caps.csv").string() +
+                     "' --testbed models/fss_marsman_nominal.yaml -o '" + out + "'");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("caps.csv:3: key 'q_C_deg': 'x' is not a number"));
   EXPECT_FALSE(std::filesystem::exists(out));

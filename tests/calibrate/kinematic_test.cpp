@@ -1,7 +1,9 @@
 // Kinematic calibration in closed loop: campaigns simulated on the thesis's calibrated testbed
 // (MuJoCo + the VICON model), calibrated from the nominal testbed. Noise-free captures give
-// back the truth; lab-noise captures give it within the issue's tolerances, with standard
-// deviations that cover the actual errors; degenerate campaigns are refused by name.
+// back the truth; 30 lab-noise captures give it within the issue's tolerances, with standard
+// deviations that cover the actual errors, because each capture's base pose is estimated
+// (the VICON base pose is as noisy as the end effector's); degenerate campaigns are refused
+// by name.
 #include "fssim/calibrate/kinematic.hpp"
 
 #include <gmock/gmock.h>
@@ -14,27 +16,33 @@
 namespace fssim {
 namespace {
 
-using ::testing::HasSubstr;
 using test::kDeg;
+using ::testing::HasSubstr;
 
-constexpr double kExactTol = 1e-8;         // noise-free recovery [m, rad] (issue 8)
-constexpr double kLengthTol = 1e-3;        // lab noise: lengths, base-to-joint-1 x, y [m]
-constexpr double kAngleTol = 0.1 * kDeg;   // lab noise: offsets, base-to-joint-1 theta [rad]
-constexpr double kCoverage = 4.0;          // |estimate - truth| < 4 reported sigmas
-constexpr int kCampaign = 30;              // captures (issue 8: at least 30)
-// With 0.5 mm / 0.05 deg VICON noise, 30 captures give offset sigmas near 0.09 deg (the base
-// angle noise acts over the arm's 1.5 m): the 0.1 deg tolerance needs about 4x the captures.
-constexpr int kLabCampaign = 120;
+constexpr double kExactTol = 1e-8;        // noise-free recovery [m, rad] (issue 8)
+constexpr double kLengthTol = 1e-3;       // lab noise: lengths, base-to-joint-1 x, y [m]
+constexpr double kAngleTol = 0.1 * kDeg;  // lab noise: offsets, base-to-joint-1 theta [rad]
+constexpr double kCoverage = 3.0;         // |estimate - truth| < 3 reported sigmas
+constexpr int kCampaign = 30;             // captures (issue 8: at least 30)
+// 30 captures leave 90 - 8 = 82 degrees of freedom: sigma0 of a right noise model is 1 within
+// 3 / sqrt(2 * 82) = 0.23 (3 standard deviations).
+constexpr double kSigma0Band = 0.25;
 
 Testbed load(const std::string& f) { return loadTestbed(test::modelPath(f)); }
 
 calib::CaptureSet campaign(const Testbed& truth, int count, const test::CampaignNoise& noise,
-                           unsigned seed) {
+                           unsigned seed, std::vector<calib::Pose2d>* true_base = nullptr) {
   calib::CaptureSet s;
   s.file = "simulated";
   s.ee_name = "D";
-  s.captures = test::kinematicCampaign(truth, 3, count, noise, seed);
+  s.captures = test::kinematicCampaign(truth, 3, count, noise, seed, true_base);
   return s;
+}
+
+calib::KinematicOptions measuredBase() {
+  calib::KinematicOptions opt;
+  opt.base.estimate = false;
+  return opt;
 }
 
 void expectTruthRecovered(const calib::CalibrationReport& r, bool exact) {
@@ -57,42 +65,108 @@ TEST(KinematicCalibration, NoiseFreeCapturesRecoverTheTruth) {
   test::MujocoWarningGuard guard;
   const Testbed nominal = load("fss_marsman_nominal.yaml");
   const Testbed truth = load("fss_marsman_calibrated.yaml");
-  for (calib::Group g : {calib::Group::Thesis, calib::Group::PerLink}) {
-    calib::KinematicOptions opt;
-    opt.group = g;
-    const calib::KinematicResult r =
-        calib::calibrateKinematic(nominal, campaign(truth, kCampaign, {}, 11), opt, &truth);
-    EXPECT_TRUE(r.report.converged) << r.report.termination;
-    expectTruthRecovered(r.report, true);
-    EXPECT_LT(r.report.position.max_abs, kExactTol);
-    EXPECT_LT(r.report.angle.max_abs, kExactTol);
-    EXPECT_EQ(r.report.ident.rank, static_cast<int>(r.report.params.size()));
-  }
+  const calib::CaptureSet caps = campaign(truth, kCampaign, {}, 11);
+  for (bool estimate : {true, false})
+    for (calib::Group g : {calib::Group::Thesis, calib::Group::PerLink}) {
+      SCOPED_TRACE(estimate ? "estimated base poses" : "measured base poses");
+      calib::KinematicOptions opt;
+      opt.group = g;
+      opt.base.estimate = estimate;
+      const calib::KinematicResult r = calib::calibrateKinematic(nominal, caps, opt, &truth);
+      EXPECT_TRUE(r.report.converged) << r.report.termination;
+      expectTruthRecovered(r.report, true);
+      EXPECT_LT(r.report.position.max_abs, kExactTol);
+      EXPECT_LT(r.report.angle.max_abs, kExactTol);
+      EXPECT_EQ(r.report.ident.rank, static_cast<int>(r.report.params.size()));
+      // Exact base poses stay where they were measured.
+      EXPECT_EQ(r.report.nuisance, estimate ? 3 * kCampaign : 0);
+      if (estimate) {
+        EXPECT_LT(r.report.base_position.max_abs, kExactTol);
+        EXPECT_LT(r.report.base_angle.max_abs, kExactTol);
+      }
+    }
 }
 
-TEST(KinematicCalibration, LabNoiseCampaignRecoversTheTruthWithinItsSigmas) {
+TEST(KinematicCalibration, ThirtyLabNoiseCapturesRecoverTheTruthWithinItsSigmas) {
   test::MujocoWarningGuard guard;
   const Testbed nominal = load("fss_marsman_nominal.yaml");
   const Testbed truth = load("fss_marsman_calibrated.yaml");
   for (unsigned seed : {1u, 2u, 3u}) {
     SCOPED_TRACE(seed);
     const calib::KinematicResult r = calib::calibrateKinematic(
-        nominal, campaign(truth, kLabCampaign, test::labNoise(), seed), {}, &truth);
+        nominal, campaign(truth, kCampaign, test::labNoise(), seed), {}, &truth);
     expectTruthRecovered(r.report, false);
-    // Residuals as the noise makes them: VICON position noise plus the base angle noise
-    // carried over the arm; the residual variance near 1 noise sigma^2.
-    EXPECT_GT(r.report.sigma0, 0.5);
-    EXPECT_LT(r.report.sigma0, 5.0);
-    EXPECT_LT(r.report.position.mean, 5e-3);
+    // The noise is as the estimator models it: residual variance 1 noise sigma^2.
+    EXPECT_NEAR(r.report.sigma0, 1.0, kSigma0Band);
+    // Predicted from the measured base pose, the end effector is off by the VICON noise of
+    // both markers (0.5 mm each, and 0.05 deg of base angle over the ~1.5 m arm: ~1.5 mm).
+    EXPECT_LT(r.report.position.mean, 3e-3);
     EXPECT_LT(std::abs(r.report.angle.mean), 0.05 * kDeg);
   }
+}
+
+// Over many campaigns: the estimates scatter about the truth as their reported covariance
+// says, and estimating the base poses beats taking the noisy measured ones as exact (it is the
+// maximum-likelihood estimate; the other one weights the captures as if the base pose had no
+// noise).
+TEST(KinematicCalibration, EstimatingTheBasePosesIsEfficientAndItsSigmasAreHonest) {
+  test::MujocoWarningGuard guard;
+  const Testbed nominal = load("fss_marsman_nominal.yaml");
+  const Testbed truth = load("fss_marsman_calibrated.yaml");
+  constexpr int kRuns = 40;
+  // Per mode (0: measured base poses, 1: estimated): squared errors in units of the estimated
+  // mode's reported sigmas, mean sigma0, squared base angle errors.
+  double z2[2] = {0, 0}, sigma0[2] = {0, 0}, base_err2[2] = {0, 0};
+  int nz = 0, nbase = 0;
+  for (int run = 0; run < kRuns; ++run) {
+    std::vector<calib::Pose2d> true_base;
+    const calib::CaptureSet caps =
+        campaign(truth, kCampaign, test::labNoise(), 100 + static_cast<unsigned>(run), &true_base);
+    const calib::KinematicResult meas =
+        calib::calibrateKinematic(nominal, caps, measuredBase(), &truth);
+    const calib::KinematicResult est = calib::calibrateKinematic(nominal, caps, {}, &truth);
+    ASSERT_EQ(est.base.rows(), static_cast<Eigen::Index>(caps.captures.size()));
+    sigma0[0] += meas.report.sigma0 / kRuns;
+    sigma0[1] += est.report.sigma0 / kRuns;
+    for (std::size_t j = 0; j < est.report.params.size(); ++j) {
+      const calib::Parameter& pe = est.report.params[j];
+      const calib::Parameter& pm = meas.report.params[j];
+      z2[0] += std::pow((pm.estimate - pm.truth) / pe.sigma, 2);
+      z2[1] += std::pow((pe.estimate - pe.truth) / pe.sigma, 2);
+      ++nz;
+    }
+    for (std::size_t i = 0; i < caps.captures.size(); ++i) {
+      const double truth_i = true_base[i][2];
+      base_err2[0] += std::pow(std::remainder(caps.captures[i].base[2] - truth_i, 2 * M_PI), 2);
+      base_err2[1] += std::pow(
+          std::remainder(est.base(static_cast<Eigen::Index>(i), 2) - truth_i, 2 * M_PI), 2);
+      ++nbase;
+    }
+  }
+  // Honest sigmas: the mean squared normalized error is 1 (320 values from 40 independent
+  // campaigns of 8 correlated parameters: 1 within about 3 sqrt(2 / 40) = 0.67 at worst), and
+  // so is sigma0 (40 campaigns of 82 degrees of freedom: 1 within 3 * 0.078 / sqrt(40)).
+  EXPECT_NEAR(z2[1] / nz, 1.0, 0.5);
+  EXPECT_NEAR(sigma0[1], 1.0, 0.05);
+  // The measured-base model leaves the base noise unmodelled: about twice the stated noise
+  // (base angle noise over the ~1.5 m arm beside the end effector's own).
+  EXPECT_GT(sigma0[0], 1.5);
+  // Efficiency: its errors are larger than the maximum-likelihood estimate's (mean squared
+  // error about 1.45 times, from 200 campaigns).
+  EXPECT_GT(z2[0] / z2[1], 1.2) << "mean squared normalized errors " << z2[0] / nz << " and "
+                                << z2[1] / nz;
+  // The estimated base angles are closer to the truth than VICON's: the end-effector angle
+  // observes the base angle too (about 1/sqrt(2) of the noise, and less with the positions).
+  EXPECT_LT(std::sqrt(base_err2[1] / nbase), 0.75 * std::sqrt(base_err2[0] / nbase))
+      << std::sqrt(base_err2[0] / nbase) / kDeg << " deg -> "
+      << std::sqrt(base_err2[1] / nbase) / kDeg << " deg";
 }
 
 TEST(KinematicCalibration, RobustLossIgnoresAnOutlier) {
   test::MujocoWarningGuard guard;
   const Testbed nominal = load("fss_marsman_nominal.yaml");
   const Testbed truth = load("fss_marsman_calibrated.yaml");
-  calib::CaptureSet s = campaign(truth, kLabCampaign, test::labNoise(), 5);
+  calib::CaptureSet s = campaign(truth, kCampaign, test::labNoise(), 5);
   s.captures[4].ee[0] += 0.05;  // a marker swap: 5 cm off
   calib::KinematicOptions opt;
   opt.solve.robust = calib::parseRobust("huber:2");
@@ -126,9 +200,8 @@ TEST(KinematicCalibration, DegenerateCampaignsAreRefusedNamingTheParameters) {
     calib::calibrateKinematic(nominal, s, per_link);
     FAIL() << "a campaign that never moves joint B was accepted";
   } catch (const calib::UndeterminedError& e) {
-    EXPECT_THAT(e.params(),
-                ::testing::UnorderedElementsAre("length[A]", "length[B]", "offset[B]",
-                                                "offset[C]", "base_to_joint1.theta"));
+    EXPECT_THAT(e.params(), ::testing::UnorderedElementsAre("length[A]", "length[B]", "offset[B]",
+                                                            "offset[C]", "base_to_joint1.theta"));
     EXPECT_THAT(e.what(), HasSubstr("joint B never moved"));
     EXPECT_THAT(e.what(), HasSubstr("rank 8 of 10"));
   }
@@ -154,7 +227,8 @@ TEST(KinematicCalibration, RefusesChainsTheModelDoesNotDescribe) {
     for (int i : a.links)
       if (branching.links[static_cast<std::size_t>(i)].isLeaf()) {
         try {
-          calib::calibrationChain(branching, a.name, branching.links[static_cast<std::size_t>(i)].name);
+          calib::calibrationChain(branching, a.name,
+                                  branching.links[static_cast<std::size_t>(i)].name);
         } catch (const InputError& e) {
           refused_attach = std::string(e.what()).find("attach") != std::string::npos;
         }

@@ -3,8 +3,10 @@
 /// @brief Kinematic calibration (thesis Ch. V.D, done here with Levenberg-Marquardt and
 /// automatic derivatives): from captures of base pose, end-effector pose and joint readings,
 /// estimate the DH lengths, the joint offsets and the base-to-joint-1 placement of one arm
-/// chain. Joint 1's offset is not estimated (the base-to-joint-1 angle carries it). Model:
-/// planar_fk.hpp; method and formats: docs/CALIBRATION.md.
+/// chain. Joint 1's offset is not estimated (the base-to-joint-1 angle carries it). By default
+/// each capture's base pose is estimated too, as a nuisance parameter observed by the captured
+/// base pose (errors in variables: the VICON base pose is as noisy as the end effector's).
+/// Model: planar_fk.hpp; method and formats: docs/CALIBRATION.md.
 
 #include <string>
 #include <vector>
@@ -23,19 +25,20 @@ struct KinematicOptions {
   std::string ee;   ///< leaf link carrying the end effector (default: the arm's only leaf)
   Group group = Group::Thesis;
   SolveSettings solve;
+  BasePoseModel base;  ///< estimated base poses (default) or the measured ones as exact
 };
 
 /// The root-to-leaf chain of the arm and end effector `opt` names, checked to be what the
 /// planar model describes (revolute joints about z, each joint at its parent's distal point).
 /// Throws InputError naming the testbed file otherwise.
-std::vector<int> calibrationChain(const Testbed& tb, const std::string& arm,
-                                  const std::string& ee);
+std::vector<int> calibrationChain(const Testbed& tb, const std::string& arm, const std::string& ee);
 
 struct KinematicResult {
   CalibrationReport report;
   PlanarChain chain;
-  Eigen::VectorXd x;   ///< estimated parameter vector (report.params order)
-  TestbedEdits edits;  ///< what to write into the testbed file
+  Eigen::VectorXd x;     ///< estimated parameter vector (report.params order)
+  Eigen::MatrixXd base;  ///< estimated base marker poses, a row per capture (empty: measured)
+  TestbedEdits edits;    ///< what to write into the testbed file
 };
 
 /// Runs the kinematic calibration from the testbed's current values. `truth` (optional) fills

@@ -8,6 +8,11 @@
 /// Residuals are noise-normalized: position errors divided by sigma_position, angle errors
 /// (wrapped to (-pi, pi]) by sigma_angle, so the residual variance sigma0^2 is 1 when the
 /// noise is as stated.
+///
+/// The kinematic calibration can estimate nuisance parameters beside the calibration
+/// parameters x: each capture's true base pose (errors in variables). The identifiability
+/// analysis and the covariance are then those of x with the nuisance parameters marginalized
+/// (eliminateNuisance()).
 
 #include <Eigen/Core>
 #include <functional>
@@ -21,20 +26,21 @@ namespace fssim::calib {
 
 struct SolveSettings {
   RobustLoss robust;
-  double sigma_position = 0.5e-3;                ///< [m]
-  double sigma_angle = 0.05 * M_PI / 180.0;      ///< [rad]
+  double sigma_position = 0.5e-3;            ///< [m]
+  double sigma_angle = 0.05 * M_PI / 180.0;  ///< [rad]
   int max_iterations = 200;
   double rank_tolerance = kRankTolerance;  ///< set by solveNumeric to kRankToleranceNumeric
 };
 
 struct SolveOutcome {
-  bool refused = false;           ///< rank deficient at the starting point: not solved
-  Eigen::VectorXd x;              ///< estimate (the start when refused)
-  Eigen::MatrixXd covariance;     ///< scaled by sigma0^2 (empty when refused)
-  Identifiability ident_start;    ///< at the starting point
-  Identifiability ident;          ///< at the estimate
-  double sigma0 = kNaN;           ///< sqrt(2 cost / (m - p)); 1 when m == p
-  int residuals = 0;
+  bool refused = false;         ///< rank deficient at the starting point: not solved
+  Eigen::VectorXd x;            ///< estimate (the start when refused)
+  Eigen::MatrixXd covariance;   ///< scaled by sigma0^2 (empty when refused)
+  Identifiability ident_start;  ///< at the starting point
+  Identifiability ident;        ///< at the estimate
+  double sigma0 = kNaN;         ///< sqrt(2 cost / (m - p)); 1 when m == p
+  int residuals = 0;            ///< m, net of the nuisance parameters (3 per capture)
+  Eigen::MatrixXd base;         ///< estimated base poses, a row per capture (empty: measured)
   int iterations = 0;
   std::string termination;
   bool converged = false;
@@ -47,11 +53,30 @@ struct KinematicObservation {
   double ee[3] = {0, 0, 0};
 };
 
-/// Kinematic calibration: residual = measured EE - planarEndEffector(chain, x, base, q),
-/// automatic derivatives (Ceres Jets through the templated forward kinematics).
-SolveOutcome solveKinematic(const PlanarChain& chain,
-                            const std::vector<KinematicObservation>& obs,
-                            const Eigen::VectorXd& x0, const SolveSettings& settings);
+/// How the kinematic calibration treats the captured base poses.
+struct BasePoseModel {
+  /// true: each capture's base pose b_i is estimated beside the parameters, with the measured
+  /// base pose as a residual (errors in variables); false: the measured pose is taken as exact.
+  bool estimate = true;
+  double sigma_position = 0.5e-3;            ///< base marker position noise, 1 sigma [m]
+  double sigma_angle = 0.05 * M_PI / 180.0;  ///< base marker angle noise, 1 sigma [rad]
+};
+
+/// Kinematic calibration, automatic derivatives (Ceres Jets through the templated forward
+/// kinematics). Residuals per capture: measured EE - planarEndEffector(chain, x, b_i, q), and,
+/// when the base poses are estimated, measured base - b_i (normalized by the base sigmas);
+/// otherwise b_i is the measured base pose.
+SolveOutcome solveKinematic(const PlanarChain& chain, const std::vector<KinematicObservation>& obs,
+                            const Eigen::VectorXd& x0, const SolveSettings& settings,
+                            const BasePoseModel& base = {});
+
+/// The Jacobian of the first `p` columns of `J` with the other columns (nuisance parameters,
+/// in blocks of `block` columns, each seen by rows that see no other nuisance block)
+/// eliminated: the rows that see a block are projected on the orthogonal complement of its
+/// columns. The result R has R^T R = the Schur complement of the nuisance in J^T J, the
+/// information on the first p parameters with the nuisance marginalized; rows that see no
+/// nuisance are kept as they are. A block seen by k rows leaves k - block rows.
+Eigen::MatrixXd eliminateNuisance(const Eigen::MatrixXd& J, int p, int block);
 
 /// Residual block `block` (3 noise-normalized values) at parameters `x`; false when it cannot
 /// be evaluated there (e.g. a non-physical inertia).

@@ -25,37 +25,38 @@ namespace fssim::calib {
 /// Where each quantity of the chain comes from: an entry of the estimated parameter vector
 /// (index >= 0) or a fixed value (index -1).
 struct PlanarChain {
-  double face_yaw = 0.0;              ///< psi_F [rad]
-  double marker_x = 0.0;              ///< base marker in B, x [m]
-  double marker_y = 0.0;              ///< base marker in B, y [m]
-  std::vector<int> links;             ///< testbed link indices, root to end effector
-  std::vector<int> length_param;      ///< per chain link: parameter index of a_k, or -1
-  std::vector<double> length_fixed;   ///< a_k when not estimated [m]
-  std::vector<int> offset_param;      ///< per chain link: parameter index of o_k, or -1
-  std::vector<double> offset_fixed;   ///< o_k when not estimated [rad]
+  double face_yaw = 0.0;             ///< psi_F [rad]
+  double marker_x = 0.0;             ///< base marker in B, x [m]
+  double marker_y = 0.0;             ///< base marker in B, y [m]
+  std::vector<int> links;            ///< testbed link indices, root to end effector
+  std::vector<int> length_param;     ///< per chain link: parameter index of a_k, or -1
+  std::vector<double> length_fixed;  ///< a_k when not estimated [m]
+  std::vector<int> offset_param;     ///< per chain link: parameter index of o_k, or -1
+  std::vector<double> offset_fixed;  ///< o_k when not estimated [rad]
   int base_x_param = -1, base_y_param = -1, base_theta_param = -1;
   double base_x_fixed = 0.0, base_y_fixed = 0.0, base_theta_fixed = 0.0;  ///< [m, m, rad]
 
   int size() const { return static_cast<int>(links.size()); }
 };
 
-/// End-effector pose [x, y, theta] in I predicted from the captured base (marker) pose
+/// End-effector pose [x, y, theta] in I predicted from the base (marker) pose
 /// `base` = [x, y, theta], the joint readings `q` of the chain's links (chain order) and the
-/// parameters `p`. theta is not wrapped.
-template <typename T>
-void planarEndEffector(const PlanarChain& c, const T* p, const double* base, const double* q,
-                       T* ee) {
+/// parameters `p`. theta is not wrapped. The base pose is of its own scalar type B: doubles
+/// when it is taken as measured, Jets when it is estimated with the parameters (the
+/// errors-in-variables calibration, docs/CALIBRATION.md).
+template <typename T, typename B>
+void planarEndEffector(const PlanarChain& c, const T* p, const B* base, const double* q, T* ee) {
   using std::cos;
   using std::sin;
   auto value = [p](int idx, double fixed) { return idx >= 0 ? p[idx] : T(fixed); };
-  const double th0 = base[2];
-  const double c0 = std::cos(th0), s0 = std::sin(th0);
+  const B th0 = base[2];
+  const B c0 = cos(th0), s0 = sin(th0);
   // Base CoM from the marker.
-  const double xB = base[0] - (c0 * c.marker_x - s0 * c.marker_y);
-  const double yB = base[1] - (s0 * c.marker_x + c0 * c.marker_y);
+  const B xB = base[0] - (c0 * c.marker_x - s0 * c.marker_y);
+  const B yB = base[1] - (s0 * c.marker_x + c0 * c.marker_y);
   // Joint 1 on the face.
-  const double psi = th0 + c.face_yaw;
-  const double cp = std::cos(psi), sp = std::sin(psi);
+  const B psi = th0 + c.face_yaw;
+  const B cp = cos(psi), sp = sin(psi);
   const T bx = value(c.base_x_param, c.base_x_fixed);
   const T by = value(c.base_y_param, c.base_y_fixed);
   T x = xB + cp * bx - sp * by;

@@ -34,14 +34,14 @@ RobustLoss parseRobust(const std::string& s);
 /// One estimated parameter. Values are SI (angles in radians); `display` converts to the unit
 /// shown (e.g. 180/pi for "deg").
 struct Parameter {
-  std::string name;   ///< e.g. "length[A,B,C]", "offset[B]", "base_to_joint1.theta", "Izz[A,B,C,D]"
-  std::string unit;   ///< shown unit: "m", "deg", "kg m^2", "kg"
+  std::string name;  ///< e.g. "length[A,B,C]", "offset[B]", "base_to_joint1.theta", "Izz[A,B,C,D]"
+  std::string unit;  ///< shown unit: "m", "deg", "kg m^2", "kg"
   double display = 1.0;
   std::vector<int> links;  ///< testbed links it applies to (none for base_to_joint1)
   double initial = kNaN, estimate = kNaN, sigma = kNaN;
-  double truth = kNaN;     ///< from --truth, when it has one value for the parameter
-  double thesis = kNaN;    ///< the thesis's published value (Figures 64, 65), when it applies
-  double scale = 1.0;      ///< typical magnitude [SI]: determined when sigma < 0.1 scale
+  double truth = kNaN;   ///< from --truth, when it has one value for the parameter
+  double thesis = kNaN;  ///< the thesis's published value (Figures 64, 65), when it applies
+  double scale = 1.0;    ///< typical magnitude [SI]: determined when sigma < 0.1 scale
   bool determined = false;
 };
 
@@ -53,7 +53,7 @@ struct Identifiability {
   /// For each direction of the null space (and each parameter the residuals ignore): the
   /// parameters that move along it.
   std::vector<std::vector<int>> null_directions;
-  Eigen::MatrixXd correlation;      ///< from the covariance (empty when rank deficient)
+  Eigen::MatrixXd correlation;  ///< from the covariance (empty when rank deficient)
 };
 
 /// Relative singular-value threshold of the rank (column-normalized Jacobian) for exact
@@ -73,22 +73,28 @@ struct ResidualStats {
 ResidualStats residualStats(const std::vector<double>& r);
 
 struct CalibrationReport {
-  std::string kind;        ///< "kinematic" | "dynamic"
-  std::string input;       ///< captures / maneuvers file
-  std::string testbed;     ///< starting testbed
-  std::string truth_file;  ///< --truth, if given
-  std::string prediction;  ///< what predicts the observations
-  std::string derivatives; ///< how the Jacobian is obtained
-  int observations = 0;    ///< captures / maneuvers used
+  std::string kind;         ///< "kinematic" | "dynamic"
+  std::string input;        ///< captures / maneuvers file
+  std::string testbed;      ///< starting testbed
+  std::string truth_file;   ///< --truth, if given
+  std::string prediction;   ///< what predicts the observations
+  std::string derivatives;  ///< how the Jacobian is obtained
+  int observations = 0;     ///< captures / maneuvers used
   int residuals = 0;
   std::vector<Parameter> params;
   Identifiability ident;
   ResidualStats position;  ///< distance between measured and predicted positions [m]
   ResidualStats angle;     ///< signed angle residuals, measured - predicted [rad]
+  /// Kinematic: "estimated" (each capture's base pose is a nuisance parameter) or "measured"
+  /// (taken as exact). The residuals above predict from the measured base pose either way.
+  std::string base_pose;
+  int nuisance = 0;             ///< nuisance parameters estimated beside `params`
+  ResidualStats base_position;  ///< |estimated - measured base marker position| [m]
+  ResidualStats base_angle;     ///< estimated - measured base angle [rad]
   int iterations = 0;
   std::string termination;
   bool converged = false;
-  double sigma0 = kNaN;    ///< sqrt of the residual variance (weighted, in noise sigmas)
+  double sigma0 = kNaN;  ///< sqrt of the residual variance (weighted, in noise sigmas)
   std::vector<std::string> notes;
 
   /// Names of the parameters in any null direction.
