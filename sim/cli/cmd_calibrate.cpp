@@ -1,6 +1,7 @@
 // `fssim calibrate kinematic CAPTURES.csv --testbed X.yaml` and
 // `fssim calibrate dynamic MANEUVERS.csv --testbed X.yaml`: calibration from motion-capture
-// campaigns (docs/CALIBRATION.md).
+// campaigns (docs/CALIBRATION.md); `fssim calibrate design --testbed X.yaml --captures N -o
+// S.yaml`: a designed kinematic campaign written as a runnable scenario.
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include <optional>
 
 #include "cli/command.hpp"
+#include "fssim/calibrate/design.hpp"
 #include "fssim/calibrate/dynamic.hpp"
 #include "fssim/calibrate/kinematic.hpp"
 #include "fssim/model/testbed_loader.hpp"
@@ -134,6 +136,93 @@ int runDynamic(const CalibrateArgs& a) {
   return finish(a, rep, tb, r.edits, "Dynamic");
 }
 
+struct DesignArgs {
+  std::string testbed;
+  std::string truth;  // testbed the scenario simulates (default: --testbed)
+  std::string output;
+  std::string json;
+  std::string name;
+  std::string arm;
+  std::string ee;
+  std::string group = "thesis";
+  std::string criterion = "d";
+  std::string base_pose = "estimated";
+  int captures = 30;
+  unsigned seed = 1;
+  int candidates = 3000;
+  double margin_deg = 2.0;
+  double sigma_position = 0.5e-3;
+  double sigma_angle_deg = 0.05;
+  double speed_deg_s = 40.0;
+};
+
+// The testbed path as the scenario should name it: as given when the scenario loader finds it
+// from the source tree (models/...), otherwise absolute.
+std::string scenarioTestbedPath(const std::string& p) {
+  const std::filesystem::path path(p);
+  if (path.is_relative() &&
+      std::filesystem::is_regular_file(std::filesystem::path(FSSIM_SOURCE_DIR) / path))
+    return p;
+  return std::filesystem::absolute(path).lexically_normal().string();
+}
+
+int runDesign(const DesignArgs& a) {
+  const std::string cli = "<command line>";
+  if (a.captures < 1)
+    throw InputError(cli, 0, "--captures",
+                     fmt::format("need at least 1 capture, not {}", a.captures));
+  if (!a.output.empty() && std::filesystem::path(a.output).extension() != ".yaml")
+    throw InputError(cli, 0, "-o",
+                     fmt::format("'{}': the scenario must be a .yaml file", a.output));
+  const Testbed tb = loadTestbed(a.testbed);
+  const std::string truth = a.truth.empty() ? a.testbed : a.truth;
+  if (!a.truth.empty()) loadTestbed(a.truth);  // the scenario's testbed must load too
+  calib::DesignOptions opt;
+  opt.kin.arm = a.arm;
+  opt.kin.ee = a.ee;
+  opt.kin.group = calib::parseGroup(a.group);
+  opt.kin.solve.sigma_position = a.sigma_position;
+  opt.kin.solve.sigma_angle = a.sigma_angle_deg * M_PI / 180.0;
+  opt.kin.base.estimate = a.base_pose == "estimated";
+  opt.kin.base.sigma_position = a.sigma_position;
+  opt.kin.base.sigma_angle = opt.kin.solve.sigma_angle;
+  opt.captures = a.captures;
+  opt.seed = a.seed;
+  opt.candidates = a.candidates;
+  opt.margin = a.margin_deg * M_PI / 180.0;
+  opt.criterion = calib::parseCriterion(a.criterion, "--criterion");
+  const calib::DesignResult d = calib::designKinematic(tb, opt);
+  std::fputs(calib::formatDesign(d).c_str(), stdout);
+
+  std::string yaml;
+  if (!a.output.empty()) {
+    calib::DesignScenarioOptions so;
+    so.name = a.name.empty() ? std::filesystem::path(a.output).stem().string() : a.name;
+    so.testbed = scenarioTestbedPath(truth);
+    so.design_testbed = a.testbed;
+    so.criterion =
+        opt.criterion == calib::DesignCriterion::D ? "D-optimal" : "A-optimal on the offsets";
+    so.command = fmt::format("fssim calibrate design --testbed {}{} --captures {} --seed {}{}",
+                             a.testbed, a.truth.empty() ? "" : " --truth " + a.truth, a.captures,
+                             a.seed, a.criterion == "d" ? "" : " --criterion " + a.criterion);
+    so.speed_deg_s = a.speed_deg_s;
+    so.position_sigma = a.sigma_position;
+    so.angle_sigma_deg = a.sigma_angle_deg;
+    double duration = 0.0;
+    yaml = calib::designScenarioYaml(tb, d, so, &duration);
+    std::printf("  scenario: %zu captures, %.0f s simulated\n", d.poses.size(), duration);
+  }
+  if (!a.json.empty()) {
+    writeFileAtomic(a.json, calib::designJson(d, opt));
+    std::fprintf(stderr, "wrote %s\n", a.json.c_str());
+  }
+  if (!a.output.empty()) {
+    writeFileAtomic(a.output, yaml);
+    std::fprintf(stderr, "wrote %s\n", a.output.c_str());
+  }
+  return kOk;
+}
+
 std::function<int()> setupCalibrate(CLI::App& app) {
   auto k = std::make_shared<CalibrateArgs>();
   auto d = std::make_shared<CalibrateArgs>();
@@ -158,8 +247,38 @@ std::function<int()> setupCalibrate(CLI::App& app) {
   dyn->add_flag("--masses", d->masses, "also estimate the link masses");
   dyn->add_option("--step", d->step, "central-difference step, relative to each parameter")
       ->check(CLI::PositiveNumber);
-  return [k, d, kin]() -> int {
+  auto g = std::make_shared<DesignArgs>();
+  CLI::App* des = app.add_subcommand(
+      "design", "choose the poses of a kinematic campaign; write it as a runnable scenario");
+  des->add_option("--testbed", g->testbed, "testbed to design for (models/*.yaml)")->required();
+  des->add_option("-o,--output", g->output, "scenario YAML to write (scenarios/*.yaml)");
+  des->add_option("--json", g->json, "design (poses, predicted sigmas) as JSON");
+  des->add_option("--truth", g->truth, "testbed the scenario simulates (default: --testbed)");
+  des->add_option("--name", g->name, "scenario name (default: the output's file stem)");
+  des->add_option("--captures", g->captures, "number of capture poses");
+  des->add_option("--seed", g->seed, "seed of the candidate poses");
+  des->add_option("--candidates", g->candidates, "random candidate poses (corners added)");
+  des->add_option("--criterion", g->criterion,
+                  "d: D-optimal (log det of the information); a-offsets: smallest summed "
+                  "joint-offset variances");
+  des->add_option("--margin-deg", g->margin_deg, "kept from each end of the joints' reach [deg]")
+      ->check(CLI::NonNegativeNumber);
+  des->add_option("--speed-deg-s", g->speed_deg_s, "peak joint speed of the moves [deg/s]")
+      ->check(CLI::PositiveNumber);
+  des->add_option("--arm", g->arm, "arm to calibrate (default: the only arm)");
+  des->add_option("--ee", g->ee, "end-effector link (default: the arm's only leaf)");
+  des->add_option("--group", g->group, "parameter grouping")
+      ->check(CLI::IsMember({"thesis", "per-link"}));
+  des->add_option("--base-pose", g->base_pose, "estimated (default) or measured, as calibrated")
+      ->check(CLI::IsMember({"estimated", "measured"}));
+  des->add_option("--sigma-pos", g->sigma_position, "motion-capture position noise, 1 sigma [m]")
+      ->check(CLI::PositiveNumber);
+  des->add_option("--sigma-angle-deg", g->sigma_angle_deg,
+                  "motion-capture angle noise, 1 sigma [deg]")
+      ->check(CLI::PositiveNumber);
+  return [k, d, g, kin, des]() -> int {
     try {
+      if (des->parsed()) return runDesign(*g);
       return kin->parsed() ? runKinematic(*k) : runDynamic(*d);
     } catch (const calib::UndeterminedError& e) {
       std::fprintf(stderr, "fssim calibrate: error: %s\n", e.what());

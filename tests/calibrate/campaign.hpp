@@ -99,6 +99,42 @@ inline std::vector<calib::Capture> kinematicCampaign(
   return caps;
 }
 
+// Captures of the end effector of leaf `ee` at the given joint angles of the links `chain`
+// (other joints at zero; e.g. a designed campaign), from random base poses.
+inline std::vector<calib::Capture> kinematicCampaignAt(const Testbed& truth, int ee,
+                                                       const std::vector<int>& chain,
+                                                       const std::vector<Eigen::VectorXd>& poses,
+                                                       const CampaignNoise& noise, unsigned seed) {
+  MujocoRig rig(truth);
+  devices::MocapConfig mc{noise.position_sigma, noise.angle_sigma};
+  devices::Mocap mocap(truth, rig.m.get(), mc, seed);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> ub(-0.5, 0.5), uyaw(-M_PI, M_PI);
+  int ee_slot = 0;
+  for (int i = 0; i < ee; ++i) ee_slot += truth.links[static_cast<std::size_t>(i)].isLeaf();
+  std::vector<calib::Capture> caps;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    rig.setBase(ub(rng), ub(rng), uyaw(rng));
+    calib::Capture c;
+    c.line = static_cast<int>(k) + 2;
+    c.q = Eigen::VectorXd::Zero(truth.numJoints());
+    for (std::size_t j = 0; j < chain.size(); ++j)
+      c.q[chain[j]] = poses[k][static_cast<Eigen::Index>(j)];
+    for (int i = 0; i < truth.numJoints(); ++i) {
+      rig.d->qpos[rig.qadr[static_cast<std::size_t>(i)]] = c.q[i];
+      c.q[i] = reading(c.q[i], noise);
+    }
+    mj_forward(rig.m.get(), rig.d.get());
+    const devices::MocapSample s = mocap.capture(rig.m.get(), rig.d.get());
+    c.base = calib::Pose2d(s.base.x, s.base.y, s.base.theta);
+    const devices::Pose2& e = s.ee[static_cast<std::size_t>(ee_slot)];
+    c.ee = calib::Pose2d(e.x, e.y, e.theta);
+    caps.push_back(c);
+  }
+  expectNoMujocoWarnings(rig.d.get());
+  return caps;
+}
+
 // Stiff PD on every joint toward q_ref(t); the moving joint follows a cosine blend.
 struct ManeuverDrive {
   // The torque is held over each 1 ms step (zero-order hold): kd dt / I must stay well below 2

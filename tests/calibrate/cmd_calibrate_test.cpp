@@ -9,6 +9,7 @@
 
 #include "calibrate/campaign.hpp"
 #include "fssim/model/testbed_loader.hpp"
+#include "fssim/scenario/scenario.hpp"
 #include "support/paths.hpp"
 
 namespace fssim {
@@ -101,6 +102,62 @@ TEST(CalibrateCommand, BadInputExitsTwoAndWritesNothing) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("cannot determine"));
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// `fssim calibrate design`: the shipped designed campaign is what the command writes (same
+// input and seed, byte-identical), it loads as a scenario with a capture per pose, and the
+// JSON carries the predicted sigmas.
+TEST(CalibrateCommand, DesignWritesTheShippedScenario) {
+  test::TempDir dir("caldesign");
+  const std::string yaml = (dir / "calibration_campaign_designed.yaml").string();
+  const std::string json = (dir / "design.json").string();
+  const test::CliResult r = test::runFssim(
+      "calibrate design --testbed models/fss_marsman_nominal.yaml --truth "
+      "models/fss_marsman_calibrated.yaml --captures 30 --seed 1 --criterion a-offsets -o '" +
+      yaml + "' --json '" + json + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("predicted sigma"));
+  EXPECT_THAT(r.output, HasSubstr("offset[B]"));
+  EXPECT_EQ(test::readText(yaml),
+            test::readText(test::sourceDir() / "scenarios" / "calibration_campaign_designed.yaml"))
+      << "regenerate scenarios/calibration_campaign_designed.yaml with the command in its header";
+  const Scenario s = loadScenario(yaml);
+  EXPECT_EQ(s.captures.size(), 30u);
+  EXPECT_EQ(s.testbed.name, "fss_marsman_calibrated");
+  const nlohmann::json j = nlohmann::json::parse(test::readText(json));
+  EXPECT_EQ(j["kind"], "kinematic_design");
+  EXPECT_EQ(j["poses_deg"].size(), 30u);
+  ASSERT_EQ(j["parameters"].size(), 8u);
+  for (const auto& p : j["parameters"])
+    EXPECT_LT(p["predicted_sigma"].get<double>(), p["random_sigma"].get<double>()) << p["name"];
+}
+
+TEST(CalibrateCommand, DesignRefusesBadInputAndWritesNothing) {
+  test::TempDir dir("caldesignbad");
+  const std::string out = (dir / "x.yaml").string();
+  struct Case {
+    std::string args, message;
+  };
+  const std::vector<Case> cases = {
+      {"--testbed models/fss_marsman_nominal.yaml --captures 2", "key '--captures'"},
+      {"--testbed models/fss_marsman_nominal.yaml --captures 0", "key '--captures'"},
+      {"--testbed models/fss_marsman_nominal.yaml --criterion e", "key '--criterion'"},
+      {"--testbed models/no_such_testbed.yaml", "no_such_testbed.yaml"},
+      {"--testbed models/fss_marsman_nominal.yaml --margin-deg 90", "margin"},
+  };
+  for (const Case& c : cases) {
+    const test::CliResult r = test::runFssim("calibrate design " + c.args + " -o '" + out + "'");
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.output;
+    EXPECT_THAT(r.output, HasSubstr(c.message)) << c.args;
+    EXPECT_FALSE(std::filesystem::exists(out)) << c.args;
+  }
+  // Not a scenario file name.
+  const test::CliResult r =
+      test::runFssim("calibrate design --testbed models/fss_marsman_nominal.yaml -o '" +
+                     (dir / "x.txt").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("key '-o'"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.txt"));
 }
 
 }  // namespace
