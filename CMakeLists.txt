@@ -74,7 +74,7 @@ add_executable(fssim ${cli_srcs})
 target_include_directories(fssim PRIVATE ${PROJECT_SOURCE_DIR}/sim)
 target_link_libraries(fssim PRIVATE ${FSSIM_ALL_PARTS} CLI11::CLI11)
 
-# --- Tests: tests/PART/*.cpp become test_PART ---------------------------------------------------
+# --- Tests: tests/PART/*.cpp become test_PART; tests/cli/cmd_NAME_test.cpp run the binary ---------
 if(FSSIM_BUILD_TESTS)
   fssim_require(GTest GTest::gtest_main libgtest-dev)
   enable_testing()
@@ -91,8 +91,11 @@ if(FSSIM_BUILD_TESTS)
       else()
         target_link_libraries(test_${p} PRIVATE ${FSSIM_ALL_PARTS} GTest::gtest_main GTest::gmock)
       endif()
-      target_compile_definitions(test_${p} PRIVATE FSSIM_BINARY="$<TARGET_FILE:fssim>")
-      add_dependencies(test_${p} fssim)
+      # Only the cli tests run the fssim binary: a part's tests build without it.
+      if(p STREQUAL "cli")
+        target_compile_definitions(test_${p} PRIVATE FSSIM_BINARY="$<TARGET_FILE:fssim>")
+        add_dependencies(test_${p} fssim)
+      endif()
       gtest_discover_tests(test_${p} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                            DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
     endif()

@@ -1,5 +1,5 @@
 // Testbed loader: the shipped files load with the values they state; every kind of bad input is
-// refused with its own message naming file, line and key, through the library and the CLI.
+// refused with its own message naming file, line and key (the CLI's exit code: tests/cli).
 #include "fssim/model/testbed_loader.hpp"
 
 #include <gmock/gmock.h>
@@ -8,24 +8,19 @@
 #include <cmath>
 
 #include "fssim/model/yaml_util.hpp"
+#include "model/bad_testbeds.hpp"
 #include "support/paths.hpp"
 
 namespace fssim {
 namespace {
 
+using test::BadCase;
+using test::edit;
+using test::kBadCases;
+using test::nominalText;
 using ::testing::HasSubstr;
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kExact = 1e-15;  // values read from text: exact up to the last bit or two
-
-std::string nominalText() { return test::readText(test::modelPath("fss_marsman_nominal.yaml")); }
-
-// Replaces the first occurrence of `from` (which must exist) in `text`.
-std::string edit(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << "test setup: '" << from << "' not in the nominal file";
-  if (pos != std::string::npos) text.replace(pos, from.size(), to);
-  return text;
-}
 
 Testbed parse(const std::string& text) { return parseTestbed(YAML::Load(text), "bad.yaml"); }
 
@@ -104,42 +99,6 @@ TEST(TestbedLoader, BranchReorderedDepthFirst) {
   for (std::size_t i = 0; i < tb.links.size(); ++i) EXPECT_LT(tb.links[i].parent, int(i));
 }
 
-// One row per kind of bad input: the edit that makes it, and what the message must say.
-struct BadCase {
-  const char* label;
-  const char* from;
-  const char* to;
-  const char* message;
-  int line;  // expected line in the message, 0 = not checked
-};
-
-const BadCase kBadCases[] = {
-    {"unknown_top_key", "timestep: 0.001", "timestpe: 0.001",
-     "key 'timestpe': unknown key (did you mean 'timestep'?)", 7},
-    {"unknown_link_key", "    mass: 2.88 ", "    mas: 2.88 ",
-     "key 'link_types.marsman.mas': unknown key (did you mean 'mass'?)", 0},
-    {"missing_required", "  mass: 12.0                        # [kg]\n", "",
-     "missing required key 'mass'", 0},
-    {"nonpositive_mass", "mass: 12.0 ", "mass: -1.0 ", "key 'base.mass': must be positive", 10},
-    {"not_positive_definite", "inertia: [0.22, 0.22, 0.22]", "inertia: [0.22, -0.22, 0.22]",
-     "not positive definite", 11},
-    {"triangle_inequality", "inertia: [0.04, 0.04, 0.04]", "inertia: [0.01, 0.01, 0.04]",
-     "violates the triangle inequality", 0},
-    {"not_symmetric", "inertia: [0.22, 0.22, 0.22]",
-     "inertia: [[0.22, 0.01, 0], [0, 0.22, 0], [0, 0, 0.22]]", "not symmetric", 11},
-    {"unknown_face", "face: +x", "face: +z", "'+z' is not one of +x, -x, +y, -y", 0},
-    {"duplicate_name", "{name: C, type: marsman}", "{name: A, type: marsman}",
-     "duplicate name 'A'", 0},
-    {"non_finite", "com_height: 0.25", "com_height: .nan", "number must be finite", 13},
-    {"unknown_type", "{name: B, type: marsman,", "{name: B, type: marsmen,",
-     "unknown link type 'marsmen' (did you mean 'marsman'?)", 0},
-    {"unknown_parent", "{name: C, type: marsman}", "{name: C, type: marsman, parent: Q}",
-     "parent 'Q' is not an earlier link", 0},
-    {"not_a_number", "gravity: 9.80665", "gravity: strong", "expected a number, got 'strong'", 0},
-};
-
-void PrintTo(const BadCase& c, std::ostream* os) { *os << c.label; }
-
 class BadTestbed : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(BadTestbed, RefusedWithItsOwnMessage) {
@@ -191,26 +150,6 @@ TEST(TestbedLoader, YamlSyntaxErrorNamesLine) {
     EXPECT_THAT(e.what(), HasSubstr("YAML syntax error"));
     EXPECT_GT(e.line(), 0);
   }
-}
-
-TEST(TestbedLoaderCli, BadInputExitsTwoAndWritesNothing) {
-  test::TempDir dir("badcli");
-  for (const BadCase& c : kBadCases) {
-    const auto in = dir / (std::string(c.label) + ".yaml");
-    const auto out = dir / (std::string(c.label) + ".xml");
-    test::writeText(in, edit(nominalText(), c.from, c.to));
-    const auto r = test::runFssim("model '" + in.string() + "' -o '" + out.string() + "'");
-    EXPECT_EQ(r.exit_code, 2) << c.label << ": " << r.output;
-    EXPECT_THAT(r.output, HasSubstr(c.message)) << c.label;
-    EXPECT_THAT(r.output, HasSubstr(in.string() + ":")) << c.label;
-    EXPECT_FALSE(std::filesystem::exists(out)) << c.label;
-  }
-  // A good file over an existing output replaces it; a bad one leaves it untouched.
-  const auto out = dir / "keep.xml";
-  test::writeText(out, "previous contents");
-  const auto bad = dir / "nonpositive_mass.yaml";
-  EXPECT_EQ(test::runFssim("model '" + bad.string() + "' -o '" + out.string() + "'").exit_code, 2);
-  EXPECT_EQ(test::readText(out), "previous contents");
 }
 
 TEST(YamlUtil, ClosestMatchOnlyForTypos) {

@@ -7,11 +7,14 @@
 
 #include <gtest/gtest.h>
 
+#include "reactionless/maneuver_yaml.hpp"
 #include "support/mujoco_guard.hpp"
 #include "support/paths.hpp"
 
 namespace fssim::reactionless {
 namespace {
+
+using test::withManeuver;
 
 // Issue 9 acceptance figures.
 constexpr double kIdealBaseShift = 1e-4;     // [m]
@@ -76,14 +79,6 @@ TEST(ReactionlessManeuver, EmulatedServosLeaveABoundedReportedBaseMotion) {
   EXPECT_NE(json.find("\"base_rotation_max_rad\""), std::string::npos);
 }
 
-// A scenario document from the shipped file with the `reactionless:` map replaced.
-YAML::Node withManeuver(const std::string& rl_yaml) {
-  YAML::Node root =
-      loadYamlFile((test::sourceDir() / "scenarios" / "reactionless_travel.yaml").string());
-  root["reactionless"] = YAML::Load(rl_yaml);
-  return root;
-}
-
 std::string refusal(const std::string& rl_yaml) {
   try {
     parseManeuverScenario(withManeuver(rl_yaml), "test.yaml");
@@ -138,19 +133,6 @@ TEST(ReactionlessManeuver, PlanBecomesTickAlignedCommands) {
     }
   EXPECT_GE(ms.scenario.duration, ms.spec.start + ms.plan.duration + ms.spec.settle - 1e-9);
   EXPECT_EQ(ms.naive.name, ms.scenario.name + "_naive");
-}
-
-TEST(ReactionlessCli, RunsAndRefuses) {
-  const test::CliResult ok =
-      test::runFssim("reactionless scenarios/reactionless_travel.yaml --no-files");
-  EXPECT_EQ(ok.exit_code, 0) << ok.output;
-  EXPECT_NE(ok.output.find("base rotation max [rad]"), std::string::npos) << ok.output;
-  test::TempDir tmp("rl_cli");
-  YAML::Node root = withManeuver("{goal: {position: [2.5, 0.0]}}");
-  test::writeText(tmp / "far.yaml", YAML::Dump(root));
-  const test::CliResult bad = test::runFssim("reactionless '" + (tmp / "far.yaml").string() + "'");
-  EXPECT_EQ(bad.exit_code, 2) << bad.output;
-  EXPECT_NE(bad.output.find("goal refused"), std::string::npos) << bad.output;
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #pragma once
 // Paths and helpers shared by the tests: the source tree, the fssim binary, temporary folders,
-// and running the CLI with its exit code and output captured.
+// and running the CLI with its exit code and output captured (runFssim: only in test_cli, the one
+// test executable that is given FSSIM_BINARY and depends on the fssim target).
 
 #include <sys/wait.h>
 
@@ -49,6 +50,7 @@ inline std::string readText(const std::filesystem::path& p) {
   return ss.str();
 }
 
+#ifdef FSSIM_BINARY
 struct CliResult {
   int exit_code = -1;
   std::string output;  ///< stdout and stderr together
@@ -68,5 +70,6 @@ inline CliResult runFssim(const std::string& args) {
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
+#endif  // FSSIM_BINARY
 
 }  // namespace fssim::test

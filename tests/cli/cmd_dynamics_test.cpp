@@ -6,10 +6,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "dynamics/dyn_test_util.hpp"
 #include "fssim/dynamics/kinematics.hpp"
 #include "fssim/dynamics/mass_matrix.hpp"
 #include "fssim/model/testbed_loader.hpp"
+#include "support/paths.hpp"
 
 namespace fssim::dyn {
 namespace {
@@ -28,7 +28,7 @@ int run(const std::string& args, std::string& out) {
 }
 
 TEST(DynamicsCommand, PrintsTheModelAtTheGivenState) {
-  const std::string file = test::modelPath("fss_marsman_branching");
+  const std::string file = test::modelPath("fss_marsman_branching.yaml").string();
   std::string out;
   ASSERT_EQ(run("dynamics " + file + " --q 0.1,0.2,-0.3,0.4,0.5,-0.2,0.3 --qdot 0.5,0,0,0,0,0.1,0 "
                 "--base 0.1,0.2,0.3",
@@ -59,7 +59,7 @@ TEST(DynamicsCommand, PrintsTheModelAtTheGivenState) {
 }
 
 TEST(DynamicsCommand, BadInputExitsTwo) {
-  const std::string file = test::modelPath("fss_marsman_nominal");
+  const std::string file = test::modelPath("fss_marsman_nominal.yaml").string();
   std::string out;
   EXPECT_EQ(run("dynamics " + file + " --q 1,2", out), 2);
   EXPECT_EQ(run("dynamics " + file + " --base 1,x,2", out), 2);
