@@ -128,6 +128,7 @@ void DeviceSet::start(const mjModel* m, mjData* d) {
   // Disturbances from now on in every evaluation of d; derived quantities (mass matrix, sites)
   // for the first step.
   if (dist_.active()) hook_.attach(d, &DeviceSet::passiveForces, this);
+  data_ = d;
   mj_forward(m, d);
   const double t0 = d->time;
   for (int i = 0; i < n_; ++i) {
@@ -154,6 +155,11 @@ bool DeviceSet::receiveTelemetry(int link, Telemetry& out, double* t_sent) {
 
 void DeviceSet::beforeStep(const mjModel* m, mjData* d) {
   if (!started_) start(m, d);
+  if (d != data_)
+    throw std::logic_error("DeviceSet::beforeStep: called with another mjData than at its start");
+  if (hook_.attached() && !PassiveForceHook::dispatching())
+    throw std::logic_error(
+        "DeviceSet: mjcb_passive was replaced; the disturbances would no longer be applied");
   const double t = d->time;
   const bool ideal = cfg_.servo == ServoMode::Ideal;
 

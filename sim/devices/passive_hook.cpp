@@ -12,6 +12,7 @@ struct Entry {
   const mjData* d;
   PassiveForceFn fn;
   void* ctx;
+  const PassiveForceHook* owner;
 };
 
 struct Registry {
@@ -41,25 +42,33 @@ void dispatch(const mjModel* m, mjData* d) {
         break;
       }
   }
-  if (previous != nullptr) previous(m, d);
+  if (previous != nullptr && previous != dispatch) previous(m, d);
   if (fn != nullptr) fn(ctx, m, d);
 }
 }  // namespace
 
 void PassiveForceHook::attach(const mjData* d, PassiveForceFn fn, void* ctx) {
-  detach();
   Registry& r = registry();
   std::lock_guard<std::mutex> lock(r.mutex);
   for (const Entry& e : r.entries)
-    if (e.d == d) throw std::logic_error("PassiveForceHook: this mjData already has a handler");
-  if (!r.installed) {
-    r.previous = mjcb_passive;
+    if (e.d == d && e.owner != this)
+      throw std::logic_error("PassiveForceHook: this mjData already has a handler");
+  const PassiveForceHook* self = this;
+  r.entries.erase(std::remove_if(r.entries.begin(), r.entries.end(),
+                                 [self](const Entry& e) { return e.owner == self; }),
+                  r.entries.end());
+  // Install the dispatcher, keeping a foreign callback (never the dispatcher itself, which a
+  // caller may have saved and put back).
+  if (!r.installed || mjcb_passive != dispatch) {
+    r.previous = mjcb_passive == dispatch ? r.previous : mjcb_passive;
     mjcb_passive = dispatch;
     r.installed = true;
   }
-  r.entries.push_back({d, fn, ctx});
+  r.entries.push_back({d, fn, ctx, this});
   d_ = d;
 }
+
+bool PassiveForceHook::dispatching() { return mjcb_passive == dispatch; }
 
 void PassiveForceHook::detach() {
   if (d_ == nullptr) return;

@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <vector>
 
 #include "fssim/model/mjcf.hpp"
@@ -310,6 +311,22 @@ TEST(DeviceSet, NoHeapAllocationPerStep) {
     const long allocs = test::stopCountingAllocations();
     EXPECT_EQ(allocs, 0) << (mode == ServoMode::Ideal ? "ideal" : "emulated");
   }
+}
+
+TEST(DeviceSet, RefusesAnotherDataAndALostPassiveCallback) {
+  const Testbed tb = nominal();
+  const MjModelPtr m = build(tb, BearingModel::Ideal);
+  MjDataPtr d(mj_makeData(m.get())), other(mj_makeData(m.get()));
+  DeviceConfig cfg;
+  cfg.drag_time_constant = 30;
+  DeviceSet dev(tb, m.get(), cfg, 1);
+  dev.beforeStep(m.get(), d.get());
+  EXPECT_THROW(dev.beforeStep(m.get(), other.get()), std::logic_error);
+  const mjfGeneric saved = mjcb_passive;
+  mjcb_passive = nullptr;  // somebody else takes the callback: the drag would be lost
+  EXPECT_THROW(dev.beforeStep(m.get(), d.get()), std::logic_error);
+  mjcb_passive = saved;
+  EXPECT_NO_THROW(dev.beforeStep(m.get(), d.get()));
 }
 
 TEST(DeviceSet, TimestepBound) {

@@ -61,7 +61,7 @@ TEST(PassiveForceHook, ActsOnItsOwnDataInEveryRk4Stage) {
     EXPECT_EQ(cb.calls, 1);
     EXPECT_DOUBLE_EQ(b->qfrc_passive[0], -1.0);
     // From rest, x(dt) = (M^-1)_00 F dt^2 / 2: the force was there in all four stages (had it
-    // been in the first one only, RK4 would give a sixth of that). Velocity terms enter at
+    // been in the first stage only, RK4 would give a third of that). Velocity terms enter at
     // O(dt^3), orders below the tolerance.
     std::vector<mjtNum> e(m->nv, 0.0), x(m->nv, 0.0);
     e[0] = 1.0;
@@ -77,6 +77,7 @@ TEST(PassiveForceHook, ActsOnItsOwnDataInEveryRk4Stage) {
 }
 
 TEST(PassiveForceHook, KeepsACallbackInstalledBeforeIt) {
+  test::MujocoWarningGuard guard;
   const MjModelPtr m = model("Euler");
   MjDataPtr d(mj_makeData(m.get()));
   g_previous_calls = 0;
@@ -93,6 +94,47 @@ TEST(PassiveForceHook, KeepsACallbackInstalledBeforeIt) {
     EXPECT_EQ(mjcb_passive, previousCallback);
   }
   mjcb_passive = nullptr;
+}
+
+TEST(PassiveForceHook, SurvivesTheDispatcherBeingSavedAndPutBack) {
+  test::MujocoWarningGuard guard;
+  const MjModelPtr m = model("Euler");
+  MjDataPtr d(mj_makeData(m.get()));
+  Counter c;
+  c.force = 1.0;
+  mjfGeneric saved = nullptr;
+  {
+    PassiveForceHook h;
+    h.attach(d.get(), addForce, &c);
+    EXPECT_TRUE(PassiveForceHook::dispatching());
+    saved = mjcb_passive;  // somebody saves the callback, sets their own ...
+    mjcb_passive = previousCallback;
+    EXPECT_FALSE(PassiveForceHook::dispatching());
+  }
+  mjcb_passive = saved;  // ... and puts the saved one (the dispatcher) back after the hooks went
+  {
+    PassiveForceHook h;
+    h.attach(d.get(), addForce, &c);  // must not chain the dispatcher to itself
+    mj_forward(m.get(), d.get());
+    EXPECT_EQ(c.calls, 1);
+    EXPECT_DOUBLE_EQ(d->qfrc_passive[0], 1.0);
+  }
+  mjcb_passive = nullptr;
+}
+
+TEST(PassiveForceHook, AFailedAttachKeepsThePreviousAttachment) {
+  const MjModelPtr m = model("Euler");
+  MjDataPtr a(mj_makeData(m.get())), b(mj_makeData(m.get()));
+  Counter ca, cb;
+  ca.force = 1.0;
+  cb.force = 2.0;
+  PassiveForceHook ha, hb;
+  ha.attach(a.get(), addForce, &ca);
+  hb.attach(b.get(), addForce, &cb);
+  EXPECT_THROW(hb.attach(a.get(), addForce, &cb), std::logic_error);
+  mj_forward(m.get(), b.get());
+  EXPECT_EQ(cb.calls, 1);
+  EXPECT_DOUBLE_EQ(b->qfrc_passive[0], 2.0);
 }
 
 }  // namespace

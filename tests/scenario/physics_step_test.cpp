@@ -1,14 +1,16 @@
 // stepAfterForward against mj_step in the scenario loop's pattern (controls from the devices,
 // step, mj_forward): the same trajectory bit for bit, for both bearing models and the explicit
 // integrators, with the devices' passive-force hook and the emulated servos in the loop. The
-// ideal model has no constraint active here and takes the short pass; the contact model always
-// has its pads' contacts and takes mj_step; a joint driven into its limit switches between the
-// two.
+// ideal model has no constraint active here and takes the shortened pass; the contact model
+// always has its pads' contacts and the implicit integrator is not exposed, so those cases check
+// the mj_step fallback; a joint driven onto its limit switches between the two; a bad state goes
+// to mj_step's reset.
 
 #include "fssim/scenario/physics_step.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -55,6 +57,8 @@ TEST_P(StepAfterForward, GivesMjStepsTrajectoryBitForBit) {
   devices::DeviceSet da(tb, m.get(), cfg, 7), db(tb, m.get(), cfg, 7);
   const int n = tb.numJoints();
   const double dt = m->opt.timestep;
+  int short_steps = 0;  // steps that took the shortened pass (no constraint, explicit integrator)
+  const bool explicit_integrator = m->opt.integrator != mjINT_IMPLICIT;
   for (int k = 0; k < 1500; ++k) {
     const double t = k * dt;
     if (k % 100 == 0)  // a new velocity for every joint each ground-station tick
@@ -67,6 +71,7 @@ TEST_P(StepAfterForward, GivesMjStepsTrajectoryBitForBit) {
     mj_step(m.get(), a.get());
     mj_forward(m.get(), a.get());
     db.beforeStep(m.get(), b.get());
+    if (explicit_integrator && b->nefc == 0) ++short_steps;
     stepAfterForward(m.get(), b.get());
     mj_forward(m.get(), b.get());
     ASSERT_TRUE(same(a->qpos, b->qpos, m->nq)) << "step " << k;
@@ -74,8 +79,14 @@ TEST_P(StepAfterForward, GivesMjStepsTrajectoryBitForBit) {
     ASSERT_TRUE(same(a->qacc, b->qacc, m->nv)) << "step " << k;
     ASSERT_EQ(a->time, b->time);
   }
-  // The arm did move, and the base with it.
+  // The arm did move, and the base with it; the ideal model with an explicit integrator took the
+  // shortened pass every step, the others (pad contacts, implicit) the mj_step fallback.
   EXPECT_GT(std::abs(a->qvel[m->nv - 1]), 0.01);
+  const bool shortened = GetParam().bearing == BearingModel::Ideal && explicit_integrator;
+  if (shortened)
+    EXPECT_EQ(short_steps, 1500);
+  else  // the pads start a hair above the table: the first step may have no contact yet
+    EXPECT_LE(short_steps, 1);
   test::expectNoMujocoWarnings(a.get());
   test::expectNoMujocoWarnings(b.get());
 }

@@ -68,7 +68,8 @@ class DeviceSet {
   /// Runs everything that is due at d->time and writes d->ctrl. Call before every mj_step, always
   /// with the same d. The first call tares the torque sensors, resets the encoders and attaches
   /// the disturbances to d, which must then outlive this DeviceSet (the hook is keyed on d's
-  /// address and detached by the destructor).
+  /// address and detached by the destructor). Throws std::logic_error when called with another
+  /// mjData, or when somebody has replaced mjcb_passive since (the disturbances would be lost).
   void beforeStep(const mjModel* m, mjData* d);
 
   /// Next telemetry datagram of `link` that survived the UDP path and the checksum; false when
@@ -159,6 +160,7 @@ class DeviceSet {
   std::vector<Wrench> wrench_;
   std::vector<mjtNum> cfrc_;  ///< 6 * nbody scratch of the projection
   PassiveForceHook hook_;
+  const mjData* data_ = nullptr;  ///< the mjData of the first beforeStep
 
   Mocap mocap_;
 };

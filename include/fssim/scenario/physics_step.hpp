@@ -13,7 +13,9 @@
 /// after mj_forward; mj_step leaves the last RK4 stage's quantities instead). Falls back to
 /// mj_step for the implicit integrator (MuJoCo 2.2 does not expose it on its own) and whenever
 /// constraints are active (d->nefc > 0: contacts, joint limits), where the constraint solver's
-/// result is not reproduced bit for bit by the shortened pass (1e-13 apart, measured).
+/// result is not reproduced bit for bit by the shortened pass (1e-13 apart, measured), and for a
+/// bad state (NaN or huge qpos/qvel, which mj_step's checks reset). Not done: mj_step's
+/// forward/inverse comparison (mjENBL_FWDINV) and its step timer.
 
 #include <mujoco/mujoco.h>
 

@@ -9,8 +9,9 @@
 /// 1. ground-station tick (every steps_per_tick steps): one velocity command per link
 ///    (command_plan.hpp) sent through DeviceSet::setVelocityCommand;
 /// 2. DeviceSet::beforeStep (firmware ticks, servo loops -> d->ctrl; the disturbances act through
-///    the devices' passive-force hook); telemetry emitted this step is recorded and what survives the UDP path
-///    is received (the ground station keeps the newest accepted position per link);
+///    the devices' passive-force hook); telemetry emitted this step is recorded and what
+///    survives the UDP path is received (the ground station keeps the newest accepted position
+///    per link);
 /// 3. state row (every state_every steps, and at the end) and due captures, from the state at t;
 /// 4. stepAfterForward (physics_step.hpp: mj_step's result, without redoing the position and
 ///    velocity stages of the forward pass that d already holds), then mj_forward so that devices
