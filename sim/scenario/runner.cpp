@@ -8,11 +8,11 @@
 #include <cstring>
 
 #include "fssim/devices/device_set.hpp"
-#include "fssim/scenario/physics_step.hpp"
 #include "fssim/model/mjcf.hpp"
 #include "fssim/render/progress.hpp"
 #include "fssim/render/render_job.hpp"
 #include "fssim/scenario/outputs.hpp"
+#include "fssim/scenario/physics_step.hpp"
 
 namespace fssim {
 
