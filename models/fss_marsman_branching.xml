@@ -6,21 +6,21 @@
   </option>
   <visual>
     <global offwidth="1280" offheight="720"/>
-    <quality shadowsize="4096" offsamples="4"/>
-    <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5" specular="0.1 0.1 0.1"/>
+    <quality shadowsize="1024" offsamples="0"/>
+    <headlight ambient="0.15 0.15 0.15" diffuse="0.25 0.25 0.25" specular="0 0 0"/>
     <map znear="0.01" zfar="60"/>
   </visual>
   <asset>
-    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.32 0.40 0.50" rgb2="0.04 0.05 0.07" width="512" height="512"/>
-    <texture name="granite" type="2d" builtin="flat" rgb1="0.20 0.20 0.22" mark="random" random="0.25" markrgb="0.45 0.45 0.47" width="512" height="512"/>
-    <material name="granite" texture="granite" texrepeat="6 6" reflectance="0.12"/>
-    <material name="base" specular="0.6" shininess="0.6" rgba="0.78 0.78 0.8 1"/>
-    <material name="link" specular="0.4" shininess="0.5"/>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.32 0.40 0.50" rgb2="0.04 0.05 0.07" width="64" height="64"/>
+    <texture name="granite" type="2d" builtin="flat" rgb1="0.20 0.20 0.22" mark="random" random="0.25" markrgb="0.45 0.45 0.47" width="256" height="256"/>
+    <material name="granite" texture="granite" texrepeat="6 6" specular="0.15" shininess="0.3"/>
+    <material name="base" specular="0.3" shininess="0.5" rgba="0.78 0.78 0.8 1"/>
+    <material name="link" specular="0.3" shininess="0.5"/>
     <material name="pad" specular="0.2" rgba="0.08 0.08 0.08 1"/>
-    <material name="housing" specular="0.8" shininess="0.8" rgba="0.25 0.25 0.27 1"/>
+    <material name="housing" specular="0.5" shininess="0.8" rgba="0.25 0.25 0.27 1"/>
   </asset>
   <worldbody>
-    <light name="sun" pos="1 -1 6" dir="-0.15 0.15 -1" directional="true" diffuse="0.6 0.6 0.6" castshadow="true"/>
+    <light name="sun" pos="1 -1 6" dir="-0.3 0.4 -1" directional="true" diffuse="0.7 0.7 0.7" specular="0.5 0.5 0.5" castshadow="true"/>
     <geom name="table" type="plane" size="2 2 0.05" material="granite" condim="1" contype="1" conaffinity="0"/>
     <camera name="top" pos="0 0 5.0698484809835" xyaxes="1 0 0 0 1 0"/>
     <camera name="oblique" pos="2.2 -2.6 2.0" xyaxes="0.7634 0.6459 0 -0.3163 0.3738 0.8719"/>

@@ -84,14 +84,22 @@ class Writer {
     line(1, "<visual>");
     line(2, fmt::format("<global offwidth=\"{}\" offheight=\"{}\"/>", opt_.offwidth,
                         opt_.offheight));
-    line(2, "<quality shadowsize=\"4096\" offsamples=\"4\"/>");
-    line(2, "<headlight ambient=\"0.35 0.35 0.35\" diffuse=\"0.5 0.5 0.5\" specular=\"0.1 0.1 0.1\"/>");
+    // Offscreen look vs software-rendering cost: a 1024 shadow map looks as sharp as a 4096 one
+    // up to 1280x720 from the model's cameras; no multisampling by default (4 samples double
+    // the frame time in software; stills ask for them, see RenderOptions::samples).
+    line(2, "<quality shadowsize=\"1024\" offsamples=\"0\"/>");
+    // Dim headlight without specular: the top camera looks along it, and a specular headlight
+    // washes the whole table out.
+    line(2, "<headlight ambient=\"0.15 0.15 0.15\" diffuse=\"0.25 0.25 0.25\" "
+            "specular=\"0 0 0\"/>");
     line(2, "<map znear=\"0.01\" zfar=\"60\"/>");
     line(1, "</visual>");
     writeAssets();
     line(1, "<worldbody>");
-    line(2, "<light name=\"sun\" pos=\"1 -1 6\" dir=\"-0.15 0.15 -1\" directional=\"true\" "
-            "diffuse=\"0.6 0.6 0.6\" castshadow=\"true\"/>");
+    // Key light, tilted so that shadows show beside the bodies; with the headlight a surface
+    // facing both gets at most 1.1x its colour (no clipping of the light base and links).
+    line(2, "<light name=\"sun\" pos=\"1 -1 6\" dir=\"-0.3 0.4 -1\" directional=\"true\" "
+            "diffuse=\"0.7 0.7 0.7\" specular=\"0.5 0.5 0.5\" castshadow=\"true\"/>");
     const Eigen::Vector2d half = tb_.table_size / 2;
     if (!free_space) {
       line(2, fmt::format("<geom name=\"table\" type=\"plane\" size=\"{} {} 0.05\" "
@@ -121,18 +129,21 @@ class Writer {
 
   void writeAssets() {
     line(1, "<asset>");
+    // Texture sizes: MuJoCo builds every texel at compile time (a 512 skybox is six 512x512
+    // faces), and a smooth gradient looks the same at 64. Granite tiles 6x6 over the table.
     line(2, "<texture name=\"sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.32 0.40 0.50\" "
-            "rgb2=\"0.04 0.05 0.07\" width=\"512\" height=\"512\"/>");
+            "rgb2=\"0.04 0.05 0.07\" width=\"64\" height=\"64\"/>");
     line(2, "<texture name=\"granite\" type=\"2d\" builtin=\"flat\" rgb1=\"0.20 0.20 0.22\" "
-            "mark=\"random\" random=\"0.25\" markrgb=\"0.45 0.45 0.47\" width=\"512\" "
-            "height=\"512\"/>");
-    line(2, "<material name=\"granite\" texture=\"granite\" texrepeat=\"6 6\" "
-            "reflectance=\"0.12\"/>");
-    line(2, "<material name=\"base\" specular=\"0.6\" shininess=\"0.6\" rgba=\"" +
+            "mark=\"random\" random=\"0.25\" markrgb=\"0.45 0.45 0.47\" width=\"256\" "
+            "height=\"256\"/>");
+    // No reflectance: a reflective plane costs a second pass over the scene.
+    line(2, "<material name=\"granite\" texture=\"granite\" texrepeat=\"6 6\" specular=\"0.15\" "
+            "shininess=\"0.3\"/>");
+    line(2, "<material name=\"base\" specular=\"0.3\" shininess=\"0.5\" rgba=\"" +
                 rgba(tb_.base.rgba) + "\"/>");
-    line(2, "<material name=\"link\" specular=\"0.4\" shininess=\"0.5\"/>");
+    line(2, "<material name=\"link\" specular=\"0.3\" shininess=\"0.5\"/>");
     line(2, "<material name=\"pad\" specular=\"0.2\" rgba=\"0.08 0.08 0.08 1\"/>");
-    line(2, "<material name=\"housing\" specular=\"0.8\" shininess=\"0.8\" "
+    line(2, "<material name=\"housing\" specular=\"0.5\" shininess=\"0.8\" "
             "rgba=\"0.25 0.25 0.27 1\"/>");
     line(1, "</asset>");
   }

@@ -16,6 +16,8 @@ namespace {
 
 // A requested time may exceed the recorded span by this much (CSV rounding) [s].
 constexpr double kSpanTol = 1e-9;
+// Stills are anti-aliased (a few frames: the cost is small); videos use the model's setting.
+constexpr int kStillSamples = 4;
 
 // Feeds recorded samples into the renderer's trails in time order, up to a given time.
 class TrailFeeder {
@@ -78,6 +80,7 @@ RenderResult runRenderRequest(const mjModel* m, const StateTable& states, const 
   ro.height = req.height;
   ro.camera = req.camera;
   ro.overlays = req.overlays;
+  if (req.kind == RenderKind::Still) ro.samples = kStillSamples;
   Renderer renderer(m, ro, opt.gl);
   const StatePoser poser(m, states);
   TrailFeeder trails(m, poser, renderer);

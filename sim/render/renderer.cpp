@@ -17,6 +17,8 @@ namespace {
 constexpr int kSceneMargin = 256;
 // Trails float this far above the table so they are not z-fighting with it [m].
 constexpr double kTrailLift = 0.01;
+// Largest multisample count accepted in RenderOptions (GL_MAX_SAMPLES may cap it lower).
+constexpr int kMaxSamples = 16;
 // Colours of the overlays (RGBA).
 constexpr float kBaseTrailRgba[4] = {0.98f, 0.78f, 0.18f, 1.0f};
 constexpr float kEeTrailRgba[4] = {0.20f, 0.92f, 0.40f, 1.0f};
@@ -93,6 +95,7 @@ struct Renderer::Impl {
   std::vector<Trail> ee_trails;
   bool scene_made = false;
   bool context_made = false;
+  int samples = 0;  // multisamples of the offscreen buffer
 
   ~Impl() {
     if (context_made) mjr_freeContext(&con);
@@ -105,36 +108,53 @@ struct Renderer::Impl {
     return scn.geoms + scn.ngeom;
   }
 
-  // Trails are drawn with OpenGL directly, one line strip each, after mjr_render and into the
-  // same (depth-tested) framebuffer: as scene geoms every segment would be a separate draw in
-  // each of MuJoCo's passes (shadow, reflection, main), which the software rasteriser pays
-  // dearly for. The projection and view are rebuilt from the scene's camera as mjr_render does.
+  // Trails are drawn with OpenGL directly, one strip each, after mjr_render and into the same
+  // (depth-tested) framebuffer: as scene geoms every segment would be a separate draw in each
+  // of MuJoCo's passes (shadow, main), which the software rasteriser pays dearly for. The
+  // projection and view are rebuilt from the scene's camera as mjr_render does.
+  //
+  // A strip is a ribbon of triangles of constant width in pixels, built in clip space (each
+  // point offset across the trail's on-screen direction, at the point's own depth): it covers
+  // the pixels a wide line would, but is multisampled like any triangle. (Mesa's software
+  // rasteriser draws multisampled strips of short line segments as dashes, and its smooth
+  // lines never reach full opacity on segments a pixel long.)
   void drawTrails(const RenderOptions& opt) {
-    mjvGLCamera cam = mjv_averageCamera(scn.camera, scn.camera + 1);
-    const float half_h = 0.5f * (cam.frustum_top - cam.frustum_bottom);
-    const float half_w = half_h * static_cast<float>(viewport.width) / viewport.height;
-    // View matrix (column-major for GL): rows s, u, -f and translation -R pos.
-    const Eigen::Vector3f f =
-        Eigen::Vector3f(cam.forward[0], cam.forward[1], cam.forward[2]).normalized();
-    const Eigen::Vector3f up(cam.up[0], cam.up[1], cam.up[2]);
-    const Eigen::Vector3f sv = f.cross(up).normalized();
-    const Eigen::Vector3f u = sv.cross(f);
-    const Eigen::Vector3f pos(cam.pos[0], cam.pos[1], cam.pos[2]);
-    Eigen::Matrix4f view = Eigen::Matrix4f::Identity();
+    const mjvGLCamera cam = mjv_averageCamera(scn.camera, scn.camera + 1);
+    const double W = viewport.width, H = viewport.height;
+    const double n = cam.frustum_near, f = cam.frustum_far;
+    const double t = cam.frustum_top, b = cam.frustum_bottom;
+    const double half_w = 0.5 * (t - b) * W / H;
+    const double l = cam.frustum_center - half_w, r = cam.frustum_center + half_w;
+    // View: rows s, u, -fwd and translation -R pos; projection: glFrustum's matrix.
+    const Eigen::Vector3d fwd =
+        Eigen::Vector3d(cam.forward[0], cam.forward[1], cam.forward[2]).normalized();
+    const Eigen::Vector3d up(cam.up[0], cam.up[1], cam.up[2]);
+    const Eigen::Vector3d sv = fwd.cross(up).normalized();
+    const Eigen::Vector3d uv = sv.cross(fwd);
+    const Eigen::Vector3d pos(cam.pos[0], cam.pos[1], cam.pos[2]);
+    Eigen::Matrix4d view = Eigen::Matrix4d::Identity();
     view.block<1, 3>(0, 0) = sv.transpose();
-    view.block<1, 3>(1, 0) = u.transpose();
-    view.block<1, 3>(2, 0) = -f.transpose();
+    view.block<1, 3>(1, 0) = uv.transpose();
+    view.block<1, 3>(2, 0) = -fwd.transpose();
     view.block<3, 1>(0, 3) = -view.block<3, 3>(0, 0) * pos;
+    Eigen::Matrix4d proj = Eigen::Matrix4d::Zero();
+    proj(0, 0) = 2 * n / (r - l);
+    proj(0, 2) = (r + l) / (r - l);
+    proj(1, 1) = 2 * n / (t - b);
+    proj(1, 2) = (t + b) / (t - b);
+    proj(2, 2) = -(f + n) / (f - n);
+    proj(2, 3) = -2 * f * n / (f - n);
+    proj(3, 2) = -1;
+    const Eigen::Matrix4d clip_of_world = proj * view;
+    const double half_px = 0.5 * std::max(2.0, opt.height / 160.0);
 
     glPushAttrib(GL_ALL_ATTRIB_BITS);
     glMatrixMode(GL_PROJECTION);
     glPushMatrix();
     glLoadIdentity();
-    glFrustum(cam.frustum_center - half_w, cam.frustum_center + half_w, cam.frustum_bottom,
-              cam.frustum_top, cam.frustum_near, cam.frustum_far);
     glMatrixMode(GL_MODELVIEW);
     glPushMatrix();
-    glLoadMatrixf(view.data());
+    glLoadIdentity();
     glViewport(viewport.left, viewport.bottom, viewport.width, viewport.height);
     glDisable(GL_LIGHTING);
     glDisable(GL_TEXTURE_2D);
@@ -143,18 +163,43 @@ struct Renderer::Impl {
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LEQUAL);
     glDepthMask(GL_FALSE);
-    glEnable(GL_LINE_SMOOTH);
-    glLineWidth(static_cast<float>(std::max(2.0, opt.height / 160.0)));
-    auto strip = [](const Trail& t, const float rgba[4]) {
-      if (t.pts.size() < 2) return;
+    auto strip = [&](const Trail& tr, const float rgba[4]) {
+      const std::size_t np = tr.pts.size();
+      if (np < 2) return;
       glColor4fv(rgba);
-      glBegin(GL_LINE_STRIP);
-      for (const Eigen::Vector3d& p : t.pts) glVertex3d(p.x(), p.y(), p.z());
-      glEnd();
+      auto clip = [&](std::size_t i) {
+        return Eigen::Vector4d(clip_of_world * tr.pts[i].homogeneous());
+      };
+      // On-screen position [px] of a clip-space point in front of the camera.
+      auto screen = [&](const Eigen::Vector4d& c) {
+        return Eigen::Vector2d(0.5 * W * c.x() / c.w(), 0.5 * H * c.y() / c.w());
+      };
+      Eigen::Vector2d across(0, 1);  // unit normal of the trail on screen, last good one
+      bool open = false;
+      for (std::size_t i = 0; i < np; ++i) {
+        const Eigen::Vector4d c = clip(i);
+        const Eigen::Vector4d c0 = clip(i > 0 ? i - 1 : i), c1 = clip(i + 1 < np ? i + 1 : i);
+        // Points at or behind the near plane end the ribbon; it resumes in front again.
+        if (c.w() < n || c0.w() < n || c1.w() < n) {
+          if (open) glEnd();
+          open = false;
+          continue;
+        }
+        const Eigen::Vector2d dir = screen(c1) - screen(c0);
+        if (dir.norm() > 1e-9) across = Eigen::Vector2d(-dir.y(), dir.x()).normalized();
+        // Offset of half_px pixels in normalised device coordinates, times w in clip space.
+        const double ox = across.x() * half_px * 2.0 / W * c.w();
+        const double oy = across.y() * half_px * 2.0 / H * c.w();
+        if (!open) glBegin(GL_TRIANGLE_STRIP);
+        open = true;
+        glVertex4d(c.x() + ox, c.y() + oy, c.z(), c.w());
+        glVertex4d(c.x() - ox, c.y() - oy, c.z(), c.w());
+      }
+      if (open) glEnd();
     };
     if (opt.overlays.base_trail) strip(base_trail, kBaseTrailRgba);
     if (opt.overlays.ee_trail) {
-      for (const Trail& t : ee_trails) strip(t, kEeTrailRgba);
+      for (const Trail& tr : ee_trails) strip(tr, kEeTrailRgba);
     }
     glPopMatrix();
     glMatrixMode(GL_PROJECTION);
@@ -193,6 +238,10 @@ Renderer::Renderer(const mjModel* m, RenderOptions opt, std::shared_ptr<Offscree
   if (opt_.width <= 0 || opt_.height <= 0 || opt_.width > 8192 || opt_.height > 8192)
     throw std::invalid_argument(
         fmt::format("Renderer: bad image size {}x{}", opt_.width, opt_.height));
+  if (opt_.samples < -1 || opt_.samples > kMaxSamples)
+    throw std::invalid_argument(
+        fmt::format("Renderer: bad multisample count {} (-1 for the model's, 0..{})", opt_.samples,
+                    kMaxSamples));
   Impl& I = *impl_;
   I.gl = gl ? std::move(gl) : OffscreenGl::shared();
   I.gl->makeCurrent();
@@ -256,20 +305,29 @@ Renderer::Renderer(const mjModel* m, RenderOptions opt, std::shared_ptr<Offscree
     I.scn.flags[mjRND_IDCOLOR] = 1;
   }
 
-  // GL resources. The offscreen buffer is sized from the model; a copy with a larger buffer is
-  // used when the request is bigger than the model's.
+  // GL resources. The offscreen buffer's size and multisampling come from the model; a copy
+  // of the model with a larger buffer or other samples is used when the request differs.
+  // Segmentation colours must not be blended at edges: no multisampling.
+  GLint max_samples = 0;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  const int samples = std::min(
+      opt_.segmentation ? 0 : (opt_.samples < 0 ? m_->vis.quality.offsamples : opt_.samples),
+      std::max<int>(max_samples, 0));
   mjr_defaultContext(&I.con);
   const mjModel* mgl = m_;
-  mjModel* bigger = nullptr;
-  if (opt_.width > m_->vis.global.offwidth || opt_.height > m_->vis.global.offheight) {
-    bigger = mj_copyModel(nullptr, m_);
-    bigger->vis.global.offwidth = std::max(opt_.width, m_->vis.global.offwidth);
-    bigger->vis.global.offheight = std::max(opt_.height, m_->vis.global.offheight);
-    mgl = bigger;
+  mjModel* copy = nullptr;
+  if (opt_.width > m_->vis.global.offwidth || opt_.height > m_->vis.global.offheight ||
+      samples != m_->vis.quality.offsamples) {
+    copy = mj_copyModel(nullptr, m_);
+    copy->vis.global.offwidth = std::max(opt_.width, m_->vis.global.offwidth);
+    copy->vis.global.offheight = std::max(opt_.height, m_->vis.global.offheight);
+    copy->vis.quality.offsamples = samples;
+    mgl = copy;
   }
   mjr_makeContext(mgl, &I.con, fontScaleFor(opt_.height));
   I.context_made = true;
-  if (bigger) mj_deleteModel(bigger);
+  I.samples = samples;
+  if (copy) mj_deleteModel(copy);
   mjr_setBuffer(mjFB_OFFSCREEN, &I.con);
   if (I.con.currentBuffer != mjFB_OFFSCREEN)
     throw std::runtime_error("the GL context has no offscreen framebuffer for MuJoCo");
@@ -292,6 +350,8 @@ void Renderer::renderFrame(const mjData* d, const FrameOverlay& overlay, Image& 
   // Abstract scene from the state (mjv_updateScene only reads the mjData; its signature is not
   // const-correct).
   mjv_updateScene(m_, const_cast<mjData*>(d), &I.vopt, nullptr, &I.cam, mjCAT_ALL, &I.scn);
+  // This renderer's framebuffer: another renderer's context may have been made since.
+  mjr_setBuffer(mjFB_OFFSCREEN, &I.con);
   if (opt_.overlays.ghost && overlay.ghost) I.addGhost(m_, *overlay.ghost);
   if (opt_.segmentation) {
     // Segment id = scene geom index, so segmentOfGeom() can map pixels back to model geoms.
@@ -336,6 +396,7 @@ int Renderer::eeTrailSize(int k) const {
   return static_cast<int>(impl_->ee_trails.at(k).pts.size());
 }
 int Renderer::numEeTrails() const { return static_cast<int>(impl_->ee_trails.size()); }
+int Renderer::samples() const { return impl_->samples; }
 
 int Renderer::segmentId(const std::uint8_t* rgb) {
   return static_cast<int>(rgb[0]) + 256 * static_cast<int>(rgb[1]) +

@@ -21,6 +21,8 @@ using test::MujocoWarningGuard;
 constexpr double kProjectionTolPx = 3.0;
 // A blank image has (near) zero spread of its grey levels; a scene has tens of levels.
 constexpr double kMinGreyStdDev = 10.0;
+// A trail's end pixel vs the projection of its end point: the line's half width and rounding.
+constexpr int kEndTolPx = 2;
 
 double greyStdDev(const Image& img) {
   double sum = 0, sum2 = 0;
@@ -120,7 +122,38 @@ TEST(Renderer, BaseAppearsAtItsProjectedPosition) {
   }
 }
 
+// Same state, same pixels: twice with one renderer, once with a second one, and once more with
+// the first after the second was made (each renders into its own framebuffer), with the
+// model's multisampling and with 4 samples (what stills use).
 TEST(Renderer, SameStateGivesSamePixels) {
+  MujocoWarningGuard guard;
+  const MjModelPtr m = test::nominalModel();
+  MjDataPtr d(mj_makeData(m.get()));
+  placeBase(m.get(), d.get(), 0.3, 0.2, -0.5);
+  for (int samples : {-1, 4}) {
+    SCOPED_TRACE(samples);
+    RenderOptions opt;
+    opt.width = 128;
+    opt.height = 96;
+    opt.camera = CameraSpec::named("oblique");
+    opt.samples = samples;
+    Renderer r(m.get(), opt);
+    r.recordTrail(d.get());
+    const Image a = r.renderFrame(d.get(), FrameOverlay{1.5, {}});
+    const Image b = r.renderFrame(d.get(), FrameOverlay{1.5, {}});
+    Renderer r2(m.get(), opt);
+    r2.recordTrail(d.get());
+    const Image c = r2.renderFrame(d.get(), FrameOverlay{1.5, {}});
+    const Image e = r.renderFrame(d.get(), FrameOverlay{1.5, {}});
+    EXPECT_TRUE(a == b);
+    EXPECT_TRUE(a == c);
+    EXPECT_TRUE(a == e);
+  }
+}
+
+// -1 takes the model's offsamples, an explicit count replaces it (and changes edge pixels),
+// segmentation never multisamples, and counts outside -1..16 are refused.
+TEST(Renderer, MultisamplingFollowsTheOptions) {
   MujocoWarningGuard guard;
   const MjModelPtr m = test::nominalModel();
   MjDataPtr d(mj_makeData(m.get()));
@@ -129,18 +162,20 @@ TEST(Renderer, SameStateGivesSamePixels) {
   opt.width = 128;
   opt.height = 96;
   opt.camera = CameraSpec::named("oblique");
-  Image a, b, c;
-  {
-    Renderer r(m.get(), opt);
-    r.recordTrail(d.get());
-    a = r.renderFrame(d.get(), FrameOverlay{1.5, {}});
-    b = r.renderFrame(d.get(), FrameOverlay{1.5, {}});
+  Renderer model_default(m.get(), opt);
+  EXPECT_EQ(model_default.samples(), m->vis.quality.offsamples);
+  opt.samples = 4;
+  Renderer four(m.get(), opt);
+  EXPECT_EQ(four.samples(), 4);
+  EXPECT_FALSE(model_default.renderFrame(d.get(), FrameOverlay{}) ==
+               four.renderFrame(d.get(), FrameOverlay{}));
+  opt.segmentation = true;
+  EXPECT_EQ(Renderer(m.get(), opt).samples(), 0);
+  opt.segmentation = false;
+  for (int bad : {-2, 17}) {
+    opt.samples = bad;
+    EXPECT_THROW(Renderer(m.get(), opt), std::invalid_argument) << bad;
   }
-  Renderer r2(m.get(), opt);
-  r2.recordTrail(d.get());
-  c = r2.renderFrame(d.get(), FrameOverlay{1.5, {}});
-  EXPECT_TRUE(a == b);
-  EXPECT_TRUE(a == c);
 }
 
 // Counts pixels that differ between two images of the same size.
@@ -180,6 +215,89 @@ TEST(Renderer, TrailsFollowTheBaseAndEndEffector) {
   const Image without = r.renderFrame(d.get(), FrameOverlay{});
   // A 1 m line of >= 2 px on a ~27 px/m image (top view of a 4 m table at 120 px): >= 40 px.
   EXPECT_GT(differingPixels(with, without), 40);
+}
+
+// 8-connected regions of the pixels that differ between two images of the same size.
+int differingRegions(const Image& a, const Image& b) {
+  const int W = a.width, H = a.height;
+  std::vector<char> todo(static_cast<std::size_t>(W) * H, 0);
+  for (int i = 0; i < W * H; ++i) {
+    const std::size_t k = 3 * static_cast<std::size_t>(i);
+    todo[i] = a.rgb[k] != b.rgb[k] || a.rgb[k + 1] != b.rgb[k + 1] || a.rgb[k + 2] != b.rgb[k + 2];
+  }
+  int regions = 0;
+  std::vector<int> stack;
+  for (int i = 0; i < W * H; ++i) {
+    if (!todo[i]) continue;
+    ++regions;
+    todo[i] = 0;
+    stack.assign(1, i);
+    while (!stack.empty()) {
+      const int p = stack.back();
+      stack.pop_back();
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = p % W + dx, y = p / W + dy;
+          if (x < 0 || x >= W || y < 0 || y >= H || !todo[y * W + x]) continue;
+          todo[y * W + x] = 0;
+          stack.push_back(y * W + x);
+        }
+      }
+    }
+  }
+  return regions;
+}
+
+// A gently curving base trail on the table is one unbroken line, also in a multisampled buffer
+// seen at a slant (the oblique camera): the pixels it changes form one connected region that
+// reaches both of its ends. (Multisampled line strips of short segments that turn a little at
+// each point used to come out dashed.)
+TEST(Renderer, BaseTrailIsUnbrokenWhenMultisampled) {
+  MujocoWarningGuard guard;
+  const MjModelPtr m = test::nominalModel();
+  MjDataPtr d(mj_makeData(m.get()));
+  const int W = 320, H = 240;
+  for (int samples : {0, 4}) {
+    SCOPED_TRACE(samples);
+    RenderOptions opt;
+    opt.width = W;
+    opt.height = H;
+    opt.camera = CameraSpec::named("oblique");
+    opt.overlays.time = false;
+    opt.overlays.ee_trail = false;
+    opt.samples = samples;
+    Renderer r(m.get(), opt);
+    // The base goes 1.2 m along x in 0.6-mm samples (the trail keeps one point per 4 mm)
+    // swinging 0.15 m in y, then is put far away, so that nothing hides the trail.
+    constexpr double kX0 = -1.4, kX1 = -0.2, kStep = 0.0006;
+    const auto y_of = [&](double x) { return -0.6 + 0.15 * std::sin(2 * M_PI * (x - kX0) / 1.2); };
+    for (double x = kX0; x <= kX1 + 1e-9; x += kStep) {
+      placeBase(m.get(), d.get(), x, y_of(x), 0.0);
+      r.recordTrail(d.get());
+    }
+    placeBase(m.get(), d.get(), 0.8, 0.6, 0.0);
+    const Image with = r.renderFrame(d.get(), FrameOverlay{});
+    r.clearTrails();
+    const Image without = r.renderFrame(d.get(), FrameOverlay{});
+    EXPECT_EQ(differingRegions(with, without), 1);
+    // Both ends are drawn: the pixel at each projected end point, or a neighbour, changed.
+    const int cam = mj_name2id(m.get(), mjOBJ_CAMERA, "oblique");
+    for (double x : {kX0, kX1}) {
+      const Eigen::Vector2d uv =
+          project(m.get(), d.get(), cam, Eigen::Vector3d(x, y_of(x), 0.01), W, H);
+      bool changed = false;
+      for (int dy = -kEndTolPx; dy <= kEndTolPx; ++dy) {
+        for (int dx = -kEndTolPx; dx <= kEndTolPx; ++dx) {
+          const int u = static_cast<int>(uv.x()) + dx, v = static_cast<int>(uv.y()) + dy;
+          if (u < 0 || u >= W || v < 0 || v >= H) continue;
+          const auto* a = with.pixel(u, v);
+          const auto* b = without.pixel(u, v);
+          changed = changed || std::vector<int>(a, a + 3) != std::vector<int>(b, b + 3);
+        }
+      }
+      EXPECT_TRUE(changed) << "trail end at x = " << x;
+    }
+  }
 }
 
 TEST(Renderer, GhostIsDrawnAtItsPose) {

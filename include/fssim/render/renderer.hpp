@@ -5,8 +5,9 @@
 /// a translucent ghost of a second base pose (the analytic model's, for the compare tool).
 ///
 /// Uses MuJoCo's renderer (mjv_updateScene, mjr_render, mjr_readPixels) on the shared OSMesa
-/// context (fssim/render/gl_context.hpp). Trails (line segments) and the ghost are extra geoms
-/// added to the abstract scene, so they are depth-tested with the model's own geoms.
+/// context (fssim/render/gl_context.hpp). The ghost is extra geoms added to the abstract scene;
+/// trails are ribbons of constant width in pixels, drawn with OpenGL after mjr_render into the
+/// same depth-tested buffer. Both are hidden by the model's own geoms where those are in front.
 
 #include <mujoco/mujoco.h>
 
@@ -55,6 +56,10 @@ struct RenderOptions {
   /// Segmentation colours instead of shading: pixel (r + 256 g + 65536 b) - 1 is the index of
   /// the scene geom seen there, -1 for background (see Renderer::segmentId). For tests/masks.
   bool segmentation = false;
+  /// Multisamples (anti-aliasing) of the offscreen buffer: -1 = the model's
+  /// `visual/quality/offsamples`, else 0..16, capped at what the GL offers. Costs frame time in
+  /// software rendering (4 samples about doubles it). Segmentation always uses 0.
+  int samples = -1;
   int trail_capacity = 2048;      ///< points kept per trail; when full, every other is dropped
   double trail_min_step = 0.004;  ///< [m] a trail point is added once the point moved this far
 };
@@ -76,8 +81,8 @@ struct FrameOverlay {
 /// and allocates nothing when given an Image of the right size.
 class Renderer {
  public:
-  /// Throws std::invalid_argument for an unknown camera or a bad size, std::runtime_error when
-  /// GL fails. `gl` defaults to OffscreenGl::shared().
+  /// Throws std::invalid_argument for an unknown camera, a bad size or sample count,
+  /// std::runtime_error when GL fails. `gl` defaults to OffscreenGl::shared().
   Renderer(const mjModel* m, RenderOptions opt, std::shared_ptr<OffscreenGl> gl = nullptr);
   ~Renderer();
   Renderer(const Renderer&) = delete;
@@ -97,6 +102,8 @@ class Renderer {
   int baseTrailSize() const;
   int eeTrailSize(int k) const;
   int numEeTrails() const;
+  /// Multisamples of the offscreen buffer in use (RenderOptions::samples resolved and capped).
+  int samples() const;
 
   /// Scene geom index drawn at a segmentation colour (see RenderOptions::segmentation), or -1.
   static int segmentId(const std::uint8_t* rgb);
