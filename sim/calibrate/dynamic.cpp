@@ -195,12 +195,7 @@ DynamicResult calibrateDynamic(const Testbed& tb, const ManeuverSet& maneuvers,
     return true;
   };
   const SolveOutcome out = solveNumeric(rep.observations, f, x_start, opt.relative_step, opt.solve);
-  rep.residuals = out.residuals;
-  rep.ident = out.ident;
-  rep.iterations = out.iterations;
-  rep.termination = out.termination;
-  rep.converged = out.converged;
-  rep.sigma0 = out.sigma0;
+  out.fillReport(rep);
   if (out.refused) {
     const std::vector<std::string> names = rep.undeterminedNames();
     std::string msg = "the maneuvers cannot determine ";

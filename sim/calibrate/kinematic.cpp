@@ -258,12 +258,7 @@ KinematicResult calibrateKinematic(const Testbed& tb, const CaptureSet& captures
   rep.observations = static_cast<int>(obs.size());
 
   const SolveOutcome out = solveKinematic(c, obs, x0, opt.solve, opt.base);
-  rep.residuals = out.residuals;
-  rep.ident = out.ident;
-  rep.iterations = out.iterations;
-  rep.termination = out.termination;
-  rep.converged = out.converged;
-  rep.sigma0 = out.sigma0;
+  out.fillReport(rep);
   rep.base_pose = opt.base.estimate ? "estimated" : "measured";
   rep.nuisance = static_cast<int>(out.base.size());
 

@@ -9,6 +9,15 @@
 
 namespace fssim::calib {
 
+void SolveOutcome::fillReport(CalibrationReport& rep) const {
+  rep.residuals = residuals;
+  rep.ident = ident;
+  rep.iterations = iterations;
+  rep.termination = termination;
+  rep.converged = converged;
+  rep.sigma0 = sigma0;
+}
+
 namespace {
 
 // Kinematic residual of one capture, templated for Ceres Jets: measured end-effector pose

@@ -24,6 +24,18 @@ int requireId(const mjModel* m, mjtObj type, const std::string& name, const char
   if (id < 0) throw std::runtime_error(fmt::format("model has no {} '{}'", what, name));
   return id;
 }
+// Joint-space response A = S M^-1 S^T of the dofs `dadr` from d's factorized mass matrix, one
+// column per unit generalized force. `unit` and `col` are nv-long scratch.
+void jointResponse(const mjModel* m, mjData* d, const std::vector<int>& dadr,
+                   std::vector<mjtNum>& unit, std::vector<mjtNum>& col, Eigen::MatrixXd& A) {
+  const int n = static_cast<int>(dadr.size());
+  for (int j = 0; j < n; ++j) {
+    std::fill(unit.begin(), unit.end(), 0.0);
+    unit[dadr[j]] = 1.0;
+    mj_solveM(m, d, col.data(), unit.data(), 1);
+    for (int i = 0; i < n; ++i) A(i, j) = col[dadr[i]];
+  }
+}
 }  // namespace
 
 DeviceSet::DeviceSet(const Testbed& tb, const mjModel* m, const DeviceConfig& cfg, uint64_t seed,
@@ -91,14 +103,8 @@ DeviceSet::DeviceSet(const Testbed& tb, const mjModel* m, const DeviceConfig& cf
   if (cfg.servo == ServoMode::Emulated && n_ > 0) {
     std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(m), mj_deleteData);
     mj_forward(m, d.get());
-    std::vector<mjtNum> e(m->nv, 0.0), x(m->nv, 0.0);
     Eigen::MatrixXd A(n_, n_);
-    for (int j = 0; j < n_; ++j) {
-      std::fill(e.begin(), e.end(), 0.0);
-      e[dadr_[j]] = 1.0;
-      mj_solveM(m, d.get(), x.data(), e.data(), 1);
-      for (int i = 0; i < n_; ++i) A(i, j) = x[dadr_[i]];
-    }
+    jointResponse(m, d.get(), dadr_, unit_, col_, A);
     // Scale row i by joint i's gain so that different drives are weighed by their own gains.
     Eigen::VectorXd g(n_);
     for (int i = 0; i < n_; ++i) g[i] = std::sqrt(servo_[i].si().Kp * servo_[i].si().Kt);
@@ -201,12 +207,7 @@ void DeviceSet::beforeStep(const mjModel* m, mjData* d) {
 
 void DeviceSet::idealServo(const mjModel* m, mjData* d) {
   // Joint-space response A = S M^-1 S^T from the factorized mass matrix of the last forward.
-  for (int j = 0; j < n_; ++j) {
-    std::fill(unit_.begin(), unit_.end(), 0.0);
-    unit_[dadr_[j]] = 1.0;
-    mj_solveM(m, d, col_.data(), unit_.data(), 1);
-    for (int i = 0; i < n_; ++i) A_(i, j) = col_[dadr_[i]];
-  }
+  jointResponse(m, d, dadr_, unit_, col_, A_);
   A_ldlt_.compute(A_);
   const double dt = m->opt.timestep;
   const double h = d->time - t_prev_;

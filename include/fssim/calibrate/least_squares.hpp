@@ -44,6 +44,10 @@ struct SolveOutcome {
   int iterations = 0;
   std::string termination;
   bool converged = false;
+
+  /// Copies the solver's figures (residual count, identifiability at the estimate, iterations,
+  /// termination, convergence, sigma0) into a report.
+  void fillReport(CalibrationReport& rep) const;
 };
 
 /// One capture as the kinematic residual sees it: base pose, chain joint readings, EE pose.
