@@ -45,22 +45,30 @@ endfunction()
 
 # Layers: util < model < {dynamics, devices} < scenario (pure description) < reactionless
 # (planner, `reactionless:` section) < simulation (compiled model run, step API, runner,
-# outputs) < {render, compare, calibrate}.
+# outputs) < {render, compare, calibrate, twin}. The twin's `twin:` section (sim/twin/config, a
+# pure description) sits below the simulation, which registers it.
 set(FSSIM_PARTS util model dynamics devices scenario reactionless simulation render compare
-                calibrate)
+                calibrate twin)
 fssim_part(util fmt::fmt)
 fssim_part(model fssim_util mujoco::mujoco Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 fssim_part(dynamics fssim_model)
 fssim_part(devices fssim_model)
 fssim_part(scenario fssim_devices)
 fssim_part(reactionless fssim_scenario fssim_dynamics)
-fssim_part(simulation fssim_scenario fssim_devices fssim_dynamics fssim_reactionless)
+file(GLOB twin_config_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/sim/twin/config/*.cpp)
+add_library(fssim_twin_config STATIC ${twin_config_srcs})
+target_include_directories(fssim_twin_config PUBLIC ${PROJECT_SOURCE_DIR}/include
+                                             PRIVATE ${PROJECT_SOURCE_DIR}/sim)
+target_link_libraries(fssim_twin_config PUBLIC fssim_scenario)
+fssim_part(simulation fssim_scenario fssim_devices fssim_dynamics fssim_reactionless
+                      fssim_twin_config)
 fssim_part(render fssim_model fssim_scenario ${OSMESA_LIBRARY} PNG::PNG)
 if(TARGET fssim_render)
   target_include_directories(fssim_render PUBLIC ${OSMESA_INCLUDE_DIR})
 endif()
 fssim_part(compare fssim_simulation fssim_render fssim_dynamics)
 fssim_part(calibrate fssim_dynamics Ceres::ceres)
+fssim_part(twin fssim_simulation fssim_twin_config)
 
 set(FSSIM_ALL_PARTS)
 foreach(p ${FSSIM_PARTS})

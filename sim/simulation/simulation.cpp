@@ -9,6 +9,7 @@
 #include "fssim/reactionless/maneuver.hpp"
 #include "fssim/simulation/physics_step.hpp"
 #include "fssim/simulation/state_sampler.hpp"
+#include "fssim/twin/twin_config.hpp"
 #include "simulation/model_checks.hpp"
 
 namespace fssim {
@@ -69,7 +70,7 @@ std::shared_ptr<const Scenario> testbedScenario(const Testbed& tb, const Testbed
 
 }  // namespace
 
-void registerBuiltinSections() { reactionless::registerSection(); }
+void registerBuiltinSections() { reactionless::registerSection(); twin::registerSection(); }
 
 std::unique_ptr<Simulation> Simulation::open(const std::filesystem::path& path,
                                              const OpenOptions& opt) {

@@ -1,0 +1,105 @@
+#pragma once
+/// @file recorder.hpp
+/// @brief What the live twin records, in the files of `fssim run` (outputs.hpp) plus its own:
+/// - `state.csv`: StateSampler rows (state_sampler.hpp), every state_every steps and at the end,
+///   taken exactly where fssim run takes them (after the devices' update of the step);
+/// - `telemetry.csv`: one row per datagram a link's firmware emitted; `accepted` = the datagram
+///   left the twin for the ground station: it passed the scenario's emulated UDP path and the
+///   checksum, as in fssim run, and then the twin's own fault injector; `t_received` = the
+///   simulated time it was sent on the wire (later than t by the injector's delay);
+/// - `commands.csv`: every datagram received on a link's command port (commandsCsv below);
+/// - `summary.json` as fssim run writes it (captures are not taken by the twin).
+/// Storage is reserved for the expected run; a row callback lets a live viewer publish rows.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "fssim/simulation/runner.hpp"
+#include "fssim/simulation/simulation.hpp"
+#include "fssim/simulation/state_sampler.hpp"
+
+namespace fssim::twin {
+
+/// What became of a received command datagram.
+enum class CommandStatus {
+  InTransit,   ///< held by the emulated network (delay, reorder)
+  Queued,      ///< in the firmware's UDP buffer, not taken yet
+  Taken,       ///< taken at a firmware tick and forwarded to the driver
+  Refused,     ///< taken, refused by the firmware's joint-limit rule
+  BadLength,   ///< not 4 bytes: dropped (bad)
+  NotFinite,   ///< NaN or infinite: dropped (bad)
+  OutOfRange,  ///< beyond the driver's 32-bit velocity register: dropped (bad)
+  Lost,        ///< lost by the emulated network
+  Silenced,    ///< the link was not answering
+  PortFull,    ///< the firmware's UDP buffer was full
+  Overflow,    ///< the emulated network's buffer was full
+};
+const char* toString(CommandStatus s);
+/// True for the statuses of a malformed datagram.
+inline bool isBad(CommandStatus s) {
+  return s == CommandStatus::BadLength || s == CommandStatus::NotFinite ||
+         s == CommandStatus::OutOfRange;
+}
+
+struct CommandRecord {
+  int link = 0;
+  int size = 0;        ///< datagram length [bytes]
+  float value = 0.0f;  ///< the float32 it carries (size 4), else NaN
+  CommandStatus status = CommandStatus::InTransit;
+  bool duplicate = false;     ///< a copy made by the emulated network
+  double t_arrival = 0.0;     ///< simulated time it reached the link's socket [s]
+  double t_applied = -1.0;    ///< ... reached the firmware's buffer (after the emulated network)
+  double t_taken = -1.0;      ///< firmware tick that took it [s]
+  double wall_arrival = 0.0;  ///< [s] since the twin started (wall clock: not reproducible)
+  double wall_taken = -1.0;   ///< [s] since the twin started
+};
+
+/// commands.csv: `link,size,value,status,duplicate,t_arrival,t_applied,t_taken,wall_arrival,
+/// wall_taken` (times empty when they never happened).
+std::string commandsCsv(const Testbed& tb, const std::vector<CommandRecord>& c);
+
+class TwinRecorder {
+ public:
+  using RowHook = std::function<void(std::span<const double> row)>;
+
+  /// Storage for `expected_steps` physics steps (grown beyond if the run is longer).
+  TwinRecorder(const Simulation& sim, int state_every, long expected_steps);
+
+  /// After Simulation::updateDevices: the emitted telemetry (not yet sent), and a state row
+  /// every state_every steps and when `final`.
+  void afterUpdate(const Simulation& sim, bool final);
+  /// Index of the telemetry record of `link` emitted at t_sent, not yet marked sent (-1: none).
+  int64_t telemetryRecord(int link, double t_sent) const;
+  /// Record i left the twin at simulated time t.
+  void markSent(int64_t i, double t);
+
+  int64_t addCommand(const CommandRecord& c);
+  CommandRecord& command(int64_t i) { return commands_[static_cast<std::size_t>(i)]; }
+  const std::vector<CommandRecord>& commands() const { return commands_; }
+
+  /// Called with every state row as it is recorded (for a live viewer).
+  void setRowHook(RowHook hook) { hook_ = std::move(hook); }
+  const std::vector<std::string>& columns() const { return r_.state.columns; }
+  const RunResult& result() const { return r_; }
+
+  /// The run's figures (as fssim run's), once it stopped; `error` empty when complete.
+  void finish(const Simulation& sim, const std::string& error);
+  /// Writes state.csv, telemetry.csv and summary.json (fssim run's writer, without captures)
+  /// and commands.csv into `dir`, each atomically; returns the paths.
+  std::vector<std::filesystem::path> write(const Scenario& s,
+                                           const std::filesystem::path& dir) const;
+
+ private:
+  StateSampler sampler_;
+  int every_ = 1;
+  RunResult r_;
+  std::vector<double> row_;
+  std::vector<CommandRecord> commands_;
+  RowHook hook_;
+};
+
+}  // namespace fssim::twin

@@ -1,0 +1,186 @@
+// `fssim twin SCENARIO_OR_TESTBED [...]`: the live digital twin (docs/TWIN.md). Each link a UDP
+// host on its own loopback address, telemetry to the ground station's ports, the Vicon Tracker
+// UDP Object Stream, emulated network faults; paced to the wall clock or in lockstep. Stops at
+// the end, on SIGINT/SIGTERM or a `stop` on the control port, and writes its recording.
+#include <fmt/format.h>
+
+#include <cerrno>
+#include <cstdio>
+
+#include "cli/command.hpp"
+#include "fssim/model/testbed_loader.hpp"
+#include "fssim/simulation/simulation.hpp"
+#include "fssim/twin/twin.hpp"
+#include "fssim/util/progress.hpp"
+
+namespace fssim::cli {
+namespace {
+
+using twin::Ipv4;
+using twin::TwinConfig;
+
+struct TwinArgs {
+  std::string input;
+  double speed = 1.0;
+  bool lockstep = false, no_plan = false, no_vicon = false;
+  std::string bind, links_base, ground;
+  int vicon_port = 0, control_port = 0, state_every = 0;
+  double vicon_rate = 0.0, duration = 0.0;
+  uint64_t seed = 0;
+  std::string out_dir;
+  std::vector<std::string> faults;
+  std::map<std::string, const CLI::Option*> opts;
+
+  bool given(const std::string& flag) const { return opts.at(flag)->count() > 0; }
+};
+
+Ipv4 address(const std::string& s, const std::string& flag) {
+  const auto a = Ipv4::parse(s);
+  if (!a) throw InputError("command line", 0, flag, fmt::format("'{}' is not an IPv4 address", s));
+  return *a;
+}
+
+// The scenario's `twin:` settings (or the defaults), then the flags given.
+TwinConfig configure(const TwinArgs& a, const TwinConfig& base, const Testbed& tb) {
+  TwinConfig c = base;
+  if (a.given("--speed")) c.speed = a.speed;
+  if (a.lockstep) c.lockstep = true;
+  if (a.no_plan) c.plan = false;
+  if (a.given("--bind")) c.bind = address(a.bind, "--bind");
+  if (a.given("--links-base")) c.links_base = address(a.links_base, "--links-base");
+  if (a.given("--ground")) c.ground = address(a.ground, "--ground");
+  if (a.given("--vicon-port")) c.vicon.port = a.vicon_port;
+  if (a.given("--vicon-rate")) c.vicon.rate_hz = a.vicon_rate;
+  if (a.no_vicon) c.vicon.enabled = false;
+  if (a.given("--control-port")) c.control_port = a.control_port;
+  if (a.given("--duration")) c.duration = a.duration;
+  for (const std::string& f : a.faults) twin::applyFaultFlag(f, tb, c.faults);
+  if (const auto bad = twin::checkTwinConfig(c, tb.numJoints()))
+    throw InputError("command line", 0, bad->key, bad->message);
+  return c;
+}
+
+// Which flag moves a socket that could not be bound.
+std::string flagFor(const std::string& what) {
+  if (what.find("control") != std::string::npos) return "--control-port";
+  if (what.find("motion") != std::string::npos) return "--bind";
+  return "--links-base";
+}
+
+void printEndpoints(const twin::Twin& t, const TwinConfig& c, const Testbed& tb) {
+  std::string s = "fssim twin: links";
+  for (int k = 0; k < tb.numJoints(); ++k)
+    s += fmt::format(" {} {}", tb.links[static_cast<std::size_t>(k)].name, t.linkEndpoint(k).str());
+  s += fmt::format("; telemetry to {}:{}+{}k; control {}; motion capture {}; {}\n", c.ground.str(),
+                   c.telemetry_port, TwinConfig::kTelemetryPortStep, t.controlEndpoint().str(),
+                   c.vicon.enabled ? fmt::format("to {}:{} at {} Hz", c.viconAddress().str(),
+                                                 c.vicon.port, c.vicon.rate_hz)
+                                   : std::string("off"),
+                   c.lockstep ? "lockstep" : fmt::format("real time x{}", c.speed));
+  std::fputs(s.c_str(), stdout);
+  std::fflush(stdout);
+}
+
+int runTwin(const TwinArgs& a) {
+  registerBuiltinSections();
+  const YAML::Node doc = loadYamlFile(a.input);
+  const bool is_scenario = doc.IsMap() && doc["testbed"];
+  std::unique_ptr<Simulation> sim;
+  twin::TwinOptions opt;
+  std::filesystem::path out = a.out_dir;
+  if (is_scenario) {
+    auto s = std::make_shared<const Scenario>(parseScenario(doc, a.input));
+    const TwinConfig* section = twin::twinConfigOf(*s);
+    opt.config = configure(a, section ? *section : TwinConfig{}, s->testbed);
+    if (a.given("--seed"))
+      throw InputError("command line", 0, "--seed", "the scenario sets its seed ('seed:')");
+    OpenOptions oo;
+    oo.run_plan = opt.config.plan;
+    sim = std::make_unique<Simulation>(s, oo);
+    if (out.empty()) out = s->outputs.dir / "twin";
+  } else {
+    const Testbed tb = parseTestbed(doc, a.input);
+    opt.config = configure(a, TwinConfig{}, tb);
+    TestbedOptions to;
+    to.seed = a.seed;
+    sim = std::make_unique<Simulation>(tb, to);
+    opt.state_every = 10;  // 100 Hz rows at the default 1 ms step: a long run stays small
+    if (out.empty()) out = std::filesystem::path("out") / ("twin_" + tb.name);
+  }
+  if (a.state_every > 0) opt.state_every = a.state_every;
+  opt.status_line = stderrIsTerminal();
+  std::unique_ptr<twin::Twin> t;
+  try {
+    t = std::make_unique<twin::Twin>(*sim, opt);
+  } catch (const twin::SocketError& e) {
+    if (e.code() != EADDRINUSE) throw;
+    throw InputError("command line", 0, flagFor(e.what()),
+                     std::string(e.what()) + " (another twin or ground station running?)");
+  }
+  printEndpoints(*t, opt.config, sim->model().testbed());
+  {
+    const twin::StopSignals signals(t->stopEvent());
+    t->run();
+  }
+  const auto files = t->write(out);
+  std::fputs(t->summary().c_str(), stdout);
+  std::printf("  wrote %zu files to %s\n", files.size(), out.string().c_str());
+  if (!t->error().empty()) {
+    std::fprintf(stderr, "fssim twin: error: %s (recording kept, marked incomplete)\n",
+                 t->error().c_str());
+    return kFailure;
+  }
+  return kOk;
+}
+
+std::function<int()> setupTwin(CLI::App& app) {
+  auto a = std::make_shared<TwinArgs>();
+  auto& o = a->opts;
+  app.add_option("input", a->input, "scenario (scenarios/*.yaml) or testbed (models/*.yaml)")
+      ->required();
+  o["--speed"] = app.add_option("--speed", a->speed, "K times real time (default 1)")
+                     ->check(CLI::PositiveNumber);
+  app.add_flag("--lockstep", a->lockstep,
+               "one ground-station tick per 'tick' datagram on the control port (docs/TWIN.md)");
+  app.add_flag("--no-plan", a->no_plan, "a scenario's own command plan does not run");
+  o["--bind"] = app.add_option("--bind", a->bind,
+                               "one address for every link (link k on port 4097 + k), e.g. the "
+                               "lab network's");
+  o["--links-base"] = app.add_option("--links-base", a->links_base,
+                                     "address of link 1; link k on the k-th next (default "
+                                     "127.0.1.1), port 4097");
+  o["--ground"] = app.add_option("--ground", a->ground,
+                                 "ground station address: telemetry to its ports 25010, 25020, ... "
+                                 "(default 127.0.0.1)");
+  o["--vicon-port"] = app.add_option("--vicon-port", a->vicon_port,
+                                     "motion-capture destination port (default 51001)")
+                          ->check(CLI::Range(1, 65535));
+  o["--vicon-rate"] = app.add_option("--vicon-rate", a->vicon_rate,
+                                     "motion-capture frames per simulated second (default 100)")
+                          ->check(CLI::PositiveNumber);
+  app.add_flag("--no-vicon", a->no_vicon, "no motion-capture stream");
+  o["--control-port"] = app.add_option("--control-port", a->control_port,
+                                       "control port (lockstep ticks, hello, stop; default 4096)")
+                            ->check(CLI::Range(1, 65535));
+  o["--duration"] = app.add_option("--duration", a->duration,
+                                   "stop after this much simulated time [s] (default: the "
+                                   "scenario's; a testbed: until stopped)")
+                        ->check(CLI::PositiveNumber);
+  o["--seed"] = app.add_option("--seed", a->seed, "device seed when opened from a testbed");
+  app.add_option("--state-every", a->state_every,
+                 "one state row every N steps (default: the scenario's; a testbed: 10)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--fault", a->faults,
+                 "emulated network fault KEY=VALUE (repeatable): commands.|telemetry.loss, "
+                 "duplicate, reorder, delay, jitter; telemetry.swap, telemetry.swap_kind="
+                 "rotate|exchange; silent=LINK:FROM[:TO]; seed=N");
+  app.add_option("-o,--output", a->out_dir,
+                 "recording folder (default: <scenario outputs>/twin, or out/twin_<testbed>)");
+  return [a] { return runTwin(*a); };
+}
+
+const Registrar reg({"twin", "the live digital twin: links, telemetry and motion capture over UDP",
+                     90, setupTwin});
+
+}  // namespace
+}  // namespace fssim::cli

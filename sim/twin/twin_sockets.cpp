@@ -1,0 +1,22 @@
+#include "twin/twin_sockets.hpp"
+
+#include <fmt/format.h>
+
+namespace fssim::twin {
+
+TwinSockets::TwinSockets(const TwinConfig& c, const Testbed& tb) {
+  for (int k = 0; k < tb.numJoints(); ++k) {
+    const Endpoint at{c.linkAddress(k), c.linkPort(k)};
+    links_.push_back(UdpSocket::bound(
+        at, fmt::format("link {} commands", tb.links[static_cast<std::size_t>(k)].name)));
+    links_.back().enableArrivalTimestamps();
+    ground_.push_back({c.ground, c.telemetryPort(k)});
+  }
+  control_ = UdpSocket::bound({c.hostAddress(), c.control_port}, "twin control");
+  vicon_ = UdpSocket::bound({c.hostAddress(), 0}, "motion-capture sender");
+  vicon_to_ = {c.viconAddress(), c.vicon.port};
+  fds_ = {stop_.fd(), control_.fd()};
+  for (const UdpSocket& s : links_) fds_.push_back(s.fd());
+}
+
+}  // namespace fssim::twin

@@ -1,0 +1,154 @@
+// `fssim twin` and `fssim groundstation`: a port in use and bad flags exit 2 naming them and
+// write nothing; SIGINT and SIGTERM stop a twin cleanly with its recording written; the two
+// commands in lockstep reproduce `fssim run` byte for byte.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "support/paths.hpp"
+#include "twin/twin_test_util.hpp"
+
+namespace fssim {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+// The fssim binary started in the background from the source folder, output into a file.
+class Background {
+ public:
+  Background(const std::vector<std::string>& args, const fs::path& log) {
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      if (::chdir(test::sourceDir().c_str()) != 0) ::_exit(127);
+      FILE* f = std::freopen(log.c_str(), "w", stdout);
+      if (!f || ::dup2(::fileno(stdout), 2) < 0) ::_exit(127);
+      std::vector<char*> argv{const_cast<char*>(FSSIM_BINARY)};
+      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      ::execv(FSSIM_BINARY, argv.data());
+      ::_exit(127);
+    }
+  }
+  ~Background() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  void signal(int sig) const { ::kill(pid_, sig); }
+  /// Exit code, or -1 when it did not exit within `timeout_s` (then it is killed).
+  int wait(double timeout_s) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    int status = 0;
+    while (std::chrono::steady_clock::now() < until) {
+      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+std::vector<std::string> twinArgs(const std::string& input, const test::LoopbackBlock& b,
+                                  const fs::path& out, std::vector<std::string> extra) {
+  std::vector<std::string> a = {"twin",     input,          "--links-base", b.links_base.str(),
+                                "--ground", b.ground.str(), "-o",           out.string()};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+// Waits until the twin answers hello on its control port.
+bool waitForTwin(const test::LoopbackBlock& b, const twin::UdpSocket& s) {
+  for (int i = 0; i < 200; ++i)
+    if (!test::request(s, {b.links_base, 4096}, "hello", 0.05).empty()) return true;
+  return false;
+}
+
+TEST(FssimTwin, APortInUseExitsWithTwoNamingItAndWritesNothing) {
+  test::TempDir dir("cli_twin_port");
+  const test::LoopbackBlock b = test::LoopbackBlock::random();
+  const twin::UdpSocket squatter = twin::UdpSocket::bound({b.links_base, 4097}, "squatter");
+  const test::CliResult r = test::runFssim(
+      "twin models/fss_marsman_nominal.yaml --lockstep --links-base " + b.links_base.str() +
+      " --ground " + b.ground.str() + " -o '" + (dir / "out").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("key '--links-base': UDP port 4097 on " + b.links_base.str() +
+                                  " (link A commands) is already in use"));
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(FssimTwin, BadFlagsExitWithTwo) {
+  test::TempDir dir("cli_twin_flags");
+  for (const std::string flags :
+       {"--fault telemetry.loss=2", "--fault silent=Z:1", "--ground 1.2.3", "--speed 0"}) {
+    const test::CliResult r = test::runFssim("twin models/fss_marsman_nominal.yaml " + flags +
+                                             " -o '" + (dir / "out").string() + "'");
+    EXPECT_EQ(r.exit_code, 2) << flags << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(dir / "out"));
+  }
+  const test::CliResult g =
+      test::runFssim("groundstation scenarios/default.yaml --duration 30 --lockstep");
+  EXPECT_EQ(g.exit_code, 2) << g.output;
+  EXPECT_THAT(g.output, HasSubstr("add --repeat"));
+}
+
+TEST(FssimTwin, SigintAndSigtermStopCleanlyAndWriteTheRecordingAtomically) {
+  for (const int sig : {SIGINT, SIGTERM}) {
+    test::TempDir dir("cli_twin_signal");
+    const test::LoopbackBlock b = test::LoopbackBlock::random();
+    const twin::UdpSocket client = twin::UdpSocket::bound({b.ground, 0}, "test client");
+    Background twin(twinArgs("models/fss_marsman_nominal.yaml", b, dir / "out", {"--lockstep"}),
+                    dir / "log.txt");
+    ASSERT_TRUE(waitForTwin(b, client)) << test::readText(dir / "log.txt");
+    for (int n = 0; n < 3; ++n)
+      EXPECT_THAT(test::request(client, {b.links_base, 4096}, fmt::format("tick {} 0", n)),
+                  HasSubstr("done"));
+    twin.signal(sig);
+    EXPECT_EQ(twin.wait(20.0), 0) << test::readText(dir / "log.txt");
+    for (const char* f :
+         {"state.csv", "telemetry.csv", "commands.csv", "summary.json", "twin.json"})
+      EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+    for (const auto& e : fs::directory_iterator(dir / "out"))
+      EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+    // Three ticks then the final sample: rows every 10 steps, 0 .. 0.3 s.
+    const std::string state = test::readText(dir / "out" / "state.csv");
+    EXPECT_EQ(std::count(state.begin(), state.end(), '\n'), 1 + 31);
+    EXPECT_THAT(state, HasSubstr("\n0.3,"));
+  }
+}
+
+TEST(FssimTwin, GroundStationAndTwinInLockstepReproduceFssimRun) {
+  test::TempDir dir("cli_twin_lockstep");
+  const test::LoopbackBlock b = test::LoopbackBlock::random();
+  Background twin(twinArgs("scenarios/default.yaml", b, dir / "twin", {"--lockstep", "--no-plan"}),
+                  dir / "twin.log");
+  const test::CliResult g = test::runFssim(
+      "groundstation scenarios/default.yaml --lockstep --twin " + b.links_base.str() +
+      " --listen " + b.ground.str() + " -o '" + (dir / "gs").string() + "'");
+  EXPECT_EQ(g.exit_code, 0) << g.output;
+  EXPECT_THAT(g.output, HasSubstr("804 telemetry datagrams received of 804 sent (0 lost)"));
+  ASSERT_EQ(twin.wait(30.0), 0) << test::readText(dir / "twin.log");
+  const test::CliResult r =
+      test::runFssim("run scenarios/default.yaml --no-render -o '" + (dir / "run").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"state.csv", "telemetry.csv"})
+    EXPECT_TRUE(test::readText(dir / "twin" / f) == test::readText(dir / "run" / f)) << f;
+  EXPECT_TRUE(fs::exists(dir / "gs" / "received_telemetry.csv"));
+}
+
+}  // namespace
+}  // namespace fssim

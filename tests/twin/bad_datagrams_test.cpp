@@ -1,0 +1,151 @@
+// Bad command datagrams are dropped and counted and move no joint; a command beyond the driver's
+// limits is limited as the emulated hardware limits it; a port already in use is named.
+#include <gtest/gtest.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "fssim/devices/servo_drive.hpp"
+#include "fssim/model/testbed_loader.hpp"
+#include "support/mujoco_guard.hpp"
+#include "support/paths.hpp"
+#include "twin/twin_test_util.hpp"
+
+namespace fssim {
+namespace {
+
+using twin::CommandStatus;
+using twin::Endpoint;
+using twin::UdpSocket;
+
+Testbed nominal() { return loadTestbed(test::modelPath("fss_marsman_nominal.yaml").string()); }
+
+// Sends raw datagrams of `bytes` to link `k`.
+void sendRaw(const UdpSocket& s, const Endpoint& to, const std::vector<uint8_t>& bytes) {
+  s.sendTo(to, bytes);
+}
+
+std::vector<uint8_t> floatBytes(float v) {
+  const auto b = devices::encodeCommand(v);
+  return {b.begin(), b.end()};
+}
+
+TEST(TwinBadDatagrams, AreDroppedCountedAndMoveNoJoint) {
+  test::MujocoWarningGuard guard;
+  Simulation sim(nominal(), TestbedOptions{});
+  twin::TwinOptions to;
+  to.config.lockstep = true;
+  test::LoopbackBlock block;
+  auto tw = test::makeTwin(sim, to, block);
+  const UdpSocket client = UdpSocket::bound({block.ground, 0}, "test client");
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<std::vector<uint8_t>> bad = {
+      {},                                // empty
+      {1, 2, 3},                         // short
+      {0, 0, 0x80, 0x3f, 0},             // 1.0f plus a byte
+      std::vector<uint8_t>(16, 0x41),    // telemetry-sized
+      std::vector<uint8_t>(1000, 0xab),  // long garbage
+      floatBytes(std::numeric_limits<float>::quiet_NaN()),
+      {0xff, 0xff, 0xff, 0xff},  // a NaN pattern
+      floatBytes(inf),
+      floatBytes(-inf),
+      floatBytes(1e30f),    // huge: beyond the driver's 32-bit register
+      floatBytes(-400.0f),  // 400 rad/s x 6243390 /(rad/s) > 2^31 - 1
+  };
+  std::size_t sent = 0;
+  {
+    test::TwinThread th(*tw);
+    for (int k = 0; k < 4; ++k)
+      for (const auto& b : bad) {
+        sendRaw(client, tw->linkEndpoint(k), b);
+        ++sent;
+      }
+    for (int n = 0; n < 5; ++n) {  // five ticks; the first waits for every datagram sent
+      const std::string reply =
+          test::request(client, tw->controlEndpoint(), fmt::format("tick {} {}", n, sent));
+      ASSERT_EQ(reply.rfind("done " + std::to_string(n) + " ", 0), 0u) << reply;
+    }
+    th.join();
+  }
+  const twin::TwinCounters& c = tw->counters();
+  EXPECT_EQ(c.commands_in, static_cast<int64_t>(sent));
+  EXPECT_EQ(c.commands_bad, static_cast<int64_t>(sent));
+  EXPECT_EQ(c.commands_dropped, 0);
+  const auto& log = tw->recorder().commands();
+  ASSERT_EQ(log.size(), sent);
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    const std::size_t j = i % bad.size();
+    const CommandStatus want = j < 5   ? CommandStatus::BadLength
+                               : j < 9 ? CommandStatus::NotFinite
+                                       : CommandStatus::OutOfRange;
+    EXPECT_EQ(log[i].status, want) << i;
+    EXPECT_EQ(log[i].size, static_cast<int>(bad[j].size()));
+  }
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(sim.devices().firmwareState(k).commands_taken, 0);
+  // No joint moved: every recorded q and qdot is exactly zero.
+  const StateSamples& st = tw->recorder().result().state;
+  ASSERT_GT(st.rows(), 0);
+  for (const char* col : {"q_A", "q_B", "q_C", "q_D", "qdot_A", "qdot_B", "qdot_C", "qdot_D"})
+    for (double v : st.series(col)) EXPECT_EQ(v, 0.0) << col;
+}
+
+TEST(TwinBadDatagrams, ACommandBeyondTheDriversLimitsIsLimitedAsTheDriverLimitsIt) {
+  test::MujocoWarningGuard guard;
+  const Testbed tb = nominal();
+  // 50 rad/s: a valid datagram, far beyond the velocity loop's limit.
+  constexpr float kFast = 50.0f;
+  Simulation sim(tb, TestbedOptions{}), direct(tb, TestbedOptions{});
+  twin::TwinOptions to;
+  to.config.lockstep = true;
+  test::LoopbackBlock block;
+  auto tw = test::makeTwin(sim, to, block);
+  const UdpSocket client = UdpSocket::bound({block.ground, 0}, "test client");
+  constexpr int kTicks = 3;
+  {
+    test::TwinThread th(*tw);
+    test::sendCommand(client, tw->linkEndpoint(3), kFast);
+    for (int n = 0; n < kTicks; ++n)
+      ASSERT_NE(test::request(client, tw->controlEndpoint(), fmt::format("tick {} 1", n)), "");
+    th.join();
+  }
+  // The same command given to the emulation directly.
+  direct.sendVelocityCommand(3, kFast);
+  for (long k = 0; k < kTicks * direct.scenario().steps_per_tick; ++k) direct.step();
+  direct.updateDevices();  // the twin's final sample
+  EXPECT_EQ(tw->recorder().commands().front().status, CommandStatus::Taken);
+  const devices::ServoSI si = devices::servoSI(tb.links[3].servo);
+  double peak = 0.0;
+  for (double v : tw->recorder().result().state.series("qdot_D"))
+    peak = std::max(peak, std::abs(v));
+  EXPECT_GT(peak, 0.5 * si.vel_limit);   // it did move fast ...
+  EXPECT_LE(peak, 1.05 * si.vel_limit);  // ... but no faster than the velocity limit
+  EXPECT_EQ(sim.devices().servo(3).setpoint(), direct.devices().servo(3).setpoint());
+  EXPECT_LE(std::abs(sim.devices().servo(3).setpoint()), si.vel_limit);
+  for (int i = 0; i < 4; ++i) {  // bit for bit the emulation's response
+    EXPECT_EQ(sim.q(i), direct.q(i)) << i;
+    EXPECT_EQ(sim.qdot(i), direct.qdot(i)) << i;
+  }
+}
+
+TEST(TwinSockets, APortAlreadyInUseIsNamed) {
+  Simulation sim(nominal(), TestbedOptions{});
+  const test::LoopbackBlock block = test::LoopbackBlock::random();
+  // Link B's command port is taken.
+  const UdpSocket squatter = UdpSocket::bound({block.links_base.plus(1), 4097}, "squatter");
+  twin::TwinOptions to;
+  to.config = block.twinConfig();
+  try {
+    twin::Twin t(sim, to);
+    FAIL() << "the twin bound a port in use";
+  } catch (const twin::SocketError& e) {
+    EXPECT_EQ(e.code(), EADDRINUSE);
+    EXPECT_EQ(std::string(e.what()),
+              fmt::format("UDP port 4097 on {} (link B commands) is already in use",
+                          block.links_base.plus(1).str()));
+  }
+}
+
+}  // namespace
+}  // namespace fssim
