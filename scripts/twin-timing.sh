@@ -7,13 +7,15 @@
 #                   lateness, command arrival -> firmware tick, CPU % of one core;
 #   ground station: per link telemetry period and jitter |period - 100 ms / K| from kernel
 #                   receive timestamps, gaps; motion-capture jitter.
-# Usage: scripts/twin-timing.sh [DURATION_S=600] [SPEED=1] [OUT=out/twin_timing]
+# Usage: scripts/twin-timing.sh [DURATION_S=600] [SPEED=1] [OUT=out/twin_timing] [RT_PRIORITY=0]
+#   RT_PRIORITY > 0 runs the twin under SCHED_FIFO at that priority (fssim twin --rt-priority).
 # Environment: FSSIM (default build/fssim), TWIN_NET (a 127.X.Y prefix, default 127.0.9).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dur=${1:-600}
 speed=${2:-1}
 out=${3:-out/twin_timing}
+rt=${4:-0}
 bin=${FSSIM:-build/fssim}
 net=${TWIN_NET:-127.0.9}
 mkdir -p "$out"
@@ -23,7 +25,9 @@ echo "machine: $(nproc) cores,$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 # The twin runs 2 s of wall time longer than the ground station, which starts after it.
 twin_dur=$(awk -v d="$dur" -v k="$speed" 'BEGIN { print d + 2 * k }')
-"$bin" twin models/fss_marsman_nominal.yaml --speed "$speed" --duration "$twin_dur" \
+rt_flag=()
+if [[ $rt -gt 0 ]]; then rt_flag=(--rt-priority "$rt"); fi
+"$bin" twin models/fss_marsman_nominal.yaml --speed "$speed" --duration "$twin_dur" "${rt_flag[@]}" \
   --links-base "$net.1" --ground "$net.200" -o "$out/twin" >"$out/twin.txt" 2>&1 &
 twin_pid=$!
 (while kill -0 "$twin_pid" 2>/dev/null; do

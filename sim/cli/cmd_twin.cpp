@@ -24,7 +24,7 @@ struct TwinArgs {
   double speed = 1.0;
   bool lockstep = false, no_plan = false, no_vicon = false;
   std::string bind, links_base, ground;
-  int vicon_port = 0, control_port = 0, state_every = 0;
+  int vicon_port = 0, control_port = 0, state_every = 0, rt_priority = 0;
   double vicon_rate = 0.0, duration = 0.0;
   uint64_t seed = 0;
   std::string out_dir;
@@ -108,6 +108,7 @@ int runTwin(const TwinArgs& a) {
     if (out.empty()) out = std::filesystem::path("out") / ("twin_" + tb.name);
   }
   if (a.state_every > 0) opt.state_every = a.state_every;
+  opt.rt_priority = a.rt_priority;
   opt.status_line = stderrIsTerminal();
   std::unique_ptr<twin::Twin> t;
   try {
@@ -174,6 +175,10 @@ std::function<int()> setupTwin(CLI::App& app) {
                  "emulated network fault KEY=VALUE (repeatable): commands.|telemetry.loss, "
                  "duplicate, reorder, delay, jitter; telemetry.swap, telemetry.swap_kind="
                  "rotate|exchange; silent=LINK:FROM[:TO]; seed=N");
+  app.add_option("--rt-priority", a->rt_priority,
+                 "run under SCHED_FIFO at this priority (1..99; needs CAP_SYS_NICE): on time on "
+                 "a loaded machine")
+      ->check(CLI::Range(1, 99));
   app.add_option("-o,--output", a->out_dir,
                  "recording folder (default: <scenario outputs>/twin, or out/twin_<testbed>)");
   return [a] { return runTwin(*a); };

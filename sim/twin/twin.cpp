@@ -1,11 +1,14 @@
 // The live twin: construction, the real-time and lockstep loops, the control port (twin.hpp).
 #include "fssim/twin/twin.hpp"
 
+#include <fmt/format.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "fssim/twin/control_protocol.hpp"
 #include "twin/twin_sockets.hpp"
@@ -16,6 +19,11 @@ namespace {
 
 constexpr auto kStatusPeriod = std::chrono::milliseconds(250);
 constexpr auto kLockstepIdle = std::chrono::milliseconds(250);
+// A step due sooner than this starts at once instead of after a sleep that short: at high
+// speeds the twin then wakes once per few steps (a wake-up costs tens of microseconds here).
+constexpr auto kMinSleep = std::chrono::microseconds(200);
+// Before a firmware tick the twin wakes this much early and polls until the tick is due.
+constexpr auto kTickMargin = std::chrono::microseconds(1000);
 constexpr auto kCommandWait = std::chrono::seconds(1);  // a tick waits this long for commands
 constexpr long kTenMinutes = 600;                       // [s] default reserve without an end
 
@@ -72,6 +80,13 @@ Twin::Twin(Simulation& sim, const TwinOptions& opt)
   dropped_before_.assign(n, 0);
   const long ticks = prepareRun(sim, opt) / std::max(1L, sim.scenario().steps_per_tick) + 2;
   lateness_.reserve(static_cast<std::size_t>(ticks) * n * 2);
+  send_jitter_.reserve(lateness_.capacity());
+  last_send_.assign(n, Clock::time_point{});
+  for (const Link& L : tb.links) {
+    fw_period_.push_back(1.0 / L.servo.firmware_rate_hz);
+    send_period_.push_back(fw_period_.back() / opt.config.speed);
+  }
+  tick_margin_ = kTickMargin;
 }
 
 Twin::~Twin() = default;
@@ -81,12 +96,26 @@ void Twin::requestStop() const { net_->stop().notify(); }
 Endpoint Twin::linkEndpoint(int k) const { return net_->link(k).local(); }
 Endpoint Twin::controlEndpoint() const { return net_->control().local(); }
 
+double Twin::nextFirmwareTick() const {
+  double t = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < sim_.numLinks(); ++k) {
+    const devices::FirmwareState& fw = sim_.devices().firmwareState(k);
+    // Before a link's first tick its phase is unknown (0 unless random): every step may be one.
+    t = std::min(t, fw.ticks > 0 ? fw.t_tick + fw_period_[static_cast<std::size_t>(k)] : 0.0);
+  }
+  return t;
+}
+
 long Twin::remaining() const {
   return sim_.totalSteps() < 0 ? -1 : sim_.totalSteps() - sim_.stepIndex();
 }
 
 void Twin::run() {
   realtime_ = !opt_.config.lockstep;
+  if (opt_.rt_priority > 0) {
+    const std::string why = realtimeScheduling(opt_.rt_priority);
+    scheduling_ = why.empty() ? fmt::format("SCHED_FIFO {}", opt_.rt_priority) : why;
+  }
   const double cpu0 = threadCpu();
   wall0_ = Clock::now();
   pacer_.start(sim_.time(), wall0_);
@@ -110,7 +139,15 @@ void Twin::runRealtime() {
   preciseTimers();
   while (!ended_) {
     const Clock::time_point due = pacer_.due(sim_.time());
-    waitAndService(due, false);
+    const Clock::time_point now0 = Clock::now();
+    if (sim_.time() + 1e-9 >= nextFirmwareTick()) {
+      // A firmware tick: wake early and look until it is due, so that the wake-up's own delay
+      // does not make the telemetry late.
+      waitAndService(due - tick_margin_, false);
+      while (Clock::now() < due && !stopping_) waitAndService(Clock::now(), false);
+    } else {
+      waitAndService(due - now0 > kMinSleep ? due : now0, false);  // (now0: one look, no sleep)
+    }
     const Clock::time_point now = Clock::now();
     if (!stopping_)
       lag_.record(pacer_.wallSince(now),

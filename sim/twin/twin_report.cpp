@@ -49,12 +49,15 @@ TwinFigures Twin::figures() const {
   f.cpu_seconds = cpu_seconds_;
   std::vector<double> late = lateness_;
   f.telemetry_lateness = summarize(late);
+  std::vector<double> jit = send_jitter_;
+  f.telemetry_send_jitter = summarize(jit);
   std::vector<double> lat;
   for (const CommandRecord& c : rec_.commands())
     if (!c.duplicate && c.wall_taken >= 0) lat.push_back(c.wall_taken - c.wall_arrival);
   f.command_latency = summarize(lat);
   f.lag = lag_.windows();
   f.lag_max = lag_.max();
+  f.scheduling = scheduling_;
   f.counters = counters_;
   for (const FaultChannel& c : cmd_faults_) add(f.command_faults, c.counters());
   for (const FaultChannel& c : tlm_faults_) add(f.telemetry_faults, c.counters());
@@ -81,10 +84,12 @@ std::vector<std::filesystem::path> Twin::write(const std::filesystem::path& dir)
   j["t_end"] = f.t_end;
   j["wall_seconds"] = f.wall_seconds;
   j["cpu_seconds"] = f.cpu_seconds;
+  j["scheduling"] = f.scheduling;
   j["cpu_percent_of_one_core"] = f.wall_seconds > 0 ? 100.0 * f.cpu_seconds / f.wall_seconds : 0.0;
   j["lag_max_ms"] = 1e3 * f.lag_max;
   j["lag_windows"] = lag;
   j["telemetry_lateness_ms"] = ms(f.telemetry_lateness);
+  j["telemetry_send_jitter_ms"] = ms(f.telemetry_send_jitter);
   j["command_arrival_to_tick_ms"] = ms(f.command_latency);
   j["datagrams"] = {{"commands_in", c.commands_in},
                     {"commands_bad", c.commands_bad},
@@ -113,15 +118,17 @@ std::string Twin::summary() const {
   const TwinFigures f = figures();
   const TwinCounters& c = f.counters;
   std::string s = fmt::format(
-      "fssim twin: {:.3f} s simulated in {:.3f} s of wall time ({}), CPU {:.1f} % of one core\n",
+      "fssim twin: {:.3f} s simulated in {:.3f} s of wall time ({}), CPU {:.1f} % of one core; "
+      "scheduling: {}\n",
       f.t_end, f.wall_seconds,
       f.lockstep ? std::string("lockstep") : fmt::format("real time x{}", f.speed),
-      f.wall_seconds > 0 ? 100.0 * f.cpu_seconds / f.wall_seconds : 0.0);
+      f.wall_seconds > 0 ? 100.0 * f.cpu_seconds / f.wall_seconds : 0.0, f.scheduling);
   if (!f.lockstep)
     s += fmt::format(
-        "  lag behind the wall clock: max {:.3f} ms; telemetry lateness p99 {:.3f} ms, max "
-        "{:.3f} ms\n",
-        1e3 * f.lag_max, 1e3 * f.telemetry_lateness.p99, 1e3 * f.telemetry_lateness.max);
+        "  lag behind the wall clock: max {:.3f} ms; telemetry sent late by p99 {:.3f} ms, max "
+        "{:.3f} ms; its period jitter p99 {:.3f} ms, max {:.3f} ms\n",
+        1e3 * f.lag_max, 1e3 * f.telemetry_lateness.p99, 1e3 * f.telemetry_lateness.max,
+        1e3 * f.telemetry_send_jitter.p99, 1e3 * f.telemetry_send_jitter.max);
   if (f.command_latency.n > 0)
     s += fmt::format("  command arrival -> firmware tick: p99 {:.3f} ms, max {:.3f} ms ({})\n",
                      1e3 * f.command_latency.p99, 1e3 * f.command_latency.max, f.command_latency.n);

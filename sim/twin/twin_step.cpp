@@ -143,10 +143,22 @@ void Twin::sendTelemetry(double t) {
       }
       ++counters_.telemetry_out;
       if (d.tag >= 0) rec_.markSent(d.tag, t);
-      if (realtime_ && lateness_.size() < lateness_.capacity())
-        lateness_.push_back(std::chrono::duration<double>(Clock::now() - pacer_.due(t)).count());
+      if (realtime_ && !d.duplicate) recordSendTiming(k, t);
     }
   }
+}
+
+// Real time: how late link k's telemetry left, and its interval since the link's previous one.
+void Twin::recordSendTiming(int k, double t) {
+  const auto ku = static_cast<std::size_t>(k);
+  const Clock::time_point now = Clock::now();
+  if (lateness_.size() < lateness_.capacity())
+    lateness_.push_back(std::chrono::duration<double>(now - pacer_.due(t)).count());
+  const double dt = std::chrono::duration<double>(now - last_send_[ku]).count();
+  if (last_send_[ku] != Clock::time_point{} && dt < 1.5 * send_period_[ku] &&
+      send_jitter_.size() < send_jitter_.capacity())
+    send_jitter_.push_back(std::abs(dt - send_period_[ku]));
+  last_send_[ku] = now;
 }
 
 // A motion-capture frame when one is due (frame f at t = f / rate).

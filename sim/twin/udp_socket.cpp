@@ -4,7 +4,10 @@
 #include <fmt/format.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <pthread.h>
+#include <sched.h>
 #include <sys/eventfd.h>
+#include <sys/mman.h>
 #include <sys/prctl.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -188,5 +191,15 @@ StopSignals::~StopSignals() {
 int StopSignals::received() { return g_signal.load(); }
 
 void preciseTimers() { ::prctl(PR_SET_TIMERSLACK, 1000UL, 0, 0, 0); }
+
+std::string realtimeScheduling(int priority) {
+  sched_param p{};
+  p.sched_priority = priority;
+  const int e = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &p);
+  if (e != 0) return fmt::format("SCHED_FIFO priority {} refused: {}", priority, std::strerror(e));
+  if (::mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+    return fmt::format("SCHED_FIFO on, but memory not locked: {}", std::strerror(errno));
+  return "";
+}
 
 }  // namespace fssim::twin

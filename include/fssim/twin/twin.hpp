@@ -48,6 +48,8 @@ struct TwinOptions {
   bool status_line = false;  ///< a status line on stderr (sim time, lag, datagram counts)
   /// Recording storage reserved for this many steps; 0: the run's end, else ten minutes.
   long reserve_steps = 0;
+  /// > 0: run() runs under SCHED_FIFO at this priority (realtimeScheduling, udp_socket.hpp).
+  int rt_priority = 0;
 };
 
 /// Datagram counts.
@@ -75,9 +77,12 @@ struct TwinFigures {
   double wall_seconds = 0.0;         ///< from the start of run() to its end
   double cpu_seconds = 0.0;          ///< of the twin's thread
   TimingSummary telemetry_lateness;  ///< real time: wall send time - W(t_tick) [s]
-  TimingSummary command_latency;     ///< arrival at the socket -> taken at a firmware tick [s]
-  std::vector<LagWindow> lag;        ///< per 10 s of wall time (real time)
-  double lag_max = 0.0;              ///< [s]
+  /// Real time: |interval between a link's consecutive telemetry sends - firmware period / K| [s]
+  TimingSummary telemetry_send_jitter;
+  TimingSummary command_latency;  ///< arrival at the socket -> taken at a firmware tick [s]
+  std::vector<LagWindow> lag;     ///< per 10 s of wall time (real time)
+  double lag_max = 0.0;           ///< [s]
+  std::string scheduling;         ///< "normal", "SCHED_FIFO <priority>" or why not
   TwinCounters counters;
   FaultCounters command_faults, telemetry_faults;  ///< summed over the links
 };
@@ -132,8 +137,10 @@ class Twin {
   void deliverCommands(double t);
   void trackTaken(int link, int64_t dropped_before);
   long remaining() const;
+  double nextFirmwareTick() const;
   void sendTelemetry(double t);
   void sendVicon(double t);
+  void recordSendTiming(int link, double t);
   void drawStatus(Clock::time_point now);
   double wallNow() const;
 
@@ -154,7 +161,12 @@ class Twin {
   std::vector<int64_t> taken_seen_, refused_seen_, dropped_before_;
   bool plan_tick_ = false;
   uint64_t vicon_frame_ = 0;
-  std::vector<double> lateness_;  ///< telemetry send lateness samples [s]
+  std::vector<double> lateness_;              ///< telemetry send lateness samples [s]
+  std::vector<double> send_jitter_;           ///< telemetry send period jitter samples [s]
+  std::vector<Clock::time_point> last_send_;  ///< per link, wall time of its last telemetry
+  std::vector<double> send_period_;           ///< per link, firmware period / speed [s]
+  std::vector<double> fw_period_;             ///< per link, firmware period [s]
+  Clock::duration tick_margin_{};             ///< woken this much before a firmware tick
   std::array<uint8_t, 2048> buf_{};
   std::array<char, 256> text_{};
   bool stopping_ = false, ended_ = false, realtime_ = false;
@@ -165,6 +177,7 @@ class Twin {
   std::array<char, 256> last_reply_{};
   Clock::time_point wall0_{}, next_status_{};
   double wall_seconds_ = 0.0, cpu_seconds_ = 0.0;
+  std::string scheduling_ = "normal";
 };
 
 }  // namespace fssim::twin

@@ -109,4 +109,9 @@ class StopSignals {
 /// Tightens the calling thread's timer slack to 1 us, so that timed waits end on time.
 void preciseTimers();
 
+/// Runs the calling thread under SCHED_FIFO at `priority` (1..99) with the process's memory
+/// locked, so that a loaded machine does not delay its wake-ups (needs CAP_SYS_NICE, e.g. root).
+/// Returns "" on success, else why not (the thread keeps its normal scheduling).
+std::string realtimeScheduling(int priority);
+
 }  // namespace fssim::twin
