@@ -202,13 +202,14 @@ void Twin::step() {
   sendVicon(t);
   if (final) {
     ended_ = true;
-    return;
+  } else {
+    sim_.integrate();
+    if (sim_.diverged()) {
+      error_ = sim_.error();
+      ended_ = true;
+    }
   }
-  sim_.integrate();
-  if (sim_.diverged()) {
-    error_ = sim_.error();
-    ended_ = true;
-  }
+  if (observer_) observer_(sim_);
 }
 
 }  // namespace fssim::twin

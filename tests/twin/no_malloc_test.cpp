@@ -25,6 +25,12 @@ TEST(TwinNoMalloc, StepsWithTrafficAndFaultsAllocateNothing) {
   to.config.faults.telemetry.jitter = 0.02;
   test::LoopbackBlock block;
   auto tw = test::makeTwin(sim, to, block);
+  long observed = 0;  // the live-feed hook is called once per step, allocating nothing
+  double t_seen = -1.0;
+  tw->setStepObserver([&](const Simulation& s_) {
+    ++observed;
+    t_seen = s_.time();
+  });
   const twin::UdpSocket client = twin::UdpSocket::bound({block.ground, 0}, "test client");
   const auto run = [&](int steps) {
     for (int k = 0; k < steps; ++k) {
@@ -40,6 +46,8 @@ TEST(TwinNoMalloc, StepsWithTrafficAndFaultsAllocateNothing) {
   run(3000);
   const long allocations = test::stopCountingAllocations();
   EXPECT_EQ(allocations, 0);
+  EXPECT_EQ(observed, 3500);
+  EXPECT_EQ(t_seen, sim.time());
   EXPECT_GT(tw->counters().commands_in, 100);
   EXPECT_GT(tw->counters().telemetry_out, 100);
   EXPECT_GT(tw->counters().vicon_out, 300);

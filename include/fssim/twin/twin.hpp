@@ -26,6 +26,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -120,6 +121,12 @@ class Twin {
   const Simulation& simulation() const { return sim_; }
   /// Publishes each state row as it is recorded (for a live viewer).
   void setRowHook(TwinRecorder::RowHook hook) { rec_.setRowHook(std::move(hook)); }
+  /// Called on the twin's thread at the end of every step (after the telemetry and motion
+  /// capture went out and the physics integrated; after the final sample too), with the
+  /// simulation at its new time: the hook for a live feed (the viewer's `--view PORT`). It must
+  /// not block nor allocate per call (the step allocates nothing; no_malloc_test.cpp).
+  using StepObserver = std::function<void(const Simulation& sim)>;
+  void setStepObserver(StepObserver f) { observer_ = std::move(f); }
   TwinFigures figures() const;
 
   /// After run(): the recording (recorder.hpp) and twin.json into `dir`, each atomically.
@@ -178,6 +185,7 @@ class Twin {
   Clock::time_point wall0_{}, next_status_{};
   double wall_seconds_ = 0.0, cpu_seconds_ = 0.0;
   std::string scheduling_ = "normal";
+  StepObserver observer_;
 };
 
 }  // namespace fssim::twin

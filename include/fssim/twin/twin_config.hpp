@@ -13,10 +13,12 @@
 ///   command_port: 4097
 ///   telemetry_port: 25010
 ///   control_port: 4096      # lockstep ticks, hello, stop (docs/TWIN.md), on the twin's host
-///   address vicon: {enabled: true, address: 127.0.0.1, port: 51001, rate_hz: 100} speed: 1 # K
-///   times real time lockstep: false         # one ground-station tick per "tick" datagram plan:
-///   true              # the scenario's own command plan runs duration: 0             # [s]
-///   simulated; 0: the scenario's duration (a testbed: until stopped) faults:
+///   vicon: {enabled: true, address: 127.0.0.1, port: 51001, rate_hz: 100}
+///   speed: 1                # K times real time
+///   lockstep: false         # one ground-station tick per "tick" datagram
+///   plan: true              # the scenario's own command plan runs
+///   duration: 0             # [s] simulated; 0: the scenario's (a testbed: until stopped)
+///   faults:
 ///     seed: 7               # default: the scenario's seed
 ///     commands:  {loss: 0.01, duplicate: 0.0, reorder: 0.01, delay: 0.0, jitter: 0.0}
 ///     telemetry: {loss: 0.02, reorder: 0.01, swap: 0.001, swap_kind: rotate}
