@@ -118,6 +118,8 @@ int runTwin(const TwinArgs& a) {
     throw InputError("command line", 0, flagFor(e.what()),
                      std::string(e.what()) + " (another twin or ground station running?)");
   }
+  // A live feed (--view) attaches here: t->setStepObserver(...) (docs/TWIN.md, "For a live
+  // viewer").
   printEndpoints(*t, opt.config, sim->model().testbed());
   {
     const twin::StopSignals signals(t->stopEvent());
