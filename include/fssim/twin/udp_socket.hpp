@@ -50,7 +50,9 @@ class UdpSocket {
   /// commands) is already in use".
   static UdpSocket bound(const Endpoint& at, const std::string& role);
   ~UdpSocket();
-  UdpSocket(UdpSocket&& o) noexcept : fd_(o.fd_), local_(o.local_) { o.fd_ = -1; }
+  UdpSocket(UdpSocket&& o) noexcept : fd_(o.fd_), local_(o.local_), stamps_(o.stamps_) {
+    o.fd_ = -1;
+  }
   UdpSocket& operator=(UdpSocket&& o) noexcept;
   UdpSocket(const UdpSocket&) = delete;
   UdpSocket& operator=(const UdpSocket&) = delete;
