@@ -26,7 +26,9 @@ TEST(TwinRealtime, AShortFastRunDeliversEverythingWellFormed) {
   twin::TwinOptions to;
   to.config.speed = kSpeed;
   to.config.lockstep = false;
-  to.config.duration = 4.0;  // 0.2 s of wall time
+  // 0.5 s of wall time: the ground station's 3 s (0.15 s) fit in it with a wide margin for a
+  // loaded machine (it starts after the twin).
+  to.config.duration = 10.0;
   to.state_every = 10;
   test::LoopbackBlock block;
   auto tw = test::makeTwin(sim, to, block);
@@ -44,8 +46,16 @@ TEST(TwinRealtime, AShortFastRunDeliversEverythingWellFormed) {
     th.join();
   }
   EXPECT_EQ(tw->error(), "");
-  EXPECT_EQ(sim.stepIndex(), 4000);
-  EXPECT_EQ(tw->recorder().result().state.rows(), 401);
+  // Paced: no step starts before its wall time W(t_k) = W_0 + t_k / K (less the shortest sleep
+  // the twin skips, 0.2 ms), so the run takes at least 10 s / K; free-running it would take
+  // ~0.1 s. The upper bound only catches a twin that does not keep up at all.
+  const twin::TwinFigures f = tw->figures();
+  EXPECT_EQ(f.speed, kSpeed);
+  EXPECT_GE(f.wall_seconds, 10.0 / kSpeed - 1e-3);
+  EXPECT_LT(f.wall_seconds, 10.0 / kSpeed + 10.0);
+  EXPECT_EQ(static_cast<long>(f.lag.size()), 1);  // one 10 s window of wall time
+  EXPECT_EQ(sim.stepIndex(), 10000);
+  EXPECT_EQ(tw->recorder().result().state.rows(), 1001);
   EXPECT_EQ(tw->counters().commands_bad, 0);
   EXPECT_EQ(gf.ticks, 30);
   EXPECT_EQ(tw->counters().commands_in, 4 * 30);
@@ -55,7 +65,7 @@ TEST(TwinRealtime, AShortFastRunDeliversEverythingWellFormed) {
     EXPECT_EQ(L.bad_checksum + L.bad_size, 0) << L.name;
     ok += L.received;
   }
-  EXPECT_GT(ok, 4 * 25);  // the ground station listened for ~3 of the 4 s
+  EXPECT_GT(ok, 4 * 25);  // the ground station listened for ~3 of the 10 s
   EXPECT_GT(gf.vicon_datagrams, 250);
   EXPECT_EQ(gf.vicon_bad, 0);
 }
