@@ -44,10 +44,15 @@ echo "load average during (1 min, every 10 s): min $(sort -g "$out/load.txt" | h
   "max $(sort -g "$out/load.txt" | tail -1)"
 echo "--- twin ($out/twin/twin.json)"
 grep -v "wrote" "$out/twin.txt" | grep -v "^fssim twin: links" || true
-# First and last complete 10 s lag windows.
+# Lag per 10 s window of wall time, the first half of the run against the second (growth shows
+# as a larger second half); the last window is partial and left out.
 awk '/"lag_windows"/ { on = 1 } on && /max_ms/ { gsub(/[",]/, ""); m[++n] = $2 }
+     on && /mean_ms/ { gsub(/[",]/, ""); a[++na] = $2 }
      on && /^  \]/ { on = 0 }
-     END { if (n > 2) printf "  lag per 10 s window: first max %.3f ms, last max %.3f ms (%d windows)\n", m[1], m[n - 1], n }' \
+     END { if (n < 3) exit
+           h = int((n - 1) / 2)
+           for (i = 1; i < n; i++) { k = i <= h ? 1 : 2; s[k] += a[i]; c[k]++; if (m[i] > x[k]) x[k] = m[i] }
+           printf "  lag per 10 s window (%d): first half mean %.3f ms, max %.3f ms; second half mean %.3f ms, max %.3f ms\n", n - 1, s[1] / c[1], x[1], s[2] / c[2], x[2] }' \
   "$out/twin/twin.json"
 echo "--- ground station ($out/gs/groundstation.json)"
 grep -v "wrote" "$out/gs.txt" || true
