@@ -6,20 +6,13 @@
 
 #include "fssim/twin/ground_client.hpp"
 #include "fssim/util/atomic_file.hpp"
+#include "twin/timing_json.hpp"
 
 namespace fssim::twin {
 
 namespace {
 
 double secs(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
-
-nlohmann::json ms(const TimingSummary& s) {
-  return {{"n", s.n},
-          {"mean", 1e3 * s.mean},
-          {"p50", 1e3 * s.p50},
-          {"p99", 1e3 * s.p99},
-          {"max", 1e3 * s.max}};
-}
 
 }  // namespace
 
@@ -115,8 +108,8 @@ std::vector<std::filesystem::path> GroundClient::write(const std::filesystem::pa
                      {"bad_size", L.bad_size},
                      {"bad_checksum", L.bad_checksum},
                      {"gaps", L.gaps},
-                     {"period_ms", ms(L.period)},
-                     {"jitter_ms", ms(L.jitter)}});
+                     {"period_ms", timingMs(L.period)},
+                     {"jitter_ms", timingMs(L.jitter)}});
   json j;
   j["note"] = "timing figures are wall-clock measurements (kernel receive timestamps)";
   j["mode"] = f.lockstep ? "lockstep" : "real time";
@@ -129,7 +122,7 @@ std::vector<std::filesystem::path> GroundClient::write(const std::filesystem::pa
   j["vicon"] = {{"datagrams", f.vicon_datagrams},
                 {"bad", f.vicon_bad},
                 {"frame_gaps", f.vicon_frame_gaps},
-                {"jitter_ms", ms(f.vicon_jitter)}};
+                {"jitter_ms", timingMs(f.vicon_jitter)}};
   j["wall_seconds"] = f.wall_seconds;
   put("groundstation.json", j.dump(2) + "\n");
   return files;

@@ -5,6 +5,7 @@
 
 #include "fssim/twin/twin.hpp"
 #include "fssim/util/atomic_file.hpp"
+#include "twin/timing_json.hpp"
 #include "twin/twin_sockets.hpp"
 
 namespace fssim::twin {
@@ -20,14 +21,6 @@ void add(FaultCounters& sum, const FaultCounters& c) {
   sum.reordered += c.reordered;
   sum.swapped += c.swapped;
   sum.delivered += c.delivered;
-}
-
-nlohmann::json ms(const TimingSummary& s) {
-  return {{"n", s.n},
-          {"mean", 1e3 * s.mean},
-          {"p50", 1e3 * s.p50},
-          {"p99", 1e3 * s.p99},
-          {"max", 1e3 * s.max}};
 }
 
 nlohmann::json faults(const FaultCounters& c) {
@@ -88,9 +81,9 @@ std::vector<std::filesystem::path> Twin::write(const std::filesystem::path& dir)
   j["cpu_percent_of_one_core"] = f.wall_seconds > 0 ? 100.0 * f.cpu_seconds / f.wall_seconds : 0.0;
   j["lag_max_ms"] = 1e3 * f.lag_max;
   j["lag_windows"] = lag;
-  j["telemetry_lateness_ms"] = ms(f.telemetry_lateness);
-  j["telemetry_send_jitter_ms"] = ms(f.telemetry_send_jitter);
-  j["command_arrival_to_tick_ms"] = ms(f.command_latency);
+  j["telemetry_lateness_ms"] = timingMs(f.telemetry_lateness);
+  j["telemetry_send_jitter_ms"] = timingMs(f.telemetry_send_jitter);
+  j["command_arrival_to_tick_ms"] = timingMs(f.command_latency);
   j["datagrams"] = {{"commands_in", c.commands_in},
                     {"commands_bad", c.commands_bad},
                     {"commands_dropped", c.commands_dropped},
