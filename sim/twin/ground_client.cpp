@@ -249,6 +249,10 @@ void GroundClient::runRealtime(const HelloReply& h) {
     }
     if (stopped_) break;
     drain(-1.0);
+    if (Clock::now() >= start + seconds((t + tick) / o_.speed)) {
+      ++ticks_skipped_;  // stale: the next tick is due already
+      continue;
+    }
     sendCommands(o_.repeat ? std::fmod(t, s_.duration) : t, t);
     ++ticks_;
   }

@@ -20,6 +20,7 @@ GroundFigures GroundClient::figures() const {
   GroundFigures f;
   f.lockstep = o_.lockstep;
   f.ticks = ticks_;
+  f.ticks_skipped = ticks_skipped_;
   f.commands_sent = static_cast<long>(sent_.size());
   f.twin_telemetry_sent = twin_tlm_;
   f.telemetry_received = static_cast<long>(rx_.size());
@@ -115,6 +116,7 @@ std::vector<std::filesystem::path> GroundClient::write(const std::filesystem::pa
   j["mode"] = f.lockstep ? "lockstep" : "real time";
   j["speed"] = o_.speed;
   j["ticks"] = f.ticks;
+  j["ticks_skipped_late"] = f.ticks_skipped;
   j["commands_sent"] = f.commands_sent;
   j["telemetry_received"] = f.telemetry_received;
   if (f.lockstep) j["telemetry_sent_by_twin"] = f.twin_telemetry_sent;
@@ -136,6 +138,8 @@ std::string GroundClient::summary() const {
   if (f.lockstep)
     s += fmt::format(" of {} sent ({} lost)", f.twin_telemetry_sent,
                      static_cast<long>(f.twin_telemetry_sent) - f.telemetry_received);
+  else
+    s += fmt::format("; {} ticks skipped (woken after the next was due)", f.ticks_skipped);
   s += "\n";
   for (const LinkReception& L : f.links) {
     s += fmt::format("  link {}: {} received, {} bad checksum, {} wrong size", L.name, L.received,

@@ -57,8 +57,10 @@ TEST(TwinRealtime, AShortFastRunDeliversEverythingWellFormed) {
   EXPECT_EQ(sim.stepIndex(), 10000);
   EXPECT_EQ(tw->recorder().result().state.rows(), 1001);
   EXPECT_EQ(tw->counters().commands_bad, 0);
-  EXPECT_EQ(gf.ticks, 30);
-  EXPECT_EQ(tw->counters().commands_in, 4 * 30);
+  // 30 ticks in 3 s; one woken after the next was due is skipped (a loaded machine).
+  EXPECT_EQ(gf.ticks + gf.ticks_skipped, 30);
+  EXPECT_GE(gf.ticks, 20);
+  EXPECT_EQ(tw->counters().commands_in, 4 * gf.ticks);
   for (const auto& c : tw->recorder().commands()) EXPECT_EQ(c.status, twin::CommandStatus::Taken);
   long ok = 0;
   for (const auto& L : gf.links) {

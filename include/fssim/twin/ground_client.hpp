@@ -11,7 +11,9 @@
 /// the commands of t_n to every link (none at the final tick), `tick n <commands sent>`, the
 /// reply, then every telemetry and motion-capture datagram the reply counts. Real time: ticks at
 /// the wall clock (K times the ground-station rate), commands from the plan at the client's own
-/// time since its start.
+/// time since its start. A tick woken so late that the next one is already due is skipped (and
+/// counted): a burst of two ticks' commands would queue one in each firmware's buffer and delay
+/// every later command by a firmware period.
 ///
 /// A real ground station cannot see when a datagram was sent: the newest arrival is the heard
 /// position (fssim run's ground station also ignores a reordered older datagram; with reordering
@@ -79,6 +81,7 @@ struct LinkReception {
 struct GroundFigures {
   bool lockstep = false;
   long ticks = 0;
+  long ticks_skipped = 0;  ///< real time: ticks woken after the next one was due
   long commands_sent = 0;
   uint64_t twin_telemetry_sent = 0;  ///< lockstep: the twin's count
   long telemetry_received = 0;
@@ -129,7 +132,7 @@ class GroundClient {
   bool stopped_ = false;
   Clock::time_point wall0_{};
   uint64_t commands_total_ = 0, tlm_total_ = 0, vicon_total_ = 0, twin_tlm_ = 0;
-  long ticks_ = 0, vicon_bad_ = 0;
+  long ticks_ = 0, ticks_skipped_ = 0, vicon_bad_ = 0;
   double arrivals_ = 0.0;  ///< arrival order, for GroundStation::receive
   std::vector<TelemetryRow> rx_;
   std::vector<Clock::time_point> rx_at_;
