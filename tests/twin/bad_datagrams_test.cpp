@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <random>
 
 #include "fssim/devices/servo_drive.hpp"
 #include "fssim/model/testbed_loader.hpp"
@@ -89,6 +90,56 @@ TEST(TwinBadDatagrams, AreDroppedCountedAndMoveNoJoint) {
   ASSERT_GT(st.rows(), 0);
   for (const char* col : {"q_A", "q_B", "q_C", "q_D", "qdot_A", "qdot_B", "qdot_C", "qdot_D"})
     for (double v : st.series(col)) EXPECT_EQ(v, 0.0) << col;
+}
+
+// Seeded garbage of every length but 4 on the link ports, and on the control port, between
+// lockstep ticks: every datagram counted bad, none crashes the twin or moves a joint, and it keeps
+// answering ticks.
+TEST(TwinBadDatagrams, SeededGarbageOnEveryPortIsCountedAndTheTwinKeepsAnswering) {
+  test::MujocoWarningGuard guard;
+  Simulation sim(nominal(), TestbedOptions{});
+  twin::TwinOptions to;
+  to.config.lockstep = true;
+  test::LoopbackBlock block;
+  auto tw = test::makeTwin(sim, to, block);
+  const UdpSocket client = UdpSocket::bound({block.ground, 0}, "test client");
+  const UdpSocket noise = UdpSocket::bound({block.ground, 0}, "test noise");  // gets the errors
+  std::mt19937 rng(20261215);
+  const auto garbage = [&](bool command) {
+    std::size_t len = 4;
+    while (len == 4) len = rng() % 2 ? rng() % 65 : 65 + rng() % 1400;
+    std::vector<uint8_t> b(len);
+    for (auto& x : b) x = static_cast<uint8_t>(rng());
+    if (!command && !b.empty()) b[0] = '#';  // never a request by chance
+    return b;
+  };
+  constexpr int kTicks = 40, kPerTick = 8, kControlPerTick = 3;
+  int64_t sent = 0, control = 0;
+  {
+    test::TwinThread th(*tw);
+    for (int n = 0; n < kTicks; ++n) {
+      for (int i = 0; i < kPerTick; ++i, ++sent)
+        sendRaw(noise, tw->linkEndpoint(static_cast<int>(rng() % 4)), garbage(true));
+      for (int i = 0; i < kControlPerTick; ++i, ++control)
+        sendRaw(noise, tw->controlEndpoint(), garbage(false));
+      const std::string reply =
+          test::request(client, tw->controlEndpoint(), fmt::format("tick {} {}", n, sent));
+      ASSERT_EQ(reply.rfind("done " + std::to_string(n) + " ", 0), 0u) << reply;
+    }
+    ASSERT_EQ(test::request(client, tw->controlEndpoint(), "hello").rfind("twin ", 0), 0u);
+    th.join();
+  }
+  const twin::TwinCounters& c = tw->counters();
+  EXPECT_EQ(c.commands_in, sent);
+  EXPECT_EQ(c.commands_bad, sent);
+  EXPECT_EQ(c.control_bad, control);
+  EXPECT_EQ(c.control_in, control + kTicks + 1);
+  for (const auto& r : tw->recorder().commands()) EXPECT_EQ(r.status, CommandStatus::BadLength);
+  EXPECT_EQ(sim.stepIndex(), kTicks * sim.scenario().steps_per_tick);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(sim.q(k), 0.0) << k;
+    EXPECT_EQ(sim.qdot(k), 0.0) << k;
+  }
 }
 
 TEST(TwinBadDatagrams, ACommandBeyondTheDriversLimitsIsLimitedAsTheDriverLimitsIt) {
