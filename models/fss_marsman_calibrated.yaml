@@ -12,9 +12,9 @@ base:
   inertia: [0.22, 0.22, 0.22]       # principal moments about the CoM [kg m^2]
   footprint: [0.32, 0.32, 0.40]     # box x, y, z [m]
   com_height: 0.25                  # CoM above the table [m]
-  faces:                            # joint-1 mount per face, in the face frame
-    +x: {mount: [0.2, 0.0, -0.13]}  # x out of the face, y, z relative to the base CoM [m]
-    -x: {mount: [0.2, 0.0, -0.13]}
+  faces:                            # joint-1 mount per face, in the face frame (the +x arm
+                                    # gives its own: base_to_joint1)
+    -x: {mount: [0.2, 0.0, -0.13]}  # x out of the face, y, z relative to the base CoM [m]
     +y: {mount: [0.2, 0.0, -0.13]}
     -y: {mount: [0.2, 0.0, -0.13]}
   pads:                             # air pads under the base, in the base frame [m]
@@ -45,7 +45,7 @@ link_types:
 arms:
   - name: arm
     face: +x
-    base_to_joint1: {x: 0.205857, y: 0.015531, theta_deg: 18.211043}
+    base_to_joint1: {x: 0.205857, y: 0.015531, z: -0.13, theta_deg: 18.211043}
     links:
       - {name: A, type: marsman}      # joint 1's offset is folded into base_to_joint1.theta
       - {name: B, type: marsman, offset_deg: 5.801469, rgba: [0.90, 0.55, 0.15, 1.0]}

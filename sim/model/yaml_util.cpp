@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "fssim/model/names.hpp"
+
 namespace fssim {
 
 InputError::InputError(std::string file, int line, std::string key, const std::string& message)
@@ -50,9 +52,7 @@ YamlCtx YamlCtx::operator/(const std::string& key) const {
   return {file, path.empty() ? key : path + "." + key};
 }
 
-YamlCtx YamlCtx::operator[](std::size_t i) const {
-  return {file, fmt::format("{}[{}]", path, i)};
-}
+YamlCtx YamlCtx::operator[](std::size_t i) const { return {file, fmt::format("{}[{}]", path, i)}; }
 
 int YamlCtx::line(const YAML::Node& n) {
   if (!n.IsDefined()) return 0;
@@ -80,7 +80,7 @@ void checkMap(const YAML::Node& n, const YamlCtx& ctx, const std::vector<std::st
               const std::vector<std::string>& required) {
   if (!n.IsMap()) ctx.fail(n, "expected a map of keys");
   for (const auto& kv : n) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = readKey(kv.first, ctx);
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       const std::string hint = closestMatch(key, allowed);
       throw InputError(ctx.file, YamlCtx::line(kv.first), (ctx / key).path,
@@ -138,6 +138,21 @@ bool readBool(const YAML::Node& n, const YamlCtx& ctx) {
 std::string readString(const YAML::Node& n, const YamlCtx& ctx) {
   if (!n.IsScalar()) ctx.fail(n, "expected a string");
   return n.Scalar();
+}
+
+std::string readName(const YAML::Node& n, const YamlCtx& ctx) {
+  if (!n.IsScalar()) ctx.fail(n, "expected a name");
+  const std::string problem = nameProblem(n.Scalar());
+  if (!problem.empty()) ctx.fail(n, problem);
+  return n.Scalar();
+}
+
+std::string readKey(const YAML::Node& k, const YamlCtx& ctx) {
+  if (k.IsScalar()) return k.Scalar();
+  throw InputError(ctx.file, YamlCtx::line(k), ctx.path,
+                   k.IsNull() ? std::string("a key must not be empty (null)")
+                              : fmt::format("a key must be a plain word, not a {}",
+                                            k.IsSequence() ? "list" : "map"));
 }
 
 Eigen::VectorXd readVector(const YAML::Node& n, const YamlCtx& ctx, int size) {

@@ -61,6 +61,24 @@ TEST(TestbedEdit, WritesCalibratedKeysAndKeepsEverythingElse) {
   }
 }
 
+// An arm placed by its face's mount (no base_to_joint1) gets a complete base_to_joint1 and the
+// face's mount goes: joint 1 may be placed once (docs/TESTBED_FORMAT.md).
+TEST(TestbedEdit, FaceMountMovesIntoBaseToJoint1) {
+  const std::string file = test::modelPath("fss_marsman_two_arm.yaml").string();
+  const Testbed tb = loadTestbed(file);
+  calib::TestbedEdits e;
+  e.arms.push_back({"right", 0.21, 0.01, 2.0 * kDeg});
+  const std::string text = calib::editTestbedYaml(file, tb, e);
+  const YAML::Node doc = YAML::Load(text);
+  EXPECT_FALSE(doc["base"]["faces"]["+x"]) << text;
+  EXPECT_TRUE(doc["base"]["faces"]["-x"]["mount"]);
+  const Testbed out = parseTestbed(doc, "edited");
+  EXPECT_EQ(out.arms[0].T_base_joint1.p, Eigen::Vector3d(0.21, 0.01, -0.13));
+  EXPECT_NEAR(std::atan2(out.arms[0].T_base_joint1.R(1, 0), out.arms[0].T_base_joint1.R(0, 0)),
+              2.0 * kDeg, 1e-15);
+  EXPECT_EQ(out.arms[1].T_base_joint1.p, tb.arms[1].T_base_joint1.p);
+}
+
 TEST(TestbedEdit, NonPhysicalResultIsRefused) {
   const std::string file = test::modelPath("fss_marsman_nominal.yaml").string();
   const Testbed tb = loadTestbed(file);

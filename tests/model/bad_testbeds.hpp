@@ -53,6 +53,39 @@ inline constexpr BadCase kBadCases[] = {
     {"unknown_parent", "{name: C, type: marsman}", "{name: C, type: marsman, parent: Q}",
      "parent 'Q' is not an earlier link", 0},
     {"not_a_number", "gravity: 9.80665", "gravity: strong", "expected a number, got 'strong'", 0},
+    // Names reach the MJCF: only [A-Za-z0-9_.-], starting with a letter or '_'.
+    {"mjcf_injection_testbed_name", "name: fss_marsman_nominal",
+     "name: 't\"><default><joint damping=\"50\"/></default><!-- '",
+     "key 'name': '\"' is not allowed in a name", 3},
+    {"quote_in_link_name", "{name: C, type: marsman}", "{name: 'C\"', type: marsman}",
+     "key 'arms[0].links[2].name': '\"' is not allowed in a name", 0},
+    {"space_in_arm_name", "  - name: arm", "  - name: my arm", "' ' is not allowed in a name", 45},
+    {"digit_first_type_name",
+     "  marsman:", "  9marsman:", "key 'link_types': a name may not start with '9'", 27},
+    {"reserved_link_name", "{name: C, type: marsman}", "{name: base_x, type: marsman}",
+     "duplicate name 'base_x'", 0},
+    // A list or a map where a scalar key is expected.
+    {"sequence_as_key", "timestep: 0.001", "[a, b]: 0.001",
+     "a key must be a plain word, not a list", 7},
+    {"map_as_type_name", "  marsman:", "  {x: 1}:",
+     "key 'link_types': a key must be a plain word, "
+     "not a map",
+     27},
+    // Travel: a limit beyond the default other one names the key given.
+    {"empty_travel_lower_only",
+     "lower_deg: -90                # mechanical travel; the firmware stops at 85 deg\n"
+     "      upper_deg: 90",
+     "lower_deg: 95",
+     "key 'link_types.marsman.joint.lower_deg': empty travel: lower_deg 95 must be below the "
+     "default upper_deg 90; give upper_deg too",
+     0},
+    {"empty_travel_both", "upper_deg: 90", "upper_deg: -95",
+     "key 'link_types.marsman.joint.upper_deg': empty travel: upper_deg -95 must exceed lower_deg",
+     0},
+    // Joint 1 placed twice: by the face's mount and by the arm's base_to_joint1.
+    {"mount_and_base_to_joint1",
+     "    -x: {mount:", "    +x: {mount: [0.2, 0.0, -0.13]}\n    -x: {mount:",
+     "key 'arms[0].base_to_joint1': joint 1 of arm 'arm' is placed twice: by base.faces.+x", 0},
 };
 
 inline void PrintTo(const BadCase& c, std::ostream* os) { *os << c.label; }

@@ -3,6 +3,7 @@
 // structure matches; the ideal and contact bearing models agree on the base motion.
 #include "fssim/model/mjcf.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -10,6 +11,8 @@
 #include <filesystem>
 
 #include "fssim/model/testbed_loader.hpp"
+#include "fssim/model/yaml_util.hpp"
+#include "model/bad_testbeds.hpp"
 #include "support/mujoco_guard.hpp"
 #include "support/paths.hpp"
 
@@ -125,7 +128,8 @@ TEST_P(EveryTestbed, MassPropertiesAndTreeMatchTheYaml) {
     const int b = i + 2;
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(d->xpos[3 * b + k], T_IL[i].p[k], kPropTol);
     for (int r = 0; r < 3; ++r)
-      for (int k = 0; k < 3; ++k) EXPECT_NEAR(d->xmat[9 * b + 3 * r + k], T_IL[i].R(r, k), kPropTol);
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(d->xmat[9 * b + 3 * r + k], T_IL[i].R(r, k), kPropTol);
   }
 }
 
@@ -146,8 +150,8 @@ TEST(Mjcf, GenerationIsDeterministicAndCommittedModelsAreCurrent) {
     std::string xml = std::string(f);
     xml = xml.substr(0, xml.size() - 5) + ".xml";
     EXPECT_EQ(a, test::readText(test::modelPath(xml)))
-        << "models/" << xml << " is stale: regenerate with fssim model models/" << f << " -o models/"
-        << xml;
+        << "models/" << xml << " is stale: regenerate with fssim model models/" << f
+        << " -o models/" << xml;
   }
 }
 
@@ -181,16 +185,62 @@ TEST(Mjcf, ContactModelRefusesPadsOffTheTable) {
   tb.links[2].pad.position.z() += 0.01;
   MjcfOptions opt;
   opt.bearing = BearingModel::Contact;
-  EXPECT_THROW(generateMjcf(tb, opt), std::invalid_argument);
+  // Bad input (CLI exit 2), naming the testbed file and the key the pad came from: the type's
+  // pad entry, line 41 of the nominal file.
+  try {
+    generateMjcf(tb, opt);
+    FAIL() << "a pad 1 cm above the table was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), tb.source);
+    EXPECT_EQ(e.key(), "link_types.marsman.pad");
+    EXPECT_EQ(e.line(), 41);
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("pad of link C is 0.01"));
+  }
   opt.bearing = BearingModel::Ideal;  // pads are only visual there
   EXPECT_NO_THROW(generateMjcf(tb, opt));
+}
+
+// Defence in depth: a testbed built in code skips the loader's name check, and every name the
+// writer emits is escaped; MuJoCo reads the names back unchanged and nothing else is injected.
+TEST(Mjcf, NamesAreEscaped) {
+  test::MujocoWarningGuard guard;
+  Testbed tb = load("fss_marsman_nominal.yaml");
+  const std::string injected = R"(t"><default><joint damping="50"/></default><!-- )";
+  tb.name = injected;
+  tb.links[1].name = R"(B"&<'>)";
+  tb.source = "x--y.yaml";
+  const std::string xml = generateMjcf(tb, MjcfOptions{});
+  EXPECT_EQ(xml.find("<default>"), std::string::npos) << xml.substr(0, 200);
+  MjModelPtr m = compileMjcf(xml);
+  EXPECT_EQ(m->njnt, 3 + tb.numJoints());
+  for (int j = 0; j < m->njnt; ++j) EXPECT_EQ(m->dof_damping[m->jnt_dofadr[j]], 0.0);
+  EXPECT_STREQ(m->names + m->name_bodyadr[0], "world");
+  EXPECT_EQ(mj_name2id(m.get(), mjOBJ_BODY, tb.links[1].name.c_str()), 3);
+  EXPECT_EQ(mj_name2id(m.get(), mjOBJ_SENSOR, (tb.links[1].name + "_q").c_str()) >= 0, true);
+  EXPECT_THROW(validateTestbed(tb), std::invalid_argument);
+}
+
+// The deepest chain the loader accepts compiles in MuJoCo (its XML parser's nesting limit is
+// what bounds the depth: fssim::detail::kMaxTreeDepth).
+TEST(Mjcf, DeepestAcceptedChainCompiles) {
+  test::MujocoWarningGuard guard;
+  std::string text = test::nominalText();
+  std::string chain;
+  for (int i = 0; i < 95; ++i)
+    chain += "      - {name: L" + std::to_string(i) + ", type: marsman}\n";
+  const auto at = text.find("      - {name: A, type: marsman}");
+  text = text.substr(0, at) + chain;
+  const Testbed tb = parseTestbed(YAML::Load(text), "deep.yaml");
+  ASSERT_EQ(tb.numJoints(), 95);
+  EXPECT_NO_THROW(buildMujocoModel(tb, MjcfOptions{}));
 }
 
 // Base pose (x, y, yaw) of a model of either kind.
 Eigen::Vector3d basePose(const mjModel* m, const mjData* d) {
   if (m->jnt_type[0] == mjJNT_FREE) {
     const double* q = d->qpos + 3;
-    const double yaw = std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
+    const double yaw =
+        std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
     return {d->qpos[0], d->qpos[1], yaw};
   }
   return {d->qpos[0], d->qpos[1], d->qpos[2]};

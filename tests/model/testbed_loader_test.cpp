@@ -133,6 +133,59 @@ TEST(TestbedLoader, SecondArmOnOccupiedFace) {
   }
 }
 
+// One link too many between the base and a leaf: refused at load with the limit, not by
+// MuJoCo's XML parser later (tests/model/mjcf_test.cpp compiles the deepest accepted chain).
+TEST(TestbedLoader, ChainDeeperThanMujocoCanNestIsRefused) {
+  std::string text = nominalText();
+  std::string chain;
+  for (int i = 0; i < 96; ++i)
+    chain += "      - {name: L" + std::to_string(i) + ", type: marsman}\n";
+  text = text.substr(0, text.find("      - {name: A, type: marsman}")) + chain;
+  try {
+    parse(text);
+    FAIL() << "a 96-link chain was accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("key 'arms[0].links[95]': link 'L95' is 96 links from the "
+                                    "base; at most 95 are supported"));
+    EXPECT_EQ(e.line(), 49 + 95);
+  }
+}
+
+// A prismatic joint's default armature is a mass [kg]: 0 (no screw lead is modelled), not the
+// rotary N^2 J_rotor [kg m^2] a revolute joint gets; a given value is kept as it is.
+TEST(TestbedLoader, PrismaticDefaultArmatureIsZeroKg) {
+  std::string text = edit(nominalText(), "type: revolute", "type: prismatic");
+  text = edit(text, "lower_deg: -90", "lower: -0.05");
+  text = edit(text, "upper_deg: 90", "upper: 0.05");
+  const Testbed tb = parse(text);
+  ASSERT_EQ(tb.links[2].joint, JointType::Prismatic);
+  EXPECT_EQ(tb.links[2].armature, 0.0);
+  EXPECT_EQ(tb.links[2].lower, -0.05);
+  const Testbed rev = parse(nominalText());
+  EXPECT_NEAR(rev.links[2].armature, 30.0 * 30.0 * 29000 * 1e-10, kExact);
+  const Testbed given =
+      parse(edit(text, "{name: C, type: marsman", "{name: C, type: marsman, armature: 0.4"));
+  EXPECT_EQ(given.links[2].armature, 0.4);
+}
+
+// base_to_joint1 alone places joint 1; keys it leaves out take the face's default mount
+// (half the footprint out of the face, height 0) and theta 0.
+TEST(TestbedLoader, BaseToJoint1KeysDefaultToTheFacesDefaultMount) {
+  const Testbed tb =
+      parse(edit(nominalText(), "{x: 0.2, y: 0.0, z: -0.13, theta_deg: 0.0}", "{y: 0.01}"));
+  EXPECT_EQ(tb.arms[0].T_base_joint1.p, Eigen::Vector3d(0.16, 0.01, 0.0));
+  EXPECT_TRUE(tb.arms[0].T_base_joint1.R.isIdentity(0.0));
+}
+
+// Pads keep where they were given, for messages after loading (e.g. the contact model's check).
+TEST(TestbedLoader, PadsKnowTheirSource) {
+  const Testbed tb = loadTestbed(test::modelPath("fss_marsman_calibrated.yaml"));
+  EXPECT_EQ(tb.base.pads[1].source.key, "base.pads[1]");
+  EXPECT_EQ(tb.links[0].pad.source.key, "link_types.marsman.pad");
+  EXPECT_EQ(tb.links[3].pad.source.key, "arms[0].links[3].pad");
+  EXPECT_GT(tb.links[3].pad.source.line, 50);
+}
+
 TEST(TestbedLoader, YamlSyntaxErrorNamesLine) {
   try {
     parse("base: {mass: 1\narms: [");

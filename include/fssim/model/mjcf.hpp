@@ -31,6 +31,9 @@ struct MjcfOptions {
 };
 
 /// The MJCF text for `tb`. Deterministic: the same testbed and options give the same bytes.
+/// Every name and string is XML-escaped (fssim/model/names.hpp). Throws fssim::InputError
+/// (naming Testbed::source and the pad's key) if the contact bearing model is asked for with a
+/// pad off the table, std::invalid_argument for an unknown integrator.
 std::string generateMjcf(const Testbed& tb, const MjcfOptions& opt);
 
 struct MjModelDeleter {

@@ -30,10 +30,18 @@ struct Transform {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
 };
 
+/// Where something was given in the testbed file, for messages about it after loading
+/// (line 0 and an empty key for testbeds built in code).
+struct SourceRef {
+  int line = 0;     ///< 1-based line in Testbed::source
+  std::string key;  ///< key path, e.g. "arms[0].links[2].pad"
+};
+
 /// An air pad (porous carbon puck): a disc of radius `radius` whose bottom touches the table.
 struct AirPad {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< pad centre in the body frame [m]
   double radius = 0.025;                               ///< [m]
+  SourceRef source;  ///< the pad's entry in the file (or its link's entry, for a default pad)
 };
 
 /// One mounting face of the base. Face frame F: origin at the base CoM, z up, x along the
@@ -48,13 +56,13 @@ struct Face {
 
 /// The floating base (FSS). Base frame B: origin at the base CoM, axes along the footprint box.
 struct Base {
-  double mass = 0.0;                                      ///< [kg]
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();      ///< about the CoM, in B [kg m^2]
-  Eigen::Vector3d footprint = Eigen::Vector3d::Zero();    ///< box size x, y, z [m] (visual)
-  double com_height = 0.0;                                ///< CoM above the table [m]
-  std::array<Face, 4> faces;                              ///< +x, -x, +y, -y, in that order
-  std::vector<AirPad> pads;                               ///< in B
-  Eigen::Vector3d marker = Eigen::Vector3d::Zero();       ///< VICON marker site in B [m]
+  double mass = 0.0;                                    ///< [kg]
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();    ///< about the CoM, in B [kg m^2]
+  Eigen::Vector3d footprint = Eigen::Vector3d::Zero();  ///< box size x, y, z [m] (visual)
+  double com_height = 0.0;                              ///< CoM above the table [m]
+  std::array<Face, 4> faces;                            ///< +x, -x, +y, -y, in that order
+  std::vector<AirPad> pads;                             ///< in B
+  Eigen::Vector3d marker = Eigen::Vector3d::Zero();     ///< VICON marker site in B [m]
   std::array<double, 4> rgba{0.75, 0.75, 0.78, 1.0};
 };
 
@@ -62,28 +70,29 @@ struct Base {
 /// Link frame L: origin on the joint axis at the joint, x toward the distal joint when the joint
 /// is at zero, z = joint axis for the planar MARSMAN (`axis` in general).
 struct Link {
-  std::string name;        ///< unique over the testbed; also the MuJoCo body/joint/actuator name
-  std::string type;        ///< catalogue entry it came from
-  int arm = -1;            ///< index into Testbed::arms
-  int parent = -1;         ///< index into Testbed::links, or -1 for the base
+  std::string name;  ///< unique over the testbed; also the MuJoCo body/joint/actuator name
+  std::string type;  ///< catalogue entry it came from
+  int arm = -1;      ///< index into Testbed::arms
+  int parent = -1;   ///< index into Testbed::links, or -1 for the base
   std::vector<int> children;
 
   JointType joint = JointType::Revolute;
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit joint axis in L
-  double offset = 0.0;     ///< joint offset [rad or m]: joint motion = q + offset
-  double lower = 0.0;      ///< mechanical travel [rad or m], in q (without offset)
+  double offset = 0.0;  ///< joint offset [rad or m]: joint motion = q + offset
+  double lower = 0.0;   ///< mechanical travel [rad or m], in q (without offset)
   double upper = 0.0;
   Transform T_parent_joint;  ///< joint frame in the parent's frame (B or parent L), before motion
 
   double mass = 0.0;                                  ///< [kg]
   Eigen::Vector3d com = Eigen::Vector3d::Zero();      ///< CoM in L [m]
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< about the CoM, in L [kg m^2]
-  double length = 0.0;     ///< joint-to-joint length a (DH) [m]; distal point at (a, 0, 0) in L
-  double armature = 0.0;   ///< rotor inertia reflected to the output, N^2 J_rotor [kg m^2]
+  double length = 0.0;        ///< joint-to-joint length a (DH) [m]; distal point at (a, 0, 0) in L
+  double armature = 0.0;      ///< reflected rotor inertia: N^2 J_rotor [kg m^2] (revolute, the
+                              ///< default), or a mass [kg] (prismatic, default 0)
   double torque_limit = 0.0;  ///< output torque bound on the MuJoCo actuator [N m]
-  AirPad pad;              ///< in L
+  AirPad pad;                 ///< in L
   std::array<double, 4> rgba{0.2, 0.4, 0.8, 1.0};
-  ServoParams servo;       ///< driver/servo settings for the device emulation
+  ServoParams servo;  ///< driver/servo settings for the device emulation
 
   bool isLeaf() const { return children.empty(); }
 };
@@ -91,9 +100,9 @@ struct Link {
 /// An arm: a tree of links whose root is mounted on one face of the base.
 struct Arm {
   std::string name;
-  int face = 0;                 ///< index into Base::faces
-  Transform T_base_joint1;      ///< joint-1 frame of the root link in B
-  std::vector<int> links;       ///< indices into Testbed::links, depth-first
+  int face = 0;             ///< index into Base::faces
+  Transform T_base_joint1;  ///< joint-1 frame of the root link in B
+  std::vector<int> links;   ///< indices into Testbed::links, depth-first
 };
 
 /// The whole testbed. Links are stored depth-first, arm by arm, children in file order, so a
@@ -101,11 +110,11 @@ struct Arm {
 /// i-th joint after the base's.
 struct Testbed {
   std::string name;
-  std::string source;           ///< file it was read from
+  std::string source;                          ///< file it was read from
   BearingModel bearing = BearingModel::Ideal;  ///< default bearing model of the file
-  double gravity = 9.80665;     ///< [m/s^2]
-  Eigen::Vector2d table_size{4.0, 4.0};  ///< granite monolith x, y [m]
-  double timestep = 0.001;      ///< default physics step [s]
+  double gravity = 9.80665;                    ///< [m/s^2]
+  Eigen::Vector2d table_size{4.0, 4.0};        ///< granite monolith x, y [m]
+  double timestep = 0.001;                     ///< default physics step [s]
   Base base;
   std::vector<Link> links;
   std::vector<Arm> arms;

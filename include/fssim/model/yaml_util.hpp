@@ -4,9 +4,9 @@
 /// unknown keys get a "did you mean", and numbers must be finite. Used by the testbed and the
 /// scenario loaders.
 
-#include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/Core>
 #include <initializer_list>
 #include <stdexcept>
 #include <string>
@@ -60,6 +60,11 @@ double readNonNegative(const YAML::Node& n, const YamlCtx& ctx);
 int readInt(const YAML::Node& n, const YamlCtx& ctx);
 bool readBool(const YAML::Node& n, const YamlCtx& ctx);
 std::string readString(const YAML::Node& n, const YamlCtx& ctx);
+/// A name of the testbed or scenario (the character set of fssim/model/names.hpp).
+std::string readName(const YAML::Node& n, const YamlCtx& ctx);
+/// The text of a map key `k` found in the map at `ctx`: a key that is a list or a map (e.g.
+/// `[a, b]: 1`) or null is an error naming its line.
+std::string readKey(const YAML::Node& k, const YamlCtx& ctx);
 /// A fixed-size sequence of finite numbers.
 Eigen::VectorXd readVector(const YAML::Node& n, const YamlCtx& ctx, int size);
 Eigen::Vector3d readVector3(const YAML::Node& n, const YamlCtx& ctx);
