@@ -1,0 +1,65 @@
+#include "fssim/model/mujoco_messages.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <mutex>
+
+namespace fssim {
+
+namespace {
+
+struct Collector {
+  std::mutex mutex;
+  std::vector<std::string> kept;
+  std::size_t total = 0;
+};
+
+Collector& collector() {
+  static Collector c;
+  return c;
+}
+
+void onWarning(const char* msg) {
+  Collector& c = collector();
+  const std::lock_guard<std::mutex> lock(c.mutex);
+  ++c.total;
+  if (c.kept.size() < kMaxKeptMujocoWarnings) c.kept.emplace_back(msg ? msg : "");
+}
+
+// MuJoCo requires that an error handler does not return: unwind out of MuJoCo with an exception.
+[[noreturn]] void onError(const char* msg) {
+  throw MujocoError(std::string("MuJoCo error: ") + (msg ? msg : ""));
+}
+
+}  // namespace
+
+void installMujocoHandlers() {
+  mju_user_warning = onWarning;
+  mju_user_error = onError;
+}
+
+bool mujocoHandlersInstalled() {
+  return mju_user_warning == onWarning && mju_user_error == onError;
+}
+
+std::vector<std::string> mujocoWarnings() {
+  Collector& c = collector();
+  const std::lock_guard<std::mutex> lock(c.mutex);
+  return c.kept;
+}
+
+std::vector<std::string> takeMujocoWarnings() {
+  Collector& c = collector();
+  const std::lock_guard<std::mutex> lock(c.mutex);
+  std::vector<std::string> out;
+  out.swap(c.kept);
+  return out;
+}
+
+std::size_t mujocoWarningCount() {
+  Collector& c = collector();
+  const std::lock_guard<std::mutex> lock(c.mutex);
+  return c.total;
+}
+
+}  // namespace fssim
