@@ -11,7 +11,18 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(FSSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FSSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(FSSIM_BUILD_FUZZ "Build the libFuzzer harnesses in fuzz/ (needs clang)" OFF)
+set(FSSIM_SANITIZE "" CACHE STRING
+    "Comma-separated sanitizers for every target, e.g. address,undefined (scripts/test-sanitize.sh)")
 add_compile_options(-Wall -Wextra -Werror)
+if(FSSIM_SANITIZE)
+  # Undefined behaviour stops the program (no recovery), so a finding fails its test.
+  add_compile_options(-fsanitize=${FSSIM_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${FSSIM_SANITIZE})
+  if(FSSIM_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
 
 # --- Dependencies: each missing one stops configuration with the Debian package to install ------
 include(cmake/FssimDeps.cmake)
@@ -44,8 +55,20 @@ function(fssim_part name)
   target_compile_definitions(fssim_${name} PUBLIC FSSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 
+# Provenance: the git revision, captured at build time into the one-file library fssim_version
+# (rewritten only when the revision changes: a commit recompiles that file alone).
+set(FSSIM_VERSION_CPP ${PROJECT_BINARY_DIR}/generated/version_info.cpp)
+add_custom_target(fssim_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC_DIR=${PROJECT_SOURCE_DIR} -DFSSIM_VERSION=${PROJECT_VERSION}
+          -DIN=${PROJECT_SOURCE_DIR}/cmake/version_info.cpp.in -DOUT=${FSSIM_VERSION_CPP}
+          -P ${PROJECT_SOURCE_DIR}/cmake/FssimGitRevision.cmake
+  BYPRODUCTS ${FSSIM_VERSION_CPP}
+  VERBATIM)
+add_library(fssim_version STATIC ${FSSIM_VERSION_CPP})
+add_dependencies(fssim_version fssim_git_revision)
+
 set(FSSIM_PARTS util model dynamics devices scenario render compare calibrate reactionless)
-fssim_part(util)
+fssim_part(util fssim_version mujoco::mujoco fmt::fmt nlohmann_json::nlohmann_json)
 fssim_part(model fssim_util mujoco::mujoco Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 fssim_part(dynamics fssim_model)
 fssim_part(devices fssim_model)
@@ -100,6 +123,11 @@ if(FSSIM_BUILD_TESTS)
                            DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
     endif()
   endforeach()
+endif()
+
+# --- Fuzz harnesses: fuzz/NAME_fuzz.cpp become fuzz_NAME (scripts/fuzz.sh) ---------------------
+if(FSSIM_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # --- Benchmarks: bench/*.cpp become bench_NAME --------------------------------------------------
