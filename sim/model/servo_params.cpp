@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "fssim/model/yaml_util.hpp"
+#include "testbed_fields.hpp"
 
 namespace fssim {
 
@@ -46,10 +47,14 @@ const std::vector<std::pair<std::string, double ServoParams::*>>& servoKeys() {
 }
 }  // namespace
 
+std::vector<std::string> servoParamKeys() {
+  std::vector<std::string> keys;
+  for (const auto& k : servoKeys()) keys.push_back(k.first);
+  return keys;
+}
+
 void applyServoOverrides(const YAML::Node& node, const YamlCtx& ctx, ServoParams& p) {
-  std::vector<std::string> allowed;
-  for (const auto& k : servoKeys()) allowed.push_back(k.first);
-  checkMap(node, ctx, allowed);
+  checkMap(node, ctx, servoParamKeys());
   for (const auto& [key, member] : servoKeys()) {
     if (node[key]) p.*member = readDouble(node[key], ctx / key);
   }

@@ -13,6 +13,11 @@
 #include "fssim/model/testbed.hpp"
 #include "fssim/model/yaml_util.hpp"
 
+namespace fssim {
+/// The keys a `servo:` map accepts, in table order (defined in servo_params.cpp).
+std::vector<std::string> servoParamKeys();
+}  // namespace fssim
+
 namespace fssim::detail {
 
 inline constexpr double kDeg = M_PI / 180.0;
