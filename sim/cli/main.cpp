@@ -7,7 +7,9 @@
 #include <exception>
 
 #include "cli/command.hpp"
+#include "fssim/model/mujoco_messages.hpp"
 #include "fssim/model/yaml_util.hpp"
+#include "fssim/util/provenance.hpp"
 
 namespace fssim::cli {
 
@@ -33,7 +35,12 @@ int guarded(const std::string& cmd, const std::function<int()>& body) {
 int main(int argc, char** argv) {
   using namespace fssim::cli;
   CLI::App app{"fssim: digital twin of the NPS Floating Spacecraft Simulator with MARSMAN arms"};
+  app.set_version_flag("--version", fssim::versionText(),
+                       "fssim, git revision and MuJoCo versions");
   app.require_subcommand(1);
+  // MuJoCo's warnings are collected (never printed on stdout or logged to MUJOCO_LOG.TXT), its
+  // errors thrown as fssim::MujocoError.
+  fssim::installMujocoHandlers();
   auto& cmds = registry();
   std::sort(cmds.begin(), cmds.end(),
             [](const Command& a, const Command& b) { return a.order < b.order; });
@@ -49,5 +56,11 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? kOk : kBadInput;
   }
-  return action ? action() : kBadInput;
+  const int code = action ? action() : kBadInput;
+  if (const std::size_t n = fssim::mujocoWarningCount(); n > 0) {
+    const std::vector<std::string> w = fssim::mujocoWarnings();
+    std::fprintf(stderr, "fssim: MuJoCo warned %zu time%s%s%s\n", n, n == 1 ? "" : "s",
+                 w.empty() ? "" : "; first: ", w.empty() ? "" : w.front().c_str());
+  }
+  return code;
 }

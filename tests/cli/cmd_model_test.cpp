@@ -37,5 +37,29 @@ TEST(TestbedLoaderCli, BadInputExitsTwoAndWritesNothing) {
   EXPECT_EQ(test::readText(out), "previous contents");
 }
 
+// The contact bearing model with a pad off the table: bad input of the testbed file (exit 2),
+// naming the file, the pad's key and line; nothing written.
+TEST(TestbedLoaderCli, ContactBearingWithAPadOffTheTableExitsTwo) {
+  test::TempDir dir("padcli");
+  const auto in = dir / "pad.yaml";
+  const auto out = dir / "pad.xml";
+  test::writeText(in, edit(nominalText(), "pad: {position: [0.195, 0.0, -0.12]",
+                           "pad: {position: [0.195, 0.0, -0.10]"));
+  const auto r =
+      test::runFssim("model '" + in.string() + "' --bearing contact -o '" + out.string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(in.string() + ":41: key 'link_types.marsman.pad': pad of link A "
+                                                "is 0.02 m above the table"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// `fssim --version`: the project version, the git revision, MuJoCo's version.
+TEST(TestbedLoaderCli, VersionFlag) {
+  const auto r = test::runFssim("--version");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, ::testing::MatchesRegex("fssim [0-9]+\\.[0-9]+\\.[0-9]+ \\(git "
+                                                "[^)]+\\), MuJoCo 2\\.2\\.2\n"));
+}
+
 }  // namespace
 }  // namespace fssim
