@@ -92,9 +92,21 @@ PoseCols poseColumns(const CsvTable& t, const std::string& stem, const std::stri
           angleColumn(t, stem + "_theta", what)};
 }
 
+// The field of column `c` in SI, within +-limit (a finite but absurd value, e.g. -1e308,
+// would overflow the residuals): otherwise InputError naming the line and the column.
+double bounded(const CsvTable& t, std::size_t r, const Col& c, double limit, const char* unit) {
+  const double v = t.number(r, c.index) * c.scale;
+  if (!(std::abs(v) <= limit))
+    throw InputError(t.file, t.lines[r], t.header[static_cast<std::size_t>(c.index)],
+                     fmt::format("'{}' is out of range (at most {} {} in magnitude)",
+                                 t.rows[r][static_cast<std::size_t>(c.index)], limit, unit));
+  return v;
+}
+
 Pose2d readPose(const CsvTable& t, std::size_t r, const PoseCols& c) {
-  return Pose2d(t.number(r, c.x.index) * c.x.scale, t.number(r, c.y.index) * c.y.scale,
-                t.number(r, c.theta.index) * c.theta.scale);
+  return Pose2d(bounded(t, r, c.x, kMaxCapturePosition, "m"),
+                bounded(t, r, c.y, kMaxCapturePosition, "m"),
+                bounded(t, r, c.theta, kMaxCaptureAngle, "rad"));
 }
 
 std::vector<Col> jointColumns(const CsvTable& t, const Testbed& tb, const std::vector<int>& links,
@@ -113,7 +125,8 @@ Eigen::VectorXd readJoints(const CsvTable& t, std::size_t r, const std::vector<C
       Eigen::VectorXd::Constant(static_cast<Eigen::Index>(cols.size()),
                                 std::numeric_limits<double>::quiet_NaN());
   for (std::size_t i = 0; i < cols.size(); ++i)
-    if (cols[i].index >= 0) q[static_cast<Eigen::Index>(i)] = t.number(r, cols[i].index) * cols[i].scale;
+    if (cols[i].index >= 0)
+      q[static_cast<Eigen::Index>(i)] = bounded(t, r, cols[i], kMaxCaptureAngle, "rad");
   return q;
 }
 

@@ -205,6 +205,39 @@ PlanarChain kinematicChain(const Testbed& tb, const KinematicOptions& opt, Eigen
   return c;
 }
 
+namespace {
+
+// Per-capture residuals into rep.per_observation (normalized by the solver's sigmas), outliers
+// flagged; returns their number.
+int captureResiduals(const PlanarChain& c, const Eigen::VectorXd& x,
+                     const std::vector<KinematicObservation>& obs, const CaptureSet& captures,
+                     const SolveSettings& solve, CalibrationReport& rep) {
+  rep.per_observation.clear();
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    const KinematicObservation& o = obs[i];
+    double ee[3];
+    planarEndEffector(c, x.data(), o.base, o.q.data(), ee);
+    ObservationResidual r;
+    r.line = captures.captures[i].line;
+    const double dx = o.ee[0] - ee[0], dy = o.ee[1] - ee[1];
+    r.position = std::hypot(dx, dy);
+    r.angle = wrap(o.ee[2] - ee[2]);
+    const double nx = dx / solve.sigma_position, ny = dy / solve.sigma_position,
+                 na = r.angle / solve.sigma_angle;
+    r.normalized = std::sqrt((nx * nx + ny * ny + na * na) / 3.0);
+    rep.per_observation.push_back(r);
+  }
+  const int n = flagOutliers(rep.per_observation);
+  if (n > 0)
+    rep.notes.push_back(
+        fmt::format("{} of {} captures flagged as outliers (per_capture in the "
+                    "JSON report)",
+                    n, obs.size()));
+  return n;
+}
+
+}  // namespace
+
 KinematicResult calibrateKinematic(const Testbed& tb, const CaptureSet& captures,
                                    const KinematicOptions& opt, const Testbed* truth) {
   KinematicResult res;
@@ -294,6 +327,30 @@ KinematicResult calibrateKinematic(const Testbed& tb, const CaptureSet& captures
     throw UndeterminedError(msg, names);
   }
 
+  // Each capture's residual at the estimate (predicted from its measured base pose), with
+  // outliers flagged: they inflate sigma0 and with it every standard deviation, so they are
+  // named before any parameter is called undetermined.
+  const int outliers = captureResiduals(c, out.x, obs, captures, opt.solve, rep);
+  auto outlierError = [&] {
+    std::string lines;
+    const ObservationResidual* worst = nullptr;
+    for (const ObservationResidual& r : rep.per_observation) {
+      if (!r.outlier) continue;
+      lines += fmt::format("{}{}", lines.empty() ? "" : ", ", r.line);
+      if (!worst || r.normalized > worst->normalized) worst = &r;
+    }
+    std::vector<double> e;
+    for (const ObservationResidual& r : rep.per_observation) e.push_back(r.normalized);
+    std::nth_element(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(e.size() / 2), e.end());
+    return InputError(
+        captures.file, worst->line, "",
+        fmt::format("{} of {} captures are outliers (line{} {}; the worst misses by {:.4g} m, "
+                    "{:.4g} deg: {:.3g} noise sigmas, the median capture {:.3g}): remove them, or "
+                    "calibrate with a robust loss (--robust huber:3)",
+                    outliers, obs.size(), outliers > 1 ? "s" : "", lines, worst->position,
+                    worst->angle / kDeg, worst->normalized, e[e.size() / 2]));
+  };
+
   // Estimates, standard deviations, determined-ness.
   res.x = out.x;
   std::vector<std::string> weak;
@@ -309,6 +366,7 @@ KinematicResult calibrateKinematic(const Testbed& tb, const CaptureSet& captures
   weak.clear();
   for (const Parameter& q : rep.params)
     if (!q.determined) weak.push_back(q.name);
+  if (!weak.empty() && outliers > 0 && opt.solve.robust.kind.empty()) throw outlierError();
   if (!weak.empty()) {
     std::string msg = "the captures are too alike to determine ";
     for (std::size_t i = 0; i < weak.size(); ++i)
@@ -322,11 +380,9 @@ KinematicResult calibrateKinematic(const Testbed& tb, const CaptureSet& captures
 
   // Residuals in metres and radians.
   std::vector<double> pos, ang;
-  for (const KinematicObservation& o : obs) {
-    double ee[3];
-    planarEndEffector(c, out.x.data(), o.base, o.q.data(), ee);
-    pos.push_back(std::hypot(o.ee[0] - ee[0], o.ee[1] - ee[1]));
-    ang.push_back(wrap(o.ee[2] - ee[2]));
+  for (const ObservationResidual& o : rep.per_observation) {
+    pos.push_back(o.position);
+    ang.push_back(o.angle);
   }
   rep.position = residualStats(pos);
   rep.angle = residualStats(ang);

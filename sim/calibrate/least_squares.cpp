@@ -2,10 +2,13 @@
 #include "fssim/calibrate/least_squares.hpp"
 
 #include <ceres/ceres.h>
+#include <glog/logging.h>
 
 #include <Eigen/QR>
+#include <Eigen/SVD>
 #include <cmath>
 #include <memory>
+#include <mutex>
 
 namespace fssim::calib {
 
@@ -22,18 +25,29 @@ namespace {
 
 // Kinematic residual of one capture, templated for Ceres Jets: measured end-effector pose
 // minus the parametric forward kinematics, angle wrapped, divided by the noise sigmas. The
-// base pose is the measured one, or the capture's estimated base pose (params[1]).
+// base pose is the measured one, or the capture's estimated base pose b (params[1]); then 3
+// more residuals follow, the measured base pose as an observation of b (measured minus b,
+// divided by the base noise sigmas). One block per capture, so a robust loss weighs the capture
+// as a whole: with the loss on two separate blocks, an outlying capture could trade its error
+// between them along a direction where both are in the loss's linear part, a flat valley in
+// which Levenberg-Marquardt does not converge.
 struct KinematicResidual {
   const PlanarChain* chain;
   const KinematicObservation* obs;
   double inv_sigma_position, inv_sigma_angle;
   bool estimated_base;
+  double inv_sigma_base_position, inv_sigma_base_angle;
 
   template <typename T>
-  bool operator()(T const* const* params, T* r) const {
+  static T wrapped(const T& d) {
     using std::atan2;
     using std::cos;
     using std::sin;
+    return atan2(sin(d), cos(d));
+  }
+
+  template <typename T>
+  bool operator()(T const* const* params, T* r) const {
     T ee[3];
     if (estimated_base)
       planarEndEffector(*chain, params[0], params[1], obs->q.data(), ee);
@@ -41,27 +55,13 @@ struct KinematicResidual {
       planarEndEffector(*chain, params[0], obs->base, obs->q.data(), ee);
     r[0] = (obs->ee[0] - ee[0]) * inv_sigma_position;
     r[1] = (obs->ee[1] - ee[1]) * inv_sigma_position;
-    const T d = obs->ee[2] - ee[2];
-    r[2] = atan2(sin(d), cos(d)) * inv_sigma_angle;
-    return true;
-  }
-};
-
-// The measured base pose as an observation of the capture's estimated base pose b: measured
-// minus b, angle wrapped, divided by the base noise sigmas.
-struct BasePoseResidual {
-  const double* measured;
-  double inv_sigma_position, inv_sigma_angle;
-
-  template <typename T>
-  bool operator()(const T* b, T* r) const {
-    using std::atan2;
-    using std::cos;
-    using std::sin;
-    r[0] = (measured[0] - b[0]) * inv_sigma_position;
-    r[1] = (measured[1] - b[1]) * inv_sigma_position;
-    const T d = measured[2] - b[2];
-    r[2] = atan2(sin(d), cos(d)) * inv_sigma_angle;
+    r[2] = wrapped(T(obs->ee[2]) - ee[2]) * inv_sigma_angle;
+    if (estimated_base) {
+      const T* b = params[1];
+      r[3] = (obs->base[0] - b[0]) * inv_sigma_base_position;
+      r[4] = (obs->base[1] - b[1]) * inv_sigma_base_position;
+      r[5] = wrapped(T(obs->base[2]) - b[2]) * inv_sigma_base_angle;
+    }
     return true;
   }
 };
@@ -81,22 +81,104 @@ ceres::LossFunction* makeLoss(const RobustLoss& l) {
   return nullptr;
 }
 
-// Dense Jacobian of all residuals at the current parameters (robust loss applied); columns:
-// the parameters `x`, then the nuisance blocks in order.
-Eigen::MatrixXd denseJacobian(ceres::Problem& problem, double* x,
-                              const std::vector<double*>& nuisance, double* cost) {
+// Jacobian rows in compressed form: the columns and values of each row's non-zeros.
+struct SparseRows {
+  int cols = 0;
+  std::vector<int> start;  // row r: entries start[r] .. start[r + 1] - 1
+  std::vector<int> col;
+  std::vector<double> val;
+  int rows() const { return static_cast<int>(start.size()) - 1; }
+};
+
+// The Jacobian of all residuals at the current parameters (robust loss applied), sparse;
+// columns: the parameters `x`, then the nuisance blocks in order.
+SparseRows sparseJacobian(ceres::Problem& problem, double* x, const std::vector<double*>& nuisance,
+                          double* cost) {
   ceres::CRSMatrix crs;
   ceres::Problem::EvaluateOptions eo;
   eo.num_threads = 1;
   eo.parameter_blocks = {x};
   eo.parameter_blocks.insert(eo.parameter_blocks.end(), nuisance.begin(), nuisance.end());
   problem.Evaluate(eo, cost, nullptr, nullptr, &crs);
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
-  for (int r = 0; r < crs.num_rows; ++r)
-    for (int k = crs.rows[static_cast<std::size_t>(r)];
-         k < crs.rows[static_cast<std::size_t>(r) + 1]; ++k)
-      J(r, crs.cols[static_cast<std::size_t>(k)]) = crs.values[static_cast<std::size_t>(k)];
-  return J;
+  return {crs.num_cols, std::move(crs.rows), std::move(crs.cols), std::move(crs.values)};
+}
+
+// The first p columns of a sparse Jacobian with the nuisance blocks eliminated (see
+// eliminateNuisance() in the header): memory and time linear in the number of rows.
+Eigen::MatrixXd eliminateSparse(const SparseRows& J, int p, int block) {
+  const int m = J.rows();
+  const int blocks = (J.cols - p) / block;
+  std::vector<std::vector<int>> rows(static_cast<std::size_t>(blocks));
+  std::vector<int> free_rows;
+  for (int r = 0; r < m; ++r) {
+    int owner = -1;
+    for (int k = J.start[static_cast<std::size_t>(r)];
+         k < J.start[static_cast<std::size_t>(r) + 1] && owner < 0; ++k)
+      if (J.col[static_cast<std::size_t>(k)] >= p && J.val[static_cast<std::size_t>(k)] != 0.0)
+        owner = (J.col[static_cast<std::size_t>(k)] - p) / block;
+    if (owner < 0)
+      free_rows.push_back(r);
+    else
+      rows[static_cast<std::size_t>(owner)].push_back(r);
+  }
+  // Row r's first p columns into `Jx` row i, its block-b columns into `A` row i.
+  auto scatter = [&](int r, int b, Eigen::Index i, Eigen::MatrixXd& Jx, Eigen::MatrixXd* A) {
+    for (int k = J.start[static_cast<std::size_t>(r)]; k < J.start[static_cast<std::size_t>(r) + 1];
+         ++k) {
+      const int c = J.col[static_cast<std::size_t>(k)];
+      const double v = J.val[static_cast<std::size_t>(k)];
+      if (c < p)
+        Jx(i, c) = v;
+      else if (A && c >= p + b * block && c < p + (b + 1) * block)
+        (*A)(i, c - p - b * block) = v;
+    }
+  };
+  std::vector<Eigen::MatrixXd> parts;
+  Eigen::Index total = static_cast<Eigen::Index>(free_rows.size());
+  for (int b = 0; b < blocks; ++b) {
+    const std::vector<int>& rb = rows[static_cast<std::size_t>(b)];
+    const Eigen::Index k = static_cast<Eigen::Index>(rb.size());
+    if (k == 0) continue;
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(k, block), Jx = Eigen::MatrixXd::Zero(k, p);
+    for (Eigen::Index i = 0; i < k; ++i) scatter(rb[static_cast<std::size_t>(i)], b, i, Jx, &A);
+    // Q = [Q1 Q2], Q1 spanning A's columns: Q2^T Jx is what the nuisance cannot absorb.
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
+    const Eigen::Index rank = qr.rank();
+    const Eigen::MatrixXd Q = qr.householderQ();
+    parts.push_back(Q.rightCols(k - rank).transpose() * Jx);
+    total += k - rank;
+  }
+  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(total, p);
+  Eigen::Index at = 0;
+  for (int r : free_rows) {
+    Eigen::MatrixXd row = Eigen::MatrixXd::Zero(1, p);
+    scatter(r, 0, 0, row, nullptr);
+    R.row(at++) = row;
+  }
+  for (const Eigen::MatrixXd& P : parts) {
+    R.middleRows(at, P.rows()) = P;
+    at += P.rows();
+  }
+  return R;
+}
+
+// (R^T R)^-1 from the SVD of R (full column rank): V S^-2 V^T.
+Eigen::MatrixXd inverseNormal(const Eigen::MatrixXd& R) {
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(R, Eigen::ComputeThinV);
+  const Eigen::VectorXd s = svd.singularValues();
+  const Eigen::MatrixXd& V = svd.matrixV();
+  return V * s.cwiseAbs2().cwiseInverse().asDiagonal() * V.transpose();
+}
+
+// Ceres logs through glog, whose warnings go to stderr before InitGoogleLogging: fssim reports
+// the solver's outcome itself, so Ceres' own log lines are dropped (fatal ones excepted).
+void silenceCeresLog() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    FLAGS_minloglevel = google::GLOG_FATAL;
+    FLAGS_logtostderr = false;
+    FLAGS_stderrthreshold = google::GLOG_FATAL;
+  });
 }
 
 // Identifiability at the start, Levenberg-Marquardt, identifiability and covariance at the
@@ -112,9 +194,9 @@ SolveOutcome solveProblem(ceres::Problem& problem, std::vector<double>& x,
   const int p = static_cast<int>(x.size());
   out.residuals = residuals;
   // The Jacobian of x alone, the nuisance parameters eliminated.
+  silenceCeresLog();
   auto jacobian = [&](double* cost) {
-    const Eigen::MatrixXd J = denseJacobian(problem, x.data(), nuisance, cost);
-    return nuisance.empty() ? J : eliminateNuisance(J, p, kPoseSize);
+    return eliminateSparse(sparseJacobian(problem, x.data(), nuisance, cost), p, kPoseSize);
   };
   double cost = 0;
   out.ident_start = analyzeJacobian(jacobian(&cost), settings.rank_tolerance);
@@ -156,72 +238,36 @@ SolveOutcome solveProblem(ceres::Problem& problem, std::vector<double>& x,
         out.base(static_cast<Eigen::Index>(i), k) = nuisance[i][k];
   }
 
-  out.ident = analyzeJacobian(jacobian(&cost), settings.rank_tolerance);
+  const Eigen::MatrixXd R = jacobian(&cost);
+  out.ident = analyzeJacobian(R, settings.rank_tolerance);
   const int dof = residuals - p;
   out.sigma0 = dof > 0 ? std::sqrt(2.0 * cost / dof) : 1.0;
   if (out.ident.rank < p) return out;
 
-  // Covariance of the estimate, (J^T J)^-1 scaled by the residual variance; its x block is
-  // the covariance of x with the nuisance parameters marginalized.
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.num_threads = 1;
-  ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> blocks = {{x.data(), x.data()}};
-  if (cov.Compute(blocks, &problem)) {
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> C(p, p);
-    cov.GetCovarianceBlock(x.data(), x.data(), C.data());
-    out.covariance = C * (out.sigma0 * out.sigma0);
-    const Eigen::VectorXd sd = out.covariance.diagonal().cwiseSqrt();
-    out.ident.correlation = out.covariance.array() / (sd * sd.transpose()).array();
-  }
+  // Covariance of the estimate scaled by the residual variance: the x block of (J^T J)^-1,
+  // which is the inverse of the Schur complement of the nuisance block, R^T R. Only p x p
+  // work beyond the elimination: no dense matrix of the whole problem.
+  out.covariance = inverseNormal(R) * (out.sigma0 * out.sigma0);
+  const Eigen::VectorXd sd = out.covariance.diagonal().cwiseSqrt();
+  out.ident.correlation = out.covariance.array() / (sd * sd.transpose()).array();
   return out;
 }
 
 }  // namespace
 
 Eigen::MatrixXd eliminateNuisance(const Eigen::MatrixXd& J, int p, int block) {
-  const Eigen::Index m = J.rows();
-  const int blocks = static_cast<int>((J.cols() - p) / block);
-  // The nuisance block each row sees (-1: none).
-  std::vector<int> owner(static_cast<std::size_t>(m), -1);
-  std::vector<std::vector<Eigen::Index>> rows(static_cast<std::size_t>(blocks));
-  std::vector<Eigen::Index> free_rows;
-  for (Eigen::Index r = 0; r < m; ++r) {
-    for (int b = 0; b < blocks && owner[static_cast<std::size_t>(r)] < 0; ++b)
-      if (J.row(r).segment(p + b * block, block).cwiseAbs().maxCoeff() > 0.0)
-        owner[static_cast<std::size_t>(r)] = b;
-    if (owner[static_cast<std::size_t>(r)] < 0)
-      free_rows.push_back(r);
-    else
-      rows[static_cast<std::size_t>(owner[static_cast<std::size_t>(r)])].push_back(r);
-  }
-  std::vector<Eigen::MatrixXd> parts;
-  Eigen::Index total = static_cast<Eigen::Index>(free_rows.size());
-  for (int b = 0; b < blocks; ++b) {
-    const std::vector<Eigen::Index>& rb = rows[static_cast<std::size_t>(b)];
-    const Eigen::Index k = static_cast<Eigen::Index>(rb.size());
-    if (k == 0) continue;
-    Eigen::MatrixXd A(k, block), Jx(k, p);
-    for (Eigen::Index i = 0; i < k; ++i) {
-      A.row(i) = J.row(rb[static_cast<std::size_t>(i)]).segment(p + b * block, block);
-      Jx.row(i) = J.row(rb[static_cast<std::size_t>(i)]).head(p);
+  SparseRows S;
+  S.cols = static_cast<int>(J.cols());
+  S.start.push_back(0);
+  for (Eigen::Index r = 0; r < J.rows(); ++r) {
+    for (Eigen::Index c = 0; c < J.cols(); ++c) {
+      if (J(r, c) == 0.0) continue;
+      S.col.push_back(static_cast<int>(c));
+      S.val.push_back(J(r, c));
     }
-    // Q = [Q1 Q2], Q1 spanning A's columns: Q2^T Jx is what the nuisance cannot absorb.
-    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
-    const Eigen::Index rank = qr.rank();
-    const Eigen::MatrixXd Q = qr.householderQ();
-    parts.push_back(Q.rightCols(k - rank).transpose() * Jx);
-    total += k - rank;
+    S.start.push_back(static_cast<int>(S.col.size()));
   }
-  Eigen::MatrixXd R(total, p);
-  Eigen::Index at = 0;
-  for (Eigen::Index r : free_rows) R.row(at++) = J.row(r).head(p);
-  for (const Eigen::MatrixXd& P : parts) {
-    R.middleRows(at, P.rows()) = P;
-    at += P.rows();
-  }
-  return R;
+  return eliminateSparse(S, p, block);
 }
 
 SolveOutcome solveKinematic(const PlanarChain& chain, const std::vector<KinematicObservation>& obs,
@@ -236,21 +282,19 @@ SolveOutcome solveKinematic(const PlanarChain& chain, const std::vector<Kinemati
   for (std::size_t i = 0; i < obs.size(); ++i) {
     const KinematicObservation& o = obs[i];
     auto* cf = new ceres::DynamicAutoDiffCostFunction<KinematicResidual, 16>(new KinematicResidual{
-        &chain, &o, 1.0 / settings.sigma_position, 1.0 / settings.sigma_angle, base.estimate});
+        &chain, &o, 1.0 / settings.sigma_position, 1.0 / settings.sigma_angle, base.estimate,
+        1.0 / base.sigma_position, 1.0 / base.sigma_angle});
     cf->AddParameterBlock(static_cast<int>(x.size()));
-    cf->SetNumResiduals(3);
     if (!base.estimate) {
+      cf->SetNumResiduals(3);
       problem.AddResidualBlock(cf, makeLoss(settings.robust), x.data());
       continue;
     }
     double* b = poses.data() + kPoseSize * i;
     nuisance.push_back(b);
     cf->AddParameterBlock(kPoseSize);
+    cf->SetNumResiduals(6);
     problem.AddResidualBlock(cf, makeLoss(settings.robust), {x.data(), b});
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<BasePoseResidual, 3, kPoseSize>(
-            new BasePoseResidual{o.base, 1.0 / base.sigma_position, 1.0 / base.sigma_angle}),
-        makeLoss(settings.robust), b);
   }
   return solveProblem(problem, x, nuisance, 3 * static_cast<int>(obs.size()), settings);
 }

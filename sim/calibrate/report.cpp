@@ -115,6 +115,20 @@ ResidualStats residualStats(const std::vector<double>& r) {
   return st;
 }
 
+int flagOutliers(std::vector<ObservationResidual>& r) {
+  if (r.empty()) return 0;
+  std::vector<double> e;
+  for (const ObservationResidual& o : r) e.push_back(o.normalized);
+  std::nth_element(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(e.size() / 2), e.end());
+  const double median = e[e.size() / 2];
+  int n = 0;
+  for (ObservationResidual& o : r) {
+    o.outlier = o.normalized > kOutlierSigmas && o.normalized > kOutlierFactor * median;
+    n += o.outlier;
+  }
+  return n;
+}
+
 std::vector<std::string> CalibrationReport::undeterminedNames() const {
   std::vector<bool> in(params.size(), false);
   for (const auto& d : ident.null_directions)
@@ -239,6 +253,16 @@ std::string reportJson(const CalibrationReport& r) {
   }
   id["cannot_tell_apart"] = nd;
   j["identifiability"] = id;
+  if (!r.per_observation.empty()) {
+    nlohmann::ordered_json po = nlohmann::ordered_json::array();
+    for (const ObservationResidual& o : r.per_observation)
+      po.push_back({{"line", o.line},
+                    {"position_m", jsonNumber(o.position)},
+                    {"angle_rad", jsonNumber(o.angle)},
+                    {"normalized", jsonNumber(o.normalized)},
+                    {"outlier", o.outlier}});
+    j["per_capture"] = po;
+  }
   j["notes"] = r.notes;
   return j.dump(2) + "\n";
 }

@@ -63,10 +63,20 @@ calib::SolveSettings settingsOf(const CalibrateArgs& a) {
   return s;
 }
 
-// Report on stdout; JSON and calibrated testbed written atomically, only after success.
+// Report on stdout; JSON and calibrated testbed written atomically, only after success (an
+// unconverged solve exits 1 with only an explicitly requested --json report written).
 int finish(const CalibrateArgs& a, const calib::CalibrationReport& rep, const Testbed& tb,
            calib::TestbedEdits edits, const std::string& what) {
   std::fputs(calib::formatReport(rep).c_str(), stdout);
+  // An unconverged estimate is not a result: nothing is written but an explicit --json report.
+  if (!rep.converged) {
+    if (!a.json.empty()) writeFileAtomic(a.json, calib::reportJson(rep));
+    std::fprintf(stderr,
+                 "fssim calibrate: error: the solver did not converge (%s after %d "
+                 "iterations); no calibrated testbed written\n",
+                 rep.termination.c_str(), rep.iterations);
+    return kFailure;
+  }
   std::string text;
   if (!a.output.empty()) {
     edits.comment = {

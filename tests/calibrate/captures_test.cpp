@@ -86,6 +86,28 @@ TEST(Captures, MalformedRowsAreReportedByLine) {
   }
 }
 
+// Finite but absurd values (here -1e308) would overflow the residuals: refused on their line
+// and column, for positions and angles alike.
+TEST(Captures, AbsurdValuesAreRefusedByLineAndColumn) {
+  const Testbed tb = loadTestbed(test::modelPath("fss_marsman_nominal.yaml"));
+  const std::string header = "base_x,base_y,base_theta_deg,ee_x,ee_y,ee_theta_deg,q_A_deg,q_B_deg,q_C_deg,q_D_deg\n";
+  const std::string good = "0,0,0,1.5,0,0,0,0,0,0\n";
+  for (const auto& [row, column] : std::vector<std::pair<std::string, std::string>>{
+           {"-1e308,0,0,1.5,0,0,0,0,0,0\n", "base_x"},
+           {"0,0,0,1.5,0,0,0,-1e308,0,0\n", "q_B_deg"},
+           {"0,0,0,1.5,0,1e300,0,0,0,0\n", "ee_theta_deg"}}) {
+    SCOPED_TRACE(column);
+    try {
+      calib::readCaptures(calib::parseCsv(header + good + row, "c.csv"), tb, 3, {0, 1, 2, 3});
+      FAIL() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.line(), 3);
+      EXPECT_EQ(e.key(), column);
+      EXPECT_THAT(e.what(), ::testing::HasSubstr("is out of range"));
+    }
+  }
+}
+
 TEST(Captures, MissingAndAmbiguousColumnsNameTheHeaderLine) {
   {
     const InputError e = captureError(

@@ -174,6 +174,39 @@ TEST(KinematicCalibration, RobustLossIgnoresAnOutlier) {
   expectTruthRecovered(r.report, false);
 }
 
+// One capture 1 m off (a marker swap) among 30: without a robust loss the outlier inflates
+// sigma0 and every standard deviation; the error names the outlier and the way out instead of
+// calling the captures "too alike". With a robust loss the calibration converges, recovers the
+// truth and flags exactly that capture in the per-capture residuals.
+TEST(KinematicCalibration, OneMetreOutlierIsNamedAndFlagged) {
+  test::MujocoWarningGuard guard;
+  const Testbed nominal = load("fss_marsman_nominal.yaml");
+  const Testbed truth = load("fss_marsman_calibrated.yaml");
+  calib::CaptureSet s = campaign(truth, kCampaign, test::labNoise(), 5);
+  for (std::size_t i = 0; i < s.captures.size(); ++i) s.captures[i].line = static_cast<int>(i) + 2;
+  s.captures[7].ee[0] += 1.0;
+  try {
+    calib::calibrateKinematic(nominal, s, calib::KinematicOptions{}, &truth);
+    FAIL() << "a 1-m outlier went unnoticed";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 9);
+    EXPECT_THAT(e.what(), HasSubstr("1 of 30 captures are outliers (line 9; the worst misses by"));
+    EXPECT_THAT(e.what(), HasSubstr("--robust huber:3"));
+  }
+  calib::KinematicOptions opt;
+  opt.solve.robust = calib::parseRobust("huber:3");
+  const calib::KinematicResult r = calib::calibrateKinematic(nominal, s, opt, &truth);
+  EXPECT_TRUE(r.report.converged) << r.report.termination;
+  expectTruthRecovered(r.report, false);
+  ASSERT_EQ(r.report.per_observation.size(), 30u);
+  for (std::size_t i = 0; i < 30; ++i) {
+    EXPECT_EQ(r.report.per_observation[i].line, static_cast<int>(i) + 2);
+    EXPECT_EQ(r.report.per_observation[i].outlier, i == 7) << i;
+  }
+  EXPECT_NEAR(r.report.per_observation[7].position, 1.0, 0.01);
+  EXPECT_THAT(calib::reportJson(r.report), HasSubstr("\"per_capture\""));
+}
+
 TEST(KinematicCalibration, DegenerateCampaignsAreRefusedNamingTheParameters) {
   test::MujocoWarningGuard guard;
   const Testbed nominal = load("fss_marsman_nominal.yaml");

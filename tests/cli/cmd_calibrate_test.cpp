@@ -104,6 +104,34 @@ TEST(CalibrateCommand, BadInputExitsTwoAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+// One capture 1 m off among 30: without a robust loss the error names the outlier (not "too
+// alike"); with --robust huber:3 the calibration converges (it used to stop "NOT converged" and
+// write the testbed anyway) and the report flags that capture; no Ceres log line on stderr.
+TEST(CalibrateCommand, OutlierNamedAndUnconvergedResultNotWritten) {
+  test::MujocoWarningGuard guard;
+  const Testbed truth = loadTestbed(test::modelPath("fss_marsman_calibrated.yaml"));
+  test::TempDir dir("calout");
+  std::vector<calib::Capture> caps = test::kinematicCampaign(truth, 3, 30, test::labNoise(), 41);
+  caps[7].ee[0] += 1.0;
+  test::writeText(dir / "caps.csv", calib::capturesCsv(truth, kChain, caps));
+  const std::string out = (dir / "out.yaml").string();
+  const std::string base = "calibrate kinematic '" + (dir / "caps.csv").string() +
+                           "' --testbed models/fss_marsman_nominal.yaml -o '" + out + "'";
+  test::CliResult r = test::runFssim(base);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("caps.csv:9: 1 of 30 captures are outliers (line 9;"));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("too alike")));
+  EXPECT_FALSE(std::filesystem::exists(out));
+
+  r = test::runFssim(base + " --robust huber:3");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("NOT converged")));
+  const nlohmann::json j = nlohmann::json::parse(test::readText(dir / "out.report.json"));
+  ASSERT_EQ(j["per_capture"].size(), 30u);
+  for (std::size_t i = 0; i < 30; ++i) EXPECT_EQ(j["per_capture"][i]["outlier"], i == 7) << i;
+  EXPECT_EQ(r.output.find("W1"), std::string::npos) << "Ceres log lines: " << r.output;
+}
+
 // `fssim calibrate design`: the shipped designed campaign is what the command writes (same
 // input and seed, byte-identical), it loads as a scenario with a capture per pose, and the
 // JSON carries the predicted sigmas.

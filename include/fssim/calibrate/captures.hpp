@@ -39,6 +39,12 @@ CsvTable parseCsv(const std::string& text, const std::string& file);
 /// Reads a CSV file; a missing file is an InputError.
 CsvTable readCsv(const std::string& path);
 
+/// Bounds on the values read (SI): beyond them a value is refused on its line and column. Far
+/// outside any table (4 m) and any joint's travel, and small enough that the noise-normalized
+/// residuals and their squares stay finite.
+constexpr double kMaxCapturePosition = 1000.0;  ///< [m]
+constexpr double kMaxCaptureAngle = 1000.0;     ///< [rad] (base yaw may wind up over many turns)
+
 /// A planar pose [x, y, theta] in I [m, m, rad].
 using Pose2d = Eigen::Vector3d;
 

@@ -1,8 +1,11 @@
 #pragma once
 /// @file least_squares.hpp
 /// @brief The least-squares engine of both calibrations: Levenberg-Marquardt in Ceres, the
-/// covariance of the estimates (ceres::Covariance, scaled by the residual variance) and the
-/// identifiability analysis of the Jacobian, before and after the solve. All Ceres code of
+/// covariance of the estimates ((R^T R)^-1 scaled by the residual variance, R the Jacobian of
+/// the parameters with the nuisance eliminated: the Schur complement, computed block by block
+/// from the sparse Jacobian, so time and memory grow linearly with the captures) and the
+/// identifiability analysis of the Jacobian, before and after the solve. Ceres' own log lines
+/// are silenced (the outcome is reported by fssim). All Ceres code of
 /// fssim lives in least_squares.cpp (one translation unit; Ceres is heavy to compile).
 ///
 /// Residuals are noise-normalized: position errors divided by sigma_position, angle errors
@@ -68,8 +71,9 @@ struct BasePoseModel {
 
 /// Kinematic calibration, automatic derivatives (Ceres Jets through the templated forward
 /// kinematics). Residuals per capture: measured EE - planarEndEffector(chain, x, b_i, q), and,
-/// when the base poses are estimated, measured base - b_i (normalized by the base sigmas);
-/// otherwise b_i is the measured base pose.
+/// when the base poses are estimated, measured base - b_i (normalized by the base sigmas), in
+/// one block of 6 so that a robust loss weighs each capture as a whole; otherwise b_i is the
+/// measured base pose.
 SolveOutcome solveKinematic(const PlanarChain& chain, const std::vector<KinematicObservation>& obs,
                             const Eigen::VectorXd& x0, const SolveSettings& settings,
                             const BasePoseModel& base = {});

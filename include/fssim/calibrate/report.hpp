@@ -72,6 +72,23 @@ struct ResidualStats {
 };
 ResidualStats residualStats(const std::vector<double>& r);
 
+/// One observation's residual at the estimate (kinematic: a capture).
+struct ObservationResidual {
+  int line = 0;              ///< CSV line
+  double position = kNaN;    ///< |measured - predicted| end-effector position [m]
+  double angle = kNaN;       ///< measured - predicted end-effector angle [rad]
+  double normalized = kNaN;  ///< RMS of its 3 noise-normalized residuals (~1 at the stated noise)
+  bool outlier = false;      ///< see flagOutliers()
+};
+
+/// An observation is an outlier when its normalized residual exceeds both kOutlierSigmas and
+/// kOutlierFactor times the median one (robust to the fit being dragged by the outliers: with
+/// Gaussian noise as stated, 5 sigmas RMS over 3 components is a 1e-15 event).
+constexpr double kOutlierSigmas = 5.0;
+constexpr double kOutlierFactor = 5.0;
+/// Sets `outlier` on each entry; returns how many are.
+int flagOutliers(std::vector<ObservationResidual>& r);
+
 struct CalibrationReport {
   std::string kind;         ///< "kinematic" | "dynamic"
   std::string input;        ///< captures / maneuvers file
@@ -95,6 +112,7 @@ struct CalibrationReport {
   std::string termination;
   bool converged = false;
   double sigma0 = kNaN;  ///< sqrt of the residual variance (weighted, in noise sigmas)
+  std::vector<ObservationResidual> per_observation;  ///< kinematic: per capture, file order
   std::vector<std::string> notes;
 
   /// Names of the parameters in any null direction.
