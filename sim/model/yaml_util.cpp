@@ -11,8 +11,10 @@
 
 namespace fssim {
 
+// "FILE:LINE: key 'KEY': MESSAGE"; a message without a line (0) leaves it out, never "FILE:0:".
 InputError::InputError(std::string file, int line, std::string key, const std::string& message)
-    : std::runtime_error(fmt::format("{}:{}: {}{}", file, line,
+    : std::runtime_error(fmt::format("{}{}: {}{}", file,
+                                     line > 0 ? fmt::format(":{}", line) : std::string(),
                                      key.empty() ? std::string() : fmt::format("key '{}': ", key),
                                      message)),
       file_(std::move(file)),

@@ -107,7 +107,7 @@ TEST(CalibrateCommand, BadInputExitsTwoAndWritesNothing) {
 // One capture 1 m off among 30: without a robust loss the error names the outlier (not "too
 // alike"); with --robust huber:3 the calibration converges (it used to stop "NOT converged" and
 // write the testbed anyway) and the report flags that capture; no Ceres log line on stderr.
-TEST(CalibrateCommand, OutlierNamedAndUnconvergedResultNotWritten) {
+TEST(CalibrateCommand, OutlierNamedAndRobustLossConverges) {
   test::MujocoWarningGuard guard;
   const Testbed truth = loadTestbed(test::modelPath("fss_marsman_calibrated.yaml"));
   test::TempDir dir("calout");

@@ -205,6 +205,19 @@ TEST(TestbedLoader, YamlSyntaxErrorNamesLine) {
   }
 }
 
+// A message without a line says so by leaving it out, never "file:0:".
+TEST(YamlUtil, InputErrorWithoutALine) {
+  EXPECT_STREQ(InputError("nope.yaml", 0, "", "cannot open file").what(),
+               "nope.yaml: cannot open file");
+  EXPECT_STREQ(InputError("a.yaml", 3, "k", "bad").what(), "a.yaml:3: key 'k': bad");
+  try {
+    loadTestbed("/nonexistent/nope.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent/nope.yaml: cannot open file");
+  }
+}
+
 TEST(YamlUtil, ClosestMatchOnlyForTypos) {
   EXPECT_EQ(closestMatch("masss", {"mass", "inertia"}), "mass");
   EXPECT_EQ(closestMatch("colour", {"mass", "inertia"}), "");
