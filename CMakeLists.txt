@@ -17,8 +17,12 @@ set(FSSIM_SANITIZE "" CACHE STRING
 add_compile_options(-Wall -Wextra -Werror)
 if(FSSIM_SANITIZE)
   # Undefined behaviour stops the program (no recovery), so a finding fails its test.
-  add_compile_options(-fsanitize=${FSSIM_SANITIZE} -fno-omit-frame-pointer -g)
+  add_compile_options(-fsanitize=${FSSIM_SANITIZE} -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${FSSIM_SANITIZE})
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC's documented false positives under -fsanitize (e.g. inside <regex>, <functional>).
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
   if(FSSIM_SANITIZE MATCHES "undefined")
     add_compile_options(-fno-sanitize-recover=undefined)
   endif()

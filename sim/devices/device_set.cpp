@@ -88,7 +88,7 @@ DeviceSet::DeviceSet(const Testbed& tb, const mjModel* m, const DeviceConfig& cf
 
   // Workspaces of the ideal servo.
   A_.setZero(n_, n_);
-  A_ldlt_ = Eigen::LDLT<Eigen::MatrixXd>(n_);
+  A_ldlt_.compute(Eigen::MatrixXd::Identity(n_, n_));  // sized, and its state initialised
   v_prev_.setZero(n_);
   tau_prev_.setZero(n_);
   rhs_.setZero(n_);

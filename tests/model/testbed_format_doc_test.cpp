@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -31,10 +30,17 @@ std::vector<std::string> section(const std::string& doc, const std::string& head
   return lines;
 }
 
+// The key in a table cell that is exactly " `key` ", else "".
+std::string keyCell(const std::string& cell) {
+  const auto b = cell.find_first_not_of(' '), e = cell.find_last_not_of(' ');
+  if (b == std::string::npos || e - b < 2 || cell[b] != '`' || cell[e] != '`') return "";
+  const std::string key = cell.substr(b + 1, e - b - 1);
+  return key.find_first_of("` ") == std::string::npos ? key : "";
+}
+
 // Keys in the key column(s) of the section's tables: first cells (and third cells of a table
 // with two key columns, the servo table) that are exactly `key`.
 std::set<std::string> documentedKeys(const std::vector<std::string>& lines, bool two_columns) {
-  static const std::regex key_cell(R"(^\s*`([A-Za-z_.0-9+-]+)`\s*$)");
   std::set<std::string> keys;
   for (const std::string& l : lines) {
     if (l.rfind("| ", 0) != 0) continue;
@@ -43,8 +49,8 @@ std::set<std::string> documentedKeys(const std::vector<std::string>& lines, bool
     std::string c;
     while (std::getline(ss, c, '|')) cells.push_back(c);
     for (std::size_t i = 0; i < cells.size() && i <= (two_columns ? 2u : 0u); i += 2) {
-      std::smatch m;
-      if (std::regex_match(cells[i], m, key_cell)) keys.insert(m[1]);
+      const std::string key = keyCell(cells[i]);
+      if (!key.empty()) keys.insert(key);
     }
   }
   return keys;

@@ -2,11 +2,11 @@
 // built from, MuJoCo's version from the library linked.
 #include "fssim/util/provenance.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
 #include <cstdio>
-#include <regex>
 
 #include "support/paths.hpp"
 
@@ -26,7 +26,7 @@ std::string shell(const std::string& cmd) {
 
 TEST(Provenance, VersionsAndRevision) {
   const Provenance p = provenance();
-  EXPECT_TRUE(std::regex_match(p.fssim_version, std::regex(R"(\d+\.\d+\.\d+)"))) << p.fssim_version;
+  EXPECT_THAT(p.fssim_version, ::testing::MatchesRegex("[0-9]+\\.[0-9]+\\.[0-9]+"));
   const int v = mj_version();
   EXPECT_EQ(p.mujoco_version, std::to_string(v / 100) + "." + std::to_string(v / 10 % 10) + "." +
                                   std::to_string(v % 10));
