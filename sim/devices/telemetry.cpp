@@ -55,6 +55,8 @@ std::optional<Telemetry> parseTelemetry(const Datagram& d) {
   if (!std::isfinite(t.position) || !std::isfinite(t.velocity) || !std::isfinite(t.torque) ||
       !std::isfinite(t.checksum))
     return std::nullopt;
+  // Values whose float32 checksum overflows cannot come from a link (found by fuzz/telemetry).
+  if (!std::isfinite(telemetryChecksum(t.position, t.velocity, t.torque))) return std::nullopt;
   // The ground station's check: checksum + 100 (p + v + t) - 100 must vanish.
   const double closing = static_cast<double>(t.checksum) +
                          100.0 * (static_cast<double>(t.position) + t.velocity + t.torque) -

@@ -133,6 +133,12 @@ TEST(Telemetry, CorruptedByteIsRejected) {
       }
     }
   }
+  // Values no link can send (their float32 checksum overflows) are rejected, whatever the
+  // checksum field says (fuzz/telemetry found 1.7e38 - 1.7e38 accepted).
+  const uint8_t huge[16] = {0xd2, 0xff, 0xff, 0x7e, 0, 0, 0, 0, 0, 0, 0, 0xff, 0xff, 0, 0, 0};
+  Datagram h{};
+  std::copy(std::begin(huge), std::end(huge), h.begin());
+  EXPECT_FALSE(parseTelemetry(h).has_value());
   // The rotation the thesis saw (fields shifted by one place) is rejected too.
   Datagram rot{};
   for (int i = 0; i < 16; ++i) rot[i] = good[(i + 4) % 16];
