@@ -236,6 +236,27 @@ int captureResiduals(const PlanarChain& c, const Eigen::VectorXd& x,
   return n;
 }
 
+// The error for captures flagged as outliers: their lines, the worst one's miss, the median.
+InputError outlierError(const CalibrationReport& rep, const std::string& file, int outliers) {
+  std::string lines;
+  const ObservationResidual* worst = nullptr;
+  std::vector<double> e;
+  for (const ObservationResidual& r : rep.per_observation) {
+    e.push_back(r.normalized);
+    if (!r.outlier) continue;
+    lines += fmt::format("{}{}", lines.empty() ? "" : ", ", r.line);
+    if (!worst || r.normalized > worst->normalized) worst = &r;
+  }
+  std::nth_element(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(e.size() / 2), e.end());
+  return InputError(
+      file, worst->line, "",
+      fmt::format("{} of {} captures are outliers (line{} {}; the worst misses by {:.4g} m, "
+                  "{:.4g} deg: {:.3g} noise sigmas, the median capture {:.3g}): remove them, or "
+                  "calibrate with a robust loss (--robust huber:3)",
+                  outliers, rep.per_observation.size(), outliers > 1 ? "s" : "", lines,
+                  worst->position, worst->angle / kDeg, worst->normalized, e[e.size() / 2]));
+}
+
 }  // namespace
 
 KinematicResult calibrateKinematic(const Testbed& tb, const CaptureSet& captures,
@@ -331,25 +352,6 @@ KinematicResult calibrateKinematic(const Testbed& tb, const CaptureSet& captures
   // outliers flagged: they inflate sigma0 and with it every standard deviation, so they are
   // named before any parameter is called undetermined.
   const int outliers = captureResiduals(c, out.x, obs, captures, opt.solve, rep);
-  auto outlierError = [&] {
-    std::string lines;
-    const ObservationResidual* worst = nullptr;
-    for (const ObservationResidual& r : rep.per_observation) {
-      if (!r.outlier) continue;
-      lines += fmt::format("{}{}", lines.empty() ? "" : ", ", r.line);
-      if (!worst || r.normalized > worst->normalized) worst = &r;
-    }
-    std::vector<double> e;
-    for (const ObservationResidual& r : rep.per_observation) e.push_back(r.normalized);
-    std::nth_element(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(e.size() / 2), e.end());
-    return InputError(
-        captures.file, worst->line, "",
-        fmt::format("{} of {} captures are outliers (line{} {}; the worst misses by {:.4g} m, "
-                    "{:.4g} deg: {:.3g} noise sigmas, the median capture {:.3g}): remove them, or "
-                    "calibrate with a robust loss (--robust huber:3)",
-                    outliers, obs.size(), outliers > 1 ? "s" : "", lines, worst->position,
-                    worst->angle / kDeg, worst->normalized, e[e.size() / 2]));
-  };
 
   // Estimates, standard deviations, determined-ness.
   res.x = out.x;
@@ -366,7 +368,8 @@ KinematicResult calibrateKinematic(const Testbed& tb, const CaptureSet& captures
   weak.clear();
   for (const Parameter& q : rep.params)
     if (!q.determined) weak.push_back(q.name);
-  if (!weak.empty() && outliers > 0 && opt.solve.robust.kind.empty()) throw outlierError();
+  if (!weak.empty() && outliers > 0 && opt.solve.robust.kind.empty())
+    throw outlierError(rep, captures.file, outliers);
   if (!weak.empty()) {
     std::string msg = "the captures are too alike to determine ";
     for (std::size_t i = 0; i < weak.size(); ++i)
