@@ -11,7 +11,7 @@ target_link_libraries(fssim_all INTERFACE ${FSSIM_ALL_PARTS})
 set_target_properties(fssim_all PROPERTIES EXPORT_NAME fssim)
 
 install(TARGETS fssim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS ${FSSIM_ALL_PARTS} fssim_all EXPORT fssimTargets
+install(TARGETS fssim_version ${FSSIM_ALL_PARTS} fssim_all EXPORT fssimTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/fssim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -19,8 +19,13 @@ CompiledModelPtr compileScenarioModel(const Scenario& s, int min_w, int min_h) {
   }
   try {
     return CompiledModel::build(s.testbed, mo);
-  } catch (const InputError&) {
-    throw;
+  } catch (const InputError& e) {
+    // A check of the compiled model (a pad off the table under the contact bearing model) is
+    // about the scenario's choice of model for its testbed (with the scenario's overrides): the
+    // scenario's key is blamed, the testbed's entry quoted.
+    if (e.file() == s.file) throw;
+    throw InputError(s.file, s.where.model.line, s.where.model.key,
+                     fmt::format("with this scenario's testbed (overrides applied): {}", e.what()));
   } catch (const std::exception& e) {
     throw InputError(s.file, s.where.model.line, s.where.model.key, e.what());
   }
