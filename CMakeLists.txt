@@ -11,7 +11,24 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(FSSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FSSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(FSSIM_BUILD_FUZZ "Build the libFuzzer harnesses in fuzz/ (needs clang)" OFF)
+set(FSSIM_SANITIZE "" CACHE STRING
+    "Comma-separated sanitizers for every target, e.g. address,undefined (scripts/test-sanitize.sh)")
 add_compile_options(-Wall -Wextra -Werror)
+if(FSSIM_SANITIZE)
+  # Undefined behaviour stops the program (no recovery), so a finding fails its test.
+  add_compile_options(-fsanitize=${FSSIM_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${FSSIM_SANITIZE})
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC's documented false positives under -fsanitize (e.g. inside <regex>, <functional>).
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
+  if(FSSIM_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
+
+include(GNUInstallDirs)
 
 # --- Dependencies: each missing one stops configuration with the Debian package to install ------
 include(cmake/FssimDeps.cmake)
@@ -38,10 +55,24 @@ function(fssim_part name)
     return()
   endif()
   add_library(fssim_${name} STATIC ${srcs})
-  target_include_directories(fssim_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
-                                                  PRIVATE ${PROJECT_SOURCE_DIR}/sim)
+  target_include_directories(fssim_${name}
+                             PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+                             PRIVATE ${PROJECT_SOURCE_DIR}/sim)
   target_link_libraries(fssim_${name} PUBLIC ${ARGN})
 endfunction()
+
+# Provenance: the git revision, captured at build time into the one-file library fssim_version
+# (rewritten only when the revision changes: a commit recompiles that file alone).
+set(FSSIM_VERSION_CPP ${PROJECT_BINARY_DIR}/generated/version_info.cpp)
+add_custom_target(fssim_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC_DIR=${PROJECT_SOURCE_DIR} -DFSSIM_VERSION=${PROJECT_VERSION}
+          -DIN=${PROJECT_SOURCE_DIR}/cmake/version_info.cpp.in -DOUT=${FSSIM_VERSION_CPP}
+          -P ${PROJECT_SOURCE_DIR}/cmake/FssimGitRevision.cmake
+  BYPRODUCTS ${FSSIM_VERSION_CPP}
+  VERBATIM)
+add_library(fssim_version STATIC ${FSSIM_VERSION_CPP})
+add_dependencies(fssim_version fssim_git_revision)
 
 # Layers: util < model < {dynamics, devices} < scenario (pure description) < reactionless
 # (planner, `reactionless:` section) < simulation (compiled model run, step API, runner,
@@ -49,7 +80,7 @@ endfunction()
 # pure description) sits below the simulation, which registers it.
 set(FSSIM_PARTS util model dynamics devices scenario reactionless simulation render compare
                 calibrate twin)
-fssim_part(util fmt::fmt)
+fssim_part(util fssim_version mujoco::mujoco fmt::fmt nlohmann_json::nlohmann_json)
 fssim_part(model fssim_util mujoco::mujoco Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 fssim_part(dynamics fssim_model)
 fssim_part(devices fssim_model)
@@ -57,14 +88,16 @@ fssim_part(scenario fssim_devices)
 fssim_part(reactionless fssim_scenario fssim_dynamics)
 file(GLOB twin_config_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/sim/twin/config/*.cpp)
 add_library(fssim_twin_config STATIC ${twin_config_srcs})
-target_include_directories(fssim_twin_config PUBLIC ${PROJECT_SOURCE_DIR}/include
-                                             PRIVATE ${PROJECT_SOURCE_DIR}/sim)
+target_include_directories(fssim_twin_config
+                           PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+                           PRIVATE ${PROJECT_SOURCE_DIR}/sim)
 target_link_libraries(fssim_twin_config PUBLIC fssim_scenario)
 fssim_part(simulation fssim_scenario fssim_devices fssim_dynamics fssim_reactionless
                       fssim_twin_config)
 fssim_part(render fssim_model fssim_scenario ${OSMESA_LIBRARY} PNG::PNG)
 if(TARGET fssim_render)
-  target_include_directories(fssim_render PUBLIC ${OSMESA_INCLUDE_DIR})
+  target_include_directories(fssim_render PUBLIC $<BUILD_INTERFACE:${OSMESA_INCLUDE_DIR}>)
 endif()
 fssim_part(compare fssim_simulation fssim_render fssim_dynamics)
 fssim_part(calibrate fssim_dynamics Ceres::ceres)
@@ -76,12 +109,17 @@ foreach(p ${FSSIM_PARTS})
     list(APPEND FSSIM_ALL_PARTS fssim_${p})
   endif()
 endforeach()
+# The twin's section library is linked by the simulation, so it is installed and exported too.
+list(APPEND FSSIM_ALL_PARTS fssim_twin_config)
 
 # --- The fssim command --------------------------------------------------------------------------
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/sim/cli/*.cpp)
 add_executable(fssim ${cli_srcs})
 target_include_directories(fssim PRIVATE ${PROJECT_SOURCE_DIR}/sim)
 target_link_libraries(fssim PRIVATE ${FSSIM_ALL_PARTS} CLI11::CLI11)
+
+# --- Install: the binary, headers, libraries, shipped models and scenarios, fssimConfig.cmake -----
+include(cmake/FssimInstall.cmake)
 
 # --- Tests: tests/PART/*.cpp become test_PART; tests/cli/cmd_NAME_test.cpp run the binary ---------
 if(FSSIM_BUILD_TESTS)
@@ -125,6 +163,11 @@ if(FSSIM_BUILD_TESTS)
   if(TARGET test_model AND TARGET fssim_dynamics)
     target_link_libraries(test_model PRIVATE fssim_dynamics)
   endif()
+endif()
+
+# --- Fuzz harnesses: fuzz/NAME_fuzz.cpp become fuzz_NAME (scripts/fuzz.sh) ---------------------
+if(FSSIM_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # --- Benchmarks: bench/*.cpp become bench_NAME --------------------------------------------------

@@ -20,6 +20,7 @@ packages=(
   ffmpeg                            # H.264 MP4 videos, ffprobe in tests
   gnuplot-nox                       # comparison plots
   liburdfdom-tools                  # check_urdf: the tests validate the URDF export with it
+  clang-14 libfuzzer-14-dev         # libFuzzer harnesses (scripts/fuzz.sh): libFuzzer needs clang
 )
 if [[ $(id -u) -ne 0 ]]; then SUDO=sudo; else SUDO=; fi
 $SUDO apt-get update

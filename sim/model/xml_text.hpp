@@ -7,6 +7,8 @@
 #include <array>
 #include <string>
 
+#include "fssim/model/names.hpp"
+
 namespace fssim::detail {
 
 /// Shortest decimal text that reads back as `v` exactly; -0 is written as 0.
@@ -15,9 +17,8 @@ std::string num(double v);
 std::string vec(const Eigen::Vector3d& v);
 /// "r g b a" of num().
 std::string rgba(const std::array<double, 4>& c);
-/// `s` with & < > " ' replaced by their XML entities, for attribute values and text.
-std::string xmlEscape(const std::string& s);
-/// `s` made safe inside an XML comment: every "--" becomes "- -" (and a trailing "-" is spaced).
-std::string xmlCommentText(const std::string& s);
+/// XML escaping: the one implementation, fssim/model/names.hpp.
+using fssim::xmlCommentText;
+using fssim::xmlEscape;
 
 }  // namespace fssim::detail
