@@ -15,6 +15,7 @@ add_compile_options(-Wall -Wextra -Werror)
 
 # --- Dependencies: each missing one stops configuration with the Debian package to install ------
 include(cmake/FssimDeps.cmake)
+find_package(Threads REQUIRED)
 fssim_require(mujoco mujoco::mujoco libmujoco-dev)
 fssim_require(Eigen3 Eigen3::Eigen libeigen3-dev)
 fssim_require(yaml-cpp yaml-cpp libyaml-cpp-dev)
@@ -44,7 +45,7 @@ function(fssim_part name)
   target_compile_definitions(fssim_${name} PUBLIC FSSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 
-set(FSSIM_PARTS util model dynamics devices scenario render compare calibrate reactionless)
+set(FSSIM_PARTS util model dynamics devices scenario render compare calibrate reactionless view)
 fssim_part(util)
 fssim_part(model fssim_util mujoco::mujoco Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 fssim_part(dynamics fssim_model)
@@ -60,6 +61,42 @@ endif()
 fssim_part(compare fssim_scenario fssim_dynamics fssim_reactionless)
 fssim_part(calibrate fssim_scenario fssim_dynamics Ceres::ceres)
 fssim_part(reactionless fssim_scenario fssim_dynamics)
+
+# The viewer (fssim view): JavaScript libraries inlined into its pages, read from the Debian
+# packages at run time (paths fixed here), and cpp-httplib for --serve.
+function(fssim_find_js var file dir package)
+  find_file(${var} ${file} PATHS ${dir} NO_DEFAULT_PATH NO_CACHE)
+  if(NOT ${var})
+    message(FATAL_ERROR "${dir}/${file} not found: install the Debian package ${package} "
+                        "(scripts/install-deps.sh installs everything)")
+  endif()
+  set(${var} ${${var}} PARENT_SCOPE)
+endfunction()
+fssim_find_js(FSSIM_THREE_JS three.min.js /usr/share/javascript/three libjs-three)
+fssim_find_js(FSSIM_ORBIT_JS OrbitControls.js /usr/share/javascript/three/examples/js/controls
+              libjs-three)
+fssim_find_js(FSSIM_DYGRAPH_JS dygraph.min.js /usr/share/javascript/dygraphs libjs-dygraphs)
+fssim_find_js(FSSIM_DYGRAPH_CSS dygraph.css /usr/share/javascript/dygraphs libjs-dygraphs)
+file(READ ${FSSIM_THREE_JS} three_head LIMIT 4000000)
+string(REGEX MATCH "REVISION=\"([0-9a-z]+)\"" _ "${three_head}")
+set(FSSIM_THREE_VERSION "r${CMAKE_MATCH_1}")
+file(READ ${FSSIM_DYGRAPH_JS} dygraph_head LIMIT 200)
+string(REGEX MATCH "v([0-9.]+)/LICENSE" _ "${dygraph_head}")
+set(FSSIM_DYGRAPH_VERSION "${CMAKE_MATCH_1}")
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB IMPORTED_TARGET cpp-httplib)
+if(NOT HTTPLIB_FOUND)
+  message(FATAL_ERROR "cpp-httplib not found: install the Debian package libcpp-httplib-dev "
+                      "(scripts/install-deps.sh installs everything)")
+endif()
+fssim_part(view fssim_reactionless fssim_render PkgConfig::HTTPLIB Threads::Threads)
+if(TARGET fssim_view)
+  target_compile_definitions(fssim_view PRIVATE
+    FSSIM_THREE_JS="${FSSIM_THREE_JS}" FSSIM_ORBIT_JS="${FSSIM_ORBIT_JS}"
+    FSSIM_DYGRAPH_JS="${FSSIM_DYGRAPH_JS}" FSSIM_DYGRAPH_CSS="${FSSIM_DYGRAPH_CSS}"
+    FSSIM_THREE_VERSION="${FSSIM_THREE_VERSION}" FSSIM_DYGRAPH_VERSION="${FSSIM_DYGRAPH_VERSION}"
+    FSSIM_VERSION="${PROJECT_VERSION}")
+endif()
 
 set(FSSIM_ALL_PARTS)
 foreach(p ${FSSIM_PARTS})

@@ -19,6 +19,10 @@ packages=(
   libpng-dev                        # PNG stills
   ffmpeg                            # H.264 MP4 videos, ffprobe in tests
   gnuplot-nox                       # comparison plots
+  libjs-three                       # three.js + OrbitControls, inlined into `fssim view` pages
+  libjs-dygraphs                    # the plots of `fssim view` pages
+  libcpp-httplib-dev                # `fssim view --serve`; the browser tests' WebDriver client
+  chromium chromium-driver          # browser tests of the viewer (headless, software renderer)
 )
 if [[ $(id -u) -ne 0 ]]; then SUDO=sudo; else SUDO=; fi
 $SUDO apt-get update

@@ -1,0 +1,66 @@
+#pragma once
+/// @file page.hpp
+/// @brief The self-contained viewer page of a run: viewer/index.html with the JavaScript
+/// libraries (three.js and OrbitControls from Debian's libjs-three, dygraphs from libjs-dygraphs),
+/// the viewer's own scripts and styles (viewer/) and the run's data inlined, so it opens from disk.
+///
+/// The data (docs/VIEWER.md, "Data format") is one JSON object: `format` ("fssim-view/1"),
+/// `summary` (summary.json), `viewer` (versions), `notices`, `error` (null, or what made the run
+/// impossible to show: the page says it instead of drawing), `scene` (scene.hpp), `frames`
+/// (animation poses), `plots` (plots.hpp). Numeric arrays are base64 strings of little-endian
+/// float64 (times) or float32 (values). The same run folder gives the same bytes.
+
+#include <cstddef>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "fssim/view/run_folder.hpp"
+
+namespace fssim::view {
+
+/// Budgets for long runs (docs/VIEWER.md, "Long runs").
+struct ViewOptions {
+  int max_frames = 12000;    ///< animation frames (every k-th state row, k = frameStride)
+  int max_plot_rows = 4000;  ///< rows per plot (min/max thinning, plots.hpp)
+};
+
+/// What went into a page.
+struct ViewStats {
+  std::string error;  ///< non-empty: the run could not be shown; the page says this
+  std::vector<std::string> notices;
+  int state_rows = 0;
+  int frames = 0;
+  int frame_stride = 1;
+  int plots = 0;
+  bool ghost = false;
+  std::size_t data_bytes = 0;  ///< the embedded JSON
+  std::size_t page_bytes = 0;
+};
+
+/// The page's data object for `run`. Problems with the CSV files (malformed, truncated, not the
+/// model's joints) do not throw: they become `error` (state.csv) or a notice (telemetry.csv,
+/// the compare output), so the page can say what is wrong.
+nlohmann::ordered_json viewData(const RunFolder& run, const ViewOptions& opt, ViewStats* stats);
+
+/// The libraries and templates the page inlines; read from the installed Debian packages and the
+/// source tree's viewer/ folder (paths fixed when fssim is configured). Throws
+/// std::runtime_error naming a missing file and its package.
+struct PageAssets {
+  std::string html;                 ///< viewer/index.html
+  std::string css;                  ///< viewer/viewer.css + dygraph.css
+  std::string libs;                 ///< three.min.js, OrbitControls.js, dygraph.min.js
+  std::string app;                  ///< the viewer's scripts, in load order
+  nlohmann::ordered_json versions;  ///< library versions, for the summary
+};
+PageAssets loadPageAssets();
+
+/// The HTML page: `assets` with `data` inlined (every '<' in the JSON escaped so that no text of
+/// the run can end the script element).
+std::string renderPage(const nlohmann::ordered_json& data, const PageAssets& assets);
+
+/// viewData + renderPage; fills `stats` (page_bytes included).
+std::string buildPage(const RunFolder& run, const ViewOptions& opt, const PageAssets& assets,
+                      ViewStats* stats);
+
+}  // namespace fssim::view

@@ -1,0 +1,57 @@
+#pragma once
+/// @file scene.hpp
+/// @brief The testbed as the browser draws it, taken from the compiled mjModel (never from a
+/// second description): the body tree, every geom (type, size, pose in its body, colour), the
+/// named cameras, the lights, the sites whose paths are drawn as trails; and, per animation frame,
+/// the world poses MuJoCo computes for the moving bodies, the trail sites and the cameras.
+///
+/// Frames: I (the world frame of the model, z up). Poses are position [m] and unit quaternion
+/// (w, x, y, z) of the body (geom, camera) frame in I, as MuJoCo's xpos/xquat. MuJoCo cameras
+/// look along their -z axis with y up, as three.js cameras do. Geom sizes are MuJoCo's
+/// (half-extents, radius, half-length).
+
+#include <mujoco/mujoco.h>
+
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "fssim/render/state_csv.hpp"
+
+namespace fssim::view {
+
+/// The ghost's colour: the render part's (translucent blue), so stills, videos and the page agree.
+inline constexpr float kGhostRgba[4] = {0.35f, 0.75f, 1.0f, 0.35f};
+
+/// Static description: `bodies` (name, parent, moving, and for static bodies the pose),
+/// `geoms` (body, name, type, size, pos, quat, rgba, specular, shininess, group), `cameras`
+/// (name, fovy [deg]), `lights`, `headlight`, `trail_sites` (site names: the end effectors),
+/// `base` (index of the base body), `extent` and `center` (MuJoCo's model statistics).
+/// Static poses are taken from `d` (mj_kinematics, mj_comPos, mj_camlight done). Geoms of a type
+/// the page cannot draw (meshes, height fields) are listed in `skipped`.
+nlohmann::ordered_json sceneJson(const mjModel* m, const mjData* d);
+
+/// Per-frame poses (float32: what the page animates).
+struct FrameSet {
+  std::vector<double> t;           ///< [s], one per frame
+  std::vector<int> bodies;         ///< moving bodies (not welded to the world), ids
+  std::vector<int> sites;          ///< trail sites, ids
+  std::vector<float> body_pose;    ///< frames x bodies x 7: x y z qw qx qy qz
+  std::vector<float> site_pos;     ///< frames x sites x 3
+  std::vector<float> camera_pose;  ///< frames x m->ncam x 7
+  std::vector<float> ghost_pose;   ///< frames x 7 (base pose of the ghost); empty: no ghost
+  int stride = 1;                  ///< state rows per frame
+};
+
+/// Moving bodies (weld id not the world) and the end-effector sites (`<leaf>_ee`) of `m`.
+std::vector<int> movingBodies(const mjModel* m);
+std::vector<int> trailSites(const mjModel* m);
+
+/// Frames at every `stride`-th row of `s` and at its last row: the model posed from the row
+/// (StatePoser), mj_kinematics, mj_comPos, mj_camlight. `ghost` (may be null): a table whose
+/// base pose at each frame time (interpolateBasePose) is the ghost's.
+FrameSet computeFrames(const mjModel* m, const StateTable& s, int stride, const StateTable* ghost);
+
+/// Rows per frame so that at most `max_frames` frames are made from `rows` rows.
+int frameStride(int rows, int max_frames);
+
+}  // namespace fssim::view

@@ -1,0 +1,131 @@
+#include "fssim/view/run_folder.hpp"
+
+#include <fmt/format.h>
+
+#include <system_error>
+
+#include "fssim/model/yaml_util.hpp"
+#include "fssim/reactionless/maneuver.hpp"
+#include "fssim/util/atomic_file.hpp"
+
+namespace fssim::view {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kRunShape =
+    "a run folder is what `fssim run` writes (summary.json, state.csv, telemetry.csv, "
+    "captures.csv)";
+
+std::string summaryString(const nlohmann::json& s, const fs::path& file, const char* key) {
+  if (!s.contains(key) || !s[key].is_string())
+    throw InputError(file.string(), 0, key,
+                     fmt::format("not a run summary: no '{}' string ({})", key, kRunShape));
+  return s[key].get<std::string>();
+}
+
+nlohmann::json readSummary(const fs::path& file) {
+  nlohmann::json s;
+  try {
+    s = nlohmann::json::parse(readFile(file));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file.string(), 0, "", fmt::format("not valid JSON: {}", e.what()));
+  }
+  if (!s.is_object())
+    throw InputError(file.string(), 0, "", fmt::format("not a run summary ({})", kRunShape));
+  for (const char* key : {"scenario", "scenario_file", "testbed", "bearing"})
+    summaryString(s, file, key);
+  return s;
+}
+
+// Where the scenario named by the summary may be.
+std::vector<fs::path> scenarioCandidates(const fs::path& dir, const std::string& name) {
+  std::vector<fs::path> c;
+  const fs::path up = fs::absolute(dir).lexically_normal().parent_path();
+  for (const fs::path& folder :
+       {fs::path(dir), up, fs::current_path(), fs::current_path() / "scenarios",
+        fs::path(FSSIM_SOURCE_DIR) / "scenarios"})
+    c.push_back(folder / name);
+  return c;
+}
+
+// Loads `file` when it is the run's scenario; returns false when it exists but is another
+// scenario (or another testbed), with the reason in `why`.
+bool tryScenario(const fs::path& file, const nlohmann::json& summary, RunFolder* run,
+                 std::string* why) {
+  const Scenario s = reactionless::loadAnyScenario(file);
+  if (s.name != summary["scenario"].get<std::string>() ||
+      s.testbed.name != summary["testbed"].get<std::string>()) {
+    *why =
+        fmt::format("{} is scenario '{}' on testbed '{}'", file.string(), s.name, s.testbed.name);
+    return false;
+  }
+  run->scenario_file = file;
+  run->testbed = s.testbed;
+  run->bearing = s.bearing;
+  return true;
+}
+
+void findScenario(const fs::path& summary_file, const RunFolderOptions& opt, RunFolder* run) {
+  const std::string name = run->summary["scenario_file"].get<std::string>();
+  std::string why;
+  if (!opt.scenario.empty()) {
+    if (!fs::is_regular_file(opt.scenario))
+      throw InputError("command line", 0, "--scenario", opt.scenario.string() + ": no such file");
+    if (tryScenario(opt.scenario, run->summary, run, &why)) return;
+    throw InputError("command line", 0, "--scenario",
+                     why + fmt::format(", the run is scenario '{}' on testbed '{}'",
+                                       run->summary["scenario"].get<std::string>(),
+                                       run->summary["testbed"].get<std::string>()));
+  }
+  std::string looked;
+  for (const fs::path& c : scenarioCandidates(run->dir, name)) {
+    std::error_code ec;
+    looked += (looked.empty() ? "" : ", ") + c.string();
+    if (fs::is_regular_file(c, ec) && tryScenario(c, run->summary, run, &why)) return;
+  }
+  throw InputError(summary_file.string(), 0, "scenario_file",
+                   fmt::format("cannot find the run's scenario '{}' (looked at {}{}); give it "
+                               "with --scenario",
+                               name, looked, why.empty() ? "" : "; " + why));
+}
+
+void findCompare(RunFolder* run) {
+  for (const fs::path& f : {run->dir / "compare" / "compare.csv", run->dir / "compare.csv"}) {
+    if (!fs::is_regular_file(f)) continue;
+    run->compare_file = f;
+    run->compare_csv = readFile(f);
+    const fs::path json = f.parent_path() / "compare.json";
+    if (fs::is_regular_file(json)) {
+      try {
+        run->compare_json = nlohmann::json::parse(readFile(json));
+      } catch (const nlohmann::json::exception&) {
+        run->compare_json = nullptr;  // the CSV alone still gives the ghost
+      }
+    }
+    return;
+  }
+}
+
+}  // namespace
+
+RunFolder loadRunFolder(const fs::path& dir, const RunFolderOptions& opt) {
+  if (!fs::is_directory(dir))
+    throw InputError(dir.string(), 0, "", fmt::format("not a folder ({})", kRunShape));
+  for (const char* f : {"summary.json", "state.csv"})
+    if (!fs::is_regular_file(dir / f))
+      throw InputError(dir.string(), 0, "",
+                       fmt::format("not a run folder: no {} ({})", f, kRunShape));
+  RunFolder run;
+  run.dir = dir;
+  run.summary = readSummary(dir / "summary.json");
+  findScenario(dir / "summary.json", opt, &run);
+  run.state_csv = readFile(dir / "state.csv");
+  if (fs::is_regular_file(dir / "telemetry.csv"))
+    run.telemetry_csv = readFile(dir / "telemetry.csv");
+  findCompare(&run);
+  return run;
+}
+
+}  // namespace fssim::view

@@ -1,0 +1,224 @@
+// The viewer page in a real browser (headless Chromium through chromedriver): it loads without
+// console errors, draws the scene and the plots, puts the base where its recorded pose projects,
+// the slider moves the plot cursors and a click on a plot moves time there; a malformed state.csv
+// is reported on the page. Skipped, saying so, when chromium or chromedriver is not installed.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <set>
+
+#include "fssim/util/atomic_file.hpp"
+#include "fssim/view/page.hpp"
+#include "support/mujoco_guard.hpp"
+#include "view/view_fixture.hpp"
+#include "view/webdriver.hpp"
+
+namespace fssim::view {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// The base's silhouette centroid vs the projection of its CoM: the top camera looks straight
+// down, so the box's visible sides shift the centroid well under a pixel; pixels are whole.
+constexpr double kProjectionTolPx = 3.0;
+// A cursor is placed with sub-pixel CSS transforms; a click lands on a whole pixel.
+constexpr double kCursorTolPx = 1.5;
+
+struct Fixture {
+  test::TempDir dir{"view_browser"};
+  std::unique_ptr<test::Browser> browser;
+  fs::path page, bad_page;
+};
+Fixture* fx = nullptr;
+
+void writePage(const fs::path& run, const fs::path& out) {
+  ViewStats st;
+  writeFileAtomic(out, buildPage(loadRunFolder(run), {}, loadPageAssets(), &st));
+}
+
+class BrowserTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!test::haveChromium()) return;
+    fx = new Fixture;
+    const fs::path run = fx->dir.path() / "run";
+    test::writeRun(run, 8.0);
+    fx->page = fx->dir.path() / "view.html";
+    writePage(run, fx->page);
+    // The same run with its last state row cut short.
+    const fs::path cut = fx->dir.path() / "cut";
+    fs::copy(run, cut, fs::copy_options::recursive);
+    std::string s = test::readText(cut / "state.csv");
+    s.resize(s.size() - 30);
+    test::writeText(cut / "state.csv", s);
+    fx->bad_page = fx->dir.path() / "bad.html";
+    writePage(cut, fx->bad_page);
+    fx->browser = std::make_unique<test::Browser>(fx->dir.path() / "profile", 1280, 720);
+    fx->browser->setScriptTimeout(30000);
+  }
+  static void TearDownTestSuite() {
+    delete fx;
+    fx = nullptr;
+  }
+  void SetUp() override {
+    if (!test::haveChromium())
+      GTEST_SKIP() << "browser tests skipped: " << test::kChromium << " or " << test::kChromedriver
+                   << " not installed (Debian packages chromium, chromium-driver)";
+  }
+  test::Browser& b() { return *fx->browser; }
+  void openPage(const fs::path& p) {
+    b().open("file://" + p.string());
+    ASSERT_TRUE(b().waitFor("window.fssimViewer && window.fssimViewer.ready", 30));
+  }
+  // Saves a screenshot for docs/ when FSSIM_VIEW_SHOTS names a folder.
+  Image shot(const std::string& name) {
+    const fs::path f = fx->dir.path() / (name + ".png");
+    Image img = b().screenshot(f);
+    if (const char* d = std::getenv("FSSIM_VIEW_SHOTS"))
+      fs::copy_file(f, fs::path(d) / (name + ".png"), fs::copy_options::overwrite_existing);
+    return img;
+  }
+};
+
+// Distinct colours (4 bits per channel) in a rectangle of an image.
+int colours(const Image& img, int x0, int y0, int w, int h) {
+  std::set<int> c;
+  for (int y = std::max(0, y0); y < std::min(img.height, y0 + h); ++y)
+    for (int x = std::max(0, x0); x < std::min(img.width, x0 + w); ++x) {
+      const auto* p = img.pixel(x, y);
+      c.insert((p[0] >> 4) << 8 | (p[1] >> 4) << 4 | (p[2] >> 4));
+    }
+  return static_cast<int>(c.size());
+}
+
+TEST_F(BrowserTest, LoadsWithoutErrorsAndDrawsSceneAndPlots) {
+  openPage(fx->page);
+  EXPECT_TRUE(b().run("return window.fssimViewer.error === undefined;").get<bool>());
+  b().run("fssimViewer.seek(6.0);");
+  const Image img = shot("viewer_oblique");
+  for (const json& e : b().consoleLog()) EXPECT_NE(e.value("level", ""), "SEVERE") << e.dump();
+  const json cam = b().run("return fssimViewer.camera();");
+  const auto r = cam["rect"];
+  EXPECT_GT(colours(img, r[0].get<int>(), r[1].get<int>(), r[2].get<int>(), r[3].get<int>()), 40);
+  const json plots = b().run("return fssimViewer.cursors();");
+  ASSERT_GE(plots.size(), 6u);  // base, joints, torques, momentum, telemetry...
+  for (const json& p : plots) {
+    const auto pr = p["rect"];
+    if (pr[1].get<double>() + pr[3].get<double>() > img.height) continue;  // below the fold
+    EXPECT_GT(colours(img, pr[0].get<int>(), pr[1].get<int>(), pr[2].get<int>(), pr[3].get<int>()),
+              4)
+        << p["id"];
+  }
+}
+
+// Centroid of the pixels that differ between two screenshots.
+std::array<double, 2> diffCentroid(const Image& a, const Image& c, int* count) {
+  double sx = 0, sy = 0;
+  int n = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      const auto *p = a.pixel(x, y), *q = c.pixel(x, y);
+      if (std::abs(p[0] - q[0]) + std::abs(p[1] - q[1]) + std::abs(p[2] - q[2]) > 24) {
+        sx += x;
+        sy += y;
+        ++n;
+      }
+    }
+  *count = n;
+  return {n ? sx / n : -1, n ? sy / n : -1};
+}
+
+// Viewport pixel of world point p: three.js matrices (column-major), canvas rectangle.
+std::array<double, 2> project(const json& cam, const Eigen::Vector3d& p) {
+  Eigen::Matrix4d P, V;
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) {
+      P(r, c) = cam["projection"][c * 4 + r].get<double>();
+      V(r, c) = cam["view"][c * 4 + r].get<double>();
+    }
+  const Eigen::Vector4d clip = P * V * Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
+  const double nx = clip.x() / clip.w(), ny = clip.y() / clip.w();
+  const auto& r = cam["rect"];
+  return {r[0].get<double>() + 0.5 * (nx + 1) * r[2].get<double>(),
+          r[1].get<double>() + 0.5 * (1 - ny) * r[3].get<double>()};
+}
+
+TEST_F(BrowserTest, BaseIsWhereItsRecordedPoseProjects) {
+  openPage(fx->page);
+  const StateTable st = loadStateCsv(fx->dir.path() / "run" / "state.csv");
+  b().run("fssimViewer.setCamera('top');");
+  std::array<double, 2> seen[2];
+  const double times[2] = {0.5, 7.5};
+  for (int k = 0; k < 2; ++k) {
+    b().run("fssimViewer.seek(arguments[0]);", {times[k]});
+    const Image with = b().screenshot(fx->dir.path() / "with.png");
+    b().run("fssimViewer.setBodyVisible('base', false);");
+    const Image without = b().screenshot(fx->dir.path() / "without.png");
+    b().run("fssimViewer.setBodyVisible('base', true);");
+    int n = 0;
+    seen[k] = diffCentroid(with, without, &n);
+    ASSERT_GT(n, 200) << "the base is not drawn at t = " << times[k];
+    const json cam = b().run("return fssimViewer.camera();");
+    const auto expect = project(cam, interpolateBasePose(st, times[k]).p_I_B);
+    EXPECT_NEAR(seen[k][0], expect[0], kProjectionTolPx) << "t = " << times[k];
+    EXPECT_NEAR(seen[k][1], expect[1], kProjectionTolPx) << "t = " << times[k];
+  }
+}
+
+TEST_F(BrowserTest, SliderMovesTheCursorsAndAClickOnAPlotMovesTime) {
+  openPage(fx->page);
+  const json span = b().run("return fssimViewer.span();");
+  const json before = b().run("return fssimViewer.cursors();");
+  b().run(
+      "var s = document.getElementById('slider'); s.value = 700;"
+      "s.dispatchEvent(new Event('input'));");
+  const double t = b().run("return fssimViewer.time();").get<double>();
+  const double t0 = span[0].get<double>(), t1 = span[1].get<double>();
+  EXPECT_NEAR(t, t0 + 0.7 * (t1 - t0), 1e-9);
+  const json after = b().run("return fssimViewer.cursors();");
+  ASSERT_EQ(after.size(), before.size());
+  for (std::size_t i = 0; i < after.size(); ++i) {
+    EXPECT_GT(after[i]["cursorX"].get<double>(), before[i]["cursorX"].get<double>() + 20);
+    EXPECT_NEAR(after[i]["cursorX"].get<double>(), after[i]["expectedX"].get<double>(), 0.05);
+  }
+  // Click a quarter of the way across the first plot: its cursor comes to the click.
+  const auto r = after[0]["rect"];
+  const int x = static_cast<int>(r[0].get<double>() + 0.25 * r[2].get<double>());
+  const int y = static_cast<int>(r[1].get<double>() + 0.5 * r[3].get<double>());
+  b().click(x, y);
+  const json c = b().run("return fssimViewer.cursors();");
+  EXPECT_LT(b().run("return fssimViewer.time();").get<double>(), t);
+  EXPECT_NEAR(r[0].get<double>() + c[0]["cursorX"].get<double>(), x + 0.5, kCursorTolPx);
+}
+
+TEST_F(BrowserTest, MalformedStateIsReportedOnThePage) {
+  openPage(fx->bad_page);
+  const std::string err = b().run("return window.fssimViewer.error;").get<std::string>();
+  EXPECT_THAT(err, ::testing::HasSubstr("state.csv:"));
+  EXPECT_THAT(err, ::testing::HasSubstr("truncated"));
+  EXPECT_FALSE(b().run("return document.getElementById('error-banner').hidden;").get<bool>());
+  shot("viewer_error");
+}
+
+TEST_F(BrowserTest, PageChecksItsOwnData) {
+  openPage(fx->page);
+  // A frame set whose time goes backwards, and one with a non-unit quaternion.
+  const json r = b().run(
+      "var v = fssimViewer.validate;"
+      "var scene = {cameras: []};"
+      "var f = {t: new Float64Array([0, 0.2, 0.1]), bodies: [1], sites: [],"
+      "  pose: new Float32Array(21).fill(0), site_pos: new Float32Array(0),"
+      "  camera_pose: new Float32Array(0), ghost: null};"
+      "for (var i = 0; i < 3; ++i) f.pose[7 * i + 3] = 1;"
+      "var a = v.frames(f, scene);"
+      "f.t = new Float64Array([0, 0.1, 0.2]); f.pose[10] = 2;"
+      "return [a, v.frames(f, scene)];");
+  EXPECT_THAT(r[0].get<std::string>(), ::testing::HasSubstr("time goes backwards at sample 2"));
+  EXPECT_THAT(r[1].get<std::string>(), ::testing::HasSubstr("quaternion 1 has norm"));
+}
+
+}  // namespace
+}  // namespace fssim::view

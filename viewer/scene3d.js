@@ -1,0 +1,226 @@
+// fssim view: the testbed in 3-D (three.js), posed from the frames MuJoCo computed.
+// Every body is a THREE.Group placed at its world pose (MuJoCo's xpos/xquat), holding its
+// geoms at their local poses; the named cameras take MuJoCo's camera poses; z is up.
+'use strict';
+
+var FssimScene = (function () {
+  var TRAIL_BASE = 0xf9c72e, TRAIL_EE = 0x33eb66;  // the render part's trail colours
+
+  function colour(rgb) { return new THREE.Color(rgb[0], rgb[1], rgb[2]); }
+
+  function material(g) {
+    var a = g.rgba[3];
+    return new THREE.MeshPhongMaterial({
+      color: colour(g.rgba), transparent: a < 1, opacity: a,
+      specular: new THREE.Color(g.specular, g.specular, g.specular) ,
+      shininess: Math.max(1, 128 * g.shininess),
+    });
+  }
+
+  // A MuJoCo geom as a three.js object in its body's frame.
+  function geomObject(g, extent, mat) {
+    var s = g.size, obj;
+    switch (g.type) {
+      case 'box': obj = new THREE.Mesh(new THREE.BoxBufferGeometry(2 * s[0], 2 * s[1], 2 * s[2]), mat); break;
+      case 'sphere': obj = new THREE.Mesh(new THREE.SphereBufferGeometry(s[0], 24, 16), mat); break;
+      case 'ellipsoid':
+        obj = new THREE.Mesh(new THREE.SphereBufferGeometry(1, 24, 16), mat);
+        obj.scale.set(s[0], s[1], s[2]);
+        break;
+      case 'cylinder': {
+        var cg = new THREE.CylinderBufferGeometry(s[0], s[0], 2 * s[1], 32);
+        cg.rotateX(Math.PI / 2);  // three.js cylinders lie along y, MuJoCo's along z
+        obj = new THREE.Mesh(cg, mat);
+        break;
+      }
+      case 'capsule': {
+        obj = new THREE.Group();
+        var body = new THREE.CylinderBufferGeometry(s[0], s[0], 2 * s[1], 24);
+        body.rotateX(Math.PI / 2);
+        obj.add(new THREE.Mesh(body, mat));
+        [-1, 1].forEach(function (e) {
+          var cap = new THREE.Mesh(new THREE.SphereBufferGeometry(s[0], 24, 12), mat);
+          cap.position.z = e * s[1];
+          obj.add(cap);
+        });
+        break;
+      }
+      case 'plane': {
+        var w = s[0] > 0 ? 2 * s[0] : 20 * extent, h = s[1] > 0 ? 2 * s[1] : 20 * extent;
+        obj = new THREE.Mesh(new THREE.PlaneBufferGeometry(w, h), mat);
+        break;
+      }
+      default: return null;
+    }
+    obj.position.set(g.pos[0], g.pos[1], g.pos[2]);
+    obj.quaternion.set(g.quat[1], g.quat[2], g.quat[3], g.quat[0]);
+    obj.name = g.name;
+    return obj;
+  }
+
+  function lights(scene, camera, s) {
+    var amb = s.headlight.ambient.slice();
+    s.lights.forEach(function (l) { for (var k = 0; k < 3; ++k) amb[k] += l.ambient[k]; });
+    scene.add(new THREE.AmbientLight(colour(amb), 1));
+    var head = new THREE.DirectionalLight(colour(s.headlight.diffuse), 1);  // follows the camera
+    head.position.set(0, 0, 1);
+    camera.add(head);
+    camera.add(head.target);
+    head.target.position.set(0, 0, -1);
+    s.lights.forEach(function (l) {
+      var L;
+      if (l.directional) {
+        L = new THREE.DirectionalLight(colour(l.diffuse), 1);
+        L.position.set(-l.dir[0], -l.dir[1], -l.dir[2]);
+      } else {
+        L = new THREE.PointLight(colour(l.diffuse), 1);
+        L.position.set(l.pos[0], l.pos[1], l.pos[2]);
+      }
+      scene.add(L);
+    });
+  }
+
+  // A line that grows along precomputed points (a trail).
+  function trail(points, colourHex) {
+    var g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.BufferAttribute(points, 3));
+    g.setDrawRange(0, 1);
+    var line = new THREE.Line(g, new THREE.LineBasicMaterial({ color: colourHex }));
+    line.frustumCulled = false;
+    return line;
+  }
+
+  function Scene(canvas, data, frames) {
+    var s = data.scene, self = this;
+    this.frames = frames;
+    this.scene = new THREE.Scene();
+    this.scene.background = new THREE.Color(0x20262e);
+    this.renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: false,
+                                              preserveDrawingBuffer: true });
+    this.renderer.setPixelRatio(1);
+    this.camera = new THREE.PerspectiveCamera(45, 1, s.znear, s.zfar);
+    this.camera.up.set(0, 0, 1);
+    this.scene.add(this.camera);
+    lights(this.scene, this.camera, s);
+    this.groups = s.bodies.map(function (b) {
+      var grp = new THREE.Group();
+      grp.name = b.name;
+      if (!b.moving) {
+        grp.position.set(b.pos[0], b.pos[1], b.pos[2]);
+        grp.quaternion.set(b.quat[1], b.quat[2], b.quat[3], b.quat[0]);
+      }
+      self.scene.add(grp);
+      return grp;
+    });
+    this.ghost = null;
+    var ghostMat = new THREE.MeshBasicMaterial({ color: colour(s.ghost_rgba),
+        transparent: true, opacity: s.ghost_rgba[3], depthWrite: false });
+    if (frames.ghost) { this.ghost = new THREE.Group(); this.scene.add(this.ghost); }
+    s.geoms.forEach(function (g) {
+      if (g.group > 2) return;  // MuJoCo shows geom groups 0-2 by default
+      var o = geomObject(g, s.extent, material(g));
+      if (!o) return;
+      self.groups[g.body].add(o);
+      if (self.ghost && g.body === s.base) self.ghost.add(geomObject(g, s.extent, ghostMat));
+    });
+    this.trails = [];
+    var F = frames.t.length, nb = frames.bodies.length, ns = frames.sites.length;
+    var ib = frames.bodies.indexOf(s.base);
+    if (ib >= 0) {
+      var pb = new Float32Array(F * 3);
+      for (var i = 0; i < F; ++i) for (var k = 0; k < 3; ++k) pb[3 * i + k] = frames.pose[(i * nb + ib) * 7 + k];
+      this.trails.push(trail(pb, TRAIL_BASE));
+    }
+    for (var j = 0; j < ns; ++j) {
+      var pe = new Float32Array(F * 3);
+      for (var i2 = 0; i2 < F; ++i2) for (var k2 = 0; k2 < 3; ++k2) pe[3 * i2 + k2] = frames.site_pos[(i2 * ns + j) * 3 + k2];
+      this.trails.push(trail(pe, TRAIL_EE));
+    }
+    this.trails.forEach(function (t) { self.scene.add(t); });
+    this.controls = new THREE.OrbitControls(this.camera, canvas);
+    this.controls.target.set(s.center[0], s.center[1], s.center[2]);
+    this.cameraIndex = -1;  // -1: free (orbit), else a model camera
+    this.center = new THREE.Vector3(s.center[0], s.center[1], s.center[2]);
+    this.extent = s.extent;
+    this.controls.addEventListener('start', function () {
+      if (self.cameraIndex < 0) return;
+      self.useCamera(-1);  // dragging in a model camera leaves it for the free camera
+      if (self.onFree) self.onFree();
+    });
+    this.controls.addEventListener('change', function () { self.dirty = true; });
+    this._qa = new THREE.Quaternion(); this._qb = new THREE.Quaternion();
+    this.t = frames.t[0];
+    this.dirty = true;  // drawn only when something changed
+  }
+
+  // Frame i and weight w with t between frames i and i+1.
+  Scene.prototype.bracket = function (t) {
+    var ft = this.frames.t, n = ft.length;
+    if (n === 1 || t <= ft[0]) return [0, 0];
+    if (t >= ft[n - 1]) return [n - 1, 0];
+    var lo = 0, hi = n - 1;
+    while (hi - lo > 1) { var mid = (lo + hi) >> 1; if (ft[mid] <= t) lo = mid; else hi = mid; }
+    var dt = ft[lo + 1] - ft[lo];
+    return [lo, dt > 0 ? (t - ft[lo]) / dt : 0];
+  };
+
+  // Sets obj's pose from a 7-float pose array at (i, w): lerp position, slerp rotation.
+  Scene.prototype.pose = function (obj, a, off, stride, i, w) {
+    var p = off + i * stride;
+    this._qa.set(a[p + 4], a[p + 5], a[p + 6], a[p + 3]);
+    if (w > 0) {
+      var q = p + stride;
+      obj.position.set(a[p] + w * (a[q] - a[p]), a[p + 1] + w * (a[q + 1] - a[p + 1]),
+                       a[p + 2] + w * (a[q + 2] - a[p + 2]));
+      this._qb.set(a[q + 4], a[q + 5], a[q + 6], a[q + 3]);
+      THREE.Quaternion.slerp(this._qa, this._qb, obj.quaternion, w);
+    } else {
+      obj.position.set(a[p], a[p + 1], a[p + 2]);
+      obj.quaternion.copy(this._qa);
+    }
+  };
+
+  Scene.prototype.setTime = function (t) {
+    var f = this.frames, bw = this.bracket(t), i = bw[0], w = bw[1], nb = f.bodies.length;
+    this.t = t;
+    this.dirty = true;
+    for (var k = 0; k < nb; ++k) this.pose(this.groups[f.bodies[k]], f.pose, 7 * k, 7 * nb, i, w);
+    if (this.ghost) this.pose(this.ghost, f.ghost, 0, 7, i, w);
+    for (var j = 0; j < this.trails.length; ++j) this.trails[j].geometry.setDrawRange(0, i + 1);
+    if (this.cameraIndex >= 0) {
+      var nc = this.frames.camera_count;
+      this.pose(this.camera, f.camera_pose, 7 * this.cameraIndex, 7 * nc, i, w);
+    }
+  };
+
+  Scene.prototype.useCamera = function (index, fovy) {
+    this.cameraIndex = index;
+    if (index >= 0) { this.camera.fov = fovy; this.camera.updateProjectionMatrix(); this.setTime(this.t); return; }
+    // Free: orbit about a point in front of the current view.
+    var dir = new THREE.Vector3(0, 0, -1).applyQuaternion(this.camera.quaternion);
+    var d = this.center.clone().sub(this.camera.position).dot(dir);
+    if (!(d > 0.1 * this.extent)) d = 2 * this.extent;
+    this.controls.target.copy(this.camera.position).addScaledVector(dir, d);
+    this.controls.update();
+  };
+
+  Scene.prototype.resize = function () {
+    var c = this.renderer.domElement, w = c.clientWidth, h = c.clientHeight;
+    if (c.width !== w || c.height !== h) {
+      this.renderer.setSize(w, h, false);
+      this.camera.aspect = w / Math.max(1, h);
+      this.camera.updateProjectionMatrix();
+      this.dirty = true;
+    }
+  };
+
+  Scene.prototype.render = function () {
+    this.resize();
+    if (this.cameraIndex < 0) this.controls.update();
+    if (!this.dirty) return;
+    this.renderer.render(this.scene, this.camera);
+    this.dirty = false;
+  };
+
+  return { Scene: Scene };
+})();
