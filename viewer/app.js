@@ -137,11 +137,24 @@ var FssimViewer = (function () {
       if (e.key === ' ' && e.target.tagName !== 'INPUT' && e.target.tagName !== 'SELECT') { e.preventDefault(); self.setPlaying(!self.playing); }
     });
     var legend = 'frames: ' + f.t.length + (f.stride > 1 ? ' (1 per ' + f.stride + ' state rows)' : '');
-    if (f.ghost) legend += ' | ghost: analytic prediction';
+    if (f.ghost) legend += ' | ghost: ' + d.viewer.ghost;
     $('scene-legend').textContent = legend;
     this.seek(this.t0);
+    this.fromHash();
     this.last = null;
     requestAnimationFrame(function (ts) { self.tick(ts); });
+  };
+
+  // A link can name a view: view.html#t=10&camera=top&play=1.
+  Viewer.prototype.fromHash = function () {
+    var h = {};
+    location.hash.replace(/^#/, '').split('&').forEach(function (kv) {
+      var p = kv.split('=');
+      if (p[0]) h[decodeURIComponent(p[0])] = decodeURIComponent(p[1] || '');
+    });
+    if (h.camera) this.setCamera(h.camera);
+    if (h.t !== undefined && isFinite(+h.t)) this.seek(+h.t);
+    if (h.play === '1') this.setPlaying(true);
   };
 
   Viewer.prototype.tick = function (ts) {

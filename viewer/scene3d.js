@@ -8,13 +8,11 @@ var FssimScene = (function () {
 
   function colour(rgb) { return new THREE.Color(rgb[0], rgb[1], rgb[2]); }
 
+  // Lambert (lit per vertex): software renderers draw it several times faster than Phong, and
+  // a planar scene under a directional sun looks the same (no specular highlights).
   function material(g) {
     var a = g.rgba[3];
-    return new THREE.MeshPhongMaterial({
-      color: colour(g.rgba), transparent: a < 1, opacity: a,
-      specular: new THREE.Color(g.specular, g.specular, g.specular) ,
-      shininess: Math.max(1, 128 * g.shininess),
-    });
+    return new THREE.MeshLambertMaterial({ color: colour(g.rgba), transparent: a < 1, opacity: a });
   }
 
   // A MuJoCo geom as a three.js object in its body's frame.
@@ -95,8 +93,7 @@ var FssimScene = (function () {
     this.frames = frames;
     this.scene = new THREE.Scene();
     this.scene.background = new THREE.Color(0x20262e);
-    this.renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: false,
-                                              preserveDrawingBuffer: true });
+    this.renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: false });
     this.renderer.setPixelRatio(1);
     this.camera = new THREE.PerspectiveCamera(45, 1, s.znear, s.zfar);
     this.camera.up.set(0, 0, 1);
@@ -114,7 +111,7 @@ var FssimScene = (function () {
     });
     this.ghost = null;
     var ghostMat = new THREE.MeshBasicMaterial({ color: colour(s.ghost_rgba),
-        transparent: true, opacity: s.ghost_rgba[3], depthWrite: false });
+        transparent: true, opacity: s.ghost_rgba[3], depthWrite: false, depthTest: false });  // seen through the run
     if (frames.ghost) { this.ghost = new THREE.Group(); this.scene.add(this.ghost); }
     s.geoms.forEach(function (g) {
       if (g.group > 2) return;  // MuJoCo shows geom groups 0-2 by default

@@ -22,6 +22,7 @@ struct ViewArgs {
   std::string bind = "127.0.0.1";
   int max_frames = 12000;
   int max_plot_rows = 4000;
+  std::string ghost = "analytic";
 };
 
 std::string megabytes(std::size_t n) { return fmt::format("{:.2f} MB", n / 1e6); }
@@ -35,6 +36,9 @@ std::function<int()> setupView(CLI::App& app) {
   app.add_option("--serve", a->serve, "also serve the page over HTTP on this port (0: any free)")
       ->check(CLI::Range(0, 65535));
   app.add_option("--bind", a->bind, "address to serve on (default 127.0.0.1)");
+  app.add_option("--ghost", a->ghost,
+                 "prediction drawn as the ghost when the run has a compare output: analytic | "
+                 "frozen | informed");
   app.add_option("--max-frames", a->max_frames, "animation frames at most (long runs)")
       ->check(CLI::Range(2, 1000000));
   app.add_option("--max-plot-rows", a->max_plot_rows, "rows per plot at most (long runs)")
@@ -49,6 +53,7 @@ std::function<int()> setupView(CLI::App& app) {
     view::ViewOptions vo;
     vo.max_frames = a->max_frames;
     vo.max_plot_rows = a->max_plot_rows;
+    vo.ghost = a->ghost;
     view::ViewStats st;
     const std::string page = view::buildPage(run, vo, assets, &st);
     std::unique_ptr<view::PageServer> server;
@@ -67,8 +72,8 @@ std::function<int()> setupView(CLI::App& app) {
         "wrote %s (%s, data %s; %d state rows -> %d frames, 1 per %d rows; %d plots%s) "
         "in %.0f ms\n",
         out.string().c_str(), megabytes(st.page_bytes).c_str(), megabytes(st.data_bytes).c_str(),
-        st.state_rows, st.frames, st.frame_stride, st.plots, st.ghost ? "; analytic ghost" : "",
-        ms);
+        st.state_rows, st.frames, st.frame_stride, st.plots,
+        (st.ghost ? "; ghost: " + vo.ghost : std::string()).c_str(), ms);
     for (const std::string& n : st.notices) std::fprintf(stderr, "fssim view: %s\n", n.c_str());
     if (!st.error.empty()) {
       std::fprintf(stderr, "fssim view: error: %s (the page says so; nothing drawn)\n",

@@ -82,11 +82,17 @@ std::string where(const std::filesystem::path& dir, const char* name) {
   return (dir / name).string();
 }
 
-// The ghost's base poses from the compare output: the analytic prediction's x, y, yaw at the
+// The ghost's base poses from the compare output: the prediction's x, y, yaw at the
 // simulated base height. Empty (with a notice) when the output is not this run's.
-std::optional<StateTable> ghostTable(const CsvTable& c, const StateTable& s, ViewStats* st) {
-  const int ct = c.find("t"), cx = c.find("analytic_x"), cy = c.find("analytic_y"),
-            cw = c.find("analytic_yaw"), sx = c.find("sim_x"), sy = c.find("sim_y");
+std::optional<StateTable> ghostTable(const CsvTable& c, const StateTable& s,
+                                     const std::string& track, ViewStats* st) {
+  const int ct = c.find("t"), cx = c.find(track + "_x"), cy = c.find(track + "_y"),
+            cw = c.find(track + "_yaw"), sx = c.find("sim_x"), sy = c.find("sim_y");
+  if (cx < 0 || cy < 0 || cw < 0) {
+    st->notices.push_back(fmt::format("{}: no prediction '{}' (columns {}_x, _y, _yaw): no ghost",
+                                      c.source, track, track));
+    return std::nullopt;
+  }
   const int last = c.rows() - 1;
   double off = 0.0;
   for (int r : {0, last}) {
@@ -136,7 +142,7 @@ std::optional<CsvTable> compareTable(const RunFolder& run, ViewStats* st) {
   if (!run.compare_csv) return std::nullopt;
   try {
     CsvSpec spec;
-    spec.required = {"t", "sim_x", "sim_y", "sim_yaw", "analytic_x", "analytic_y", "analytic_yaw"};
+    spec.required = {"t", "sim_x", "sim_y", "sim_yaw"};
     return parseCsvTable(*run.compare_csv, run.compare_file.string(), spec);
   } catch (const InputError& e) {
     st->notices.push_back(std::string(e.what()) + " (no ghost, no comparison plots)");
@@ -161,7 +167,7 @@ void statePart(const RunFolder& run, const ViewOptions& opt, ViewStats* st, ojso
   const MjModelPtr m = buildMujocoModel(run.testbed, mo);
   const std::optional<CsvTable> cmp = compareTable(run, st);
   std::optional<StateTable> ghost;
-  if (cmp) ghost = ghostTable(*cmp, states, st);
+  if (cmp) ghost = ghostTable(*cmp, states, opt.ghost, st);
   st->state_rows = states.rows();
   st->frame_stride = frameStride(states.rows(), opt.max_frames);
   const FrameSet f = computeFrames(m.get(), states, st->frame_stride, ghost ? &*ghost : nullptr);
@@ -202,6 +208,9 @@ ojson viewData(const RunFolder& run, const ViewOptions& opt, ViewStats* st) {
     data.erase("frames");
   }
   data["viewer"]["frame stride"] = st->frame_stride;
+  if (st->ghost)
+    data["viewer"]["ghost"] =
+        opt.ghost + " prediction (" + run.compare_file.filename().string() + ")";
   data["plots"] = plots;
   st->plots = static_cast<int>(plots.size());
   for (const std::string& n : st->notices) data["notices"].push_back(n);

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <set>
 
+#include "fssim/render/state_csv.hpp"
 #include "fssim/util/atomic_file.hpp"
 #include "fssim/view/page.hpp"
 #include "support/mujoco_guard.hpp"
@@ -22,8 +23,9 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 // The base's silhouette centroid vs the projection of its CoM: the top camera looks straight
-// down, so the box's visible sides shift the centroid well under a pixel; pixels are whole.
-constexpr double kProjectionTolPx = 3.0;
+// down, so the box's visible sides shift the centroid well under a pixel (0.5 px seen here);
+// the silhouette's edge pixels are whole.
+constexpr double kProjectionTolPx = 2.0;
 // A cursor is placed with sub-pixel CSS transforms; a click lands on a whole pixel.
 constexpr double kCursorTolPx = 1.5;
 
@@ -67,6 +69,7 @@ class BrowserTest : public ::testing::Test {
     if (!test::haveChromium())
       GTEST_SKIP() << "browser tests skipped: " << test::kChromium << " or " << test::kChromedriver
                    << " not installed (Debian packages chromium, chromium-driver)";
+    ASSERT_TRUE(fx && fx->browser) << "the browser did not start (see SetUpTestSuite)";
   }
   test::Browser& b() { return *fx->browser; }
   void openPage(const fs::path& p) {
@@ -128,7 +131,7 @@ std::array<double, 2> diffCentroid(const Image& a, const Image& c, int* count) {
       }
     }
   *count = n;
-  return {n ? sx / n : -1, n ? sy / n : -1};
+  return {n ? sx / n + 0.5 : -1, n ? sy / n + 0.5 : -1};  // pixel centres
 }
 
 // Viewport pixel of world point p: three.js matrices (column-major), canvas rectangle.

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "fssim/model/yaml_util.hpp"
+#include "fssim/render/state_csv.hpp"
 #include "fssim/util/atomic_file.hpp"
 #include "fssim/view/server.hpp"
 #include "support/mujoco_guard.hpp"

@@ -120,7 +120,9 @@ TEST_F(SceneTest, CamerasFollowTheirModes) {
   }
   for (int k = 0; k < 7; ++k) {
     EXPECT_EQ(cam(0, top, k), cam(last, top, k));
-    if (k >= 3) EXPECT_NEAR(cam(0, track, k), cam(last, track, k), kF32Tol);
+    if (k >= 3) {
+      EXPECT_NEAR(cam(0, track, k), cam(last, track, k), kF32Tol);
+    }
   }
   for (int k = 0; k < 3; ++k)
     EXPECT_NEAR(cam(last, track, k) - cam(0, track, k), com1[k] - com0[k], kF32Tol);

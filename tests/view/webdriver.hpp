@@ -84,6 +84,7 @@ class Browser {
   /// folder for the user data.
   Browser(const std::filesystem::path& profile, int width, int height) {
     port_ = freeLoopbackPort();
+    std::filesystem::create_directories(profile);
     startDriver(profile / "chromedriver.log");
     http_ = std::make_unique<httplib::Client>("127.0.0.1", port_);
     http_->set_connection_timeout(2, 0);
@@ -112,6 +113,10 @@ class Browser {
             {"goog:chromeOptions", {{"binary", kChromium}, {"args", args}}}}}}}};
     const nlohmann::json r = call("POST", "/session", caps);
     session_ = r["value"]["sessionId"].get<std::string>();
+    // --window-size includes the (invisible) window frame: make the viewport width x height.
+    const nlohmann::json frame = run("return [outerWidth - innerWidth, outerHeight - innerHeight];");
+    call("POST", path("/window/rect"),
+         {{"width", width + frame[0].get<int>()}, {"height", height + frame[1].get<int>()}});
   }
 
   ~Browser() {
