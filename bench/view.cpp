@@ -14,6 +14,7 @@
 #include <filesystem>
 
 #include "../tests/view/webdriver.hpp"
+#include "fssim/render/state_csv.hpp"
 #include "fssim/scenario/runner.hpp"
 #include "fssim/util/atomic_file.hpp"
 #include "fssim/view/page.hpp"

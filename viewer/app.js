@@ -13,6 +13,8 @@ var FssimViewer = (function () {
     b.textContent = msg;
     b.hidden = false;
     $('main').classList.add('failed');
+    document.querySelectorAll('#controls input, #controls select, #controls button')
+        .forEach(function (e) { e.disabled = true; });
     document.title = 'fssim view: error';
   }
 

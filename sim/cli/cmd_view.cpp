@@ -68,12 +68,15 @@ std::function<int()> setupView(CLI::App& app) {
     writeFileAtomic(out, page);
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    std::printf(
-        "wrote %s (%s, data %s; %d state rows -> %d frames, 1 per %d rows; %d plots%s) "
-        "in %.0f ms\n",
-        out.string().c_str(), megabytes(st.page_bytes).c_str(), megabytes(st.data_bytes).c_str(),
-        st.state_rows, st.frames, st.frame_stride, st.plots,
-        (st.ghost ? "; ghost: " + vo.ghost : std::string()).c_str(), ms);
+    if (st.error.empty())
+      std::printf(
+          "wrote %s (%s, data %s; %d state rows -> %d frames, 1 per %d rows; %d plots%s) "
+          "in %.0f ms\n",
+          out.string().c_str(), megabytes(st.page_bytes).c_str(), megabytes(st.data_bytes).c_str(),
+          st.state_rows, st.frames, st.frame_stride, st.plots,
+          (st.ghost ? "; ghost: " + vo.ghost : std::string()).c_str(), ms);
+    else
+      std::printf("wrote %s: a page that says why the run cannot be shown\n", out.string().c_str());
     for (const std::string& n : st.notices) std::fprintf(stderr, "fssim view: %s\n", n.c_str());
     if (!st.error.empty()) {
       std::fprintf(stderr, "fssim view: error: %s (the page says so; nothing drawn)\n",
