@@ -93,7 +93,9 @@ var FssimScene = (function () {
     this.frames = frames;
     this.scene = new THREE.Scene();
     this.scene.background = new THREE.Color(0x20262e);
-    this.renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: false });
+    // No alpha, no stencil: less for a software renderer and compositor to do per frame.
+    this.renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: false, alpha: false,
+                                              stencil: false, powerPreference: 'high-performance' });
     this.renderer.setPixelRatio(1);
     this.camera = new THREE.PerspectiveCamera(45, 1, s.znear, s.zfar);
     this.camera.up.set(0, 0, 1);
