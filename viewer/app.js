@@ -251,6 +251,7 @@ var FssimViewer = (function () {
         });
       },
       validate: { frames: FssimValidate.frames, plot: FssimValidate.plot },
+      scene3d: self.scene,
     };
   };
 

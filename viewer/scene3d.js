@@ -56,6 +56,13 @@ var FssimScene = (function () {
     return obj;
   }
 
+  // A plane (the table) is flat under directional lights, so its Lambert colour is one colour:
+  // computed on the CPU (Scene.shadePlanes) and drawn unlit, first and without depth (nothing is
+  // below the table): a software renderer shades this largest surface of the view much faster.
+  function planeMaterial(g) {
+    return new THREE.MeshBasicMaterial({ color: colour(g.rgba), depthTest: false, depthWrite: false });
+  }
+
   function lights(scene, camera, s) {
     var amb = s.headlight.ambient.slice();
     s.lights.forEach(function (l) { for (var k = 0; k < 3; ++k) amb[k] += l.ambient[k]; });
@@ -90,6 +97,7 @@ var FssimScene = (function () {
 
   function Scene(canvas, data, frames) {
     var s = data.scene, self = this;
+    this.sceneData = s;
     this.frames = frames;
     this.scene = new THREE.Scene();
     this.scene.background = new THREE.Color(0x20262e);
@@ -115,10 +123,13 @@ var FssimScene = (function () {
     var ghostMat = new THREE.MeshBasicMaterial({ color: colour(s.ghost_rgba),
         transparent: true, opacity: s.ghost_rgba[3], depthWrite: false, depthTest: false });  // seen through the run
     if (frames.ghost) { this.ghost = new THREE.Group(); this.scene.add(this.ghost); }
+    this.planes = [];
     s.geoms.forEach(function (g) {
       if (g.group > 2) return;  // MuJoCo shows geom groups 0-2 by default
-      var o = geomObject(g, s.extent, material(g));
+      var flat = g.type === 'plane' && !s.bodies[g.body].moving;
+      var o = geomObject(g, s.extent, flat ? planeMaterial(g) : material(g));
       if (!o) return;
+      if (flat) { o.renderOrder = -1; self.planes.push({ mesh: o, albedo: colour(g.rgba), n: null }); }
       self.groups[g.body].add(o);
       if (self.ghost && g.body === s.base) self.ghost.add(geomObject(g, s.extent, ghostMat));
     });
@@ -213,10 +224,28 @@ var FssimScene = (function () {
     }
   };
 
+  // Lambert on each plane: albedo (ambient + sum of directional lights' colour (n . l)), the
+  // headlight's l being the camera's +z; as three.js's own Lambert (no physically correct lights).
+  Scene.prototype.shadePlanes = function () {
+    var s = this.sceneData, head = new THREE.Vector3(0, 0, 1).applyQuaternion(this.camera.quaternion);
+    this.planes.forEach(function (p) {
+      if (!p.n) { p.mesh.updateMatrixWorld(true); p.n = new THREE.Vector3(0, 0, 1).transformDirection(p.mesh.matrixWorld); }
+      var e = s.headlight.ambient.slice(), hd = Math.max(0, p.n.dot(head));
+      for (var k = 0; k < 3; ++k) e[k] += hd * s.headlight.diffuse[k];
+      s.lights.forEach(function (l) {
+        var d = new THREE.Vector3(-l.dir[0], -l.dir[1], -l.dir[2]).normalize();
+        var nl = l.directional ? Math.max(0, p.n.dot(d)) : 0;
+        for (var k = 0; k < 3; ++k) e[k] += l.ambient[k] + nl * l.diffuse[k];
+      });
+      p.mesh.material.color.setRGB(p.albedo.r * e[0], p.albedo.g * e[1], p.albedo.b * e[2]);
+    });
+  };
+
   Scene.prototype.render = function () {
     this.resize();
     if (this.cameraIndex < 0) this.controls.update();
     if (!this.dirty) return;
+    this.shadePlanes();
     this.renderer.render(this.scene, this.camera);
     this.dirty = false;
   };

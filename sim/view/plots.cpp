@@ -16,25 +16,25 @@ bool endsWith(const std::string& s, const std::string& p) {
   return s.size() >= p.size() && s.compare(s.size() - p.size(), p.size(), p) == 0;
 }
 
-PlotRule exact(std::string id, std::string title, std::string unit, std::vector<std::string> names,
-               bool shown) {
+PlotRule rule(std::string id, std::string title, std::string unit, bool shown) {
   PlotRule r;
   r.id = std::move(id);
   r.title = std::move(title);
   r.unit = std::move(unit);
-  r.exact = std::move(names);
   r.shown = shown;
+  return r;
+}
+PlotRule exact(std::string id, std::string title, std::string unit, std::vector<std::string> names,
+               bool shown) {
+  PlotRule r = rule(std::move(id), std::move(title), std::move(unit), shown);
+  r.exact = std::move(names);
   return r;
 }
 PlotRule affix(std::string id, std::string title, std::string unit, std::string prefix,
                std::string suffix, bool shown) {
-  PlotRule r;
-  r.id = std::move(id);
-  r.title = std::move(title);
-  r.unit = std::move(unit);
+  PlotRule r = rule(std::move(id), std::move(title), std::move(unit), shown);
   r.prefix = std::move(prefix);
   r.suffix = std::move(suffix);
-  r.shown = shown;
   return r;
 }
 

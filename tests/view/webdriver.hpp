@@ -114,7 +114,8 @@ class Browser {
     const nlohmann::json r = call("POST", "/session", caps);
     session_ = r["value"]["sessionId"].get<std::string>();
     // --window-size includes the (invisible) window frame: make the viewport width x height.
-    const nlohmann::json frame = run("return [outerWidth - innerWidth, outerHeight - innerHeight];");
+    const nlohmann::json frame =
+        run("return [outerWidth - innerWidth, outerHeight - innerHeight];");
     call("POST", path("/window/rect"),
          {{"width", width + frame[0].get<int>()}, {"height", height + frame[1].get<int>()}});
   }

@@ -21,8 +21,8 @@ namespace fssim::view {
 
 /// Budgets for long runs (docs/VIEWER.md, "Long runs").
 struct ViewOptions {
-  int max_frames = 12000;    ///< animation frames (every k-th state row, k = frameStride)
-  int max_plot_rows = 4000;  ///< rows per plot (min/max thinning, plots.hpp)
+  int max_frames = 12000;          ///< animation frames (every k-th state row, k = frameStride)
+  int max_plot_rows = 4000;        ///< rows per plot (min/max thinning, plots.hpp)
   std::string ghost = "analytic";  ///< which prediction of the compare output is the ghost
 };
 
