@@ -251,7 +251,6 @@ var FssimViewer = (function () {
         });
       },
       validate: { frames: FssimValidate.frames, plot: FssimValidate.plot },
-      scene3d: self.scene,
     };
   };
 
