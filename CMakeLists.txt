@@ -42,28 +42,29 @@ function(fssim_part name)
   target_include_directories(fssim_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
                                                   PRIVATE ${PROJECT_SOURCE_DIR}/sim)
   target_link_libraries(fssim_${name} PUBLIC ${ARGN})
-  target_compile_definitions(fssim_${name} PUBLIC FSSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 
-set(FSSIM_PARTS util model dynamics devices scenario render compare calibrate reactionless view)
-fssim_part(util)
+# Layers: util < model < {dynamics, devices} < scenario (pure description) < reactionless
+# (planner, `reactionless:` section) < simulation (compiled model run, step API, runner,
+# outputs) < {render, compare, calibrate}.
+set(FSSIM_PARTS util model dynamics devices scenario reactionless simulation render compare
+                calibrate view)
+fssim_part(util fmt::fmt)
 fssim_part(model fssim_util mujoco::mujoco Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 fssim_part(dynamics fssim_model)
 fssim_part(devices fssim_model)
-fssim_part(render fssim_model ${OSMESA_LIBRARY} PNG::PNG)
+fssim_part(scenario fssim_devices)
+fssim_part(reactionless fssim_scenario fssim_dynamics)
+fssim_part(simulation fssim_scenario fssim_devices fssim_dynamics fssim_reactionless)
+fssim_part(render fssim_model fssim_scenario ${OSMESA_LIBRARY} PNG::PNG)
 if(TARGET fssim_render)
   target_include_directories(fssim_render PUBLIC ${OSMESA_INCLUDE_DIR})
 endif()
-fssim_part(scenario fssim_devices fssim_dynamics)
-if(TARGET fssim_scenario AND TARGET fssim_render)
-  target_link_libraries(fssim_scenario PUBLIC fssim_render)
-endif()
-fssim_part(compare fssim_scenario fssim_dynamics fssim_reactionless)
-fssim_part(calibrate fssim_scenario fssim_dynamics Ceres::ceres)
-fssim_part(reactionless fssim_scenario fssim_dynamics)
+fssim_part(compare fssim_simulation fssim_render fssim_dynamics)
+fssim_part(calibrate fssim_dynamics Ceres::ceres)
 
-# The viewer (fssim view): JavaScript libraries inlined into its pages, read from the Debian
-# packages at run time (paths fixed here), and cpp-httplib for --serve.
+# The viewer (fssim view, the live feed): JavaScript libraries inlined into its pages, read from
+# the Debian packages at run time (paths fixed here), and cpp-httplib for --serve and the feed.
 function(fssim_find_js var file dir package)
   find_file(${var} ${file} PATHS ${dir} NO_DEFAULT_PATH NO_CACHE)
   if(NOT ${var})
@@ -89,7 +90,7 @@ if(NOT HTTPLIB_FOUND)
   message(FATAL_ERROR "cpp-httplib not found: install the Debian package libcpp-httplib-dev "
                       "(scripts/install-deps.sh installs everything)")
 endif()
-fssim_part(view fssim_reactionless fssim_render PkgConfig::HTTPLIB Threads::Threads)
+fssim_part(view fssim_simulation fssim_render PkgConfig::HTTPLIB Threads::Threads)
 if(TARGET fssim_view)
   target_compile_definitions(fssim_view PRIVATE
     FSSIM_THREE_JS="${FSSIM_THREE_JS}" FSSIM_ORBIT_JS="${FSSIM_ORBIT_JS}"
@@ -115,6 +116,12 @@ target_link_libraries(fssim PRIVATE ${FSSIM_ALL_PARTS} CLI11::CLI11)
 if(FSSIM_BUILD_TESTS)
   fssim_require(GTest GTest::gtest_main libgtest-dev)
   enable_testing()
+  # The reactionless tests run their scenarios through the simulation.
+  set(FSSIM_TEST_EXTRA_reactionless fssim_simulation)
+  # ... the simulation's tests render what a run recorded, and the calibration's tests read the
+  # campaign scenarios and emulate the motion capture.
+  set(FSSIM_TEST_EXTRA_simulation fssim_render)
+  set(FSSIM_TEST_EXTRA_calibrate fssim_scenario fssim_devices)
   include(GoogleTest)
   foreach(p ${FSSIM_PARTS} cli)
     file(GLOB tsrcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/${p}/*.cpp)
@@ -122,9 +129,13 @@ if(FSSIM_BUILD_TESTS)
       add_executable(test_${p} ${tsrcs})
       target_include_directories(test_${p} PRIVATE ${PROJECT_SOURCE_DIR}/sim
                                                    ${PROJECT_SOURCE_DIR}/tests)
+      # Tests (only tests and benchmarks) know the source tree: shipped models and scenarios.
+      target_compile_definitions(test_${p} PRIVATE FSSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
       # A part's tests link that part (and what it depends on); cli tests link everything.
       if(TARGET fssim_${p})
-        target_link_libraries(test_${p} PRIVATE fssim_${p} GTest::gtest_main GTest::gmock)
+        # A part's tests may run what it plugs into (FSSIM_TEST_EXTRA_<part>).
+        target_link_libraries(test_${p} PRIVATE fssim_${p} ${FSSIM_TEST_EXTRA_${p}}
+                                                GTest::gtest_main GTest::gmock)
       else()
         target_link_libraries(test_${p} PRIVATE ${FSSIM_ALL_PARTS} GTest::gtest_main GTest::gmock)
       endif()
@@ -134,9 +145,15 @@ if(FSSIM_BUILD_TESTS)
         add_dependencies(test_${p} fssim)
       endif()
       gtest_discover_tests(test_${p} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                           DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+                           DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+                           ENVIRONMENT "FSSIM_DATA_DIR=${PROJECT_SOURCE_DIR}")
     endif()
   endforeach()
+  # The URDF export is checked against the analytic model's mass matrix
+  # (tests/model/urdf_dynamics_test.cpp).
+  if(TARGET test_model AND TARGET fssim_dynamics)
+    target_link_libraries(test_model PRIVATE fssim_dynamics)
+  endif()
 endif()
 
 # --- Benchmarks: bench/*.cpp become bench_NAME --------------------------------------------------
@@ -147,6 +164,7 @@ if(FSSIM_BUILD_BENCH)
     get_filename_component(bname ${b} NAME_WE)
     add_executable(bench_${bname} ${b})
     target_include_directories(bench_${bname} PRIVATE ${PROJECT_SOURCE_DIR}/sim)
+    target_compile_definitions(bench_${bname} PRIVATE FSSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     target_link_libraries(bench_${bname} PRIVATE ${FSSIM_ALL_PARTS} benchmark::benchmark)
   endforeach()
 endif()

@@ -15,7 +15,7 @@
 
 #include "../tests/view/webdriver.hpp"
 #include "fssim/render/state_csv.hpp"
-#include "fssim/scenario/runner.hpp"
+#include "fssim/simulation/runner.hpp"
 #include "fssim/util/atomic_file.hpp"
 #include "fssim/view/page.hpp"
 
@@ -42,7 +42,6 @@ const fs::path& runDir() {
     const fs::path p = workDir() / "default";
     RunOptions o;
     o.out_dir = p;
-    o.render = false;
     o.progress = false;
     runScenario(loadScenario(FSSIM_SOURCE_DIR "/scenarios/default.yaml"), o);
     return p;

@@ -19,6 +19,7 @@ packages=(
   libpng-dev                        # PNG stills
   ffmpeg                            # H.264 MP4 videos, ffprobe in tests
   gnuplot-nox                       # comparison plots
+  liburdfdom-tools                  # check_urdf: the tests validate the URDF export with it
   libjs-three                       # three.js + OrbitControls, inlined into `fssim view` pages
   libjs-dygraphs                    # the plots of `fssim view` pages
   libcpp-httplib-dev                # `fssim view --serve`; the browser tests' WebDriver client

@@ -47,7 +47,8 @@ std::function<int()> setupView(CLI::App& app) {
     const auto t0 = std::chrono::steady_clock::now();
     view::RunFolderOptions ro;
     ro.scenario = a->scenario;
-    // Everything is read and checked before anything is written.
+    // Everything is read and checked before anything is written: a folder that is not a run,
+    // a scenario that cannot be found, a malformed state.csv are InputErrors (exit 2).
     const view::RunFolder run = view::loadRunFolder(a->run_dir, ro);
     const view::PageAssets assets = view::loadPageAssets();
     view::ViewOptions vo;
@@ -68,21 +69,13 @@ std::function<int()> setupView(CLI::App& app) {
     writeFileAtomic(out, page);
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    if (st.error.empty())
-      std::printf(
-          "wrote %s (%s, data %s; %d state rows -> %d frames, 1 per %d rows; %d plots%s) "
-          "in %.0f ms\n",
-          out.string().c_str(), megabytes(st.page_bytes).c_str(), megabytes(st.data_bytes).c_str(),
-          st.state_rows, st.frames, st.frame_stride, st.plots,
-          (st.ghost ? "; ghost: " + vo.ghost : std::string()).c_str(), ms);
-    else
-      std::printf("wrote %s: a page that says why the run cannot be shown\n", out.string().c_str());
+    std::printf(
+        "wrote %s (%s, data %s; %d state rows -> %d frames, 1 per %d rows; %d plots%s) in %.0f "
+        "ms\n",
+        out.string().c_str(), megabytes(st.page_bytes).c_str(), megabytes(st.data_bytes).c_str(),
+        st.state_rows, st.frames, st.frame_stride, st.plots,
+        (st.ghost ? "; ghost: " + vo.ghost : std::string()).c_str(), ms);
     for (const std::string& n : st.notices) std::fprintf(stderr, "fssim view: %s\n", n.c_str());
-    if (!st.error.empty()) {
-      std::fprintf(stderr, "fssim view: error: %s (the page says so; nothing drawn)\n",
-                   st.error.c_str());
-      return kFailure;
-    }
     if (server) {
       std::printf("serving http://%s:%d/ (Ctrl-C stops)\n", a->bind.c_str(), port);
       std::fflush(stdout);

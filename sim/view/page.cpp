@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "fssim/util/atomic_file.hpp"
+#include "fssim/util/data_paths.hpp"
 
 namespace fssim::view {
 
@@ -32,8 +33,17 @@ std::string read(const Asset& a) {
   return readFile(a.path);
 }
 
+// The viewer's own files, shipped in viewer/ beside models/ and scenarios/.
 std::string viewerFile(const char* name) {
-  return readFile(fs::path(FSSIM_SOURCE_DIR) / "viewer" / name);
+  const fs::path rel = fs::path("viewer") / name;
+  std::string looked;
+  for (const fs::path& d : dataDirs()) {
+    if (fs::is_regular_file(d / rel)) return readFile(d / rel);
+    looked += (looked.empty() ? "" : ", ") + (d / rel).string();
+  }
+  throw std::runtime_error(rel.string() + " not found in the data folders (" +
+                           (looked.empty() ? std::string("none") : looked) +
+                           "): set FSSIM_DATA_DIR to the folder holding viewer/");
 }
 
 // Replaces the one occurrence of `marker` in `s`.

@@ -2,11 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <system_error>
 
 #include "fssim/model/yaml_util.hpp"
-#include "fssim/reactionless/maneuver.hpp"
+#include "fssim/scenario/scenario.hpp"
+#include "fssim/simulation/simulation.hpp"
 #include "fssim/util/atomic_file.hpp"
+#include "fssim/util/data_paths.hpp"
 
 namespace fssim::view {
 
@@ -39,14 +42,20 @@ nlohmann::json readSummary(const fs::path& file) {
   return s;
 }
 
-// Where the scenario named by the summary may be.
+// Where the scenario named by the summary may be: near the run, in the working folder, in the
+// data folders' scenarios/ (the shipped scenarios, wherever fssim is installed or built).
 std::vector<fs::path> scenarioCandidates(const fs::path& dir, const std::string& name) {
-  std::vector<fs::path> c;
+  std::vector<fs::path> folders;
   const fs::path up = fs::absolute(dir).lexically_normal().parent_path();
-  for (const fs::path& folder :
-       {fs::path(dir), up, fs::current_path(), fs::current_path() / "scenarios",
-        fs::path(FSSIM_SOURCE_DIR) / "scenarios"})
-    c.push_back(folder / name);
+  for (const fs::path& f :
+       {fs::path(dir), up, fs::current_path(), fs::current_path() / "scenarios"})
+    folders.push_back(f);
+  for (const fs::path& d : dataDirs()) folders.push_back(d / "scenarios");
+  std::vector<fs::path> c;
+  for (const fs::path& f : folders) {
+    const fs::path p = (f / name).lexically_normal();
+    if (std::find(c.begin(), c.end(), p) == c.end()) c.push_back(p);
+  }
   return c;
 }
 
@@ -54,7 +63,8 @@ std::vector<fs::path> scenarioCandidates(const fs::path& dir, const std::string&
 // scenario (or another testbed), with the reason in `why`.
 bool tryScenario(const fs::path& file, const nlohmann::json& summary, RunFolder* run,
                  std::string* why) {
-  const Scenario s = reactionless::loadAnyScenario(file);
+  registerBuiltinSections();  // a scenario may hold any part's section (reactionless:, ...)
+  const Scenario s = loadScenario(file);
   if (s.name != summary["scenario"].get<std::string>() ||
       s.testbed.name != summary["testbed"].get<std::string>()) {
     *why =
@@ -63,7 +73,9 @@ bool tryScenario(const fs::path& file, const nlohmann::json& summary, RunFolder*
   }
   run->scenario_file = file;
   run->testbed = s.testbed;
-  run->bearing = s.bearing;
+  run->model.bearing = s.bearing;
+  run->model.integrator = s.integrator;
+  run->model.timestep = s.timestep;
   return true;
 }
 
@@ -126,6 +138,10 @@ RunFolder loadRunFolder(const fs::path& dir, const RunFolderOptions& opt) {
     run.telemetry_csv = readFile(dir / "telemetry.csv");
   findCompare(&run);
   return run;
+}
+
+CompiledModelPtr compileRunModel(const RunFolder& run) {
+  return CompiledModel::build(run.testbed, run.model);
 }
 
 }  // namespace fssim::view

@@ -132,16 +132,13 @@ std::vector<int> movingBodies(const mjModel* m) {
   return b;
 }
 
-std::vector<int> trailSites(const mjModel* m) {
-  std::vector<int> s;
-  for (int i = 0; i < m->nsite; ++i) {
-    const std::string n = name(m, mjOBJ_SITE, i);
-    if (n.size() > 3 && n.compare(n.size() - 3, 3, "_ee") == 0) s.push_back(i);
-  }
-  return s;
-}
-
-ojson sceneJson(const mjModel* m, const mjData* d) {
+ojson sceneJson(const CompiledModel& cm) {
+  const mjModel* m = cm.mj();
+  const MjDataPtr dp(mj_makeData(m));
+  const mjData* d = dp.get();
+  mj_kinematics(m, dp.get());
+  mj_comPos(m, dp.get());
+  mj_camlight(m, dp.get());  // light and camera poses
   ojson scene;
   ojson bodies = ojson::array();
   for (int b = 0; b < m->nbody; ++b) {
@@ -167,9 +164,9 @@ ojson sceneJson(const mjModel* m, const mjData* d) {
   scene["headlight"] = {{"ambient", vecf(m->vis.headlight.ambient, 3)},
                         {"diffuse", vecf(m->vis.headlight.diffuse, 3)}};
   ojson sites = ojson::array();
-  for (int s : trailSites(m)) sites.push_back(name(m, mjOBJ_SITE, s));
+  for (int s : cm.index().ee_site) sites.push_back(name(m, mjOBJ_SITE, s));
   scene["trail_sites"] = sites;
-  scene["base"] = mj_name2id(m, mjOBJ_BODY, "base");
+  scene["base"] = cm.index().base_body;
   scene["ghost_rgba"] = vecf(kGhostRgba, 4);
   scene["extent"] = static_cast<double>(static_cast<float>(m->stat.extent));
   scene["center"] = vec(m->stat.center, 3);
@@ -183,43 +180,50 @@ int frameStride(int rows, int max_frames) {
   return (rows - 1 + max_frames - 2) / (max_frames - 1);
 }
 
-FrameSet computeFrames(const mjModel* m, const StateTable& s, int stride, const StateTable* ghost) {
+FramePoser::FramePoser(const CompiledModel& cm) : cm_(cm), d_(mj_makeData(cm.mj())) {}
+
+FrameSet FramePoser::emptyFrames(int stride) const {
   FrameSet f;
   f.stride = std::max(1, stride);
-  f.bodies = movingBodies(m);
-  f.sites = trailSites(m);
-  const StatePoser poser(m, s);
-  const MjDataPtr d(mj_makeData(m));
-  std::vector<int> rows;
-  for (int r = 0; r < s.rows(); r += f.stride) rows.push_back(r);
-  if (rows.back() != s.rows() - 1) rows.push_back(s.rows() - 1);
-  const std::size_t F = rows.size();
-  f.t.reserve(F);
-  f.body_pose.resize(F * f.bodies.size() * 7);
-  f.site_pos.resize(F * f.sites.size() * 3);
-  f.camera_pose.resize(F * static_cast<std::size_t>(m->ncam) * 7);
-  if (ghost) f.ghost_pose.resize(F * 7);
-  for (std::size_t i = 0; i < F; ++i) {
-    poser.setRow(rows[i], d.get());
-    mj_kinematics(m, d.get());
-    mj_comPos(m, d.get());
-    mj_camlight(m, d.get());
-    f.t.push_back(s.t[static_cast<std::size_t>(rows[i])]);
-    for (std::size_t k = 0; k < f.bodies.size(); ++k) {
-      float* b = &f.body_pose[(i * f.bodies.size() + k) * 7];
-      for (int c = 0; c < 3; ++c) b[c] = static_cast<float>(d->xpos[3 * f.bodies[k] + c]);
-      for (int c = 0; c < 4; ++c) b[3 + c] = static_cast<float>(d->xquat[4 * f.bodies[k] + c]);
+  f.bodies = movingBodies(cm_.mj());
+  f.sites = cm_.index().ee_site;
+  f.ncam = cm_.mj()->ncam;
+  return f;
+}
+
+void FramePoser::append(const StateTable& s, const std::vector<int>& rows, const StateTable* ghost,
+                        FrameSet* f) {
+  const mjModel* m = cm_.mj();
+  mjData* d = d_.get();
+  const StatePoser poser(cm_, s);
+  const std::size_t nb = f->bodies.size(), ns = f->sites.size(),
+                    nc = static_cast<std::size_t>(f->ncam);
+  const std::size_t F0 = f->count(), F = F0 + rows.size();
+  f->t.reserve(F);
+  f->body_pose.resize(F * nb * 7);
+  f->site_pos.resize(F * ns * 3);
+  f->camera_pose.resize(F * nc * 7);
+  if (ghost) f->ghost_pose.resize(F * 7);
+  for (std::size_t i = F0; i < F; ++i) {
+    const int row = rows[i - F0];
+    poser.setRow(row, d);
+    mj_kinematics(m, d);
+    mj_comPos(m, d);
+    mj_camlight(m, d);
+    f->t.push_back(s.t[static_cast<std::size_t>(row)]);
+    for (std::size_t k = 0; k < nb; ++k) {
+      float* b = &f->body_pose[(i * nb + k) * 7];
+      for (int c = 0; c < 3; ++c) b[c] = static_cast<float>(d->xpos[3 * f->bodies[k] + c]);
+      for (int c = 0; c < 4; ++c) b[3 + c] = static_cast<float>(d->xquat[4 * f->bodies[k] + c]);
     }
-    for (std::size_t k = 0; k < f.sites.size(); ++k)
+    for (std::size_t k = 0; k < ns; ++k)
       for (int c = 0; c < 3; ++c)
-        f.site_pos[(i * f.sites.size() + k) * 3 + c] =
-            static_cast<float>(d->site_xpos[3 * f.sites[k] + c]);
-    for (int c = 0; c < m->ncam; ++c)
-      poseFromMat(d->cam_xpos + 3 * c, d->cam_xmat + 9 * c,
-                  &f.camera_pose[(i * static_cast<std::size_t>(m->ncam) + c) * 7]);
+        f->site_pos[(i * ns + k) * 3 + c] = static_cast<float>(d->site_xpos[3 * f->sites[k] + c]);
+    for (std::size_t c = 0; c < nc; ++c)
+      poseFromMat(d->cam_xpos + 3 * c, d->cam_xmat + 9 * c, &f->camera_pose[(i * nc + c) * 7]);
     if (ghost) {
-      const BasePose p = interpolateBasePose(*ghost, f.t.back());
-      float* g = &f.ghost_pose[i * 7];
+      const BasePose p = interpolateBasePose(*ghost, f->t.back());
+      float* g = &f->ghost_pose[i * 7];
       for (int k = 0; k < 3; ++k) g[k] = static_cast<float>(p.p_I_B[k]);
       g[3] = static_cast<float>(p.q_IB.w());
       g[4] = static_cast<float>(p.q_IB.x());
@@ -227,6 +231,17 @@ FrameSet computeFrames(const mjModel* m, const StateTable& s, int stride, const 
       g[6] = static_cast<float>(p.q_IB.z());
     }
   }
+}
+
+FrameSet computeFrames(const CompiledModel& cm, const StateTable& s, int stride,
+                       const StateTable* ghost) {
+  FramePoser poser(cm);
+  FrameSet f = poser.emptyFrames(stride);
+  if (s.rows() == 0) return f;
+  std::vector<int> rows;
+  for (int r = 0; r < s.rows(); r += f.stride) rows.push_back(r);
+  if (rows.back() != s.rows() - 1) rows.push_back(s.rows() - 1);
+  poser.append(s, rows, ghost, &f);
   return f;
 }
 

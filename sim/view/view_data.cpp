@@ -12,6 +12,7 @@
 #include "fssim/view/page.hpp"
 #include "fssim/view/plots.hpp"
 #include "fssim/view/scene.hpp"
+#include "view/data_json.hpp"
 
 namespace fssim::view {
 
@@ -23,60 +24,6 @@ using ojson = nlohmann::ordered_json;
 // run's (the comparison records every physics step, the run every state_every-th: interpolation
 // between 100 Hz rows stays far below it).
 constexpr double kCompareMatchTol = 1e-3;  // [m]
-
-std::string base64(const unsigned char* p, std::size_t n) {
-  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((n + 2) / 3 * 4);
-  for (std::size_t i = 0; i < n; i += 3) {
-    const unsigned v =
-        (p[i] << 16) | ((i + 1 < n ? p[i + 1] : 0) << 8) | (i + 2 < n ? p[i + 2] : 0);
-    out += k[(v >> 18) & 63];
-    out += k[(v >> 12) & 63];
-    out += i + 1 < n ? k[(v >> 6) & 63] : '=';
-    out += i + 2 < n ? k[v & 63] : '=';
-  }
-  return out;
-}
-// Little-endian bytes (the page reads them into typed arrays; x86 and ARM are little-endian).
-std::string f32(const std::vector<float>& v) {
-  return base64(reinterpret_cast<const unsigned char*>(v.data()), v.size() * sizeof(float));
-}
-std::string f32(const std::vector<double>& v) {
-  std::vector<float> f(v.begin(), v.end());
-  return f32(f);
-}
-std::string f64(const std::vector<double>& v) {
-  return base64(reinterpret_cast<const unsigned char*>(v.data()), v.size() * sizeof(double));
-}
-
-ojson plotJson(const Plot& p) {
-  ojson y = ojson::array();
-  for (const auto& s : p.y) y.push_back(f32(s));
-  return {{"id", p.id},
-          {"title", p.title},
-          {"unit", p.unit},
-          {"source", p.source},
-          {"shown", p.shown},
-          {"labels", p.labels},
-          {"source_rows", p.source_rows},
-          {"t", f64(p.t)},
-          {"y", y}};
-}
-
-ojson framesJson(const FrameSet& f, int ncam, int source_rows) {
-  return {{"count", f.t.size()},
-          {"stride", f.stride},
-          {"source_rows", source_rows},
-          {"bodies", f.bodies},
-          {"sites", f.sites},
-          {"camera_count", ncam},
-          {"t", f64(f.t)},
-          {"pose", f32(f.body_pose)},
-          {"site_pos", f32(f.site_pos)},
-          {"camera_pose", f32(f.camera_pose)},
-          {"ghost", f.ghost_pose.empty() ? ojson(nullptr) : ojson(f32(f.ghost_pose))}};
-}
 
 std::string where(const std::filesystem::path& dir, const char* name) {
   return (dir / name).string();
@@ -150,11 +97,8 @@ std::optional<CsvTable> compareTable(const RunFolder& run, ViewStats* st) {
   }
 }
 
-ojson errorJson(const InputError& e) {
-  return {{"file", e.file()}, {"line", e.line()}, {"key", e.key()}, {"message", e.what()}};
-}
-
-// Scene, frames and state plots; throws InputError for a state.csv that cannot be shown.
+// Scene, frames and state plots; throws InputError for a state.csv that cannot be shown (a
+// malformed or truncated file, time going backwards, a joint the model does not have).
 void statePart(const RunFolder& run, const ViewOptions& opt, ViewStats* st, ojson* data,
                ojson* plots) {
   const std::string file = where(run.dir, "state.csv");
@@ -162,23 +106,17 @@ void statePart(const RunFolder& run, const ViewOptions& opt, ViewStats* st, ojso
   spec.required = {"t"};
   const CsvTable table = parseCsvTable(run.state_csv, file, spec);
   const StateTable states = parseStateCsv(run.state_csv, file);
-  MjcfOptions mo;
-  mo.bearing = run.bearing;
-  const MjModelPtr m = buildMujocoModel(run.testbed, mo);
+  const CompiledModelPtr cm = compileRunModel(run);
   const std::optional<CsvTable> cmp = compareTable(run, st);
   std::optional<StateTable> ghost;
   if (cmp) ghost = ghostTable(*cmp, states, opt.ghost, st);
   st->state_rows = states.rows();
   st->frame_stride = frameStride(states.rows(), opt.max_frames);
-  const FrameSet f = computeFrames(m.get(), states, st->frame_stride, ghost ? &*ghost : nullptr);
+  const FrameSet f = computeFrames(*cm, states, st->frame_stride, ghost ? &*ghost : nullptr);
   st->frames = static_cast<int>(f.t.size());
   st->ghost = ghost.has_value();
-  const MjDataPtr d(mj_makeData(m.get()));
-  mj_kinematics(m.get(), d.get());
-  mj_comPos(m.get(), d.get());
-  mj_camlight(m.get(), d.get());  // light poses
-  (*data)["scene"] = sceneJson(m.get(), d.get());
-  (*data)["frames"] = framesJson(f, m->ncam, states.rows());
+  (*data)["scene"] = sceneJson(*cm);
+  (*data)["frames"] = framesJson(f, states.rows());
   addPlots(groupColumns(table, statePlotRules(), ""), opt.max_plot_rows, plots);
   if (cmp && ghost)
     addPlots(groupColumns(*cmp, comparePlotRules(), "compare_"), opt.max_plot_rows, plots);
@@ -195,18 +133,9 @@ ojson viewData(const RunFolder& run, const ViewOptions& opt, ViewStats* st) {
                     {"scenario file", run.scenario_file.filename().string()},
                     {"frame stride", 1}};
   data["notices"] = ojson::array();
-  data["error"] = nullptr;
   ojson plots = ojson::array();
-  try {
-    statePart(run, opt, st, &data, &plots);
-    telemetryPart(run, opt, st, &plots);
-  } catch (const InputError& e) {
-    st->error = e.what();
-    data["error"] = errorJson(e);
-    plots = ojson::array();
-    data.erase("scene");
-    data.erase("frames");
-  }
+  statePart(run, opt, st, &data, &plots);
+  telemetryPart(run, opt, st, &plots);
   data["viewer"]["frame stride"] = st->frame_stride;
   if (st->ghost)
     data["viewer"]["ghost"] =

@@ -1,5 +1,5 @@
 // `fssim view`: a run folder becomes one self-contained page; a folder that is not a run is bad
-// input with nothing written; a truncated state.csv gives a page that says so (exit 1).
+// input with nothing written; so is a truncated state.csv (exit 2, file:line:column on stderr).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -43,7 +43,7 @@ TEST(ViewCli, NotARunIsBadInputAndWritesNothing) {
   EXPECT_TRUE(fs::is_empty(dir.path()));
 }
 
-TEST(ViewCli, TruncatedStateGivesAPageThatSaysSo) {
+TEST(ViewCli, TruncatedStateIsBadInputAndWritesNothing) {
   test::TempDir dir("view_cli_cut");
   const fs::path run = dir / "run";
   auto r = test::runFssim("run --max-duration 1 --no-render -o '" + run.string() + "'");
@@ -51,11 +51,15 @@ TEST(ViewCli, TruncatedStateGivesAPageThatSaysSo) {
   std::string s = test::readText(run / "state.csv");
   s.resize(s.size() - 25);
   test::writeText(run / "state.csv", s);
-  r = test::runFssim("view '" + run.string() + "'");
-  EXPECT_EQ(r.exit_code, 1) << r.output;
+  const auto before = std::distance(fs::directory_iterator(run), fs::directory_iterator());
+  r = test::runFssim("view '" + run.string() + "' --serve 0");  // not served either
+  EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("state.csv:102:"));
   EXPECT_THAT(r.output, HasSubstr("truncated"));
-  EXPECT_THAT(test::readText(run / "view.html"), HasSubstr("truncated or malformed"));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("wrote")));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("serving")));
+  EXPECT_FALSE(fs::exists(run / "view.html"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(run), fs::directory_iterator()), before);
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // The viewer page in a real browser (headless Chromium through chromedriver): it loads without
 // console errors, draws the scene and the plots, puts the base where its recorded pose projects,
-// the slider moves the plot cursors and a click on a plot moves time there; a malformed state.csv
-// is reported on the page. Skipped, saying so, when chromium or chromedriver is not installed.
+// the slider moves the plot cursors and a click on a plot moves time there; a page whose embedded
+// data is broken says what is wrong instead of drawing. Skipped, saying so, when chromium or
+// chromedriver is not installed.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -13,6 +14,7 @@
 #include "fssim/util/atomic_file.hpp"
 #include "fssim/view/page.hpp"
 #include "support/mujoco_guard.hpp"
+#include "view/data_json.hpp"
 #include "view/view_fixture.hpp"
 #include "view/webdriver.hpp"
 
@@ -50,14 +52,15 @@ class BrowserTest : public ::testing::Test {
     test::writeRun(run, 8.0);
     fx->page = fx->dir.path() / "view.html";
     writePage(run, fx->page);
-    // The same run with its last state row cut short.
-    const fs::path cut = fx->dir.path() / "cut";
-    fs::copy(run, cut, fs::copy_options::recursive);
-    std::string s = test::readText(cut / "state.csv");
-    s.resize(s.size() - 30);
-    test::writeText(cut / "state.csv", s);
+    // The same run's page with broken data (only a test makes one: fssim view checks the files
+    // it reads): the time of frame 5 before that of frame 4.
+    ViewStats st;
+    nlohmann::ordered_json data = viewData(loadRunFolder(run), {}, &st);
+    std::vector<double> t = loadStateCsv(run / "state.csv").t;
+    std::swap(t[4], t[5]);
+    data["frames"]["t"] = f64(t);
     fx->bad_page = fx->dir.path() / "bad.html";
-    writePage(cut, fx->bad_page);
+    writeFileAtomic(fx->bad_page, renderPage(data, loadPageAssets()));
     fx->browser = std::make_unique<test::Browser>(fx->dir.path() / "profile", 1280, 720);
     fx->browser->setScriptTimeout(30000);
   }
@@ -197,12 +200,19 @@ TEST_F(BrowserTest, SliderMovesTheCursorsAndAClickOnAPlotMovesTime) {
   EXPECT_NEAR(r[0].get<double>() + c[0]["cursorX"].get<double>(), x + 0.5, kCursorTolPx);
 }
 
-TEST_F(BrowserTest, MalformedStateIsReportedOnThePage) {
+TEST_F(BrowserTest, BrokenDataIsReportedOnThePageNotDrawn) {
   openPage(fx->bad_page);
   const std::string err = b().run("return window.fssimViewer.error;").get<std::string>();
-  EXPECT_THAT(err, ::testing::HasSubstr("state.csv:"));
-  EXPECT_THAT(err, ::testing::HasSubstr("truncated"));
+  EXPECT_THAT(err, ::testing::HasSubstr("frames.t: time goes backwards at sample 5"));
   EXPECT_FALSE(b().run("return document.getElementById('error-banner').hidden;").get<bool>());
+  EXPECT_THAT(
+      b().run("return document.getElementById('error-banner').textContent;").get<std::string>(),
+      ::testing::HasSubstr("time goes backwards at sample 5"));
+  // Nothing drawn: no plot, the controls off; the summary is still shown.
+  EXPECT_EQ(b().run("return document.querySelectorAll('#plots .plot').length;").get<int>(), 0);
+  EXPECT_TRUE(b().run("return document.getElementById('slider').disabled;").get<bool>());
+  EXPECT_GT(b().run("return document.querySelectorAll('#summary-body td').length;").get<int>(), 10);
+  for (const json& e : b().consoleLog()) EXPECT_NE(e.value("level", ""), "SEVERE") << e.dump();
   shot("viewer_error");
 }
 

@@ -1,4 +1,5 @@
-// The page of a run folder: the run folder checks, a malformed state.csv shown instead of drawn,
+// The page of a run folder: the run folder checks, a malformed state.csv is bad input (file, line,
+// column),
 // the analytic ghost only from this run's comparison, byte-identical pages, script-safe data,
 // and the HTTP server on loopback.
 #include "fssim/view/page.hpp"
@@ -75,7 +76,6 @@ TEST_F(PageTest, DataHasSceneFramesPlotsAndSummary) {
   const RunFolder run = loadRunFolder(dir_->path() / "run");
   ViewStats st;
   const auto data = viewData(run, {}, &st);
-  EXPECT_TRUE(st.error.empty()) << st.error;
   EXPECT_EQ(data["format"], "fssim-view/1");
   EXPECT_EQ(data["summary"]["scenario"], "default");
   EXPECT_EQ(st.frames, st.state_rows);  // a short run: every row is a frame
@@ -87,27 +87,43 @@ TEST_F(PageTest, DataHasSceneFramesPlotsAndSummary) {
       ids, ::testing::IsSupersetOf({"base_xy", "q", "qdot", "tau", "P", "L", "telemetry_torque"}));
 }
 
-TEST_F(PageTest, MalformedStateIsShownNotDrawn) {
+InputError viewDataError(const fs::path& dir) {
+  try {
+    ViewStats st;
+    viewData(loadRunFolder(dir), {}, &st);
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no error for " << dir;
+  return InputError("", 0, "", "");
+}
+
+TEST_F(PageTest, MalformedStateIsBadInputNamingLineAndColumn) {
   test::MujocoWarningGuard guard;
   const fs::path cut = copyRun("truncated");
   std::string s = test::readText(cut / "state.csv");
   s.resize(s.size() - 40);  // the last row loses its last cells
   test::writeText(cut / "state.csv", s);
   const int lines = static_cast<int>(std::count(s.begin(), s.end(), '\n')) + 1;
-  ViewStats st;
-  const auto data = viewData(loadRunFolder(cut), {}, &st);
-  EXPECT_THAT(st.error, HasSubstr(fmt::format("state.csv:{}:", lines)));
-  EXPECT_THAT(st.error, HasSubstr("truncated"));
-  EXPECT_EQ(data["error"]["line"].get<int>(), lines);
-  EXPECT_FALSE(data.contains("frames"));
-  EXPECT_TRUE(data["plots"].empty());
+  InputError e = viewDataError(cut);
+  EXPECT_EQ(e.file(), (cut / "state.csv").string());
+  EXPECT_EQ(e.line(), lines);
+  EXPECT_THAT(e.what(), HasSubstr(fmt::format("state.csv:{}:", lines)));
+  EXPECT_THAT(e.what(), HasSubstr("truncated"));
+  // A cell that is not a number: its line and its column.
+  const fs::path nan = copyRun("not_a_number");
+  s = test::readText(nan / "state.csv");
+  const auto row3 = s.find('\n', s.find('\n', s.find('\n') + 1) + 1) + 1;  // start of line 4
+  s.replace(s.find(',', row3) + 1, 0, "x");  // base_x of line 4 becomes "x<number>"
+  test::writeText(nan / "state.csv", s);
+  e = viewDataError(nan);
+  EXPECT_EQ(e.line(), 4);
+  EXPECT_EQ(e.key(), "base_x");
   const fs::path wrong = copyRun("wrong_joint");
   s = test::readText(wrong / "state.csv");
   s.replace(s.find("q_A"), 3, "q_Z");
   test::writeText(wrong / "state.csv", s);
-  ViewStats st2;
-  viewData(loadRunFolder(wrong), {}, &st2);
-  EXPECT_THAT(st2.error, HasSubstr("q_Z"));
+  EXPECT_THAT(viewDataError(wrong).what(), HasSubstr("q_Z"));
 }
 
 // compare.csv as `fssim compare` writes it, from this run's state: analytic = sim + offset.

@@ -6,9 +6,9 @@
 
 #include <cmath>
 
-#include "fssim/model/mjcf.hpp"
 #include "fssim/model/testbed_loader.hpp"
 #include "support/mujoco_guard.hpp"
+#include "support/test_model.hpp"
 #include "view/view_fixture.hpp"
 
 namespace fssim::view {
@@ -33,18 +33,14 @@ class SceneTest : public ::testing::Test {
 test::TempDir* SceneTest::dir_ = nullptr;
 RunResult* SceneTest::run_ = nullptr;
 
-MjModelPtr nominalModel() {
-  return buildMujocoModel(loadTestbed(test::modelPath("fss_marsman_nominal.yaml").string()), {});
+test::TestModel nominalModel() {
+  return test::compile(loadTestbed(test::modelPath("fss_marsman_nominal.yaml").string()));
 }
 
 TEST_F(SceneTest, GeomsAreTheModelsWithMujocosColourRule) {
   test::MujocoWarningGuard guard;
-  const MjModelPtr m = nominalModel();
-  const MjDataPtr d(mj_makeData(m.get()));
-  mj_kinematics(m.get(), d.get());
-  mj_comPos(m.get(), d.get());
-  mj_camlight(m.get(), d.get());
-  const nlohmann::ordered_json s = sceneJson(m.get(), d.get());
+  const test::TestModel m = nominalModel();
+  const nlohmann::ordered_json s = sceneJson(*m);
   ASSERT_EQ(static_cast<int>(s["geoms"].size()), m->ngeom);  // boxes, cylinders, the plane
   EXPECT_TRUE(s["skipped"].empty());
   for (int g = 0; g < m->ngeom; ++g) {
@@ -55,11 +51,19 @@ TEST_F(SceneTest, GeomsAreTheModelsWithMujocosColourRule) {
       EXPECT_NEAR(j["pos"][k].get<double>(), m->geom_pos[3 * g + k], kF32Tol);
     }
   }
+  // The geoms by their names in the scene (entry g is geom g, checked above).
+  const auto geomId = [&](const char* name) {
+    for (std::size_t g = 0; g < s["geoms"].size(); ++g)
+      if (s["geoms"][g]["name"] == name) return static_cast<int>(g);
+    ADD_FAILURE() << "no geom " << name;
+    return 0;
+  };
   const auto geom = [&](const char* name) {
-    return s["geoms"][static_cast<std::size_t>(mj_name2id(m.get(), mjOBJ_GEOM, name))];
+    return s["geoms"][static_cast<std::size_t>(geomId(name))];
   };
   // base_box: default geom rgba, so the material's; A_bar: its own rgba over the material.
-  const int mat = m->geom_matid[mj_name2id(m.get(), mjOBJ_GEOM, "base_box")];
+  EXPECT_EQ(m->geom_bodyid[geomId("base_box")], m.cm->index().base_body);
+  const int mat = m->geom_matid[geomId("base_box")];
   EXPECT_FLOAT_EQ(geom("base_box")["rgba"][0].get<float>(), m->mat_rgba[4 * mat]);
   EXPECT_FLOAT_EQ(geom("A_bar")["rgba"][2].get<float>(), 0.75f);
   EXPECT_EQ(geom("table")["type"], "plane");
@@ -77,10 +81,10 @@ TEST_F(SceneTest, GeomsAreTheModelsWithMujocosColourRule) {
 
 TEST_F(SceneTest, FramesGiveBackTheRecordedBaseAndTheRunnersEndEffector) {
   test::MujocoWarningGuard guard;
-  const MjModelPtr m = nominalModel();
+  const test::TestModel m = nominalModel();
   const StateTable st = loadStateCsv(dir_->path() / "state.csv");
-  const FrameSet f = computeFrames(m.get(), st, 7, nullptr);
-  const int base = mj_name2id(m.get(), mjOBJ_BODY, "base");
+  const FrameSet f = computeFrames(*m, st, 7, nullptr);
+  const int base = m.cm->index().base_body;
   ASSERT_EQ(f.bodies.front(), base);
   ASSERT_EQ(f.t.back(), st.tEnd());  // the last row is always a frame
   ASSERT_EQ(f.t.size(), static_cast<std::size_t>((st.rows() - 1 + 6) / 7 + 1));
@@ -100,16 +104,16 @@ TEST_F(SceneTest, FramesGiveBackTheRecordedBaseAndTheRunnersEndEffector) {
 
 TEST_F(SceneTest, CamerasFollowTheirModes) {
   test::MujocoWarningGuard guard;
-  const MjModelPtr m = nominalModel();
+  const test::TestModel m = nominalModel();
   const StateTable st = loadStateCsv(dir_->path() / "state.csv");
-  const FrameSet f = computeFrames(m.get(), st, 10, nullptr);
-  const int top = mj_name2id(m.get(), mjOBJ_CAMERA, "top");
-  const int track = mj_name2id(m.get(), mjOBJ_CAMERA, "track");
+  const FrameSet f = computeFrames(*m, st, 10, nullptr);
+  const int top = m.cm->index().camera_top;
+  const int track = m.cm->index().camera_track;
   const std::size_t nc = static_cast<std::size_t>(m->ncam), last = f.t.size() - 1;
   const auto cam = [&](std::size_t i, int c, int k) { return f.camera_pose[(i * nc + c) * 7 + k]; };
   // top: fixed in the world; track (trackcom): a fixed offset from the system CoM, fixed axes.
   const MjDataPtr d(mj_makeData(m.get()));
-  const StatePoser poser(m.get(), st);
+  const StatePoser poser(*m, st);
   double com0[3], com1[3];
   for (int pass = 0; pass < 2; ++pass) {
     poser.setRow(pass == 0 ? 0 : st.rows() - 1, d.get());

@@ -1,12 +1,12 @@
 #pragma once
 // A fresh run folder for the viewer tests: the default scenario, shortened (no renders), written
-// by the scenario runner into a temporary folder.
+// by the scenario runner (which renders nothing) into a temporary folder.
 
 #include <filesystem>
 #include <string>
 
-#include "fssim/scenario/runner.hpp"
 #include "fssim/scenario/scenario.hpp"
+#include "fssim/simulation/runner.hpp"
 #include "support/paths.hpp"
 
 namespace fssim::test {
@@ -17,7 +17,6 @@ inline RunResult writeRun(const std::filesystem::path& dir, double duration,
   const Scenario s = loadScenario(sourceDir() / "scenarios" / (scenario + ".yaml"));
   RunOptions o;
   o.out_dir = dir;
-  o.render = false;
   o.progress = false;
   o.max_duration = duration;
   return runScenario(s, o);

@@ -5,10 +5,10 @@
 /// the viewer's own scripts and styles (viewer/) and the run's data inlined, so it opens from disk.
 ///
 /// The data (docs/VIEWER.md, "Data format") is one JSON object: `format` ("fssim-view/1"),
-/// `summary` (summary.json), `viewer` (versions), `notices`, `error` (null, or what made the run
-/// impossible to show: the page says it instead of drawing), `scene` (scene.hpp), `frames`
-/// (animation poses), `plots` (plots.hpp). Numeric arrays are base64 strings of little-endian
-/// float64 (times) or float32 (values). The same run folder gives the same bytes.
+/// `summary` (summary.json), `viewer` (versions), `notices`, `scene` (scene.hpp), `frames`
+/// (animation poses), `plots` (plots.hpp); a live page has `live` instead of frames and plots
+/// (live_server.hpp). Numeric arrays are base64 strings of little-endian float64 (times) or
+/// float32 (values). The same run folder gives the same bytes.
 
 #include <cstddef>
 #include <nlohmann/json.hpp>
@@ -28,7 +28,6 @@ struct ViewOptions {
 
 /// What went into a page.
 struct ViewStats {
-  std::string error;  ///< non-empty: the run could not be shown; the page says this
   std::vector<std::string> notices;
   int state_rows = 0;
   int frames = 0;
@@ -39,14 +38,16 @@ struct ViewStats {
   std::size_t page_bytes = 0;
 };
 
-/// The page's data object for `run`. Problems with the CSV files (malformed, truncated, not the
-/// model's joints) do not throw: they become `error` (state.csv) or a notice (telemetry.csv,
-/// the compare output), so the page can say what is wrong.
+/// The page's data object for `run`. A state.csv that cannot be shown (malformed, truncated, time
+/// going backwards, a non-unit quaternion, not the model's joints) is an fssim::InputError naming
+/// the file, line and column: bad input, no page. A malformed telemetry.csv or compare output
+/// only leaves its plots (and the ghost) out, with a notice saying why.
 nlohmann::ordered_json viewData(const RunFolder& run, const ViewOptions& opt, ViewStats* stats);
 
-/// The libraries and templates the page inlines; read from the installed Debian packages and the
-/// source tree's viewer/ folder (paths fixed when fssim is configured). Throws
-/// std::runtime_error naming a missing file and its package.
+/// The libraries and templates the page inlines: the Debian packages' files (paths fixed when
+/// fssim is configured) and the viewer's own files, `viewer/` of the data folders
+/// (fssim/util/data_paths.hpp). Throws std::runtime_error naming a missing file and its package
+/// (or the folders looked at).
 struct PageAssets {
   std::string html;                 ///< viewer/index.html
   std::string css;                  ///< viewer/viewer.css + dygraph.css

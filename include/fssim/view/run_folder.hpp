@@ -5,9 +5,9 @@
 ///
 /// The testbed drawn is the one the run used: the scenario file that summary.json names
 /// (`scenario_file`, a file name) is looked up (RunFolderOptions::scenario first, then beside the
-/// run folder, in the working folder and its scenarios/, and in the source tree's scenarios/),
-/// loaded with the scenario's testbed overrides, and accepted only when its scenario and testbed
-/// names are the summary's.
+/// run folder and in the folder above it, in the working folder and its scenarios/, and in the
+/// `scenarios/` of the data folders, fssim/util/data_paths.hpp), loaded with the scenario's
+/// testbed overrides, and accepted only when its scenario and testbed names are the summary's.
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "fssim/model/compiled_model.hpp"
 #include "fssim/model/testbed.hpp"
 
 namespace fssim::view {
@@ -30,8 +31,8 @@ struct RunFolder {
   std::filesystem::path dir;
   nlohmann::json summary;  ///< summary.json as written
   std::filesystem::path scenario_file;
-  Testbed testbed;  ///< with the scenario's overrides
-  BearingModel bearing = BearingModel::Ideal;
+  Testbed testbed;                           ///< with the scenario's overrides
+  ModelOptions model;                        ///< the run's bearing model, integrator and timestep
   std::string state_csv;                     ///< state.csv text
   std::optional<std::string> telemetry_csv;  ///< telemetry.csv text, when present
   std::optional<std::string> compare_csv;    ///< compare output, when present
@@ -43,5 +44,9 @@ struct RunFolder {
 /// not a run folder (no summary.json or state.csv, or a summary.json that is not a run's) or
 /// when the run's scenario cannot be found.
 RunFolder loadRunFolder(const std::filesystem::path& dir, const RunFolderOptions& opt = {});
+
+/// The run's compiled model (its testbed with the run's model options): the one model the page
+/// is drawn from.
+CompiledModelPtr compileRunModel(const RunFolder& run);
 
 }  // namespace fssim::view

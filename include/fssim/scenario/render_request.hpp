@@ -1,0 +1,89 @@
+#pragma once
+/// @file render_request.hpp
+/// @brief A render request as written (pure description: no MuJoCo; the render part carries it
+/// out) in a scenario's `render:` list (or built by the CLI):
+///
+///     render:
+///       - kind: still                 # still | video
+///         name: start                 # output stem (default: kind_camera)
+///         times: [0.0, 5.0]           # still: simulated times [s]
+///         camera: top                 # top | oblique | track | any model camera, or
+///                                     # {lookat: [x,y,z], distance: d, azimuth_deg: a,
+///                                     #  elevation_deg: e}
+///         width: 640                  # [px]
+///         height: 480
+///       - kind: video
+///         span: [0.0, 10.0]           # video: simulated time span [s] (default: whole run)
+///         fps: 30
+///         overlays: {time: true, base_trail: true, ee_trail: true, ghost: false}
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "fssim/model/yaml_util.hpp"
+
+namespace fssim {
+
+/// A camera: one of the model's (the generated model has `top`, `oblique`, `track`), or a free
+/// camera orbiting `lookat`.
+struct CameraSpec {
+  std::string name = "top";  ///< model camera; empty = free camera from the fields below
+  Eigen::Vector3d lookat = Eigen::Vector3d(0, 0, 0.2);  ///< [m], in I
+  double distance = 3.0;                                ///< [m]
+  double azimuth_deg = 90.0;                            ///< MuJoCo's azimuth [deg]
+  double elevation_deg = -45.0;                         ///< [deg], negative looks down
+
+  static CameraSpec named(std::string name);
+  static CameraSpec free(const Eigen::Vector3d& lookat, double distance, double azimuth_deg,
+                         double elevation_deg);
+  bool isFree() const { return name.empty(); }
+  /// "top", or "free(lookat 0 0 0.2, distance 3, azimuth 90, elevation -45)".
+  std::string describe() const;
+};
+
+/// Which overlays are drawn.
+struct OverlayOptions {
+  bool time = true;        ///< simulated time in the top-left corner
+  bool base_trail = true;  ///< path of the base CoM projected on the table
+  bool ee_trail = true;    ///< path of every end effector (`<leaf>_ee` sites)
+  bool ghost = false;      ///< translucent base at FrameOverlay::ghost
+};
+
+enum class RenderKind { Still, Video };
+
+struct RenderRequest {
+  RenderKind kind = RenderKind::Still;
+  std::string name;           ///< output stem: `<name>_t<time>.png` or `<name>.mp4`
+  std::vector<double> times;  ///< still: simulated times [s]
+  double t_begin = 0.0;       ///< video: span [s]; t_end < 0 = the end of the run
+  double t_end = -1.0;
+  int width = 640;  ///< [px]; videos need even sizes
+  int height = 480;
+  double fps = 30.0;  ///< video frame rate [1/s]
+  CameraSpec camera;
+  OverlayOptions overlays;
+  std::string file;  ///< where the request was written, for later errors
+  int line = 0;
+
+  /// Number of frames of a video over [t_begin, t_end]: floor(span * fps + 1e-9) + 1.
+  int frameCount(double t_end_resolved) const;
+};
+
+/// Size limits [px].
+inline constexpr int kMinRenderSize = 16;
+inline constexpr int kMaxRenderSize = 4096;
+inline constexpr double kMaxFps = 240.0;
+
+/// One request from its YAML map; every problem is an InputError naming file, line and key.
+RenderRequest parseRenderRequest(const YAML::Node& n, const YamlCtx& ctx);
+/// A `render:` sequence.
+std::vector<RenderRequest> parseRenderRequests(const YAML::Node& n, const YamlCtx& ctx);
+
+/// Checks the rules parseRenderRequest enforces, for a request built in code (CLI); throws
+/// InputError attributed to the request's file and line.
+void validateRenderRequest(const RenderRequest& r);
+
+}  // namespace fssim
