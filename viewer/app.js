@@ -1,7 +1,7 @@
 // fssim view: the page. Takes its data from a data source (data_source.js), checks it
 // (validate.js), builds the 3-D scene (scene3d.js) and the plots (plots.js), and runs the
-// timeline: slider, play/pause, speed, cameras, trails, ghost. window.fssimViewer is the page's
-// handle, also used by the browser tests (tests/view/).
+// timeline: slider, play/pause, speed, cameras, trails, ghost; a live source's later events go to
+// live.js. window.fssimViewer is the page's handle, also used by the browser tests (tests/view/).
 'use strict';
 
 var FssimViewer = (function () {
@@ -66,19 +66,9 @@ var FssimViewer = (function () {
     more.appendChild(rowsTable(all.concat(flatten(data.viewer || {}, 'viewer', []))));
     body.appendChild(more);
     $('run-title').textContent = (s.scenario || '?') + ' on ' + (s.testbed || '?');
-    $('run-sub').textContent = 'bearing ' + esc(s.bearing) + ', seed ' + esc(s.seed) + ', ' +
-        esc(s.t_end) + ' s' + (s.complete === false ? ' (INCOMPLETE: ' + esc(s.error) + ')' : '');
-  }
-
-  function decodeFrames(f) {
-    return { t: S.f64(f.t), bodies: f.bodies, sites: f.sites, pose: S.f32(f.pose),
-             site_pos: S.f32(f.site_pos), camera_pose: S.f32(f.camera_pose),
-             ghost: f.ghost ? S.f32(f.ghost) : null, camera_count: f.camera_count,
-             stride: f.stride, source_rows: f.source_rows };
-  }
-  function decodePlot(p) {
-    return { id: p.id, title: p.title, unit: p.unit, source: p.source, shown: p.shown,
-             labels: p.labels, t: S.f64(p.t), y: p.y.map(S.f32), source_rows: p.source_rows };
+    $('run-sub').textContent = 'bearing ' + esc(s.bearing) + ', seed ' + esc(s.seed) +
+        (s.t_end !== undefined ? ', ' + esc(s.t_end) + ' s' : '') +
+        (s.complete === false ? ' (INCOMPLETE: ' + esc(s.error) + ')' : '');
   }
 
   function Viewer(data) {
@@ -93,10 +83,9 @@ var FssimViewer = (function () {
   Viewer.prototype.prepare = function () {
     var d = this.data;
     if (!d || d.format !== 'fssim-view/1') return 'not fssim view data (format ' + (d && d.format) + ')';
-    if (d.error) return null;
     try {
-      this.frames = decodeFrames(d.frames);
-      this.plots = d.plots.map(decodePlot);
+      this.frames = S.decodeFrames(d.frames);
+      this.plots = d.plots.map(S.decodePlot);
     } catch (e) { return 'the page data cannot be decoded: ' + e.message; }
     var e1 = FssimValidate.scene(d.scene) || FssimValidate.frames(this.frames, d.scene);
     if (e1) return e1;
@@ -123,8 +112,8 @@ var FssimViewer = (function () {
     this.setCamera(initial >= 0 ? d.scene.cameras[initial].name : 'free');
     this.scene.onFree = function () { sel.value = 'free'; };
     sel.addEventListener('change', function () { self.setCamera(sel.value === 'free' ? 'free' : d.scene.cameras[+sel.value].name); });
-    this.plotsView = new FssimPlots.Plots($('plots'), $('plot-list'), this.plots, function (t) { self.seek(t); });
-    $('slider').addEventListener('input', function () { self.seek(self.t0 + (self.t1 - self.t0) * $('slider').value / 1000, true); });
+    this.plotsView = new FssimPlots.Plots($('plots'), $('plot-list'), this.plots, function (t) { self.userSeek(t); });
+    $('slider').addEventListener('input', function () { self.userSeek(self.t0 + (self.t1 - self.t0) * $('slider').value / 1000, true); });
     $('play').addEventListener('click', function () { self.setPlaying(!self.playing); });
     $('speed').addEventListener('change', function () { self.speed = +$('speed').value; });
     $('show-trails').addEventListener('change', function () {
@@ -161,15 +150,38 @@ var FssimViewer = (function () {
 
   Viewer.prototype.tick = function (ts) {
     var self = this;
+    if (this.failed) return;
     if (this.frameTimes) this.frameTimes.push(ts);
+    if (this.live) this.live.tick(ts);
     if (this.playing && this.last !== null) {
       var t = this.t + this.speed * (ts - this.last) / 1000;
-      if (t >= this.t1) { t = this.t1; this.setPlaying(false); }
+      if (t >= this.t1) { t = this.t1; this.setPlaying(false); if (this.live) this.live.setFollow(true); }
       this.seek(t);
     }
     this.last = ts;
     this.scene.render();
     requestAnimationFrame(function (x) { self.tick(x); });
+  };
+
+  // A seek the user asked for (slider, plot click): a live page stops following the feed.
+  Viewer.prototype.userSeek = function (t, fromSlider) {
+    if (this.live && this.live.follow) this.live.setFollow(false);
+    this.seek(t, fromSlider);
+  };
+
+  // The time span grew or moved (live feed): the slider maps onto the new span.
+  Viewer.prototype.setSpan = function (t0, t1, follow) {
+    this.t0 = t0;
+    this.t1 = t1;
+    this.seek(follow && !this.playing ? t1 : this.t);
+  };
+
+  // What the page found wrong after it was drawn (a bad live event): said, nothing more drawn.
+  Viewer.prototype.fail = function (msg) {
+    this.failed = msg;
+    this.setPlaying(false);
+    showError(msg);
+    if (window.fssimViewer) window.fssimViewer.error = msg;
   };
 
   Viewer.prototype.seek = function (t, fromSlider) {
@@ -251,6 +263,12 @@ var FssimViewer = (function () {
         });
       },
       validate: { frames: FssimValidate.frames, plot: FssimValidate.plot },
+      // World position of a body as drawn now (x, y, z).
+      bodyPosition: function (name) {
+        var g = self.scene.groups.find(function (x) { return x.name === name; });
+        return g ? [g.position.x, g.position.y, g.position.z] : null;
+      },
+      live: self.live ? self.live.hooks() : null,
     };
   };
 
@@ -261,9 +279,9 @@ var FssimViewer = (function () {
       if (data && data.summary) summaryTable(data);
       if (data && data.notices && data.notices.length) { $('notices').textContent = data.notices.join('\n'); $('notices').hidden = false; }
       var err = v.prepare();
-      if (!err && data.error) err = data.error.message;
       if (err) { showError('Cannot show this run: ' + err); window.fssimViewer = { ready: true, error: err }; return; }
       v.build();
+      if (source.kind === 'live') v.live = new FssimLive.Feed(v, source, data.live);
       window.fssimViewer = v.hooks();
     }).catch(function (e) {
       showError('Cannot show this run: ' + e.message);
@@ -274,4 +292,4 @@ var FssimViewer = (function () {
   return { start: start };
 })();
 
-FssimViewer.start(FssimSources.embedded('fssim-data'));
+FssimViewer.start(FssimSources.fromPage('fssim-data'));

@@ -1,4 +1,6 @@
 // fssim view: the plots (dygraphs), with a cursor at the viewer's time; a click jumps there.
+// Each plot keeps its rows as dygraphs takes them ([t, y1, y2, ...]); a live feed appends rows,
+// replaces them (reset) or drops the oldest (its window), and refresh() redraws what changed.
 'use strict';
 
 var FssimPlots = (function () {
@@ -21,7 +23,8 @@ var FssimPlots = (function () {
     this.t = 0;
     var self = this;
     plots.forEach(function (p, idx) {
-      var item = { plot: p, graph: null, el: null, cursor: null };
+      var item = { plot: p, rows: rows(p), graph: null, el: null, cursor: null, wanted: false,
+                   dirty: false };
       self.items.push(item);
       var label = document.createElement('label'), box = document.createElement('input');
       box.type = 'checkbox';
@@ -61,7 +64,7 @@ var FssimPlots = (function () {
     item.el = el;
     item.cursor = cursor;
     item.graphEl = g;
-    item.graph = new Dygraph(g, rows(p), {
+    item.graph = new Dygraph(g, item.rows, {
       labels: ['t'].concat(p.labels), connectSeparatedPoints: true, strokeWidth: 1.2,
       legend: 'always', labelsDiv: legend, labelsSeparateLines: false, xlabel: null, ylabel: null,
       axisLabelFontSize: 11, animatedZooms: false, interactionModel: {},
@@ -77,9 +80,66 @@ var FssimPlots = (function () {
 
   Plots.prototype.show = function (idx, on) {
     var item = this.items[idx];
-    if (on && !item.graph) this.make(item);
+    item.wanted = on;
+    if (on && !item.graph) {
+      if (!item.rows.length) return;  // drawn once it has a row (a live plot may start empty)
+      this.make(item);
+    }
     if (item.el) item.el.hidden = !on;
-    if (on) { item.graph.resize(); this.place(item); }
+    if (on) {
+      if (item.dirty) { item.graph.updateOptions({ file: item.rows }); item.dirty = false; }
+      item.graph.resize();
+      this.place(item);
+    }
+  };
+
+  function byId(items, id) {
+    for (var i = 0; i < items.length; ++i) if (items[i].plot.id === id) return items[i];
+    return null;
+  }
+
+  // A live chunk's plots: their rows appended (a plot the page does not have is left out).
+  Plots.prototype.append = function (plots) {
+    var self = this;
+    plots.forEach(function (p) {
+      var item = byId(self.items, p.id);
+      if (!item || !p.t.length) return;
+      Array.prototype.push.apply(item.rows, rows(p));
+      item.dirty = true;
+    });
+  };
+  // A live reset: the rows replaced by the window's.
+  Plots.prototype.reset = function (plots) {
+    this.items.forEach(function (item) {
+      var p = plots.find(function (q) { return q.id === item.plot.id; });
+      item.rows = p ? rows(p) : [];
+      item.dirty = true;
+    });
+  };
+  // Drops the rows before t0 (the live window's start).
+  Plots.prototype.trimBefore = function (t0) {
+    this.items.forEach(function (item) {
+      var r = item.rows, lo = 0, hi = r.length;
+      while (lo < hi) { var mid = (lo + hi) >> 1; if (r[mid][0] < t0) lo = mid + 1; else hi = mid; }
+      if (lo > 0) { r.splice(0, lo); item.dirty = true; }
+    });
+  };
+  // Last time of a plot's rows (-Infinity when it has none).
+  Plots.prototype.lastTime = function (id) {
+    var item = byId(this.items, id);
+    return item && item.rows.length ? item.rows[item.rows.length - 1][0] : -Infinity;
+  };
+  // Redraws the shown plots whose rows changed, and draws the wanted ones that now have rows.
+  Plots.prototype.refresh = function () {
+    var self = this;
+    this.items.forEach(function (item, idx) {
+      if (!item.wanted) return;
+      if (!item.graph) { if (item.rows.length) self.show(idx, true); return; }
+      if (!item.dirty || item.el.hidden) return;
+      item.graph.updateOptions({ file: item.rows });
+      item.dirty = false;
+      self.place(item);
+    });
   };
 
   // The cursor of one plot at the current time: a vertical line over the graph area.

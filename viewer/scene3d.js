@@ -85,14 +85,24 @@ var FssimScene = (function () {
     });
   }
 
-  // A line that grows along precomputed points (a trail).
-  function trail(points, colourHex) {
+  // A line that grows along precomputed points (a trail); its points can be replaced (live).
+  function trail(colourHex) {
     var g = new THREE.BufferGeometry();
-    g.setAttribute('position', new THREE.BufferAttribute(points, 3));
-    g.setDrawRange(0, 1);
     var line = new THREE.Line(g, new THREE.LineBasicMaterial({ color: colourHex }));
     line.frustumCulled = false;
     return line;
+  }
+  function setTrailPoints(line, points) {
+    var g = line.geometry, a = g.getAttribute('position');
+    if (a && a.array.length >= points.length) {
+      a.array.set(points);
+      a.needsUpdate = true;
+    } else {
+      var cap = new Float32Array(Math.max(points.length, 2 * (a ? a.array.length : 0)));
+      cap.set(points);
+      g.setAttribute('position', new THREE.BufferAttribute(cap, 3));
+    }
+    g.setDrawRange(0, 1);
   }
 
   function Scene(canvas, data, frames) {
@@ -134,17 +144,15 @@ var FssimScene = (function () {
       if (self.ghost && g.body === s.base) self.ghost.add(geomObject(g, s.extent, ghostMat));
     });
     this.trails = [];
-    var F = frames.t.length, nb = frames.bodies.length, ns = frames.sites.length;
+    this.trailSources = [];  // per trail: [array name, stride, offset] in the frames
     var ib = frames.bodies.indexOf(s.base);
     if (ib >= 0) {
-      var pb = new Float32Array(F * 3);
-      for (var i = 0; i < F; ++i) for (var k = 0; k < 3; ++k) pb[3 * i + k] = frames.pose[(i * nb + ib) * 7 + k];
-      this.trails.push(trail(pb, TRAIL_BASE));
+      this.trails.push(trail(TRAIL_BASE));
+      this.trailSources.push(['pose', 7 * frames.bodies.length, 7 * ib]);
     }
-    for (var j = 0; j < ns; ++j) {
-      var pe = new Float32Array(F * 3);
-      for (var i2 = 0; i2 < F; ++i2) for (var k2 = 0; k2 < 3; ++k2) pe[3 * i2 + k2] = frames.site_pos[(i2 * ns + j) * 3 + k2];
-      this.trails.push(trail(pe, TRAIL_EE));
+    for (var j = 0; j < frames.sites.length; ++j) {
+      this.trails.push(trail(TRAIL_EE));
+      this.trailSources.push(['site_pos', 3 * frames.sites.length, 3 * j]);
     }
     this.trails.forEach(function (t) { self.scene.add(t); });
     this.controls = new THREE.OrbitControls(this.camera, canvas);
@@ -161,7 +169,20 @@ var FssimScene = (function () {
     this._qa = new THREE.Quaternion(); this._qb = new THREE.Quaternion();
     this.t = frames.t[0];
     this.dirty = true;  // drawn only when something changed
+    this.framesChanged();
   }
+
+  // The trails' points from the frames (again after a live feed changed them).
+  Scene.prototype.framesChanged = function () {
+    var f = this.frames, F = f.t.length;
+    for (var j = 0; j < this.trails.length; ++j) {
+      var src = this.trailSources[j], a = f[src[0]], pts = new Float32Array(F * 3);
+      for (var i = 0; i < F; ++i)
+        for (var k = 0; k < 3; ++k) pts[3 * i + k] = a[i * src[1] + src[2] + k];
+      setTrailPoints(this.trails[j], pts);
+    }
+    this.setTime(this.t);
+  };
 
   // Frame i and weight w with t between frames i and i+1.
   Scene.prototype.bracket = function (t) {

@@ -23,8 +23,9 @@ const Asset kThree{FSSIM_THREE_JS, "libjs-three"};
 const Asset kOrbit{FSSIM_ORBIT_JS, "libjs-three"};
 const Asset kDygraph{FSSIM_DYGRAPH_JS, "libjs-dygraphs"};
 const Asset kDygraphCss{FSSIM_DYGRAPH_CSS, "libjs-dygraphs"};
-// The viewer's scripts in load order: data source, checks, 3-D, plots, page.
-const char* kAppScripts[] = {"data_source.js", "validate.js", "scene3d.js", "plots.js", "app.js"};
+// The viewer's scripts in load order: data source, checks, 3-D, plots, live feed, page.
+const char* kAppScripts[] = {"data_source.js", "validate.js", "scene3d.js",
+                             "plots.js",       "live.js",     "app.js"};
 
 std::string read(const Asset& a) {
   if (!fs::is_regular_file(a.path))

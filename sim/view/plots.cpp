@@ -121,12 +121,13 @@ std::vector<Plot> groupColumns(const CsvTable& table, const std::vector<PlotRule
   return plots;
 }
 
-std::vector<Plot> telemetryPlots(const CsvTable& tm) {
+std::vector<Plot> telemetryPlots(const CsvTable& tm, const std::vector<std::string>& named) {
   const int ct = tm.find("t"), cl = tm.find("link"), ca = tm.find("accepted");
   const auto& link = tm.text[static_cast<std::size_t>(cl)];
-  std::vector<std::string> links;  // in order of first appearance
-  for (const std::string& l : link)
-    if (std::find(links.begin(), links.end(), l) == links.end()) links.push_back(l);
+  std::vector<std::string> links = named;  // else in order of first appearance
+  if (links.empty())
+    for (const std::string& l : link)
+      if (std::find(links.begin(), links.end(), l) == links.end()) links.push_back(l);
   // One merged time axis (the firmware ticks of all links), a series per link.
   std::map<double, std::size_t> at;
   for (int r = 0; r < tm.rows(); ++r)
@@ -157,6 +158,7 @@ std::vector<Plot> telemetryPlots(const CsvTable& tm) {
       if (tm.at(r, ca) != 1.0) continue;
       const auto k = static_cast<std::size_t>(
           std::find(links.begin(), links.end(), link[static_cast<std::size_t>(r)]) - links.begin());
+      if (k == links.size()) continue;  // a link not asked for
       p.y[k][at[tm.at(r, ct)]] = tm.at(r, cq);
     }
     plots.push_back(std::move(p));

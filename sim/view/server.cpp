@@ -26,6 +26,9 @@ PageServer::PageServer(std::string page) : impl_(std::make_unique<Impl>()) {
   };
   im->http.Get("/", answer);
   im->http.Get("/index.html", answer);
+  im->http.Get("/favicon.ico", [](const httplib::Request&, httplib::Response& res) {
+    res.status = 204;  // no icon (and no error in the browser's console)
+  });
   im->http.set_read_timeout(5, 0);
   im->http.set_write_timeout(5, 0);
   im->http.set_keep_alive_max_count(20);

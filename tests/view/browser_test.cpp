@@ -1,8 +1,10 @@
 // The viewer page in a real browser (headless Chromium through chromedriver): it loads without
 // console errors, draws the scene and the plots, puts the base where its recorded pose projects,
 // the slider moves the plot cursors and a click on a plot moves time there; a page whose embedded
-// data is broken says what is wrong instead of drawing. Skipped, saying so, when chromium or
-// chromedriver is not installed.
+// data is broken says what is wrong instead of drawing; the live page of a LiveServer fed by a
+// Simulation stepped here draws the newest state as it is published. Skipped, saying so, when
+// chromium or chromedriver is not installed.
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -12,9 +14,11 @@
 
 #include "fssim/render/state_csv.hpp"
 #include "fssim/util/atomic_file.hpp"
+#include "fssim/view/live_server.hpp"
 #include "fssim/view/page.hpp"
 #include "support/mujoco_guard.hpp"
 #include "view/data_json.hpp"
+#include "view/twin_loop.hpp"
 #include "view/view_fixture.hpp"
 #include "view/webdriver.hpp"
 
@@ -231,6 +235,83 @@ TEST_F(BrowserTest, PageChecksItsOwnData) {
       "return [a, v.frames(f, scene)];");
   EXPECT_THAT(r[0].get<std::string>(), ::testing::HasSubstr("time goes backwards at sample 2"));
   EXPECT_THAT(r[1].get<std::string>(), ::testing::HasSubstr("quaternion 1 has norm"));
+}
+
+// Pixels that differ between two images inside a rectangle.
+int changedPixels(const Image& a, const Image& c, const json& r) {
+  int n = 0;
+  for (int y = r[1].get<int>(); y < r[1].get<int>() + r[3].get<int>() && y < a.height; ++y)
+    for (int x = r[0].get<int>(); x < r[0].get<int>() + r[2].get<int>() && x < a.width; ++x) {
+      const auto *p = a.pixel(x, y), *q = c.pixel(x, y);
+      if (std::abs(p[0] - q[0]) + std::abs(p[1] - q[1]) + std::abs(p[2] - q[2]) > 24) ++n;
+    }
+  return n;
+}
+
+TEST_F(BrowserTest, LivePageFollowsTheSimulationAsItRuns) {
+  test::MujocoWarningGuard guard;
+  const auto sim = Simulation::open(test::sourceDir() / "scenarios" / "default.yaml");
+  LiveOptions o;  // the pump on (20 events/s), as in the twin
+  o.summary = {{"scenario", "default"}, {"seed", sim->scenario().seed}};
+  LiveServer live(sim->modelPtr(), StateSampler(sim->model()).columns(), o);
+  test::TwinLoop twin(*sim, live, 10);
+  const auto lastT = [&] { return twin.lastRow()[0]; };
+  const auto shownUpTo = [&](double t) {
+    return b().waitFor(fmt::format("fssimViewer.live && fssimViewer.live().t1 >= {}", t), 30);
+  };
+  // The base as drawn at the newest time vs the newest row published (float32 poses).
+  const auto expectBaseAtNewestRow = [&] {
+    const json p = b().run("return fssimViewer.bodyPosition('base');");
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(p[k].get<double>(), twin.lastRow()[1 + k], 1e-6);
+  };
+  twin.stepTo(1001);  // rows to t = 1 s
+  b().open(live.url());
+  ASSERT_TRUE(b().waitFor("window.fssimViewer && window.fssimViewer.ready", 30));
+  ASSERT_TRUE(shownUpTo(lastT()));
+  EXPECT_EQ(b().run("return fssimViewer.time();").get<double>(), lastT());  // following
+  expectBaseAtNewestRow();
+  const json cam = b().run("return fssimViewer.camera();");
+  const Image before = b().screenshot(fx->dir.path() / "live0.png");
+
+  twin.stepTo(6001);  // to t = 6 s while the page is open
+  ASSERT_TRUE(shownUpTo(lastT()));
+  json st = b().run("return fssimViewer.live();");
+  EXPECT_EQ(st["frames"].get<int>(), twin.published.rows());
+  EXPECT_EQ(st["t0"].get<double>(), 0.0);
+  EXPECT_TRUE(st["follow"].get<bool>());
+  EXPECT_EQ(b().run("return fssimViewer.time();").get<double>(), lastT());
+  EXPECT_EQ(b().run("return +document.getElementById('slider').value;").get<int>(), 1000);
+  expectBaseAtNewestRow();
+  // The plots grow to the newest time (redrawn at most twice a second).
+  EXPECT_TRUE(b().waitFor(fmt::format("fssimViewer.cursors().every(function (c) {{ return "
+                                      "c.xrange[1] >= {} - 0.25; }})",
+                                      lastT()),
+                          10));
+  const Image after = shot("viewer_live");
+  EXPECT_GT(changedPixels(before, after, cam["rect"]), 200);  // the arm moved on screen
+
+  // A seek by the user stops following: the view stays while the feed goes on.
+  b().run(
+      "var s = document.getElementById('slider'); s.value = 500;"
+      "s.dispatchEvent(new Event('input'));");
+  const double held = b().run("return fssimViewer.time();").get<double>();
+  EXPECT_NEAR(held, 0.5 * lastT(), 1e-9);
+  twin.stepTo(7001);
+  ASSERT_TRUE(shownUpTo(lastT()));
+  EXPECT_FALSE(b().run("return fssimViewer.live().follow;").get<bool>());
+  EXPECT_EQ(b().run("return fssimViewer.time();").get<double>(), held);
+  for (const json& e : b().consoleLog()) EXPECT_NE(e.value("level", ""), "SEVERE") << e.dump();
+
+  // A state that is not finite (a diverged simulation): the page says so and draws no more.
+  std::vector<double> bad = twin.lastRow();
+  bad[0] += 0.01;
+  bad[1] = std::nan("");
+  live.publishRow(bad);
+  ASSERT_TRUE(b().waitFor("fssimViewer.error", 10));
+  EXPECT_THAT(b().run("return fssimViewer.error;").get<std::string>(),
+              ::testing::HasSubstr("not a finite number"));
+  EXPECT_FALSE(b().run("return document.getElementById('error-banner').hidden;").get<bool>());
+  live.stop();
 }
 
 }  // namespace

@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "base64.hpp"  // beside this file (the benchmarks include it too)
 #include "fssim/render/image.hpp"
 #include "fssim/util/atomic_file.hpp"
 
@@ -34,31 +35,6 @@ inline const char* kChromedriver = "/usr/bin/chromedriver";
 
 inline bool haveChromium() {
   return ::access(kChromium, X_OK) == 0 && ::access(kChromedriver, X_OK) == 0;
-}
-
-inline std::string base64Decode(const std::string& s) {
-  auto val = [](char c) -> int {
-    if (c >= 'A' && c <= 'Z') return c - 'A';
-    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
-    if (c >= '0' && c <= '9') return c - '0' + 52;
-    if (c == '+') return 62;
-    if (c == '/') return 63;
-    return -1;
-  };
-  std::string out;
-  unsigned acc = 0;
-  int bits = 0;
-  for (char c : s) {
-    const int v = val(c);
-    if (v < 0) continue;
-    acc = (acc << 6) | static_cast<unsigned>(v);
-    bits += 6;
-    if (bits >= 8) {
-      bits -= 8;
-      out += static_cast<char>((acc >> bits) & 0xff);
-    }
-  }
-  return out;
 }
 
 // A free loopback port (the system's pick; released just before chromedriver takes it).

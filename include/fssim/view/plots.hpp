@@ -52,8 +52,11 @@ std::vector<Plot> groupColumns(const CsvTable& table, const std::vector<PlotRule
                                const std::string& id_prefix);
 
 /// Telemetry as the ground station received it: position, velocity and torque of the accepted
-/// datagrams, one series per link, at the firmware tick times.
-std::vector<Plot> telemetryPlots(const CsvTable& telemetry);
+/// datagrams, one series per link, at the firmware tick times. The series are `links` (the live
+/// feed gives every link, so that each of its events has the same series), or when empty the
+/// links in the order they first appear in the table.
+std::vector<Plot> telemetryPlots(const CsvTable& telemetry,
+                                 const std::vector<std::string>& links = {});
 
 /// Rows of `p` kept by the thinning above so that at most about `max_rows` remain.
 std::vector<int> thinRows(const Plot& p, int max_rows);

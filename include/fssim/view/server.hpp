@@ -1,8 +1,9 @@
 #pragma once
 /// @file server.hpp
 /// @brief A tiny HTTP server for the viewer page (cpp-httplib, Debian libcpp-httplib-dev):
-/// GET / (and /index.html) answers the page, anything else 404. Bound to 127.0.0.1 unless told
-/// otherwise; a bounded thread pool (cpp-httplib's), short read/write timeouts.
+/// GET / (and /index.html) answers the page, /favicon.ico 204 (none), anything else 404. Bound to
+/// 127.0.0.1 unless told otherwise; a bounded thread pool (cpp-httplib's), short read/write
+/// timeouts.
 
 #include <memory>
 #include <string>
