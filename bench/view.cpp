@@ -2,7 +2,9 @@
 // reading that run's state.csv once with the render part's reader; and how smoothly the page
 // plays in headless Chromium's software renderer at 1280x720, measured with the browser's own
 // frame timing (requestAnimationFrame timestamps the page collects while it plays), beside the
-// same measurement on a page that draws nothing (the browser's own frame pacing).
+// same measurement on a page that draws nothing (the browser's own frame pacing); and what the
+// live feed costs the simulation thread: LiveServer::publishRow beside the simulation step whose
+// row it publishes (BM_LivePublish, BM_SimulationStep).
 //
 //   bench_view [--benchmark_repetitions=3]
 //   FSSIM_VIEW_RUN=/tmp/long bench_view --benchmark_filter=Browser   (any run folder)
@@ -16,7 +18,9 @@
 #include "../tests/view/webdriver.hpp"
 #include "fssim/render/state_csv.hpp"
 #include "fssim/simulation/runner.hpp"
+#include "fssim/simulation/state_sampler.hpp"
 #include "fssim/util/atomic_file.hpp"
+#include "fssim/view/live_server.hpp"
 #include "fssim/view/page.hpp"
 
 namespace fssim {
@@ -120,10 +124,53 @@ void BM_BrowserBlank(benchmark::State& state) {
   playback(state, page);
 }
 
+// One physics step with its devices of the default scenario (started again, untimed, at its end):
+// the reference for what publishing a row costs.
+void BM_SimulationStep(benchmark::State& state) {
+  const auto sim = Simulation::open(FSSIM_SOURCE_DIR "/scenarios/default.yaml");
+  for (auto _ : state) {
+    if (sim->finished()) {
+      state.PauseTiming();
+      sim->reset();
+      state.ResumeTiming();
+    }
+    sim->step();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+// publishRow of a recorded row to a LiveServer; the queue is drained (flush, untimed) every
+// 1024 rows, so that no row is dropped; the row is sampled once, outside the loop.
+void BM_LivePublish(benchmark::State& state) {
+  const auto sim = Simulation::open(FSSIM_SOURCE_DIR "/scenarios/default.yaml");
+  StateSampler sampler(sim->model());
+  std::vector<double> row(static_cast<std::size_t>(sampler.cols()));
+  sim->step();
+  sampler.sample(sim->mj(), sim->data(), sim->time(), sim->outputTorques().data(), row.data());
+  view::LiveOptions o;
+  o.send_hz = 0;
+  view::LiveServer live(sim->modelPtr(), sampler.columns(), o);
+  long n = 0;
+  for (auto _ : state) {
+    live.publishRow(row);
+    row[0] += 1e-3;
+    if ((++n & 1023) == 0) {
+      state.PauseTiming();
+      live.flush();
+      state.ResumeTiming();
+    }
+  }
+  const view::LiveStats st = live.stats();
+  state.counters["dropped"] = static_cast<double>(st.rows_dropped);
+  state.SetItemsProcessed(state.iterations());
+}
+
 BENCHMARK(BM_WritePage)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadStates)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BrowserViewer)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BrowserBlank)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SimulationStep);
+BENCHMARK(BM_LivePublish);
 
 }  // namespace
 }  // namespace fssim
