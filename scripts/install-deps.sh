@@ -24,6 +24,7 @@ packages=(
   libjs-dygraphs                    # the plots of `fssim view` pages
   libcpp-httplib-dev                # `fssim view --serve`; the browser tests' WebDriver client
   chromium chromium-driver          # browser tests of the viewer (headless, software renderer)
+  clang-14 libfuzzer-14-dev         # libFuzzer harnesses (scripts/fuzz.sh): libFuzzer needs clang
 )
 if [[ $(id -u) -ne 0 ]]; then SUDO=sudo; else SUDO=; fi
 $SUDO apt-get update
