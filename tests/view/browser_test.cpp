@@ -73,6 +73,10 @@ class BrowserTest : public ::testing::Test {
     fx = nullptr;
   }
   void SetUp() override {
+    // CI (FSSIM_REQUIRE_SERVICES=1, set by .ci/run) installs the browser: a skip there is a failure.
+    if (!test::haveChromium() && std::getenv("FSSIM_REQUIRE_SERVICES") != nullptr)
+      FAIL() << test::kChromium << " or " << test::kChromedriver
+             << " not installed, and FSSIM_REQUIRE_SERVICES is set";
     if (!test::haveChromium())
       GTEST_SKIP() << "browser tests skipped: " << test::kChromium << " or " << test::kChromedriver
                    << " not installed (Debian packages chromium, chromium-driver)";
