@@ -20,6 +20,10 @@ packages=(
   ffmpeg                            # H.264 MP4 videos, ffprobe in tests
   gnuplot-nox                       # comparison plots
   liburdfdom-tools                  # check_urdf: the tests validate the URDF export with it
+  libjs-three                       # three.js + OrbitControls, inlined into `fssim view` pages
+  libjs-dygraphs                    # the plots of `fssim view` pages
+  libcpp-httplib-dev                # `fssim view --serve`; the browser tests' WebDriver client
+  chromium chromium-driver          # browser tests of the viewer (headless, software renderer)
   clang-14 libfuzzer-14-dev         # libFuzzer harnesses (scripts/fuzz.sh): libFuzzer needs clang
 )
 if [[ $(id -u) -ne 0 ]]; then SUDO=sudo; else SUDO=; fi
