@@ -12,6 +12,7 @@
 #include "fssim/simulation/simulation.hpp"
 #include "fssim/twin/twin.hpp"
 #include "fssim/util/progress.hpp"
+#include "fssim/view/live_server.hpp"
 
 namespace fssim::cli {
 namespace {
@@ -24,7 +25,8 @@ struct TwinArgs {
   double speed = 1.0;
   bool lockstep = false, no_plan = false, no_vicon = false;
   std::string bind, links_base, ground;
-  int vicon_port = 0, control_port = 0, state_every = 0, rt_priority = 0;
+  int vicon_port = 0, control_port = 0, state_every = 0, rt_priority = 0, view_port = 0;
+  std::string view_address = "127.0.0.1";
   double vicon_rate = 0.0, duration = 0.0;
   uint64_t seed = 0;
   std::string out_dir;
@@ -81,6 +83,23 @@ void printEndpoints(const twin::Twin& t, const TwinConfig& c, const Testbed& tb)
   std::fflush(stdout);
 }
 
+// `--view PORT`: the viewer's live feed (docs/VIEWER.md, "Live"): every recorded state row and
+// every datagram the emulated ground station accepted go to the browsers as they happen. The
+// publishing never blocks or allocates on the twin's thread (a full queue drops and counts).
+std::unique_ptr<view::LiveServer> attachLiveView(const TwinArgs& a, twin::Twin& t,
+                                                 const Simulation& sim, bool is_scenario) {
+  view::LiveOptions lo;
+  lo.address = a.view_address;
+  lo.port = a.view_port;
+  lo.summary = nlohmann::json{{"mode", "live twin"}, {"input", a.input}};
+  if (is_scenario) lo.summary["scenario"] = sim.scenario().name;
+  auto live = std::make_unique<view::LiveServer>(sim.modelPtr(), t.recorder().columns(), lo);
+  view::LiveServer* feed = live.get();
+  t.setRowHook([feed](std::span<const double> row) { feed->publishRow(row); });
+  t.setStepObserver([feed](const Simulation& s) { feed->publishTelemetry(s.receivedTelemetry()); });
+  return live;
+}
+
 int runTwin(const TwinArgs& a) {
   registerBuiltinSections();
   const YAML::Node doc = loadYamlFile(a.input);
@@ -118,13 +137,18 @@ int runTwin(const TwinArgs& a) {
     throw InputError("command line", 0, flagFor(e.what()),
                      std::string(e.what()) + " (another twin or ground station running?)");
   }
-  // A live feed (--view) attaches here: t->setStepObserver(...) (docs/TWIN.md, "For a live
-  // viewer").
+  std::unique_ptr<view::LiveServer> live;
+  if (a.given("--view")) live = attachLiveView(a, *t, *sim, is_scenario);
   printEndpoints(*t, opt.config, sim->model().testbed());
+  if (live) {
+    std::printf("fssim twin: live view on %s\n", live->url().c_str());
+    std::fflush(stdout);
+  }
   {
     const twin::StopSignals signals(t->stopEvent());
     t->run();
   }
+  if (live) live->stop();  // the browsers get the last rows and `end`
   const auto files = t->write(out);
   std::fputs(t->summary().c_str(), stdout);
   std::printf("  wrote %zu files to %s\n", files.size(), out.string().c_str());
@@ -181,6 +205,12 @@ std::function<int()> setupTwin(CLI::App& app) {
                  "run under SCHED_FIFO at this priority (1..99; needs CAP_SYS_NICE): on time on "
                  "a loaded machine")
       ->check(CLI::Range(1, 99));
+  o["--view"] = app.add_option("--view", a->view_port,
+                               "serve the live viewer on this port (0: one the system picks; "
+                               "the address is printed)")
+                    ->check(CLI::Range(0, 65535));
+  app.add_option("--view-address", a->view_address,
+                 "address the live viewer binds (default 127.0.0.1)");
   app.add_option("-o,--output", a->out_dir,
                  "recording folder (default: <scenario outputs>/twin, or out/twin_<testbed>)");
   return [a] { return runTwin(*a); };

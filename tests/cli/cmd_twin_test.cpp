@@ -9,12 +9,14 @@
 
 #include <chrono>
 #include <filesystem>
+#include <regex>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "support/paths.hpp"
 #include "twin/twin_test_util.hpp"
+#include "view/event_reader.hpp"
 
 namespace fssim {
 namespace {
@@ -148,6 +150,48 @@ TEST(FssimTwin, GroundStationAndTwinInLockstepReproduceFssimRun) {
   for (const char* f : {"state.csv", "telemetry.csv"})
     EXPECT_TRUE(test::readText(dir / "twin" / f) == test::readText(dir / "run" / f)) << f;
   EXPECT_TRUE(fs::exists(dir / "gs" / "received_telemetry.csv"));
+}
+
+// `--view 0`: the live viewer on a port the system picks, printed; the page is served and the
+// feed carries the rows of the ticks the twin stepped, then `end` when it stops.
+TEST(FssimTwin, LiveViewServesThePageAndFeedsTheTicks) {
+  test::TempDir dir("cli_twin_view");
+  const test::LoopbackBlock b = test::LoopbackBlock::random();
+  const twin::UdpSocket client = twin::UdpSocket::bound({b.ground, 0}, "test client");
+  Background twin(
+      twinArgs("models/fss_marsman_nominal.yaml", b, dir / "out", {"--lockstep", "--view", "0"}),
+      dir / "log.txt");
+  ASSERT_TRUE(waitForTwin(b, client)) << test::readText(dir / "log.txt");
+  std::smatch m;
+  const std::string log = test::readText(dir / "log.txt");
+  ASSERT_TRUE(std::regex_search(log, m, std::regex("live view on http://127\\.0\\.0\\.1:(\\d+)/")))
+      << log;
+  const int port = std::stoi(m[1]);
+  httplib::Client http("127.0.0.1", port);
+  http.set_connection_timeout(2, 0);
+  const auto page = http.Get("/");
+  ASSERT_TRUE(page) << "no answer on port " << port;
+  EXPECT_EQ(page->status, 200);
+  EXPECT_THAT(page->body, HasSubstr("three"));
+  {
+    test::EventReader feed(port);
+    // A socket of its own: the hellos of waitForTwin may still have answers queued on `client`.
+    const twin::UdpSocket ticker = twin::UdpSocket::bound({b.ground, 0}, "test ticker");
+    for (int n = 0; n < 5; ++n)
+      EXPECT_THAT(test::request(ticker, {b.links_base, 4096}, fmt::format("tick {} 0", n)),
+                  HasSubstr("done"));
+    twin.signal(SIGINT);
+    EXPECT_EQ(twin.wait(20.0), 0) << test::readText(dir / "log.txt");
+    ASSERT_TRUE(feed.waitDone(20.0));
+    const auto events = feed.events();
+    ASSERT_FALSE(events.empty());
+    EXPECT_EQ(events.back().name, "end");
+    // Rows every 10 steps over five 100-ms ticks, then the final sample: t = 0 .. 0.5 s.
+    const test::FeedFrames f = test::assembleFrames(events);
+    ASSERT_FALSE(f.t.empty());
+    EXPECT_DOUBLE_EQ(f.t.front(), 0.0);
+    EXPECT_NEAR(f.t.back(), 0.5, 1e-9);
+  }
 }
 
 }  // namespace
