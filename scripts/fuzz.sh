@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-30}
 shift || true
 names=("$@")
-[[ ${#names[@]} -gt 0 ]] || names=(testbed state_csv captures telemetry)
+[[ ${#names[@]} -gt 0 ]] || names=(testbed scenario state_csv captures telemetry)
 jobs=${FSSIM_JOBS:-$(nproc)}
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "fssim/model/yaml_util.hpp"
+#include "fssim/util/provenance.hpp"
 
 namespace fssim::calib {
 
@@ -413,6 +414,7 @@ std::string designJson(const DesignResult& d, const DesignOptions& opt) {
     poses.push_back(row);
   }
   j["poses_deg"] = poses;
+  j["provenance"] = provenanceJson();
   return j.dump(2) + "\n";
 }
 

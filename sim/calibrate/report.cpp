@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fssim/model/yaml_util.hpp"
+#include "fssim/util/provenance.hpp"
 
 namespace fssim::calib {
 
@@ -264,6 +265,7 @@ std::string reportJson(const CalibrationReport& r) {
     j["per_capture"] = po;
   }
   j["notes"] = r.notes;
+  j["provenance"] = provenanceJson();
   return j.dump(2) + "\n";
 }
 

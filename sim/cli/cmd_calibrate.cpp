@@ -178,13 +178,10 @@ std::string scenarioTestbedPath(const std::string& p) {
 }
 
 int runDesign(const DesignArgs& a) {
-  const std::string cli = "<command line>";
   if (a.captures < 1)
-    throw InputError(cli, 0, "--captures",
-                     fmt::format("need at least 1 capture, not {}", a.captures));
+    flagError("--captures", fmt::format("need at least 1 capture, not {}", a.captures));
   if (!a.output.empty() && std::filesystem::path(a.output).extension() != ".yaml")
-    throw InputError(cli, 0, "-o",
-                     fmt::format("'{}': the scenario must be a .yaml file", a.output));
+    flagError("-o", fmt::format("'{}': the scenario must be a .yaml file", a.output));
   const Testbed tb = loadTestbed(a.testbed);
   const std::string truth = a.truth.empty() ? a.testbed : a.truth;
   if (!a.truth.empty()) loadTestbed(a.truth);  // the scenario's testbed must load too
@@ -289,6 +286,13 @@ std::function<int()> setupCalibrate(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   return [k, d, g, kin, des]() -> int {
     try {
+      const auto check = [](const std::string& output, const std::string& json) {
+        if (!output.empty()) checkOutputFile(output, "-o");
+        if (!json.empty()) checkOutputFile(json, "--json");
+      };
+      check(k->output, k->json);
+      check(d->output, d->json);
+      check(g->output, g->json);
       if (des->parsed()) return runDesign(*g);
       return kin->parsed() ? runKinematic(*k) : runDynamic(*d);
     } catch (const calib::UndeterminedError& e) {

@@ -49,6 +49,8 @@ std::function<int()> setupCompare(CLI::App& app) {
   app.add_option("--ghost", a->ghost, "prediction drawn as the ghost (with --video)")
       ->check(CLI::IsMember({"analytic", "frozen", "informed"}));
   return [a] {
+    if (!a->out_dir.empty()) checkOutputFolder(a->out_dir, "-o");
+    if (!a->write_baseline.empty()) checkOutputFile(a->write_baseline, "--write-baseline");
     // The scenario checked against its compiled model before anything runs.
     Simulation sim(std::make_shared<const Scenario>(loadScenario(a->scenario)));
     const Scenario& s = sim.scenario();

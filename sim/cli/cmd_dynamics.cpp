@@ -6,7 +6,6 @@
 #include <Eigen/Geometry>
 #include <cstdio>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "cli/command.hpp"
 #include "fssim/dynamics/inverse_dynamics.hpp"
@@ -15,6 +14,7 @@
 #include "fssim/model/testbed_loader.hpp"
 #include "fssim/model/yaml_util.hpp"
 #include "fssim/util/atomic_file.hpp"
+#include "fssim/util/provenance.hpp"
 
 namespace fssim::cli {
 namespace {
@@ -25,25 +25,6 @@ struct DynamicsArgs {
   std::string testbed;
   std::string q, qdot, base, bearing, output;
 };
-
-// "a,b,c" -> numbers; InputError naming the option otherwise.
-Eigen::VectorXd parseList(const std::string& text, const std::string& key) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    try {
-      std::size_t used = 0;
-      const double x = std::stod(item, &used);
-      if (item.find_first_not_of(" \t", used) != std::string::npos)
-        throw std::invalid_argument(item);
-      v.push_back(x);
-    } catch (const std::exception&) {
-      throw InputError("command line", 0, key, fmt::format("'{}' is not a number", item));
-    }
-  }
-  return Eigen::Map<Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-}
 
 json rows(const Eigen::MatrixXd& M) {
   json a = json::array();
@@ -73,35 +54,33 @@ std::function<int()> setupDynamics(CLI::App& app) {
       ->check(CLI::IsMember({"ideal", "contact", "free"}));
   app.add_option("-o,--output", a->output, "JSON file to write (default: stdout)");
   return [a] {
+    if (!a->output.empty()) checkOutputFile(a->output, "-o");
     const Testbed tb = loadTestbed(a->testbed);
     const BearingModel bearing = a->bearing.empty() ? tb.bearing : parseBearingModel(a->bearing);
     const dyn::Model m(tb, dyn::gravityFor(tb, bearing));
     const int n = m.n;
     Eigen::VectorXd q = Eigen::VectorXd::Zero(n), qdot = Eigen::VectorXd::Zero(n);
-    if (!a->q.empty()) q = parseList(a->q, "--q");
-    if (!a->qdot.empty()) qdot = parseList(a->qdot, "--qdot");
+    if (!a->q.empty()) q = parseNumberList(a->q, "--q");
+    if (!a->qdot.empty()) qdot = parseNumberList(a->qdot, "--qdot");
     if (q.size() != n)
-      throw InputError("command line", 0, "--q",
-                       fmt::format("expected {} joint values, got {}", n, q.size()));
+      flagError("--q", fmt::format("expected {} joint values, got {}", n, q.size()));
     if (qdot.size() != n)
-      throw InputError("command line", 0, "--qdot",
-                       fmt::format("expected {} joint rates, got {}", n, qdot.size()));
+      flagError("--qdot", fmt::format("expected {} joint rates, got {}", n, qdot.size()));
     dyn::BasePose pose = dyn::planarPose(0, 0, 0, tb.base.com_height);
     bool planar_pose = true;
     if (!a->base.empty()) {
-      const Eigen::VectorXd b = parseList(a->base, "--base");
+      const Eigen::VectorXd b = parseNumberList(a->base, "--base");
       if (b.size() == 3) {
         pose = dyn::planarPose(b[0], b[1], b[2], tb.base.com_height);
       } else if (b.size() == 7) {
         const Eigen::Quaterniond qb(b[3], b[4], b[5], b[6]);
         if (!(qb.norm() > 1e-9))
-          throw InputError("command line", 0, "--base", "the base quaternion must not be zero");
+          flagError("--base", "the base quaternion must not be zero");
         pose.R_IB = qb.normalized().toRotationMatrix();
         pose.p_I_B = b.head<3>();
         planar_pose = false;
       } else {
-        throw InputError("command line", 0, "--base",
-                         "expected x,y,yaw (3 values) or x,y,z,qw,qx,qy,qz (7 values)");
+        flagError("--base", "expected x,y,yaw (3 values) or x,y,z,qw,qx,qy,qz (7 values)");
       }
     }
     dyn::Workspace ws(m);
@@ -154,6 +133,7 @@ std::function<int()> setupDynamics(CLI::App& app) {
          "-(S^T H0 S)^-1 S^T H0m qdot"},
         {"rate", list(planar_rate)}};
     out["base_twist_used"] = list(t0_used);
+    out["provenance"] = provenanceJson();
     const std::string text = out.dump(2) + "\n";
     if (a->output.empty())
       std::fwrite(text.data(), 1, text.size(), stdout);

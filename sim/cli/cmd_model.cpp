@@ -32,8 +32,7 @@ void checkFormatFlags(const ModelArgs& a) {
   const bool urdf = a.format == "urdf";
   for (const CLI::Option* o : urdf ? a.mjcf_only : a.urdf_only)
     if (o->count() > 0)
-      throw InputError("command line", 0, o->get_name(),
-                       fmt::format("applies to --format {} only (the output format is {})",
+      flagError(o->get_name(), fmt::format("applies to --format {} only (the output format is {})",
                                    urdf ? "mjcf" : "urdf", a.format));
 }
 
@@ -100,6 +99,7 @@ std::function<int()> setupModel(CLI::App& app) {
                       ->check(CLI::IsMember({"root", "fixed", "floating", "planar"}))};
   return [a] {
     checkFormatFlags(*a);
+    if (!a->output.empty()) checkOutputFile(a->output, "-o");
     const Testbed tb = loadTestbed(a->testbed);
     return a->format == "urdf" ? runUrdf(*a, tb) : runMjcf(*a, tb);
   };

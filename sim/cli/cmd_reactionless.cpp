@@ -26,11 +26,12 @@ struct ReactionlessArgs {
 std::function<int()> setupReactionless(CLI::App& app) {
   auto a = std::make_shared<ReactionlessArgs>();
   app.add_option("scenario", a->scenario, "scenario with a reactionless: goal")->required();
-  app.add_option("-o,--out", a->out_dir, "output folder (default: the scenario's outputs.dir)");
+  app.add_option("-o,--output,--out", a->out_dir, "output folder (default: the scenario's outputs.dir)");
   app.add_flag("--no-naive", a->no_naive, "skip the naive comparison run");
   app.add_flag("--no-render", a->no_render, "skip the scenario's render requests");
   app.add_flag("--no-files", a->no_files, "write nothing, print the summary only");
   return [a] {
+    if (!a->out_dir.empty()) checkOutputFolder(a->out_dir, "-o");
     reactionless::ManeuverScenario ms = reactionless::loadManeuverScenario(a->scenario);
     const std::filesystem::path dir = a->out_dir.empty() ? ms.scenario.outputs.dir.parent_path()
                                                          : std::filesystem::path(a->out_dir);

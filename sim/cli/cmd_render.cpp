@@ -46,7 +46,7 @@ std::pair<int, int> parseSize(const std::string& s) {
   char x = 0, rest = 0;
   std::istringstream in(s);
   if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || (in >> rest))
-    throw InputError("command line", 0, "--size", fmt::format("'{}' is not WIDTHxHEIGHT", s));
+    flagError("--size", fmt::format("'{}' is not WIDTHxHEIGHT", s));
   return {w, h};
 }
 
@@ -130,8 +130,9 @@ std::function<int()> setupRender(CLI::App& app) {
   app.add_option("--name", a->name, "output file stem (default: still_CAMERA / video_CAMERA)");
   app.add_flag("--no-time", a->no_time, "no simulated-time overlay");
   app.add_flag("--no-trails", a->no_trails, "no base / end-effector trails");
-  app.add_option("-o,--out", a->out_dir, "output folder");
+  app.add_option("-o,--output,--out", a->out_dir, "output folder");
   return [a] {
+    checkOutputFolder(a->out_dir, "-o");
     const bool cli_requests = !a->stills.empty() || a->video;
     const auto [w, h] = parseSize(a->size);
     // A scenario file names its testbed at the top level; a testbed file has a base.
@@ -145,8 +146,7 @@ std::function<int()> setupRender(CLI::App& app) {
                                      "--video"
                                    : "nothing to render: give --still T and/or --video");
     if (!is_scenario && a->states.empty())
-      throw InputError("command line", 0, "--states",
-                       "a testbed file needs the recorded states CSV to render (--states)");
+      flagError("--states", "a testbed file needs the recorded states CSV to render (--states)");
     const Testbed tb = is_scenario ? scenario->testbed : parseTestbed(doc, a->testbed);
     StateTable ghost;
     if (!a->ghost.empty()) ghost = loadStateCsv(a->ghost);

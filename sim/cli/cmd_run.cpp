@@ -28,6 +28,7 @@ std::function<int()> setupRun(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   app.add_flag("--no-render", a->no_render, "skip the scenario's render requests");
   return [a] {
+    if (!a->out_dir.empty()) checkOutputFolder(a->out_dir, "-o");
     // Everything is validated, and the model compiled once, before anything runs or is written.
     const auto sim = Simulation::open(a->scenario.empty() ? defaultScenarioPath()
                                                           : std::filesystem::path(a->scenario));

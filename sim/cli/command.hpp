@@ -3,6 +3,8 @@
 // with a static Registrar, so adding a command touches no other file.
 
 #include <CLI/CLI.hpp>
+#include <Eigen/Core>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -29,5 +31,19 @@ struct Registrar {
 /// Runs `body`, mapping fssim::InputError to exit 2 and other exceptions to exit 1, each with a
 /// one-line message on stderr prefixed "fssim <cmd>: error: ".
 int guarded(const std::string& cmd, const std::function<int()>& body);
+
+/// Bad input on the command line: an InputError whose message names the flag, e.g.
+/// `--q: '1;2' is not a number` (file() is the flag, no line, no key).
+[[noreturn]] void flagError(const std::string& flag, const std::string& message);
+
+/// A finite number from the text of `flag` ("1e-3", not "nan", "inf", "1;2" or "").
+double parseNumber(const std::string& text, const std::string& flag);
+/// "a,b,c" -> finite numbers (parseNumber each).
+Eigen::VectorXd parseNumberList(const std::string& text, const std::string& flag);
+
+/// An output folder given with `flag`: refused (flagError) when it names an existing file.
+void checkOutputFolder(const std::filesystem::path& dir, const std::string& flag);
+/// An output file given with `flag`: refused when it names an existing folder.
+void checkOutputFile(const std::filesystem::path& file, const std::string& flag);
 
 }  // namespace fssim::cli

@@ -32,6 +32,24 @@ int guarded(const std::string& cmd, const std::function<int()>& body) {
   }
 }
 
+// A first argument that is no subcommand: exit 2 with the commands and the likely one.
+bool unknownCommand(int argc, char** argv, const std::vector<Command>& cmds) {
+  if (argc < 2 || argv[1][0] == '-') return false;
+  const std::string word = argv[1];
+  std::vector<std::string> names;
+  for (const auto& c : cmds) {
+    if (c.name == word) return false;
+    names.push_back(c.name);
+  }
+  const std::string hint = fssim::closestMatch(word, names);
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  std::fprintf(stderr, "fssim: error: unknown command '%s'%s (commands: %s; fssim --help)\n",
+               word.c_str(), hint.empty() ? "" : fmt::format(" (did you mean '{}'?)", hint).c_str(),
+               list.c_str());
+  return true;
+}
+
 }  // namespace fssim::cli
 
 int main(int argc, char** argv) {
@@ -46,6 +64,7 @@ int main(int argc, char** argv) {
   auto& cmds = registry();
   std::sort(cmds.begin(), cmds.end(),
             [](const Command& a, const Command& b) { return a.order < b.order; });
+  if (unknownCommand(argc, argv, cmds)) return kBadInput;
   std::function<int()> action;
   for (auto& c : cmds) {
     CLI::App* sub = app.add_subcommand(c.name, c.help);

@@ -7,6 +7,7 @@
 
 #include "fssim/model/yaml_util.hpp"
 #include "fssim/util/atomic_file.hpp"
+#include "fssim/util/provenance.hpp"
 
 namespace fssim::compare {
 
@@ -76,7 +77,9 @@ nlohmann::ordered_json baselineJson(const Comparison& c, double max_duration) {
 }
 
 void writeBaseline(const Comparison& c, const std::filesystem::path& path, double max_duration) {
-  writeFileAtomic(path, baselineJson(c, max_duration).dump(2) + "\n");
+  nlohmann::ordered_json j = baselineJson(c, max_duration);
+  j["provenance"] = provenanceJson();
+  writeFileAtomic(path, j.dump(2) + "\n");
 }
 
 Baseline readBaseline(const std::filesystem::path& path) {

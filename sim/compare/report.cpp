@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "fssim/util/atomic_file.hpp"
+#include "fssim/util/provenance.hpp"
 
 namespace fssim::compare {
 
@@ -243,7 +244,9 @@ std::string formatTable(const Comparison& c) {
 WrittenOutputs writeComparison(const Comparison& c, const fs::path& dir, bool plots) {
   WrittenOutputs w;
   const fs::path json = dir / "compare.json", csv = dir / "compare.csv", gp = dir / "compare.gp";
-  writeFileAtomic(json, reportJson(c).dump(2) + "\n");
+  nlohmann::ordered_json j = reportJson(c);
+  j["provenance"] = provenanceJson();
+  writeFileAtomic(json, j.dump(2) + "\n");
   writeFileAtomic(csv, trajectoryCsv(c, csvStride(c)));
   writeFileAtomic(gp, gnuplotScript(c));
   w.files = {json, csv, gp};

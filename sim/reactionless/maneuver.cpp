@@ -8,6 +8,7 @@
 #include "fssim/dynamics/kinematics.hpp"
 #include "fssim/model/yaml_util.hpp"
 #include "fssim/scenario/scenario_section.hpp"
+#include "fssim/util/provenance.hpp"
 
 namespace fssim::reactionless {
 
@@ -302,6 +303,7 @@ std::string maneuverJson(const ManeuverScenario& ms, const MoveMetrics& rl,
         {"base_rotation_max",
          rl.base_rotation_max > 0 ? naive->base_rotation_max / rl.base_rotation_max : 0}};
   }
+  j["provenance"] = provenanceJson();
   return j.dump(2) + "\n";
 }
 

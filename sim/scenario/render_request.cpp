@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <cmath>
 
 namespace fssim {
@@ -160,6 +162,15 @@ void validateRenderRequest(const RenderRequest& r) {
     for (double t : r.times) {
       if (!std::isfinite(t) || t < 0) fail("times", fmt::format("bad time {}", t));
     }
+    // Stills are named to the millisecond (render_job.hpp, stillFileName: NAME_tS.mmm.png):
+    // two times with one name would overwrite each other.
+    std::vector<double> ts = r.times;
+    std::sort(ts.begin(), ts.end());
+    for (std::size_t i = 1; i < ts.size(); ++i)
+      if (fmt::format("{:.3f}", ts[i - 1]) == fmt::format("{:.3f}", ts[i]))
+        fail("times", fmt::format("t = {} s and t = {} s give the same still file "
+                                  "(stills are named to the millisecond: {}_t{:.3f}.png)",
+                                  ts[i - 1], ts[i], r.name, ts[i]));
   } else {
     if (!(r.fps > 0) || r.fps > kMaxFps)
       fail("fps", fmt::format("must be in (0, {}], got {}", kMaxFps, r.fps));

@@ -10,6 +10,7 @@
 #include "fssim/scenario/scenario.hpp"
 #include "fssim/scenario/scenario_section.hpp"
 #include "fssim/util/data_paths.hpp"
+#include "fssim/util/text.hpp"
 #include "scenario/command_reader.hpp"
 #include "scenario/scenario_readers.hpp"
 #include "scenario/testbed_ref.hpp"
@@ -69,6 +70,11 @@ void readCore(const YAML::Node& root, const YamlCtx& top, const std::filesystem:
     (top / "name")
         .fail(root["name"] ? root["name"] : root,
               "a scenario name must be non-empty, not '.' or '..', and contain no '/'");
+  // The name goes into folder names, CSV-adjacent text and summary.json (JSON is UTF-8 only).
+  if (!isValidUtf8(s.name) || hasControlBytes(s.name))
+    (top / "name")
+        .fail(root["name"] ? root["name"] : root,
+              "a scenario name must be valid UTF-8 text without control characters");
   ResolvedTestbed rt = readTestbed(root["testbed"], top / "testbed", file);
   s.testbed = std::move(rt.tb);
   s.testbed_file = rt.file;
@@ -154,6 +160,7 @@ void readRender(const YAML::Node& n, const YamlCtx& ctx, Scenario& s) {
   for (std::size_t i = 0; i < s.render.size(); ++i) {
     const RenderRequest& r = s.render[i];
     const YamlCtx rc = ctx[i];
+    validateRenderRequest(r);
     for (double t : r.times)
       if (t > s.duration + kTimeTol)
         throw InputError(
@@ -206,6 +213,13 @@ Scenario parseScenario(const YAML::Node& root, const std::filesystem::path& file
 
   s.outputs.dir = std::filesystem::path("out") / s.name;
   if (root["outputs"]) readOutputs(root["outputs"], top / "outputs", s);
+  if (s.steps / s.outputs.state_every + 1 > kMaxStateRows)
+    (top / "outputs" / "state_every")
+        .fail(root["outputs"] ? root["outputs"] : root,
+              fmt::format("{} steps recorded every {} step(s) are more than the {} state rows a "
+                          "run may keep: raise outputs.state_every to at least {}",
+                          s.steps, s.outputs.state_every, kMaxStateRows,
+                          s.steps / (kMaxStateRows - 1) + 1));
   if (!sr.output_subdir.empty()) s.outputs.dir /= sr.output_subdir;
   if (root["render"]) readRender(root["render"], top / "render", s);
   return s;

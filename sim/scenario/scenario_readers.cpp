@@ -132,6 +132,10 @@ void readOutputs(const YAML::Node& n, const YamlCtx& ctx, Scenario& s) {
 long wholeSteps(double span, double dt, const YAML::Node& at, const YamlCtx& ctx,
                 const std::string& what) {
   const double r = span / dt;
+  if (!(r <= static_cast<double>(kMaxRunSteps)))  // compared in double: lround cannot overflow
+    ctx.fail(at, fmt::format("{} ({} s) is {:.3g} timesteps of {} s, more than the {} a run may "
+                             "take",
+                             what, span, r, dt, kMaxRunSteps));
   const long k = std::lround(r);
   if (k < 1 || std::abs(r - static_cast<double>(k)) > kStepRatioTol * std::max(1.0, r))
     ctx.fail(at,

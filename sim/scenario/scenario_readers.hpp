@@ -20,6 +20,11 @@ inline constexpr double kDeg = M_PI / 180.0;
 inline constexpr double kTimeTol = 1e-9;
 // Relative slack on "a whole number of timesteps".
 inline constexpr double kStepRatioTol = 1e-6;
+// Most physics steps a scenario may ask for (duration / timestep), and most state rows it may
+// record (steps / outputs.state_every): a run is refused at load beyond either, rather than
+// failing to reserve its recording (std::bad_alloc) or running for days.
+inline constexpr long kMaxRunSteps = 100'000'000;
+inline constexpr long kMaxStateRows = 2'000'000;
 
 /// A quantity given either in SI under `key` or in degrees under `deg_key`; at most one may
 /// appear. nullopt when neither does.
@@ -36,7 +41,7 @@ std::string fmtDeg(double rad);
 /// Message part of an InputError (what() without "file:line: key 'k': ").
 std::string bareMessage(const InputError& e);
 
-/// A whole number of `dt` in `span`, else an InputError at `at`.
+/// A whole number of `dt` in `span` (at most kMaxRunSteps), else an InputError at `at`.
 long wholeSteps(double span, double dt, const YAML::Node& at, const YamlCtx& ctx,
                 const std::string& what);
 

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fssim/util/atomic_file.hpp"
+#include "fssim/util/provenance.hpp"
 
 namespace fssim {
 
@@ -134,22 +135,26 @@ std::string summaryJson(const Scenario& s, const RunResult& r) {
   j["captures"] = r.captures.size();
   j["state_rows"] = r.state.rows();
   j["telemetry_rows"] = r.telemetry.size();
-  return j.dump(2) + "\n";
+  j["mujoco_warnings"] = {
+      {"count", r.mujoco_warnings},
+      {"first", r.first_mujoco_warning.empty() ? json(nullptr) : json(r.first_mujoco_warning)}};
+  j["physics_flags"] = r.physics_flags;
+  j["flagged"] = !r.physics_flags.empty() || r.mujoco_warnings > 0;
+  j["provenance"] = provenanceJson();
+  // Text that is not UTF-8 (a file name) is replaced, not an exception after the run.
+  return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 std::vector<std::filesystem::path> writeRunOutputs(const Scenario& s, const RunResult& r,
                                                    const std::filesystem::path& dir) {
-  std::vector<std::filesystem::path> files;
-  const auto put = [&](const char* name, const std::string& text) {
-    const std::filesystem::path p = dir / name;
-    writeFileAtomic(p, text);
-    files.push_back(p);
-  };
-  if (s.outputs.state) put("state.csv", stateCsv(r.state));
-  if (s.outputs.telemetry) put("telemetry.csv", telemetryCsv(s, r));
-  if (s.outputs.captures) put("captures.csv", capturesCsv(s, r));
-  put("summary.json", summaryJson(s, r));
-  return files;
+  // Every text is made before the first file is touched; the set replaces an older run's as a
+  // whole, summary.json last (atomic_file.hpp).
+  std::vector<NamedText> files;
+  if (s.outputs.state) files.push_back({"state.csv", stateCsv(r.state)});
+  if (s.outputs.telemetry) files.push_back({"telemetry.csv", telemetryCsv(s, r)});
+  if (s.outputs.captures) files.push_back({"captures.csv", capturesCsv(s, r)});
+  files.push_back({"summary.json", summaryJson(s, r)});
+  return writeFileSetAtomic(dir, files, {"state.csv", "telemetry.csv", "captures.csv"});
 }
 
 }  // namespace fssim

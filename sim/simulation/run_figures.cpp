@@ -1,7 +1,13 @@
 #include "simulation/run_figures.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "fssim/model/mujoco_messages.hpp"
 
 namespace fssim {
 
@@ -42,7 +48,64 @@ void momentumAndCom(const StateSampler& cols, RunResult& r) {
   }
 }
 
+// A base air pad whose centre leaves the table (contact bearings): the first row it happens.
+void padsOffTable(const Testbed& tb, const RunResult& r, std::vector<std::string>& flags) {
+  const Eigen::Vector2d half = tb.table_size / 2;
+  for (int row = 0; row < r.state.rows(); ++row) {
+    const double x = r.state.at(row, StateSampler::kBaseX);
+    const double y = r.state.at(row, StateSampler::kBaseY);
+    const double yaw = r.state.at(row, StateSampler::kBaseYaw);
+    const Eigen::Rotation2Dd R_IB(yaw);
+    for (std::size_t k = 0; k < tb.base.pads.size(); ++k) {
+      const Eigen::Vector2d p_I =
+          Eigen::Vector2d(x, y) + R_IB * tb.base.pads[k].position.head<2>();
+      if (std::abs(p_I.x()) > half.x() || std::abs(p_I.y()) > half.y()) {
+        flags.push_back(fmt::format(
+            "base pad {} left the {} m x {} m table at t = {:.6g} s (centre at x {:.4f} m, "
+            "y {:.4f} m): contact bearings do not model the table's edge",
+            k, tb.table_size.x(), tb.table_size.y(), r.state.at(row, StateSampler::kT),
+            p_I.x(), p_I.y()));
+        return;
+      }
+    }
+  }
+}
+
+// A joint past its travel while its firmware never stopped it (links[i].limit_stops 0).
+void jointsPastLimits(const Testbed& tb, const StateSampler& cols, const RunResult& r,
+                      std::vector<std::string>& flags) {
+  for (int i = 0; i < tb.numJoints(); ++i) {
+    const Link& L = tb.links[static_cast<std::size_t>(i)];
+    if (r.links[static_cast<std::size_t>(i)].limit_stops > 0 || !(L.upper > L.lower)) continue;
+    const bool rotary = L.joint == JointType::Revolute;
+    const double unit = rotary ? M_PI / 180.0 : 1.0;
+    const char* u = rotary ? "deg" : "m";
+    for (int row = 0; row < r.state.rows(); ++row) {
+      const double q = r.state.at(row, cols.colQ(i));
+      const bool over = q > L.upper + kLimitFlagTol, under = q < L.lower - kLimitFlagTol;
+      if (!over && !under) continue;
+      flags.push_back(fmt::format(
+          "link '{}' at q = {:.6g} {} (t = {:.6g} s), past its {} travel {:.6g} {}, with "
+          "links[{}].limit_stops 0 (the firmware never stopped it)",
+          L.name, q / unit, u, r.state.at(row, StateSampler::kT), over ? "upper" : "lower",
+          (over ? L.upper : L.lower) / unit, u, i));
+      break;
+    }
+  }
+}
+
 }  // namespace
+
+void noteMujocoWarnings(std::size_t count_before, RunResult& r) {
+  r.mujoco_warnings = mujocoWarningCount() - count_before;
+  if (r.mujoco_warnings == 0) return;
+  const std::vector<std::string> kept = mujocoWarnings();
+  // The collector holds the newest kept ones last; this run's first is that many from the end.
+  if (kept.size() >= r.mujoco_warnings)
+    r.first_mujoco_warning = kept[kept.size() - r.mujoco_warnings];
+  else if (!kept.empty())
+    r.first_mujoco_warning = kept.front();
+}
 
 void fillRunFigures(const Simulation& sim, const StateSampler& cols, RunResult& r) {
   const Testbed& tb = sim.model().testbed();
@@ -61,6 +124,8 @@ void fillRunFigures(const Simulation& sim, const StateSampler& cols, RunResult& 
     L.commands_refused = dev.firmwareState(i).commands_refused;
     L.limit_stops = dev.firmwareState(i).limit_stops;
   }
+  if (sim.model().options().bearing == BearingModel::Contact) padsOffTable(tb, r, r.physics_flags);
+  jointsPastLimits(tb, cols, r, r.physics_flags);
   for (const auto& tr : r.telemetry)
     if (tr.accepted) ++r.links[static_cast<std::size_t>(tr.link)].packets_accepted;
   // True end-effector poses (noise-free) at the end. After a divergence MuJoCo may have reset

@@ -21,6 +21,10 @@ std::string formatSummary(const Scenario& s, const RunResult& r) {
                    s.name, s.testbed.name, toString(s.bearing), toString(s.integrator), s.timestep,
                    r.t_end, s.duration, r.complete ? "" : "  ** INCOMPLETE **"));
   if (!r.complete) line("  stopped: " + r.error);
+  for (const auto& f : r.physics_flags) line("  ** FLAGGED: " + f);
+  if (r.mujoco_warnings > 0)
+    line(fmt::format("  ** FLAGGED: MuJoCo warned {} time{}; first: {}", r.mujoco_warnings,
+                     r.mujoco_warnings == 1 ? "" : "s", r.first_mujoco_warning));
   const Eigen::Vector3d drift = r.base_end - r.base_start;
   line(fmt::format("  base drift      dx {:+.6f} m  dy {:+.6f} m  dyaw {:+.5f} deg", drift.x(),
                    drift.y(), drift.z() / kDeg));

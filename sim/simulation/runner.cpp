@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "fssim/model/mujoco_messages.hpp"
 #include "fssim/simulation/outputs.hpp"
 #include "fssim/util/progress.hpp"
 #include "simulation/run_figures.hpp"
@@ -129,6 +130,7 @@ RunResult runSimulation(Simulation& sim, const RunOptions& opt) {
     throw std::invalid_argument("runSimulation needs a simulation opened from a scenario");
   const long steps = runSteps(s, opt);
   sim.endAfter(steps);
+  const std::size_t warned0 = mujocoWarningCount();
   const int every = opt.state_every > 0 ? opt.state_every : s.outputs.state_every;
   StateSampler sampler(sim.model());
 
@@ -162,6 +164,7 @@ RunResult runSimulation(Simulation& sim, const RunOptions& opt) {
   r.steps = std::min(k, steps);
   r.t_end = static_cast<double>(r.steps) * s.timestep;
   fillRunFigures(sim, sampler, r);
+  noteMujocoWarnings(warned0, r);
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return r;
 }

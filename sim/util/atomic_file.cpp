@@ -36,6 +36,39 @@ void writeFileAtomic(const fs::path& path, const std::string& contents) {
   writeFileAtomic(path, [&](std::ostream& out) { out.write(contents.data(), contents.size()); });
 }
 
+std::vector<fs::path> writeFileSetAtomic(const fs::path& dir, const std::vector<NamedText>& files,
+                                         const std::vector<std::string>& stale) {
+  fs::create_directories(dir);
+  std::vector<fs::path> tmps, paths;
+  const auto removeTemps = [&] {
+    std::error_code ec;
+    for (const auto& t : tmps) fs::remove(t, ec);
+  };
+  try {
+    for (const NamedText& f : files) {
+      paths.push_back(dir / f.name);
+      tmps.push_back(dir / (f.name + ".tmp." + std::to_string(::getpid())));
+      std::ofstream out(tmps.back(), std::ios::binary | std::ios::trunc);
+      if (!out) throw std::runtime_error("cannot write " + tmps.back().string());
+      out.write(f.text.data(), static_cast<std::streamsize>(f.text.size()));
+      out.flush();
+      if (!out) throw std::runtime_error("error while writing " + tmps.back().string());
+    }
+    // The old set's last file goes first: an interrupted replacement leaves no stale marker.
+    if (!paths.empty()) fs::remove(paths.back());
+    for (const std::string& name : stale) {
+      bool kept = false;
+      for (const NamedText& f : files) kept = kept || f.name == name;
+      if (!kept) fs::remove(dir / name);
+    }
+    for (std::size_t i = 0; i < files.size(); ++i) fs::rename(tmps[i], paths[i]);
+  } catch (...) {
+    removeTemps();
+    throw;
+  }
+  return paths;
+}
+
 std::string readFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read " + path.string());

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace fssim {
@@ -11,6 +12,20 @@ namespace {
 constexpr auto kRedrawPeriod = std::chrono::milliseconds(100);
 constexpr int kBarWidth = 30;
 }  // namespace
+
+const char* formatEta(double remaining_seconds, char* out, std::size_t size) {
+  if (size == 0) return out;
+  if (!(remaining_seconds >= 0) || remaining_seconds > 99999.0 * 3600.0) {
+    std::snprintf(out, size, "ETA --:--");
+    return out;
+  }
+  const long s = std::lround(std::ceil(remaining_seconds));
+  if (s >= 3600)
+    std::snprintf(out, size, "ETA %ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
+  else
+    std::snprintf(out, size, "ETA %ld:%02ld", s / 60, s % 60);
+  return out;
+}
 
 bool stderrIsTerminal() { return ::isatty(STDERR_FILENO) == 1; }
 
@@ -49,8 +64,11 @@ void ProgressBar::draw(long done) {
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
-  std::fprintf(stderr, "\r%s [%s] %3d%%  %ld/%ld  %.1f/s ", label_.c_str(), bar,
-               static_cast<int>(frac * 100.0 + 0.5), done, total_, rate);
+  char eta[32];
+  formatEta(rate > 0 ? static_cast<double>(total_ - std::min(done, total_)) / rate : -1.0, eta,
+            sizeof eta);
+  std::fprintf(stderr, "\r%s [%s] %3d%%  %ld/%ld  %.1f/s  %s ", label_.c_str(), bar,
+               static_cast<int>(frac * 100.0 + 0.5), done, total_, rate, eta);
   std::fflush(stderr);
 }
 

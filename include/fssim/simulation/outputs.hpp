@@ -10,7 +10,12 @@
 /// - `captures.csv`: `t,label,at_rest,base_x,base_y,base_theta`, then `<leaf>_x,<leaf>_y,
 ///   <leaf>_theta` per leaf link (VICON), `q_<link>` (telemetry readings) and `qtrue_<link>`
 ///   (simulated) per link: the input of a kinematic calibration;
-/// - `summary.json`: what ran and what came out (nlohmann-json, 2-space indent).
+/// - `summary.json`: what ran and what came out (nlohmann-json, 2-space indent), with
+///   `mujoco_warnings` {count, first}, `physics_flags` (RunResult::physics_flags), `flagged`
+///   (a physics flag or a MuJoCo warning) and `provenance` (provenance.hpp).
+///
+/// writeRunOutputs replaces the set as a whole (writeFileSetAtomic): in a reused folder no file
+/// of an older run survives beside the new ones, and summary.json appears last.
 
 #include <filesystem>
 #include <string>

@@ -85,6 +85,13 @@ struct RunResult {
   std::vector<LinkSummary> links;
   Eigen::Matrix<double, 6, 1> momentum_max_abs = Eigen::Matrix<double, 6, 1>::Zero();  ///< P, L
   double com_drift = 0.0;  ///< max |c(t) - c(0)| over the rows [m]
+  /// MuJoCo warnings raised while this run stepped (mujoco_messages.hpp), and the first one.
+  std::size_t mujoco_warnings = 0;
+  std::string first_mujoco_warning;
+  /// Physics the model does not represent, seen in the recorded rows (the run is "flagged"):
+  /// a base air pad's centre beyond the table's edge under the contact bearing model; a joint
+  /// past its travel by more than kLimitFlagTol while its firmware made no limit stop.
+  std::vector<std::string> physics_flags;
 
   double wall_seconds = 0.0;  ///< simulation only (no file writing, no renders); never in a file
   std::filesystem::path out_dir;

@@ -8,6 +8,7 @@
 #include <functional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace fssim {
 
@@ -18,6 +19,22 @@ void writeFileAtomic(const std::filesystem::path& path, const std::string& conte
 /// the temporary file is removed and `path` is left as it was.
 void writeFileAtomic(const std::filesystem::path& path,
                      const std::function<void(std::ostream&)>& fill);
+
+/// One file of a set written together: its name inside the folder and its contents.
+struct NamedText {
+  std::string name;
+  std::string text;
+};
+
+/// Replaces a set of files in `dir` as a whole: every file is first written to a temporary
+/// file beside its target (a failure there removes them and leaves `dir` as it was); then the
+/// files of `stale` not in `files` (members of the set an older run wrote, e.g. a CSV this run
+/// does not write) are removed, and the temporaries renamed into place in order, so the LAST
+/// file (a run's summary.json) appears only once everything before it is in place. A reader
+/// that finds the last file finds the whole set it belongs to. Creates `dir`. Returns the paths.
+std::vector<std::filesystem::path> writeFileSetAtomic(const std::filesystem::path& dir,
+                                                      const std::vector<NamedText>& files,
+                                                      const std::vector<std::string>& stale = {});
 
 /// Reads a whole file; throws std::runtime_error naming it when it cannot be read.
 std::string readFile(const std::filesystem::path& path);

@@ -4,6 +4,7 @@
 /// pipes stay clean.
 
 #include <chrono>
+#include <cstddef>
 #include <string>
 
 namespace fssim {
@@ -11,8 +12,13 @@ namespace fssim {
 /// True when stderr is a terminal.
 bool stderrIsTerminal();
 
-/// "label [#########-----------]  45%  135/300  61.2/s". Redrawn at most every 100 ms;
-/// update() does not allocate.
+/// The remaining time of a progress line into `out` (no allocation): "ETA 0:42", "ETA 12:05",
+/// "ETA 1:02:03" past an hour, "ETA --:--" when unknown (no rate yet, or not finite); at most
+/// 99999 hours. Returns `out`.
+const char* formatEta(double remaining_seconds, char* out, std::size_t size);
+
+/// "label [#########-----------]  45%  135/300  61.2/s  ETA 0:42". Redrawn at most every
+/// 100 ms; the ETA is (total - done) / rate at the mean rate so far; update() does not allocate.
 class ProgressBar {
  public:
   ProgressBar(std::string label, long total, bool enabled = stderrIsTerminal());

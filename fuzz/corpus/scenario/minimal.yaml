@@ -1,0 +1,2 @@
+testbed: models/fss_marsman_nominal.yaml
+duration: 1
