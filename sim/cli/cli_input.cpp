@@ -45,7 +45,8 @@ void checkOutputFolder(const std::filesystem::path& dir, const std::string& flag
   // A parent that is a file: create_directories would fail after the run.
   for (auto p = dir.parent_path(); !p.empty() && p != p.parent_path(); p = p.parent_path())
     if (std::filesystem::exists(p, ec) && !std::filesystem::is_directory(p, ec))
-      flagError(flag, fmt::format("'{}' is inside '{}', an existing file", dir.string(), p.string()));
+      flagError(flag,
+                fmt::format("'{}' is inside '{}', an existing file", dir.string(), p.string()));
 }
 
 void checkOutputFile(const std::filesystem::path& file, const std::string& flag) {

@@ -74,8 +74,7 @@ std::function<int()> setupDynamics(CLI::App& app) {
         pose = dyn::planarPose(b[0], b[1], b[2], tb.base.com_height);
       } else if (b.size() == 7) {
         const Eigen::Quaterniond qb(b[3], b[4], b[5], b[6]);
-        if (!(qb.norm() > 1e-9))
-          flagError("--base", "the base quaternion must not be zero");
+        if (!(qb.norm() > 1e-9)) flagError("--base", "the base quaternion must not be zero");
         pose.R_IB = qb.normalized().toRotationMatrix();
         pose.p_I_B = b.head<3>();
         planar_pose = false;

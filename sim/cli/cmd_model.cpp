@@ -33,7 +33,7 @@ void checkFormatFlags(const ModelArgs& a) {
   for (const CLI::Option* o : urdf ? a.mjcf_only : a.urdf_only)
     if (o->count() > 0)
       flagError(o->get_name(), fmt::format("applies to --format {} only (the output format is {})",
-                                   urdf ? "mjcf" : "urdf", a.format));
+                                           urdf ? "mjcf" : "urdf", a.format));
 }
 
 int writeModel(const ModelArgs& a, const std::string& text, const std::string& summary) {

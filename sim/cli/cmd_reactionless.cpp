@@ -26,7 +26,8 @@ struct ReactionlessArgs {
 std::function<int()> setupReactionless(CLI::App& app) {
   auto a = std::make_shared<ReactionlessArgs>();
   app.add_option("scenario", a->scenario, "scenario with a reactionless: goal")->required();
-  app.add_option("-o,--output,--out", a->out_dir, "output folder (default: the scenario's outputs.dir)");
+  app.add_option("-o,--output,--out", a->out_dir,
+                 "output folder (default: the scenario's outputs.dir)");
   app.add_flag("--no-naive", a->no_naive, "skip the naive comparison run");
   app.add_flag("--no-render", a->no_render, "skip the scenario's render requests");
   app.add_flag("--no-files", a->no_files, "write nothing, print the summary only");

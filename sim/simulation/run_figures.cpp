@@ -2,10 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Geometry>
 
 #include "fssim/model/mujoco_messages.hpp"
 
@@ -57,14 +56,13 @@ void padsOffTable(const Testbed& tb, const RunResult& r, std::vector<std::string
     const double yaw = r.state.at(row, StateSampler::kBaseYaw);
     const Eigen::Rotation2Dd R_IB(yaw);
     for (std::size_t k = 0; k < tb.base.pads.size(); ++k) {
-      const Eigen::Vector2d p_I =
-          Eigen::Vector2d(x, y) + R_IB * tb.base.pads[k].position.head<2>();
+      const Eigen::Vector2d p_I = Eigen::Vector2d(x, y) + R_IB * tb.base.pads[k].position.head<2>();
       if (std::abs(p_I.x()) > half.x() || std::abs(p_I.y()) > half.y()) {
         flags.push_back(fmt::format(
             "base pad {} left the {} m x {} m table at t = {:.6g} s (centre at x {:.4f} m, "
             "y {:.4f} m): contact bearings do not model the table's edge",
-            k, tb.table_size.x(), tb.table_size.y(), r.state.at(row, StateSampler::kT),
-            p_I.x(), p_I.y()));
+            k, tb.table_size.x(), tb.table_size.y(), r.state.at(row, StateSampler::kT), p_I.x(),
+            p_I.y()));
         return;
       }
     }

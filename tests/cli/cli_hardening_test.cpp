@@ -27,8 +27,7 @@ int fileCount(const fs::path& dir) {
 TEST(CliHardening, ATinyTimestepIsRefusedAtLoad) {
   test::TempDir dir("h_dt");
   const auto file = dir / "dt.yaml";
-  test::writeText(file,
-                  "testbed: models/fss_marsman_nominal.yaml\ntimestep: 1e-9\nduration: 20\n");
+  test::writeText(file, "testbed: models/fss_marsman_nominal.yaml\ntimestep: 1e-9\nduration: 20\n");
   const test::CliResult r =
       test::runFssim("run '" + file.string() + "' -o '" + (dir / "out").string() + "'");
   EXPECT_EQ(r.exit_code, 2) << r.output;
@@ -62,8 +61,7 @@ TEST(CliHardening, DynamicsRefusesNonFiniteAndNamesTheFlag) {
     EXPECT_THAT(r.output, Not(HasSubstr("command line"))) << v;
     EXPECT_THAT(r.output, Not(HasSubstr("null"))) << v;
   }
-  const test::CliResult r =
-      test::runFssim("dynamics models/fss_marsman_nominal.yaml --qdot '1;2'");
+  const test::CliResult r = test::runFssim("dynamics models/fss_marsman_nominal.yaml --qdot '1;2'");
   EXPECT_THAT(r.output, HasSubstr("error: --qdot: '1;2' is not a number"));
 }
 
@@ -105,7 +103,7 @@ TEST(CliHardening, EveryWritingCommandTakesOutput) {
 TEST(CliHardening, InvalidUtf8NameIsRefusedAtLoad) {
   test::TempDir dir("h_utf8");
   const auto file = dir / "u.yaml";
-  test::writeText(file, "name: \"bad\\xff\"\ntestbed: models/fss_marsman_nominal.yaml\nduration: 1\n");
+  test::writeText(file, "name: bad\xff\ntestbed: models/fss_marsman_nominal.yaml\nduration: 1\n");
   test::writeText(dir / "v.yaml", std::string("name: bad\xc3\x28name\ntestbed: "
                                               "models/fss_marsman_nominal.yaml\nduration: 1\n"));
   for (const char* f : {"u.yaml", "v.yaml"}) {
@@ -158,6 +156,25 @@ TEST(CliHardening, StillsWithOneFileNameAreRefused) {
   EXPECT_EQ(s.exit_code, 2) << s.output;
   EXPECT_THAT(s.output, HasSubstr("st.yaml:4: key 'times'"));
   EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+// A joint driven at 1e7 deg/s ended past its 90 deg travel with limit_stops 0, unremarked.
+TEST(CliHardening, AJointPastItsTravelFlagsTheRun) {
+  test::TempDir dir("h_flag");
+  const auto file = dir / "fast.yaml";
+  test::writeText(file,
+                  "testbed: models/fss_marsman_nominal.yaml\nduration: 2\ncommands:\n"
+                  "  - {type: step, link: B, start: 0, end: 1.5, velocity_deg_s: 1e7}\n");
+  const test::CliResult r =
+      test::runFssim("run '" + file.string() + "' --no-render -o '" + (dir / "out").string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("** FLAGGED: link 'B' at q = 90."));
+  EXPECT_THAT(r.output, HasSubstr("links[1].limit_stops 0"));
+  const std::string json = test::readText(dir / "out" / "summary.json");
+  EXPECT_THAT(json, HasSubstr("\"flagged\": true"));
+  EXPECT_THAT(json, HasSubstr("past its upper travel 90 deg"));
+  EXPECT_THAT(json, HasSubstr("\"mujoco_warnings\": {"));
+  EXPECT_THAT(json, HasSubstr("\"git_revision\""));
 }
 
 }  // namespace

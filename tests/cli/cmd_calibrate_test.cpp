@@ -168,7 +168,7 @@ TEST(CalibrateCommand, DesignRefusesBadInputAndWritesNothing) {
   };
   const std::vector<Case> cases = {
       {"--testbed models/fss_marsman_nominal.yaml --captures 2", "key '--captures'"},
-      {"--testbed models/fss_marsman_nominal.yaml --captures 0", "key '--captures'"},
+      {"--testbed models/fss_marsman_nominal.yaml --captures 0", "--captures: need at least 1"},
       {"--testbed models/fss_marsman_nominal.yaml --criterion e", "key '--criterion'"},
       {"--testbed models/no_such_testbed.yaml", "no_such_testbed.yaml"},
       {"--testbed models/fss_marsman_nominal.yaml --margin-deg 90", "margin"},
@@ -184,7 +184,7 @@ TEST(CalibrateCommand, DesignRefusesBadInputAndWritesNothing) {
       test::runFssim("calibrate design --testbed models/fss_marsman_nominal.yaml -o '" +
                      (dir / "x.txt").string() + "'");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("key '-o'"));
+  EXPECT_THAT(r.output, HasSubstr("error: -o: '"));
   EXPECT_FALSE(std::filesystem::exists(dir / "x.txt"));
 }
 

@@ -3,10 +3,9 @@
 #include <unistd.h>
 
 #include <cmath>
-#include <limits>
-
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -62,8 +61,8 @@ TEST(FileSet, ReplacesTheSetAsAWhole) {
   const fs::path dir =
       fs::temp_directory_path() / ("fssim_fileset_" + std::to_string(std::random_device{}()));
   writeFileSetAtomic(dir, {{"a.csv", "old a"}, {"b.csv", "old b"}, {"summary.json", "old"}});
-  const auto paths = writeFileSetAtomic(dir, {{"a.csv", "new a"}, {"summary.json", "new"}},
-                                        {"a.csv", "b.csv"});
+  const auto paths =
+      writeFileSetAtomic(dir, {{"a.csv", "new a"}, {"summary.json", "new"}}, {"a.csv", "b.csv"});
   ASSERT_EQ(paths.size(), 2u);
   EXPECT_EQ(slurp(dir / "a.csv"), "new a");
   EXPECT_EQ(slurp(dir / "summary.json"), "new");
