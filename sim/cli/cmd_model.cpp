@@ -32,9 +32,8 @@ void checkFormatFlags(const ModelArgs& a) {
   const bool urdf = a.format == "urdf";
   for (const CLI::Option* o : urdf ? a.mjcf_only : a.urdf_only)
     if (o->count() > 0)
-      throw InputError("command line", 0, o->get_name(),
-                       fmt::format("applies to --format {} only (the output format is {})",
-                                   urdf ? "mjcf" : "urdf", a.format));
+      flagError(o->get_name(), fmt::format("applies to --format {} only (the output format is {})",
+                                           urdf ? "mjcf" : "urdf", a.format));
 }
 
 int writeModel(const ModelArgs& a, const std::string& text, const std::string& summary) {
@@ -100,6 +99,7 @@ std::function<int()> setupModel(CLI::App& app) {
                       ->check(CLI::IsMember({"root", "fixed", "floating", "planar"}))};
   return [a] {
     checkFormatFlags(*a);
+    if (!a->output.empty()) checkOutputFile(a->output, "-o");
     const Testbed tb = loadTestbed(a->testbed);
     return a->format == "urdf" ? runUrdf(*a, tb) : runMjcf(*a, tb);
   };
