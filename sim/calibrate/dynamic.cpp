@@ -259,4 +259,13 @@ DynamicResult calibrateDynamic(const Testbed& tb, const ManeuverSet& maneuvers,
   return res;
 }
 
+DynamicResult calibrateDynamic(const Testbed& tb, const CsvTable& table, const DynamicOptions& opt,
+                               const Testbed* truth) {
+  std::vector<int> all;
+  for (int i = 0; i < tb.numJoints(); ++i) all.push_back(i);
+  const ManeuverSet man = isManeuverTable(table) ? readManeuvers(table, tb, all)
+                                                 : maneuversFromCaptures(table, tb, all);
+  return calibrateDynamic(tb, man, opt, truth);
+}
+
 }  // namespace fssim::calib

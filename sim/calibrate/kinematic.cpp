@@ -371,4 +371,10 @@ KinematicResult calibrateKinematic(const Testbed& tb, const CaptureSet& captures
   return res;
 }
 
+KinematicResult calibrateKinematic(const Testbed& tb, const CsvTable& captures,
+                                   const KinematicOptions& opt, const Testbed* truth) {
+  const std::vector<int> chain = calibrationChain(tb, opt.arm, opt.ee);
+  return calibrateKinematic(tb, readCaptures(captures, tb, chain.back(), chain), opt, truth);
+}
+
 }  // namespace fssim::calib

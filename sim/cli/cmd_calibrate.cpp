@@ -104,11 +104,8 @@ int runKinematic(const CalibrateArgs& a) {
   opt.base.sigma_position = a.sigma_base_position > 0 ? a.sigma_base_position : a.sigma_position;
   opt.base.sigma_angle =
       (a.sigma_base_angle_deg > 0 ? a.sigma_base_angle_deg : a.sigma_angle_deg) * M_PI / 180.0;
-  const std::vector<int> chain = calib::calibrationChain(tb, opt.arm, opt.ee);
-  const calib::CaptureSet caps =
-      calib::readCaptures(calib::readCsv(a.input), tb, chain.back(), chain);
   const calib::KinematicResult r =
-      calib::calibrateKinematic(tb, caps, opt, truth ? &*truth : nullptr);
+      calib::calibrateKinematic(tb, calib::readCsv(a.input), opt, truth ? &*truth : nullptr);
   calib::CalibrationReport rep = r.report;
   rep.truth_file = a.truth;
   return finish(a, rep, tb, r.edits, "Kinematic");
@@ -124,14 +121,9 @@ int runDynamic(const CalibrateArgs& a) {
   opt.masses = a.masses;
   opt.solve = settingsOf(a);
   opt.relative_step = a.step;
-  std::vector<int> all;
-  for (int i = 0; i < tb.numJoints(); ++i) all.push_back(i);
   // The maneuver format, or consecutive captures (a scenario's captures.csv).
-  const calib::CsvTable table = calib::readCsv(a.input);
-  const calib::ManeuverSet man = calib::isManeuverTable(table)
-                                     ? calib::readManeuvers(table, tb, all)
-                                     : calib::maneuversFromCaptures(table, tb, all);
-  const calib::DynamicResult r = calib::calibrateDynamic(tb, man, opt, truth ? &*truth : nullptr);
+  const calib::DynamicResult r =
+      calib::calibrateDynamic(tb, calib::readCsv(a.input), opt, truth ? &*truth : nullptr);
   calib::CalibrationReport rep = r.report;
   rep.truth_file = a.truth;
   return finish(a, rep, tb, r.edits, "Dynamic");

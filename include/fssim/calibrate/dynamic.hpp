@@ -47,4 +47,10 @@ struct DynamicResult {
 DynamicResult calibrateDynamic(const Testbed& tb, const ManeuverSet& maneuvers,
                                const DynamicOptions& opt, const Testbed* truth = nullptr);
 
+/// Same from a table of maneuvers (the maneuver format, isManeuverTable) or of consecutive
+/// captures at rest (a scenario's captures.csv, maneuversFromCaptures), with every link's
+/// readings. What `fssim calibrate dynamic` and the Python module run.
+DynamicResult calibrateDynamic(const Testbed& tb, const CsvTable& table, const DynamicOptions& opt,
+                               const Testbed* truth = nullptr);
+
 }  // namespace fssim::calib

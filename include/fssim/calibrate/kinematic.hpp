@@ -47,6 +47,12 @@ struct KinematicResult {
 KinematicResult calibrateKinematic(const Testbed& tb, const CaptureSet& captures,
                                    const KinematicOptions& opt, const Testbed* truth = nullptr);
 
+/// Same from a captures table (docs/CALIBRATION.md; a scenario's captures.csv reads as it
+/// stands): the chain `opt` names (calibrationChain), its captures (readCaptures), then the
+/// calibration above. What `fssim calibrate kinematic` and the Python module run.
+KinematicResult calibrateKinematic(const Testbed& tb, const CsvTable& captures,
+                                   const KinematicOptions& opt, const Testbed* truth = nullptr);
+
 /// The chain and parameter vector describing `tb` itself for the arm/ee/grouping of `opt`
 /// (the starting point of a calibration; for tests, the truth).
 PlanarChain kinematicChain(const Testbed& tb, const KinematicOptions& opt, Eigen::VectorXd& x,
