@@ -83,34 +83,61 @@ void checkRenderRequest(const CompiledModel& cm, const StateTable& states, const
   }
 }
 
+namespace {
+
+// Everything the frames of one request are drawn with: renderer, poser, trails, a frame.
+class FrameMaker {
+ public:
+  FrameMaker(const CompiledModel& cm, const StateTable& states, const RenderRequest& req,
+             const RenderJobOptions& opt)
+      : req_(req),
+        opt_(opt),
+        renderer_(cm, renderOptions(req), opt.gl),
+        poser_(cm, states),
+        trails_(cm.mj(), poser_, renderer_),
+        d_(mj_makeData(cm.mj())),
+        frame_(req.width, req.height) {}
+
+  // One frame at time t: trails up to t, the interpolated pose, the ghost, the pixels.
+  const Image& at(double t) {
+    trails_.upTo(t);
+    poser_.poseAt(t, d_.get());
+    renderer_.recordTrail(d_.get());
+    FrameOverlay ov;
+    ov.time = t;
+    if (req_.overlays.ghost) ov.ghost = interpolateBasePose(*opt_.ghost, t);
+    renderer_.renderFrame(d_.get(), ov, frame_);
+    return frame_;
+  }
+
+ private:
+  static RenderOptions renderOptions(const RenderRequest& req) {
+    RenderOptions ro;
+    ro.width = req.width;
+    ro.height = req.height;
+    ro.camera = req.camera;
+    ro.overlays = req.overlays;
+    if (req.kind == RenderKind::Still) ro.samples = kStillSamples;
+    return ro;
+  }
+
+  const RenderRequest& req_;
+  const RenderJobOptions& opt_;
+  Renderer renderer_;
+  const StatePoser poser_;
+  TrailFeeder trails_;
+  MjDataPtr d_;
+  Image frame_;
+};
+
+}  // namespace
+
 RenderResult runRenderRequest(const CompiledModel& cm, const StateTable& states,
                               const RenderRequest& req, const RenderJobOptions& opt) {
   checkRenderRequest(cm, states, req, opt);
-  const mjModel* m = cm.mj();
+  FrameMaker frames(cm, states, req, opt);
   const double t1 = states.tEnd();
-  RenderOptions ro;
-  ro.width = req.width;
-  ro.height = req.height;
-  ro.camera = req.camera;
-  ro.overlays = req.overlays;
-  if (req.kind == RenderKind::Still) ro.samples = kStillSamples;
-  Renderer renderer(cm, ro, opt.gl);
-  const StatePoser poser(cm, states);
-  TrailFeeder trails(m, poser, renderer);
-  MjDataPtr d(mj_makeData(m));
-  Image frame(req.width, req.height);
   RenderResult result;
-
-  // One frame at time t: trails up to t, the interpolated pose, the ghost, the pixels.
-  auto renderAt = [&](double t) {
-    trails.upTo(t);
-    poser.poseAt(t, d.get());
-    renderer.recordTrail(d.get());
-    FrameOverlay ov;
-    ov.time = t;
-    if (req.overlays.ghost) ov.ghost = interpolateBasePose(*opt.ghost, t);
-    renderer.renderFrame(d.get(), ov, frame);
-  };
 
   if (req.kind == RenderKind::Still) {
     // In time order, so the trails grow monotonically; files are named by time.
@@ -122,9 +149,8 @@ RenderResult runRenderRequest(const CompiledModel& cm, const StateTable& states,
                     opt.progress && stderrIsTerminal());
     for (std::size_t k = 0; k < order.size(); ++k) {
       const double t = req.times[order[k]];
-      renderAt(t);
       const auto path = opt.out_dir / stillFileName(req.name, t);
-      writePng(path, frame);
+      writePng(path, frames.at(t));
       result.files.push_back(path);
       ++result.frames;
       bar.update(static_cast<long>(k + 1));
@@ -139,8 +165,7 @@ RenderResult runRenderRequest(const CompiledModel& cm, const StateTable& states,
   result.notice = video.notice();
   ProgressBar bar("render " + req.name, n, opt.progress && stderrIsTerminal());
   for (int i = 0; i < n; ++i) {
-    renderAt(req.t_begin + i / req.fps);
-    video.write(frame);
+    video.write(frames.at(req.t_begin + i / req.fps));
     bar.update(i + 1);
   }
   video.finish();
@@ -148,6 +173,16 @@ RenderResult runRenderRequest(const CompiledModel& cm, const StateTable& states,
   result.frames = n;
   result.files.push_back(video.output());
   return result;
+}
+
+Image renderStill(const CompiledModel& cm, const StateTable& states, const RenderRequest& req,
+                  double t, const RenderJobOptions& opt) {
+  RenderRequest still = req;
+  still.kind = RenderKind::Still;
+  still.times = {t};
+  checkRenderRequest(cm, states, still, opt);
+  FrameMaker frames(cm, states, still, opt);
+  return frames.at(t);
 }
 
 StateTable stateTableOf(const StateSamples& st, const Testbed& tb, const std::string& source) {

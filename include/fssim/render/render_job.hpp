@@ -46,6 +46,12 @@ void checkRenderRequest(const CompiledModel& cm, const StateTable& states, const
 RenderResult runRenderRequest(const CompiledModel& cm, const StateTable& states,
                               const RenderRequest& req, const RenderJobOptions& opt);
 
+/// The still `req` (its size, camera, overlays) shows at time `t`, as runRenderRequest draws it
+/// (trails of every recorded sample up to t), returned instead of written; req.kind and
+/// req.times are not used. Checked as a still request at t (checkRenderRequest).
+Image renderStill(const CompiledModel& cm, const StateTable& states, const RenderRequest& req,
+                  double t, const RenderJobOptions& opt);
+
 /// The state table of recorded rows (the state CSV's columns, in memory).
 StateTable stateTableOf(const StateSamples& st, const Testbed& tb, const std::string& source);
 
