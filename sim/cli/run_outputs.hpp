@@ -15,5 +15,9 @@ namespace fssim::cli {
 /// notices appended to r).
 void writeRunAndRenders(const Simulation& sim, RunResult& r, const std::filesystem::path& dir,
                         const std::vector<RenderRequest>& reqs, bool progress);
+/// Same for a run of scenario `s` on compiled model `cm` (the Python module keeps these).
+void writeRunAndRenders(const CompiledModel& cm, const Scenario& s, RunResult& r,
+                        const std::filesystem::path& dir, const std::vector<RenderRequest>& reqs,
+                        bool progress);
 
 }  // namespace fssim::cli

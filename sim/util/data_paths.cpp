@@ -1,5 +1,6 @@
 #include "fssim/util/data_paths.hpp"
 
+#include <dlfcn.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -28,12 +29,31 @@ fs::path exeDir() {
   return ec ? fs::path() : exe.parent_path();
 }
 
+// Folder of the shared object holding this code when it is not the executable (fssim linked
+// into a shared module: the Python extension), or empty.
+fs::path moduleDir(const fs::path& exe_dir) {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<const void*>(&moduleDir), &info) == 0 || !info.dli_fname) return {};
+  std::error_code ec;
+  const fs::path so = fs::canonical(info.dli_fname, ec);
+  if (ec || so.parent_path() == exe_dir) return {};
+  return so.parent_path();
+}
+
 void addDir(std::vector<fs::path>& dirs, const fs::path& d) {
   if (d.empty() || !isDir(d)) return;
   const fs::path n = d.lexically_normal();
   for (const auto& e : dirs)
     if (e == n) return;
   dirs.push_back(n);
+}
+
+// The folders above `start` (itself first) that hold both models/ and scenarios/.
+void addTreesAbove(std::vector<fs::path>& dirs, const fs::path& start) {
+  for (fs::path d = start; !d.empty(); d = d.parent_path()) {
+    if (isDir(d / "models") && isDir(d / "scenarios")) addDir(dirs, d);
+    if (d == d.root_path()) break;
+  }
 }
 
 }  // namespace
@@ -45,11 +65,11 @@ std::vector<fs::path> dataDirs() {
   if (!exe.empty()) {
     addDir(dirs, exe.parent_path() / "share" / "fssim");
     // A build tree inside the source tree: the folders above the executable that hold models/.
-    for (fs::path d = exe; !d.empty(); d = d.parent_path()) {
-      if (isDir(d / "models") && isDir(d / "scenarios")) addDir(dirs, d);
-      if (d == d.root_path()) break;
-    }
+    addTreesAbove(dirs, exe);
   }
+  // A shared module (the Python package: its own folder when installed, the source tree above
+  // the build tree otherwise).
+  if (const fs::path mod = moduleDir(exe); !mod.empty()) addTreesAbove(dirs, mod);
   return dirs;
 }
 

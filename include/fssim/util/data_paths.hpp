@@ -7,8 +7,11 @@
 /// 1. beside the naming file, then in each folder above it (so `scenarios/x.yaml` finds
 ///    `models/y.yaml` of the same tree, in the source tree and in an install alike);
 /// 2. in the data folders: `$FSSIM_DATA_DIR` (a documented override), the install's
-///    `<prefix>/share/fssim` (found from the running executable, `<prefix>/bin/fssim`), and the
-///    folders above the executable (a build tree inside the source tree).
+///    `<prefix>/share/fssim` (found from the running executable, `<prefix>/bin/fssim`), the
+///    folders above the executable (a build tree inside the source tree), and, when fssim's
+///    code lives in a shared module rather than in the executable (the Python extension
+///    `fssim/_fssim*.so`), the folders above that module holding models/ and scenarios/ (the
+///    installed package ships them beside the module; in a build tree, the source tree).
 /// A shipped file asked for by name (the default scenario) is looked up in the data folders,
 /// then in the current folder.
 
