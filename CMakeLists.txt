@@ -11,6 +11,9 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(FSSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FSSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(FSSIM_BUILD_PYTHON
+       "Build the Python module (python/) when pybind11 and numpy are found for Python3_EXECUTABLE"
+       ON)
 add_compile_options(-Wall -Wextra -Werror)
 
 # --- Dependencies: each missing one stops configuration with the Debian package to install ------
@@ -130,4 +133,9 @@ if(FSSIM_BUILD_BENCH)
     target_compile_definitions(bench_${bname} PRIVATE FSSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     target_link_libraries(bench_${bname} PRIVATE ${FSSIM_ALL_PARTS} benchmark::benchmark)
   endforeach()
+endif()
+
+# --- Python module: `import fssim` (python/, docs/PYTHON.md) -------------------------------------
+if(FSSIM_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()

@@ -20,6 +20,11 @@ packages=(
   ffmpeg                            # H.264 MP4 videos, ffprobe in tests
   gnuplot-nox                       # comparison plots
   liburdfdom-tools                  # check_urdf: the tests validate the URDF export with it
+  python3-dev                       # Python headers for the `import fssim` extension module
+  pybind11-dev python3-pybind11     # the extension's C++/Python bindings (CMake package)
+  python3-numpy                     # arrays the module returns
+  python3-pytest                    # the Python tests (run by ctest)
+  python3-matplotlib                # examples/python/ plots (PNG, Agg backend), PNG reads in tests
 )
 if [[ $(id -u) -ne 0 ]]; then SUDO=sudo; else SUDO=; fi
 $SUDO apt-get update

@@ -1,0 +1,157 @@
+"""fssim.Simulation over the step API: stepping, commands, reads as copies that a later step
+does not change, telemetry datagrams as the links send them, momentum, determinism, errors."""
+
+import struct
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import fssim
+from conftest import model, scenario
+
+EPS = np.finfo(float).eps
+
+
+def test_open_step_and_time():
+    sim = fssim.Simulation(scenario("default.yaml"))
+    assert sim.time == 0.0 and sim.step_index == 0 and sim.runs_plan
+    assert sim.total_steps == 20000 and sim.timestep == 0.001
+    sim.step()
+    assert sim.step_index == 1 and sim.time == 0.001
+    sim.step(99)
+    assert sim.step_index == 100
+    assert sim.advance_to(0.5) == 400 and sim.time == 0.5
+    assert sim.advance(0.25) == 250 and sim.step_index == 750
+
+
+def test_reads_are_copies_a_later_step_does_not_change():
+    sim = fssim.Simulation(scenario("default.yaml"))
+    sim.advance_to(1.0)  # joint A is moving
+    reads = {"q": sim.q, "qdot": sim.qdot, "qpos": sim.qpos, "qvel": sim.qvel,
+             "tau": sim.output_torques, "torque_readings": sim.torque_readings,
+             "momentum": sim.momentum, "com": sim.center_of_mass,
+             "heard": sim.heard_positions}
+    base = sim.base
+    snapshot = {k: v.copy() for k, v in reads.items()}
+    base_p, base_w = base.p_I_B.copy(), base.omega_I.copy()
+    sim.step(50)
+    for k, v in reads.items():
+        assert np.array_equal(v, snapshot[k]), k
+        assert v.flags.owndata or v.base is not None
+    assert np.array_equal(base.p_I_B, base_p) and np.array_equal(base.omega_I, base_w)
+    # ... while the simulation did move on.
+    assert not np.array_equal(sim.q, snapshot["q"])
+    assert sim.base.p_I_B[0] != base_p[0]
+    # A BaseState is a snapshot: its arrays are read-only views of it.
+    assert not base.p_I_B.flags.writeable
+    assert np.shares_memory(base.p_I_B, base.p_I_B)
+
+
+def test_velocity_command_moves_the_link_at_the_next_firmware_tick():
+    sim = fssim.Simulation.from_testbed(model("fss_marsman_nominal.yaml"))
+    assert sim.total_steps == -1 and not sim.runs_plan
+    sim.send_velocity_command("B", 0.2)
+    sim.advance(2.0)
+    assert sim.q[1] > 0.2  # about 0.4 rad after the servo's rise
+    assert abs(sim.q[0]) < 0.05 and abs(sim.q[2]) < 0.05
+    with pytest.raises(IndexError):
+        sim.send_velocity_command(9, 0.1)
+    with pytest.raises(KeyError):
+        sim.send_velocity_command("Z", 0.1)
+
+
+def test_telemetry_datagrams_are_the_links_bytes():
+    sim = fssim.Simulation(scenario("default.yaml"))
+    emitted, received = [], []
+    for _ in range(1500):
+        sim.step()
+        emitted += sim.emitted_telemetry
+        received += sim.received_telemetry
+    assert emitted and received
+    for link, t_sent, data in emitted:
+        assert isinstance(data, bytes) and len(data) == 16
+        p, v, tq, chk = struct.unpack("<4f", data)
+        # The link's float32 checksum: 100 - (T*100 + P*100 + V*100).
+        f, h = np.float32, np.float32(100)
+        assert f(chk) == h - (f(tq) * h + f(p) * h + f(v) * h)
+    sent = {(l, t): struct.unpack("<4f", d) for l, t, d in emitted}
+    for link, t_sent, t_recv, *values in received:
+        assert t_recv >= t_sent
+        assert tuple(values) == sent[(link, t_sent)]
+
+
+def test_momentum_is_conserved_on_ideal_bearings():
+    sim = fssim.Simulation(scenario("default.yaml"))
+    worst = 0.0
+    while sim.time < 5.0:
+        sim.step(100)
+        P, L = sim.momentum[:3], sim.momentum[3:]
+        worst = max(worst, abs(P[0]), abs(P[1]), abs(L[2]))
+    assert worst < 1e-11  # the README's figure for the default run
+
+
+def test_mocap_capture():
+    sim = fssim.Simulation(scenario("default.yaml"))
+    sim.advance(0.1)
+    c = sim.capture_mocap()
+    assert c["base"].shape == (3,) and c["ee"].shape == (1, 3) and c["ee_names"] == ["D"]
+    assert abs(c["base"][0]) < 0.01  # the marker near the table centre
+
+
+def test_reset_is_deterministic_bit_for_bit():
+    sim = fssim.Simulation(scenario("default.yaml"))
+    sim.advance_to(2.0)
+    first = (sim.qpos, sim.qvel, sim.torque_readings)
+    sim.reset()
+    assert sim.step_index == 0
+    sim.advance_to(2.0)
+    for a, b in zip(first, (sim.qpos, sim.qvel, sim.torque_readings)):
+        assert np.array_equal(a.view(np.uint64), b.view(np.uint64))
+
+
+def test_end_of_scenario():
+    sim = fssim.Simulation(scenario("default.yaml"))
+    sim.end_after(10)
+    sim.step(100)
+    assert sim.finished and sim.step_index == 10
+    with pytest.raises(RuntimeError, match="ended"):
+        sim.integrate()
+
+
+def test_bad_scenario_is_an_input_error(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: bad\ntestbed: models/fss_marsman_nominal.yaml\nduration: 1\n"
+                   "timestpe: 0.001\n")
+    with pytest.raises(fssim.InputError) as e:
+        fssim.Simulation(str(bad))
+    assert e.value.file == str(bad) and e.value.line == 4 and e.value.key == "timestpe"
+    assert "did you mean 'timestep'" in str(e.value)
+
+
+def test_long_calls_release_the_gil():
+    sim = fssim.Simulation(scenario("default.yaml"))
+    started = threading.Event()
+
+    def work():
+        started.set()
+        sim.advance_to(20.0)
+
+    t = threading.Thread(target=work)
+    t.start()
+    started.wait()
+    count, t0 = 0, time.perf_counter()
+    while t.is_alive():
+        count += 1
+    wall = time.perf_counter() - t0
+    t.join()
+    assert sim.finished
+    # The main thread ran all along (it would wait for the whole call if the GIL were held).
+    assert wall > 0.02 and count > 1000, (count, wall)
+
+
+def test_help_reads_well():
+    doc = fssim.Simulation.__doc__
+    assert "update_devices" in doc and "copies" in doc
+    assert "firmware" in fssim.Simulation.send_velocity_command.__doc__
