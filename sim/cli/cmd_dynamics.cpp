@@ -33,7 +33,8 @@ Eigen::VectorXd parseList(const std::string& text, const std::string& key) {
     try {
       std::size_t used = 0;
       const double x = std::stod(item, &used);
-      if (item.find_first_not_of(" \t", used) != std::string::npos) throw std::invalid_argument(item);
+      if (item.find_first_not_of(" \t", used) != std::string::npos)
+        throw std::invalid_argument(item);
       v.push_back(x);
     } catch (const std::exception&) {
       throw InputError("command line", 0, key, fmt::format("'{}' is not a number", item));
