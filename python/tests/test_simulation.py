@@ -26,27 +26,36 @@ def test_open_step_and_time():
     assert sim.advance(0.25) == 250 and sim.step_index == 750
 
 
+READS = {"q": "q", "qdot": "qdot", "qpos": "qpos", "qvel": "qvel", "tau": "output_torques",
+         "torque_readings": "torque_readings", "momentum": "momentum", "com": "center_of_mass",
+         "heard": "heard_positions"}
+
+
+def getattr_read(sim, name):
+    return getattr(sim, READS[name])
+
+
 def test_reads_are_copies_a_later_step_does_not_change():
     sim = fssim.Simulation(scenario("default.yaml"))
     sim.advance_to(1.0)  # joint A is moving
-    reads = {"q": sim.q, "qdot": sim.qdot, "qpos": sim.qpos, "qvel": sim.qvel,
-             "tau": sim.output_torques, "torque_readings": sim.torque_readings,
-             "momentum": sim.momentum, "com": sim.center_of_mass,
-             "heard": sim.heard_positions}
+    reads = {k: getattr_read(sim, k) for k in READS}
     base = sim.base
     snapshot = {k: v.copy() for k, v in reads.items()}
     base_p, base_w = base.p_I_B.copy(), base.omega_I.copy()
     sim.step(50)
     for k, v in reads.items():
         assert np.array_equal(v, snapshot[k]), k
-        assert v.flags.owndata or v.base is not None
+    # Each read is a fresh array: two reads of the same quantity share no memory.
+    for name in reads:
+        assert not np.shares_memory(getattr_read(sim, name), getattr_read(sim, name)), name
     assert np.array_equal(base.p_I_B, base_p) and np.array_equal(base.omega_I, base_w)
     # ... while the simulation did move on.
     assert not np.array_equal(sim.q, snapshot["q"])
     assert sim.base.p_I_B[0] != base_p[0]
     # A BaseState is a snapshot: its arrays are read-only views of it.
     assert not base.p_I_B.flags.writeable
-    assert np.shares_memory(base.p_I_B, base.p_I_B)
+    a, b = base.p_I_B, base.p_I_B
+    assert a is not b and np.shares_memory(a, b)
 
 
 def test_velocity_command_moves_the_link_at_the_next_firmware_tick():
