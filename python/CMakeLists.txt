@@ -5,7 +5,8 @@
 #
 # Build tree: build/python/fssim/ holds the package (PYTHONPATH=build/python).
 # Install:    `cmake --install build` puts the package, with models/ and scenarios/ inside it,
-#             into FSSIM_PYTHON_INSTALL_DIR (default: the interpreter's site-packages).
+#             into FSSIM_PYTHON_INSTALL_DIR (default: the interpreter's site-packages, relative
+#             to the prefix: lib/python3.X/dist-packages on Debian).
 
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   # Debian's interpreter, where python3-pybind11 and python3-numpy are installed (a pyenv or
@@ -70,10 +71,19 @@ endforeach()
 add_custom_target(fssim_python ALL DEPENDS ${py_outs} _fssim)
 
 # --- Install: the package and the shipped files it runs from ------------------------------------
+# Default: the interpreter's site-packages relative to the install prefix, so that
+# `cmake --install build` (prefix /usr/local) reaches Debian's /usr/local/lib/python3.X/
+# dist-packages and `--prefix P` puts the package under P (P/lib/python3.X/dist-packages).
 execute_process(
   COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_paths()['platlib'])"
   OUTPUT_VARIABLE py_site OUTPUT_STRIP_TRAILING_WHITESPACE)
-set(FSSIM_PYTHON_INSTALL_DIR "${py_site}" CACHE PATH
+cmake_path(IS_PREFIX CMAKE_INSTALL_PREFIX "${py_site}" NORMALIZE py_site_under_prefix)
+if(py_site_under_prefix)
+  file(RELATIVE_PATH py_site_rel ${CMAKE_INSTALL_PREFIX} ${py_site})
+else()
+  set(py_site_rel lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages)
+endif()
+set(FSSIM_PYTHON_INSTALL_DIR "${py_site_rel}" CACHE PATH
     "Folder the fssim package is installed into (relative: under CMAKE_INSTALL_PREFIX)")
 install(TARGETS _fssim LIBRARY DESTINATION ${FSSIM_PYTHON_INSTALL_DIR}/fssim COMPONENT python)
 install(FILES ${py_srcs} DESTINATION ${FSSIM_PYTHON_INSTALL_DIR}/fssim COMPONENT python)
