@@ -25,6 +25,7 @@ packages=(
   python3-numpy                     # arrays the module returns
   python3-pytest                    # the Python tests (run by ctest)
   python3-matplotlib                # examples/python/ plots (PNG, Agg backend), PNG reads in tests
+  clang-14 libfuzzer-14-dev         # libFuzzer harnesses (scripts/fuzz.sh): libFuzzer needs clang
 )
 if [[ $(id -u) -ne 0 ]]; then SUDO=sudo; else SUDO=; fi
 $SUDO apt-get update

@@ -17,42 +17,4 @@ std::string rgba(const std::array<double, 4>& c) {
   return fmt::format("{} {} {} {}", num(c[0]), num(c[1]), num(c[2]), num(c[3]));
 }
 
-std::string xmlEscape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (const char ch : s) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        out += ch;
-    }
-  }
-  return out;
-}
-
-std::string xmlCommentText(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (const char ch : s) {
-    if (ch == '-' && !out.empty() && out.back() == '-') out += ' ';
-    out += ch;
-  }
-  if (!out.empty() && out.back() == '-') out += ' ';
-  return out;
-}
-
 }  // namespace fssim::detail
