@@ -43,8 +43,12 @@ message(STATUS "fssim Python module: built for ${Python3_EXECUTABLE} (Python "
 
 # The library parts are linked into a shared module: position-independent code, without
 # semantic interposition (so the parts' own calls still inline as in the executables).
-set_target_properties(${FSSIM_ALL_PARTS} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-foreach(p ${FSSIM_ALL_PARTS})
+set(fssim_py_libs ${FSSIM_ALL_PARTS})
+if(TARGET fssim_version)
+  list(APPEND fssim_py_libs fssim_version)  # provenance (util links it)
+endif()
+set_target_properties(${fssim_py_libs} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+foreach(p ${fssim_py_libs})
   target_compile_options(${p} PRIVATE -fno-semantic-interposition)
 endforeach()
 
@@ -55,7 +59,6 @@ list(APPEND ext_srcs ${PROJECT_SOURCE_DIR}/sim/cli/run_outputs.cpp)
 pybind11_add_module(_fssim MODULE ${ext_srcs})
 target_include_directories(_fssim PRIVATE ${PROJECT_SOURCE_DIR}/sim ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(_fssim PRIVATE ${FSSIM_ALL_PARTS})
-target_compile_definitions(_fssim PRIVATE FSSIM_VERSION="${PROJECT_VERSION}")
 set_target_properties(_fssim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${pkg_dir})
 
 # The pure-Python files, copied beside the extension.

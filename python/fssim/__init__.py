@@ -44,6 +44,7 @@ from ._fssim import (  # noqa: F401  (the public API)
     data_dirs,
     data_file,
     default_scenario,
+    provenance,
     reactionless,
 )
 
@@ -51,7 +52,7 @@ __all__ = [
     "AnalyticState", "BaseState", "Comparison", "InputError", "Link", "RunResult", "Scenario",
     "Simulation", "Testbed", "UndeterminedError", "calibrate_design", "calibrate_dynamic",
     "calibrate_kinematic", "compare", "data_dirs", "data_file", "default_scenario", "dynamics",
-    "load_scenario", "load_testbed", "reactionless", "run",
+    "load_scenario", "load_testbed", "provenance", "reactionless", "run",
 ]
 
 

@@ -2,6 +2,7 @@
 // loop the Python benchmark times beside a Python loop (python/bench/step_overhead.py).
 // The pure-Python package `fssim` (python/fssim/__init__.py) re-exports it with helpers.
 
+#include "fssim/util/provenance.hpp"
 #include "py_common.hpp"
 #include "py_types.hpp"
 
@@ -24,7 +25,11 @@ void bindBench(pyb::module_& m) {
 PYBIND11_MODULE(_fssim, m) {
   using namespace fssim::py;
   m.doc() = "fssim's compiled core (see the `fssim` package for the documented API).";
-  m.attr("__version__") = FSSIM_VERSION;
+  m.attr("__version__") = fssim::provenance().fssim_version;
+  m.def(
+      "provenance", [] { return fromJsonText(fssim::provenanceJson().dump()); },
+      "What this module was built from and runs on (the \"provenance\" of summary.json and\n"
+      "`fssim --version`): dict with fssim_version, git_revision, mujoco_version, mujoco_header.");
   bindErrors(m);
   bindModel(m);
   bindScenario(m);

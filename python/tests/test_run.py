@@ -77,6 +77,9 @@ def test_captures_equal_captures_csv(cli_run, py_run):
 
 def test_summary_equals_summary_json(cli_run, py_run):
     assert py_run.summary == json.loads((cli_run / "summary.json").read_text())
+    # The module and the command are one build: the same provenance.
+    assert py_run.summary["provenance"] == fssim.provenance()
+    assert fssim.provenance()["fssim_version"] == fssim.__version__
     assert py_run.complete and py_run.t_end == 20.0 and py_run.steps == 20000
     d = py_run.to_dict()
     assert set(d) == {"state", "telemetry", "captures", "summary"}
