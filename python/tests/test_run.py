@@ -77,12 +77,18 @@ def test_captures_equal_captures_csv(cli_run, py_run):
 
 def test_summary_equals_summary_json(cli_run, py_run):
     assert py_run.summary == json.loads((cli_run / "summary.json").read_text())
-    # The module and the command are one build: the same provenance.
-    assert py_run.summary["provenance"] == fssim.provenance()
-    assert fssim.provenance()["fssim_version"] == fssim.__version__
     assert py_run.complete and py_run.t_end == 20.0 and py_run.steps == 20000
     d = py_run.to_dict()
     assert set(d) == {"state", "telemetry", "captures", "summary"}
+
+
+def test_provenance_is_the_commands(cli):
+    # The module and the command are one build: `fssim --version` names the same one.
+    p = fssim.provenance()
+    assert p["fssim_version"] == fssim.__version__
+    text = cli("--version").stdout.decode()
+    assert (f"fssim {p['fssim_version']} (git {p['git_revision']}), "
+            f"MuJoCo {p['mujoco_version']}") in text
 
 
 def test_texts_are_the_files_bytes(cli_run, py_run):
