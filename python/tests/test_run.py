@@ -83,12 +83,14 @@ def test_summary_equals_summary_json(cli_run, py_run):
 
 
 def test_provenance_is_the_commands(cli):
-    # The module and the command are one build: `fssim --version` names the same one.
+    # The module and the command are one version on one MuJoCo (`fssim --version`); the git
+    # revision is each target's last link, so it is not compared (rebuilding only one of them
+    # after a commit is legitimate).
     p = fssim.provenance()
     assert p["fssim_version"] == fssim.__version__
     text = cli("--version").stdout.decode()
-    assert (f"fssim {p['fssim_version']} (git {p['git_revision']}), "
-            f"MuJoCo {p['mujoco_version']}") in text
+    assert text.startswith(f"fssim {p['fssim_version']} (git ")
+    assert text.rstrip().endswith(f"MuJoCo {p['mujoco_version']}") and p["git_revision"]
 
 
 def test_texts_are_the_files_bytes(cli_run, py_run):
