@@ -35,6 +35,7 @@ include(GNUInstallDirs)
 
 # --- Dependencies: each missing one stops configuration with the Debian package to install ------
 include(cmake/FssimDeps.cmake)
+find_package(Threads REQUIRED)
 fssim_require(mujoco mujoco::mujoco libmujoco-dev)
 fssim_require(Eigen3 Eigen3::Eigen libeigen3-dev)
 fssim_require(yaml-cpp yaml-cpp libyaml-cpp-dev)
@@ -79,22 +80,68 @@ add_dependencies(fssim_version fssim_git_revision)
 
 # Layers: util < model < {dynamics, devices} < scenario (pure description) < reactionless
 # (planner, `reactionless:` section) < simulation (compiled model run, step API, runner,
-# outputs) < {render, compare, calibrate}.
+# outputs) < {render, compare, calibrate, twin}. The twin's `twin:` section (sim/twin/config, a
+# pure description) sits below the simulation, which registers it.
 set(FSSIM_PARTS util model dynamics devices scenario reactionless simulation render compare
-                calibrate)
+                calibrate twin view)
 fssim_part(util fssim_version mujoco::mujoco fmt::fmt nlohmann_json::nlohmann_json)
 fssim_part(model fssim_util mujoco::mujoco Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 fssim_part(dynamics fssim_model)
 fssim_part(devices fssim_model)
 fssim_part(scenario fssim_devices)
 fssim_part(reactionless fssim_scenario fssim_dynamics)
-fssim_part(simulation fssim_scenario fssim_devices fssim_dynamics fssim_reactionless)
+file(GLOB twin_config_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/sim/twin/config/*.cpp)
+add_library(fssim_twin_config STATIC ${twin_config_srcs})
+target_include_directories(fssim_twin_config
+                           PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+                           PRIVATE ${PROJECT_SOURCE_DIR}/sim)
+target_link_libraries(fssim_twin_config PUBLIC fssim_scenario)
+fssim_part(simulation fssim_scenario fssim_devices fssim_dynamics fssim_reactionless
+                      fssim_twin_config)
 fssim_part(render fssim_model fssim_scenario ${OSMESA_LIBRARY} PNG::PNG)
 if(TARGET fssim_render)
   target_include_directories(fssim_render PUBLIC $<BUILD_INTERFACE:${OSMESA_INCLUDE_DIR}>)
 endif()
 fssim_part(compare fssim_simulation fssim_render fssim_dynamics)
 fssim_part(calibrate fssim_dynamics Ceres::ceres)
+fssim_part(twin fssim_simulation fssim_twin_config)
+
+# The viewer (fssim view, the live feed): JavaScript libraries inlined into its pages, read from
+# the Debian packages at run time (paths fixed here), and cpp-httplib for --serve and the feed.
+function(fssim_find_js var file dir package)
+  find_file(${var} ${file} PATHS ${dir} NO_DEFAULT_PATH NO_CACHE)
+  if(NOT ${var})
+    message(FATAL_ERROR "${dir}/${file} not found: install the Debian package ${package} "
+                        "(scripts/install-deps.sh installs everything)")
+  endif()
+  set(${var} ${${var}} PARENT_SCOPE)
+endfunction()
+fssim_find_js(FSSIM_THREE_JS three.min.js /usr/share/javascript/three libjs-three)
+fssim_find_js(FSSIM_ORBIT_JS OrbitControls.js /usr/share/javascript/three/examples/js/controls
+              libjs-three)
+fssim_find_js(FSSIM_DYGRAPH_JS dygraph.min.js /usr/share/javascript/dygraphs libjs-dygraphs)
+fssim_find_js(FSSIM_DYGRAPH_CSS dygraph.css /usr/share/javascript/dygraphs libjs-dygraphs)
+file(READ ${FSSIM_THREE_JS} three_head LIMIT 4000000)
+string(REGEX MATCH "REVISION=\"([0-9a-z]+)\"" _ "${three_head}")
+set(FSSIM_THREE_VERSION "r${CMAKE_MATCH_1}")
+file(READ ${FSSIM_DYGRAPH_JS} dygraph_head LIMIT 200)
+string(REGEX MATCH "v([0-9.]+)/LICENSE" _ "${dygraph_head}")
+set(FSSIM_DYGRAPH_VERSION "${CMAKE_MATCH_1}")
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB IMPORTED_TARGET cpp-httplib)
+if(NOT HTTPLIB_FOUND)
+  message(FATAL_ERROR "cpp-httplib not found: install the Debian package libcpp-httplib-dev "
+                      "(scripts/install-deps.sh installs everything)")
+endif()
+fssim_part(view fssim_simulation fssim_render PkgConfig::HTTPLIB Threads::Threads)
+if(TARGET fssim_view)
+  target_compile_definitions(fssim_view PRIVATE
+    FSSIM_THREE_JS="${FSSIM_THREE_JS}" FSSIM_ORBIT_JS="${FSSIM_ORBIT_JS}"
+    FSSIM_DYGRAPH_JS="${FSSIM_DYGRAPH_JS}" FSSIM_DYGRAPH_CSS="${FSSIM_DYGRAPH_CSS}"
+    FSSIM_THREE_VERSION="${FSSIM_THREE_VERSION}" FSSIM_DYGRAPH_VERSION="${FSSIM_DYGRAPH_VERSION}"
+    FSSIM_VERSION="${PROJECT_VERSION}")
+endif()
 
 set(FSSIM_ALL_PARTS)
 foreach(p ${FSSIM_PARTS})
@@ -102,6 +149,8 @@ foreach(p ${FSSIM_PARTS})
     list(APPEND FSSIM_ALL_PARTS fssim_${p})
   endif()
 endforeach()
+# The twin's section library is linked by the simulation, so it is installed and exported too.
+list(APPEND FSSIM_ALL_PARTS fssim_twin_config)
 
 # --- The fssim command --------------------------------------------------------------------------
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/sim/cli/*.cpp)

@@ -25,6 +25,10 @@ packages=(
   python3-numpy                     # arrays the module returns
   python3-pytest                    # the Python tests (run by ctest)
   python3-matplotlib                # examples/python/ plots (PNG, Agg backend), PNG reads in tests
+  libjs-three                       # three.js + OrbitControls, inlined into `fssim view` pages
+  libjs-dygraphs                    # the plots of `fssim view` pages
+  libcpp-httplib-dev                # `fssim view --serve`; the browser tests' WebDriver client
+  chromium chromium-driver          # browser tests of the viewer (headless, software renderer)
   clang-14 libfuzzer-14-dev         # libFuzzer harnesses (scripts/fuzz.sh): libFuzzer needs clang
 )
 if [[ $(id -u) -ne 0 ]]; then SUDO=sudo; else SUDO=; fi
