@@ -44,9 +44,12 @@ message(STATUS "fssim Python module: built for ${Python3_EXECUTABLE} (Python "
 # The library parts are linked into a shared module: position-independent code, without
 # semantic interposition (so the parts' own calls still inline as in the executables).
 set(fssim_py_libs ${FSSIM_ALL_PARTS})
-if(TARGET fssim_version)
-  list(APPEND fssim_py_libs fssim_version)  # provenance (util links it)
-endif()
+# ... and the static libraries they link that are not parts.
+foreach(lib fssim_version fssim_twin_config)
+  if(TARGET ${lib})
+    list(APPEND fssim_py_libs ${lib})
+  endif()
+endforeach()
 set_target_properties(${fssim_py_libs} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 foreach(p ${fssim_py_libs})
   target_compile_options(${p} PRIVATE -fno-semantic-interposition)
