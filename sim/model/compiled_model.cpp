@@ -62,10 +62,25 @@ void indexLinks(const Testbed& tb, const mjModel* m, ModelIndex& ix) {
       ix.ee_site.push_back(requireId(m, mjOBJ_SITE, name + "_ee", "site"));
     }
   }
-  const int expected_nv = (ix.free_base ? 6 : 3) + tb.numJoints();
+  const int expected_nv =
+      (ix.free_base ? 6 : 3) + tb.numJoints() + (tb.base.actuators.wheel.fitted ? 1 : 0);
   if (m->nv != expected_nv)
     throw std::runtime_error(
         fmt::format("model has {} dofs, the testbed {}", m->nv, expected_nv));
+}
+
+void indexBaseActuators(const Testbed& tb, const mjModel* m, ModelIndex& ix) {
+  for (const Thruster& t : tb.base.actuators.thrusters.units) {
+    const std::string name = "base_thruster_" + t.name;
+    ix.thruster_site.push_back(requireId(m, mjOBJ_SITE, name, "site"));
+    ix.thruster_actuator.push_back(requireId(m, mjOBJ_ACTUATOR, name, "actuator"));
+  }
+  if (!tb.base.actuators.wheel.fitted) return;
+  ix.wheel_body = requireId(m, mjOBJ_BODY, "base_wheel", "body");
+  ix.wheel_joint = requireId(m, mjOBJ_JOINT, "base_wheel", "joint");
+  ix.wheel_qpos = m->jnt_qposadr[ix.wheel_joint];
+  ix.wheel_dof = m->jnt_dofadr[ix.wheel_joint];
+  ix.wheel_actuator = requireId(m, mjOBJ_ACTUATOR, "base_wheel", "actuator");
 }
 
 }  // namespace
@@ -74,6 +89,7 @@ ModelIndex buildModelIndex(const Testbed& tb, const mjModel* m) {
   ModelIndex ix;
   indexBase(tb, m, ix);
   indexLinks(tb, m, ix);
+  indexBaseActuators(tb, m, ix);
   ix.camera_top = optionalId(m, mjOBJ_CAMERA, "top");
   ix.camera_oblique = optionalId(m, mjOBJ_CAMERA, "oblique");
   ix.camera_track = optionalId(m, mjOBJ_CAMERA, "track");

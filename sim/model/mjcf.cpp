@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/base_actuators_mjcf.hpp"
 #include "model/body_geometry.hpp"
 #include "model/xml_text.hpp"
 
@@ -153,8 +154,10 @@ class Writer {
       line(3, "<joint name=\"base_y\" type=\"slide\" axis=\"0 1 0\"/>");
       line(3, "<joint name=\"base_yaw\" type=\"hinge\" axis=\"0 0 1\"/>");
     }
-    line(3, fmt::format("<inertial pos=\"0 0 0\" mass=\"{}\" {}/>", num(B.mass),
-                        fullinertia(B.inertia)));
+    // Without a wheel's rotor (base_actuators.hpp); the base's own values when none is fitted.
+    const BaseBodyInertia bi = baseBodyInertia(B.mass, B.inertia, B.actuators.wheel);
+    line(3, fmt::format("<inertial pos=\"0 0 0\" mass=\"{}\" {}/>", num(bi.mass),
+                        fullinertia(bi.inertia)));
     line(3, fmt::format("<geom name=\"base_box\" type=\"box\" size=\"{}\" material=\"base\" "
                         "contype=\"0\" conaffinity=\"0\"/>",
                         vec(detail::baseBox(B).half)));
@@ -168,11 +171,18 @@ class Writer {
                                                                      B.com_height);
       writePad(3, fmt::format("base_pad{}", k), B.pads[k], contact);
     }
+    for (const std::string& s : detail::thrusterSiteLines(B)) line(3, s);
     // World pose of each body at the zero configuration, for the pad-plane check.
     Transform T_IB;
     T_IB.p = Eigen::Vector3d(0, 0, B.com_height);
     for (std::size_t i = 0; i < tb_.links.size(); ++i) {
       if (tb_.links[i].parent == -1) writeLink(3, static_cast<int>(i), T_IB, contact);
+    }
+    // The wheel's body after the links: link i stays MuJoCo body i + 2.
+    if (const detail::WheelBodyLines w = detail::wheelBodyLines(B); !w.body.empty()) {
+      line(3, w.body);
+      for (const std::string& s : w.inner) line(4, s);
+      line(3, w.end);
     }
     line(2, "</body>");
   }
@@ -232,6 +242,7 @@ class Writer {
       line(2, fmt::format("<motor name=\"{}\" joint=\"{}\" gear=\"1\" ctrlrange=\"{} {}\"/>", L.name,
                           L.name, num(-L.torque_limit), num(L.torque_limit)));
     }
+    for (const std::string& s : detail::baseActuatorMotorLines(tb_.base)) line(2, s);
     line(1, "</actuator>");
   }
 

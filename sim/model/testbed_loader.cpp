@@ -248,7 +248,9 @@ Testbed parseTestbed(const YAML::Node& root, const std::string& file) {
   // --- Base ---------------------------------------------------------------------------------
   const YAML::Node bn = root["base"];
   const YamlCtx bc = top / "base";
-  checkMap(bn, bc, kBaseKeys, {"mass", "inertia", "footprint", "com_height"});
+  std::vector<std::string> base_keys = kBaseKeys;
+  for (const auto& k : baseActuatorKeys()) base_keys.push_back(k);  // base_actuators.hpp
+  checkMap(bn, bc, base_keys, {"mass", "inertia", "footprint", "com_height"});
   Base& B = tb.base;
   B.mass = readPositive(bn["mass"], bc / "mass");
   B.inertia = readInertia(bn["inertia"], bc / "inertia");
@@ -290,6 +292,7 @@ Testbed parseTestbed(const YAML::Node& root, const std::string& file) {
   }
   if (bn["marker"]) B.marker = readVector3(bn["marker"], bc / "marker");
   if (bn["rgba"]) B.rgba = readRgba(bn["rgba"], bc / "rgba");
+  B.actuators = readBaseActuators(bn, bc, B.footprint, B.mass, B.inertia);
 
   // --- Link catalogue -----------------------------------------------------------------------
   std::map<std::string, std::pair<YAML::Node, YamlCtx>> types;

@@ -48,6 +48,11 @@ struct ModelIndex {
   // Named cameras (-1 when absent).
   int camera_top = -1, camera_oblique = -1, camera_track = -1;
 
+  // Base actuators (fssim/model/base_actuators.hpp), when fitted.
+  std::vector<int> thruster_site, thruster_actuator;  ///< `base_thruster_<name>`, testbed order
+  int wheel_body = -1, wheel_joint = -1;              ///< `base_wheel` (-1: no wheel)
+  int wheel_qpos = -1, wheel_dof = -1, wheel_actuator = -1;
+
   int nbodies() const { return 1 + static_cast<int>(link_body.size()); }  ///< base + links
 };
 

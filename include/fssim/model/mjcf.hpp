@@ -10,7 +10,9 @@
 ///   `base_pos`/`base_quat` and `<leaf>_ee_pos`/`<leaf>_ee_quat` (framepos/framequat);
 /// - sites: `base_marker` (VICON), `<leaf>_ee` at the distal end (a, 0, 0) of every leaf link,
 ///   `<link>_pad` and `base_pad<k>` at the air pads' contact points;
-/// - cameras: `top` (table from above), `oblique`, `track` (follows the base).
+/// - cameras: `top` (table from above), `oblique`, `track` (follows the base);
+/// - base actuators when fitted (sim/model/base_actuators_mjcf.hpp): site and motor
+///   `base_thruster_<name>` per thruster; body, hinge and motor `base_wheel` (after the links).
 
 #include <mujoco/mujoco.h>
 

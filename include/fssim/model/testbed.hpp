@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "fssim/model/base_actuators.hpp"
 #include "fssim/model/servo_params.hpp"
 
 namespace fssim {
@@ -63,6 +64,8 @@ struct Base {
   std::vector<AirPad> pads;                               ///< in B
   Eigen::Vector3d marker = Eigen::Vector3d::Zero();       ///< VICON marker site in B [m]
   std::array<double, 4> rgba{0.75, 0.75, 0.78, 1.0};
+  /// Optional thrusters and reaction wheel; mass and inertia above include the wheel's rotor.
+  BaseActuators actuators;
 };
 
 /// One link of an arm, catalogue type resolved and per-link overrides applied.

@@ -1,0 +1,71 @@
+# The nominal FSS with one 4-link MARSMAN arm (fss_marsman_nominal.yaml) fitted with base
+# actuators: eight cold-gas thrusters in the standard corner layout and a reaction wheel about
+# z. Every actuator figure below is the default (docs/DEVICES.md, "Base actuators", says where
+# each comes from); the base's mass and inertia are the nominal ones, rotor included.
+name: fss_marsman_actuated
+bearing: ideal            # ideal | contact | free
+gravity: 9.80665          # [m/s^2]
+table_size: [4.0, 4.0]    # granite monolith [m]
+timestep: 0.001           # [s]
+
+base:
+  mass: 12.0                        # [kg]
+  inertia: [0.22, 0.22, 0.22]       # principal moments about the CoM [kg m^2]
+  footprint: [0.32, 0.32, 0.40]     # box x, y, z [m]
+  com_height: 0.25                  # CoM above the table [m]
+  faces:                            # joint-1 mount per face, in the face frame
+    +x: {mount: [0.2, 0.0, -0.13]}  # x out of the face, y, z relative to the base CoM [m]
+    -x: {mount: [0.2, 0.0, -0.13]}
+    +y: {mount: [0.2, 0.0, -0.13]}
+    -y: {mount: [0.2, 0.0, -0.13]}
+  pads:                             # air pads under the base, in the base frame [m]
+    - {position: [0.10, 0.0, -0.25], radius: 0.035}
+    - {position: [-0.05, 0.0866, -0.25], radius: 0.035}
+    - {position: [-0.05, -0.0866, -0.25], radius: 0.035}
+  marker: [0.0, 0.0, 0.20]          # VICON marker site [m]
+  rgba: [0.78, 0.78, 0.80, 1.0]
+  thrusters:                        # cold-gas (compressed air from the base's tank)
+    count: 8                        # standard layout: two per corner, tangential
+    force: 0.15                     # [N] per open valve
+    isp: 46                         # [s] air at 0.45 MPa expanded to 1 atm
+    open_delay: 0.006               # [s] solenoid pull-in
+    close_delay: 0.004              # [s] drop-out
+    min_on_time: 0.010              # [s]
+    valve_logic: pwm                # pwm | schmitt
+    pwm_period: 0.1                 # [s]
+    propellant: 0.1                 # [kg] of the tank's air set aside for the thrusters
+  reaction_wheel:                   # about base z, through the base CoM
+    inertia: 1.0e-3                 # rotor about its axis [kg m^2]
+    mass: 0.5                       # rotor [kg] (part of base.mass)
+    transverse_inertia: 5.1e-4      # [kg m^2]
+    torque_limit: 0.1               # [N m]
+    speed_limit_rpm: 6000
+    time_constant: 0.02             # [s] commanded -> applied torque
+
+link_types:
+  marsman:
+    mass: 2.88                      # [kg]
+    inertia: [0.04, 0.04, 0.04]     # about the CoM [kg m^2]
+    length: 0.39                    # DH a, joint to joint [m]
+    com: [0.195, 0.0, 0.0]          # CoM in the link frame (b = a/2) [m]
+    joint:
+      type: revolute
+      axis: [0, 0, 1]
+      lower_deg: -90                # mechanical travel; the firmware stops at 85 deg
+      upper_deg: 90
+    # armature (rotor inertia at the output) defaults to gear_ratio^2 x motor_inertia of the
+    # servo settings: 30^2 x 2.9e-6 = 2.61e-3 kg m^2 for the FHA-8C-30 (docs/DEVICES.md).
+    servo: {gear_ratio: 30, motor_inertia: 29000}
+    torque_limit: 13.0              # peak output torque [N m]
+    pad: {position: [0.195, 0.0, -0.12], radius: 0.03}
+    rgba: [0.16, 0.38, 0.75, 1.0]
+
+arms:
+  - name: arm
+    face: +x
+    base_to_joint1: {x: 0.2, y: 0.0, theta_deg: 0.0}
+    links:
+      - {name: A, type: marsman}
+      - {name: B, type: marsman, rgba: [0.90, 0.55, 0.15, 1.0]}
+      - {name: C, type: marsman}
+      - {name: D, type: marsman, rgba: [0.90, 0.55, 0.15, 1.0]}
