@@ -5,8 +5,8 @@
 
 namespace fssim::devices {
 
-Mocap::Mocap(const CompiledModel& cm, const MocapConfig& cfg, uint64_t seed)
-    : cfg_(cfg), rng_(seed, 0x6d6f636170ull) {
+Mocap::Mocap(const CompiledModel& cm, const MocapConfig& cfg, uint64_t seed, uint64_t stream)
+    : cfg_(cfg), rng_(seed, stream) {
   const ModelIndex& ix = cm.index();
   base_site_ = ix.base_marker_site;
   ee_sites_ = ix.ee_site;

@@ -30,8 +30,12 @@ struct MocapSample {
 class Mocap {
  public:
   Mocap() = default;
-  /// The motion capture of `cm`'s base marker and end-effector sites.
-  Mocap(const CompiledModel& cm, const MocapConfig& cfg, uint64_t seed);
+  /// The motion capture of `cm`'s base marker and end-effector sites; its noise is drawn from
+  /// random stream `stream` of `seed` (a second capture device takes another stream).
+  Mocap(const CompiledModel& cm, const MocapConfig& cfg, uint64_t seed,
+        uint64_t stream = kCaptureStream);
+  /// The stream of the scenario's captures.
+  static constexpr uint64_t kCaptureStream = 0x6d6f636170ull;
 
   /// A capture of the poses in `d`. Reads d->site_xpos / site_xmat, which mj_forward (or
   /// mj_kinematics) computes: after mj_step they describe the state before that step.
