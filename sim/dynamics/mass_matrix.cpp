@@ -94,4 +94,21 @@ void generalizedJacobian(const Model& m, Workspace& ws, int body, const Eigen::V
   Jstar.noalias() -= ws.J.leftCols<6>() * X;
 }
 
+void planarGeneralizedJacobian(const Model& m, Workspace& ws, int body, const Eigen::Vector3d& p_L,
+                               Eigen::Ref<Eigen::MatrixXd> Jstar) {
+  pointJacobian(m, ws, body, p_L, ws.J);
+  // X = (S^T H0 S)^-1 S^T H0m (3 x n), then rows of J_m - J_0 S X.
+  const Mat63 S = planarSelection();
+  const Eigen::Matrix3d A = S.transpose() * H0(ws) * S;
+  auto X = ws.X.topLeftCorner(3, m.n);
+  X.noalias() = S.transpose() * H0m(ws);
+  Eigen::LLT<Eigen::Matrix3d>(A).solveInPlace(X);
+  constexpr int kRows[3] = {3, 4, 2};  // v_x, v_y, omega_z of [omega; v]
+  for (int r = 0; r < 3; ++r) {
+    const Eigen::Matrix<double, 1, 3> J0S = ws.J.block<1, 6>(kRows[r], 0) * S;
+    Jstar.row(r) = ws.J.block(kRows[r], 6, 1, m.n);
+    Jstar.row(r).noalias() -= J0S * X;
+  }
+}
+
 }  // namespace fssim::dyn

@@ -40,7 +40,11 @@ MujocoIndex mujocoIndex(const mjModel* mj, const Model& model) {
     ix.base_qpos = mj->jnt_qposadr[jx];
     ix.base_dof = mj->jnt_dofadr[jx];
   }
-  const int expected_nv = (ix.free_base ? 6 : 3) + model.n;
+  // A reaction wheel's hinge (base_actuators.hpp) is no dof of the analytic model: the rotor
+  // is locked to the base there, its spin an internal momentum (drift_terms.hpp).
+  const int jwheel = mj_name2id(mj, mjOBJ_JOINT, "base_wheel");
+  if (jwheel >= 0) ix.wheel_dof = mj->jnt_dofadr[jwheel];
+  const int expected_nv = (ix.free_base ? 6 : 3) + model.n + (jwheel >= 0 ? 1 : 0);
   if (mj->nv != expected_nv)
     throw std::invalid_argument("MuJoCo model has " + std::to_string(mj->nv) +
                                 " dofs, the analytic model " + std::to_string(expected_nv));

@@ -44,4 +44,13 @@ Eigen::Vector3d planarBaseRateFromMomentum(const Workspace& ws,
 void generalizedJacobian(const Model& m, Workspace& ws, int body, const Eigen::Vector3d& p_L,
                          Eigen::Ref<Eigen::MatrixXd> Jstar);
 
+/// Planar generalized Jacobian (3 x n) of the point `p_L` on body b for the planar base
+/// (ideal bearings) under zero momentum: [v_x; v_y; omega_z] = J*_p qmdot, with the base rate
+/// bdot = -(S^T H0 S)^-1 S^T H0m qmdot (planarBaseRateFromMomentum for h0 = 0), so
+/// J*_p = R (J_m - J_0 S (S^T H0 S)^-1 S^T H0m), R picking the rows v_x, v_y, omega_z of the
+/// point twist. Needs massMatrix. `Jstar` must be 3 x n; uses ws.J and ws.X as scratch; no
+/// allocation.
+void planarGeneralizedJacobian(const Model& m, Workspace& ws, int body, const Eigen::Vector3d& p_L,
+                               Eigen::Ref<Eigen::MatrixXd> Jstar);
+
 }  // namespace fssim::dyn

@@ -29,6 +29,8 @@ struct MujocoIndex {
   int base_dof = 0;        ///< first dof of the base joint(s)
   Eigen::Vector3d base_pos0 = Eigen::Vector3d::Zero();  ///< base body position at qpos = 0
   std::vector<int> joint_qpos, joint_dof, link_body;  ///< per link
+  int wheel_dof = -1;      ///< dof of the reaction wheel's hinge `base_wheel` (its column of the
+                           ///< velocity map is zero), or -1
   int nv = 0;              ///< MuJoCo nv
 };
 
