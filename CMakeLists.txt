@@ -44,17 +44,18 @@ function(fssim_part name)
 endfunction()
 
 # Layers: util < model < {dynamics, devices} < scenario (pure description) < reactionless
-# (planner, `reactionless:` section) < simulation (compiled model run, step API, runner,
-# outputs) < {render, compare, calibrate}.
-set(FSSIM_PARTS util model dynamics devices scenario reactionless simulation render compare
-                calibrate)
+# (planner, `reactionless:` section) < control (closed loops, `control:` section) < simulation
+# (compiled model run, step API, runner, outputs) < {render, compare, calibrate}.
+set(FSSIM_PARTS util model dynamics devices scenario reactionless control simulation render
+                compare calibrate)
 fssim_part(util fmt::fmt)
 fssim_part(model fssim_util mujoco::mujoco Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 fssim_part(dynamics fssim_model)
 fssim_part(devices fssim_model)
 fssim_part(scenario fssim_devices)
 fssim_part(reactionless fssim_scenario fssim_dynamics)
-fssim_part(simulation fssim_scenario fssim_devices fssim_dynamics fssim_reactionless)
+fssim_part(control fssim_scenario fssim_devices fssim_dynamics)
+fssim_part(simulation fssim_scenario fssim_devices fssim_dynamics fssim_reactionless fssim_control)
 fssim_part(render fssim_model fssim_scenario ${OSMESA_LIBRARY} PNG::PNG)
 if(TARGET fssim_render)
   target_include_directories(fssim_render PUBLIC ${OSMESA_INCLUDE_DIR})
@@ -81,6 +82,8 @@ if(FSSIM_BUILD_TESTS)
   enable_testing()
   # The reactionless tests run their scenarios through the simulation.
   set(FSSIM_TEST_EXTRA_reactionless fssim_simulation)
+  # The control tests run their scenarios through the simulation.
+  set(FSSIM_TEST_EXTRA_control fssim_simulation)
   # ... the simulation's tests render what a run recorded, and the calibration's tests read the
   # campaign scenarios and emulate the motion capture.
   set(FSSIM_TEST_EXTRA_simulation fssim_render)

@@ -134,6 +134,7 @@ std::string summaryJson(const Scenario& s, const RunResult& r) {
   j["captures"] = r.captures.size();
   j["state_rows"] = r.state.rows();
   j["telemetry_rows"] = r.telemetry.size();
+  control::addToSummary(r.control, j);  // base actuators and closed loops, when present
   return j.dump(2) + "\n";
 }
 

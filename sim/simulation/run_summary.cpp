@@ -42,6 +42,7 @@ std::string formatSummary(const Scenario& s, const RunResult& r) {
   }
   line(fmt::format("  telemetry       {} of {} datagrams accepted; {} captures", acc, sent,
                    r.captures.size()));
+  out += control::summaryText(r.control);  // base actuators and closed loops, when present
   const double rtf = r.wall_seconds > 0 ? r.t_end / r.wall_seconds : 0.0;
   line(fmt::format("  wall time       {:.2f} s simulating (real-time factor {:.1f}x)",
                    r.wall_seconds, rtf));

@@ -135,8 +135,11 @@ RunResult runSimulation(Simulation& sim, const RunOptions& opt) {
 
   RunResult r;
   r.state.columns = sampler.columns();
-  reserve(s, steps, every, sampler.cols(), r);
-  std::vector<double> row(static_cast<std::size_t>(sampler.cols()), 0.0);
+  const std::vector<std::string>& extra = sim.extraColumns();  // actuators, loops
+  r.state.columns.insert(r.state.columns.end(), extra.begin(), extra.end());
+  const int cols = r.state.cols();
+  reserve(s, steps, every, cols, r);
+  std::vector<double> row(static_cast<std::size_t>(cols), 0.0);
   CaptureScheduler captures(s);
   ProgressBar bar(fmt::format("fssim run {}", s.name), steps, opt.progress && stderrIsTerminal());
 
@@ -146,6 +149,7 @@ RunResult runSimulation(Simulation& sim, const RunOptions& opt) {
     logTelemetry(sim, r.telemetry);
     if (k % every == 0 || k == steps) {
       sampler.sample(sim.mj(), sim.data(), sim.time(), sim.outputTorques().data(), row.data());
+      sim.sampleExtra(row.data() + sampler.cols());
       r.state.values.insert(r.state.values.end(), row.begin(), row.end());
     }
     captures.check(sim, k == steps, r.captures);
@@ -163,6 +167,7 @@ RunResult runSimulation(Simulation& sim, const RunOptions& opt) {
   r.steps = std::min(k, steps);
   r.t_end = static_cast<double>(r.steps) * s.timestep;
   fillRunFigures(sim, sampler, r);
+  r.control = control::makeReport(sim.baseActuators(), sim.control(), sim.data());
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return r;
 }

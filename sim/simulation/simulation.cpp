@@ -69,7 +69,10 @@ std::shared_ptr<const Scenario> testbedScenario(const Testbed& tb, const Testbed
 
 }  // namespace
 
-void registerBuiltinSections() { reactionless::registerSection(); }
+void registerBuiltinSections() {
+  reactionless::registerSection();
+  control::registerSection();
+}
 
 std::unique_ptr<Simulation> Simulation::open(const std::filesystem::path& path,
                                              const OpenOptions& opt) {
@@ -113,6 +116,16 @@ void Simulation::makeDevices() {
   dev_.reset();  // detaches the old devices' hook from d_ first
   const Scenario& s = *scenario_;
   dev_ = std::make_unique<devices::DeviceSet>(*cm_, s.devices, s.seed, s.devices_ctx, d_.get());
+  // Base actuators when fitted, the scenario's closed loops when configured.
+  ctl_.reset();
+  act_.reset();
+  if (cm_->testbed().base.actuators.any()) act_ = std::make_unique<devices::BaseActuatorSet>(*cm_);
+  if (const control::ControlSpec* cs = control::controlOf(s))
+    ctl_ = std::make_unique<control::ControlStage>(*cs, s, *cm_);
+  extra_columns_.clear();
+  if (act_) extra_columns_ = act_->columns();
+  if (ctl_)
+    extra_columns_.insert(extra_columns_.end(), ctl_->columns().begin(), ctl_->columns().end());
 }
 
 // Initial state: base pose and joint positions, at rest.
@@ -163,9 +176,16 @@ void Simulation::updateDevices() {
   d_->time = t;
   const bool last = total_steps_ >= 0 && k_ >= total_steps_;
   if (run_plan_ && gs_.tickAt(k_) && !last) {
-    for (int i = 0; i < numLinks(); ++i) dev_->setVelocityCommand(i, gs_.command(i, t), t);
+    for (int i = 0; i < numLinks(); ++i) {
+      if (ctl_ && ctl_->ownsLink(i)) continue;
+      const double v = gs_.command(i, t);
+      dev_->setVelocityCommand(i, v, t);
+      if (ctl_) ctl_->noteSent(i, v);
+    }
   }
+  if (ctl_) ctl_->update(k_, cm_->mj(), d_.get(), *dev_, act_.get());
   dev_->beforeStep(cm_->mj(), d_.get());
+  if (act_) act_->beforeStep(cm_->mj(), d_.get());
   for (int i = 0; i < numLinks(); ++i) tau_[static_cast<std::size_t>(i)] = dev_->outputTorque(i);
   collectTelemetry();
 }
@@ -185,6 +205,7 @@ void Simulation::collectTelemetry() {
     while (dev_->receiveTelemetry(i, tm, &t_sent)) {
       received_.push_back({i, t_sent, t, tm});
       gs_.receive(i, t_sent, tm.position);
+      if (ctl_) ctl_->receive(i, t_sent, tm.position, tm.velocity);
     }
   }
 }
@@ -199,7 +220,8 @@ void Simulation::integrate() {
   ++k_;
   d->time = time();
   mj_forward(m, d);
-  const std::string why = divergence(m, d);
+  std::string why = divergence(m, d);
+  if (why.empty() && ctl_) why = ctl_->divergence();  // a closed loop that failed
   if (!why.empty()) error_ = fmt::format("diverged at t = {} s: {}", d->time, why);
 }
 
@@ -243,6 +265,14 @@ Eigen::Matrix<double, 6, 1> Simulation::momentum() const {
   Eigen::Matrix<double, 6, 1> h;
   h << P, L;
   return h;
+}
+
+void Simulation::sampleExtra(double* out) const {
+  if (act_) {
+    act_->sample(d_.get(), out);
+    out += act_->columns().size();
+  }
+  if (ctl_) ctl_->sample(out);
 }
 
 Eigen::Vector3d Simulation::centerOfMass() const {

@@ -10,7 +10,8 @@
 ///    at t; telemetry emitted at t is logged, and marked accepted when it reaches the ground
 ///    station through the emulated UDP path);
 /// 2. a state row (every state_every steps, and at the end) and due captures, from the state
-///    at t with the torques that act over [t, t + dt);
+///    at t with the torques that act over [t, t + dt) (the base actuators' and the closed loops'
+///    columns appended when present: Simulation::extraColumns);
 /// 3. Simulation::integrate, which stops the run on divergence (non-finite state or a MuJoCo
 ///    warning), keeping what was recorded (RunResult::complete = false).
 
@@ -19,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "fssim/control/report.hpp"
 #include "fssim/devices/mocap.hpp"
 #include "fssim/scenario/scenario.hpp"
 #include "fssim/simulation/simulation.hpp"
@@ -85,6 +87,8 @@ struct RunResult {
   std::vector<LinkSummary> links;
   Eigen::Matrix<double, 6, 1> momentum_max_abs = Eigen::Matrix<double, 6, 1>::Zero();  ///< P, L
   double com_drift = 0.0;  ///< max |c(t) - c(0)| over the rows [m]
+  /// Base actuators and closed loops (empty when the scenario has neither).
+  control::RunControlReport control;
 
   double wall_seconds = 0.0;  ///< simulation only (no file writing, no renders); never in a file
   std::filesystem::path out_dir;

@@ -34,6 +34,8 @@
 #include <string>
 #include <vector>
 
+#include "fssim/control/control_stage.hpp"
+#include "fssim/devices/base_actuator_set.hpp"
 #include "fssim/devices/device_set.hpp"
 #include "fssim/devices/mocap.hpp"
 #include "fssim/devices/telemetry.hpp"
@@ -44,8 +46,8 @@
 
 namespace fssim {
 
-/// Registers the scenario sections of every part (`reactionless:`). Idempotent; done before
-/// main() in any program that links the simulation library, and by open().
+/// Registers the scenario sections of every part (`reactionless:`, `control:`). Idempotent; done
+/// before main() in any program that links the simulation library, and by open().
 void registerBuiltinSections();
 
 /// How a Simulation is opened from a scenario.
@@ -172,6 +174,18 @@ class Simulation {
   const GroundStation& groundStation() const { return gs_; }
   devices::DeviceSet& devices() { return *dev_; }
   const devices::DeviceSet& devices() const { return *dev_; }
+  /// The base's thrusters and wheel (fssim/devices/base_actuator_set.hpp), or nullptr when the
+  /// testbed fits none. Demands set here act from the next updateDevices.
+  devices::BaseActuatorSet* baseActuators() { return act_.get(); }
+  const devices::BaseActuatorSet* baseActuators() const { return act_.get(); }
+  /// The scenario's closed loops (fssim/control/control_stage.hpp), or nullptr without a
+  /// `control:` section. They run in updateDevices after the plan's commands; a loop's
+  /// divergence check stops the simulation like a non-finite state.
+  const control::ControlStage* control() const { return ctl_.get(); }
+  /// State-row columns of the base actuators and the loops (empty without either), and their
+  /// values now (after updateDevices: the actuators' output over the coming step).
+  const std::vector<std::string>& extraColumns() const { return extra_columns_; }
+  void sampleExtra(double* out) const;
 
  private:
   void init(const OpenOptions& opt);
@@ -183,6 +197,9 @@ class Simulation {
   CompiledModelPtr cm_;
   MjDataPtr d_;
   std::unique_ptr<devices::DeviceSet> dev_;
+  std::unique_ptr<devices::BaseActuatorSet> act_;
+  std::unique_ptr<control::ControlStage> ctl_;
+  std::vector<std::string> extra_columns_;
   GroundStation gs_;
   bool run_plan_ = true;
   double dt_ = 0.0;

@@ -1,0 +1,120 @@
+#pragma once
+/// @file station_keeping.hpp
+/// @brief Base station keeping on the planar table: position and attitude held through
+/// thruster allocation and the reaction wheel, on the streamed motion capture, with the arm's
+/// reaction fed forward from telemetry through the analytic model (docs/CONTROL.md).
+///
+/// Estimation. Every delivered mocap frame updates, per axis (x, y, yaw of the base CoM, from
+/// the marker), an alpha-beta observer of position and velocity with a double pole at
+/// exp(-estimator_bandwidth T_f) (alpha = 1 - p^2, beta = (1 - p)^2, T_f the frame period);
+/// at a tick the estimate is carried forward over the frame's latency.
+///
+/// Control, at each tick (period T): with e = estimate - hold and the planar composite inertia
+/// of the base with the arm held by its servos, M_c = S^T H0 S (analytic model at the heard
+/// joint positions), the demanded planar wrench in I is
+///
+///     w = M_c a_d + w_ff,   a_d = -omega^2 e - 2 zeta omega edot   (per axis; yaw its own),
+///     w_ff = (S^T H0m qmdot_k - S^T H0m qmdot_{k-1}) / T,
+///
+/// w_ff the arm's reaction over the coming period: the change of the arm's momentum relative
+/// to the base, at the joint velocities qmdot_k the ground station has just commanded (its own
+/// knowledge) and the configuration from telemetry (zero with feedforward: none). The encoder
+/// velocities in the telemetry are too coarse to differentiate (one count per servo update). The
+/// torque goes to the wheel first (motor torque tau_m = tau_u - tau_z within its limit, tau_u =
+/// -wheel_unload J_w Omega once |Omega| exceeds half the speed limit, so the thrusters spin it
+/// down); the thrusters take the force (in B) and the torque the wheel does not give
+/// (thruster_allocation.hpp). The feedforward is allocated first and the feedback gets what is
+/// left of the wheel's torque range and of each thruster's force: when the reaction exceeds
+/// the actuators, they give it in phase, and the feedback adds no impulse out of phase with it.
+/// While the feedforward alone exceeds the actuators' authority on an axis (the smallest pure
+/// force along +-x, +-y in B; the thrusters' pure torque plus the wheel's limit), the feedback on
+/// that axis is suspended: the base then moves about as it would free, less what the actuators
+/// absorb in phase, and is brought back once the reaction is within reach. A tick whose
+/// wrench the thrusters cannot give counts as saturated.
+///
+/// Stability is checked on load: bandwidth x period at most kMaxBandwidthPeriod (the sampled
+/// PD with the one-period valve schedule keeps its damping). Divergence: the true base farther
+/// than abort_error (or abort_yaw) from the hold pose stops the run.
+
+#include <Eigen/Core>
+#include <memory>
+
+#include "fssim/control/control_spec.hpp"
+#include "fssim/control/controller.hpp"
+#include "fssim/control/thruster_allocation.hpp"
+#include "fssim/dynamics/model.hpp"
+#include "fssim/model/compiled_model.hpp"
+
+namespace fssim::control {
+
+/// Alpha-beta observer of one coordinate (position, velocity) from sampled positions.
+class AlphaBeta {
+ public:
+  AlphaBeta() = default;
+  /// Double pole at exp(-bandwidth T) for samples T apart; `wrap` for an angle.
+  AlphaBeta(double bandwidth, double T, bool wrap);
+  /// Sample z taken at time t.
+  void update(double t, double z);
+  bool started() const { return started_; }
+  double position(double t) const { return x_ + v_ * (t - t_); }  ///< extrapolated to t
+  double velocity() const { return v_; }
+
+ private:
+  double alpha_ = 1.0, beta_ = 0.0, T_ = 0.01;
+  bool wrap_ = false, started_ = false;
+  double x_ = 0.0, v_ = 0.0, t_ = 0.0;
+};
+
+class StationKeeping final : public Controller {
+ public:
+  /// Largest bandwidth x period accepted (either loop).
+  static constexpr double kMaxBandwidthPeriod = 0.5;
+
+  StationKeeping(const StationKeepingSpec& spec, const Scenario& s, const CompiledModel& cm,
+                 double mocap_rate);
+  const char* name() const override { return "station_keeping"; }
+  double period() const override { return T_; }
+  void sense(const Sensors& s) override;
+  void tick(const Sensors& s, Commands& out) override;
+  void observeTruth(double t, const mjModel* m, const mjData* d) override;
+  std::string divergence() const override { return why_; }
+  ControllerReport report() const override;
+  std::vector<std::string> columns() const override;
+  void sample(double* out) const override;
+
+  const Eigen::Vector3d& hold() const { return hold_; }  ///< x, y [m], yaw [rad]
+
+ private:
+  Eigen::Vector3d feedforward(const Sensors& s, const dyn::BasePose& pose);
+
+  StationKeepingSpec spec_;
+  double T_ = 0.1;
+  Eigen::Vector3d hold_ = Eigen::Vector3d::Zero();
+  Eigen::Vector2d marker_xy_ = Eigen::Vector2d::Zero();  // base marker in B
+  double z_ = 0.0;                                       // base CoM height
+  AlphaBeta obs_[3];
+  double t_frame_ = -1.0;
+  int base_body_ = 1;  // MuJoCo body of the base (truth)
+  // Model and actuators.
+  std::unique_ptr<dyn::Model> model_;
+  std::unique_ptr<dyn::Workspace> ws_;
+  Eigen::VectorXd q_, qd_;
+  ThrusterAllocation alloc_;
+  Eigen::VectorXd u_, u_ff_, hi_;  // thrusts: total, feedforward stage, bounds left
+  double alloc_force_ = 0.0;
+  bool wheel_ = false;
+  double J_w_ = 0.0, wheel_limit_ = 0.0, wheel_speed_limit_ = 0.0;
+  // Feedforward state: the arm's commanded momentum [P_x, P_y, L_z] at the last tick.
+  Eigen::Vector3d h_arm_ = Eigen::Vector3d::Zero(), w_ff_ = Eigen::Vector3d::Zero();
+  double t_arm_ = -1.0;
+  // Last tick, for the columns.
+  Eigen::Vector3d err_ = Eigen::Vector3d::Zero(), w_ = Eigen::Vector3d::Zero();
+  bool saturated_ = false, gated_ = false;
+  long ticks_ = 0, saturated_ticks_ = 0, gated_ticks_ = 0;
+  double force_authority_ = 0.0, torque_authority_ = 0.0;  // [N], [N m]
+  // True-state figures.
+  ErrorStat pos_, yaw_;
+  std::string why_;
+};
+
+}  // namespace fssim::control

@@ -1,0 +1,84 @@
+#include "fssim/control/joint_tracking.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace fssim::control {
+
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+constexpr double kTimeEps = 1e-9;
+}  // namespace
+
+double ErrorStat::rms() const { return n > 0 ? std::sqrt(sum2 / static_cast<double>(n)) : 0.0; }
+
+JointTracking::JointTracking(const JointTrackingSpec& spec, const Scenario& s,
+                             const std::vector<int>& qpos)
+    : spec_(spec), plan_(s.plan), q0_(s.q_initial), qpos_(qpos), h_(1.0 / s.ground_rate_hz) {
+  for (const auto& L : s.testbed.links) names_.push_back(L.name);
+  err_meas_.assign(spec_.links.size(), 0.0);
+  // e_{k+1} = e_k - g h e_{k-1}: roots of z^2 - z + g h inside the unit circle iff g h < 1.
+  if (!(spec_.gain * h_ < 1.0))
+    throw InputError(s.file, spec_.line, "control.joint_tracking.gain",
+                     fmt::format("gain {} /s at the ground station's {} Hz makes the loop "
+                                 "unstable: with the telemetry one tick old it needs gain x "
+                                 "period < 1 (is {})",
+                                 spec_.gain, s.ground_rate_hz, spec_.gain * h_));
+}
+
+double JointTracking::desired(int i, double t) const { return q0_[i] + plan_.displacement(i, t); }
+
+void JointTracking::tick(const Sensors& s, Commands& out) {
+  const double t = s.t;
+  t_tick_ = t;
+  for (std::size_t j = 0; j < spec_.links.size(); ++j) {
+    const int i = spec_.links[j];
+    const HeardLink& hl = s.telemetry[static_cast<std::size_t>(i)];
+    const double ff = (desired(i, t + h_) - desired(i, t)) / h_;
+    double e = 0.0;
+    if (hl.t_sent >= 0.0) e = desired(i, hl.t_sent) - hl.position;
+    err_meas_[j] = e;
+    meas_.add(e);
+    out.qdot[static_cast<std::size_t>(i)] =
+        std::clamp(ff + spec_.gain * e, -spec_.max_speed, spec_.max_speed);
+    out.qdot_set[static_cast<std::size_t>(i)] = 1;
+  }
+}
+
+void JointTracking::observeTruth(double t, const mjModel*, const mjData* d) {
+  if (t_tick_ < 0.0 || std::abs(t - t_tick_) > kTimeEps) return;  // at the ticks only
+  for (int i : spec_.links) {
+    const double e = d->qpos[qpos_[static_cast<std::size_t>(i)]] - desired(i, t);
+    truth_.add(e);
+    if (why_.empty() && std::abs(e) > spec_.abort_error)
+      why_ = fmt::format(
+          "joint tracking: link {} is {:.3g} deg off its trajectory (abort_error "
+          "{:.3g} deg)",
+          names_[static_cast<std::size_t>(i)], e / kDeg, spec_.abort_error / kDeg);
+  }
+}
+
+ControllerReport JointTracking::report() const {
+  ControllerReport r;
+  r.name = name();
+  r.figures = {{"gain_per_s", spec_.gain},
+               {"rate_hz", 1.0 / h_},
+               {"error_true_max_rad", truth_.max},
+               {"error_true_rms_rad", truth_.rms()},
+               {"error_telemetry_max_rad", meas_.max},
+               {"error_telemetry_rms_rad", meas_.rms()}};
+  return r;
+}
+
+std::vector<std::string> JointTracking::columns() const {
+  std::vector<std::string> c;
+  for (int i : spec_.links) c.push_back("jt_err_" + names_[static_cast<std::size_t>(i)]);
+  return c;
+}
+
+void JointTracking::sample(double* out) const {
+  for (std::size_t j = 0; j < err_meas_.size(); ++j) out[j] = err_meas_[j];
+}
+
+}  // namespace fssim::control

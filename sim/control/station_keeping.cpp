@@ -1,0 +1,258 @@
+#include "fssim/control/station_keeping.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "fssim/dynamics/kinematics.hpp"
+#include "fssim/dynamics/mass_matrix.hpp"
+
+namespace fssim::control {
+
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+constexpr double kTimeEps = 1e-9;
+double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
+}  // namespace
+
+AlphaBeta::AlphaBeta(double bandwidth, double T, bool wrap) : T_(T), wrap_(wrap) {
+  const double p = std::exp(-bandwidth * T);
+  alpha_ = 1.0 - p * p;
+  beta_ = (1.0 - p) * (1.0 - p);
+}
+
+void AlphaBeta::update(double t, double z) {
+  if (!started_) {
+    x_ = z;
+    v_ = 0.0;
+    t_ = t;
+    started_ = true;
+    return;
+  }
+  const double dt = t - t_;
+  const double x_pred = x_ + v_ * dt;
+  const double r = wrap_ ? wrap(z - x_pred) : z - x_pred;
+  x_ = x_pred + alpha_ * r;
+  v_ += beta_ / T_ * r;
+  t_ = t;
+}
+
+StationKeeping::StationKeeping(const StationKeepingSpec& spec, const Scenario& s,
+                               const CompiledModel& cm, double mocap_rate)
+    : spec_(spec),
+      T_(1.0 / spec.rate_hz),
+      alloc_(s.testbed.base.actuators.thrusters),
+      u_(Eigen::VectorXd::Zero(s.testbed.base.actuators.thrusters.count())),
+      u_ff_(u_),
+      hi_(u_),
+      alloc_force_(s.testbed.base.actuators.thrusters.force) {
+  const Testbed& tb = s.testbed;
+  const std::string key = "control.station_keeping";
+  for (const auto& [w, k] :
+       {std::pair{spec.bandwidth, "bandwidth"}, std::pair{spec.yaw_bandwidth, "yaw_bandwidth"}})
+    if (w * T_ > kMaxBandwidthPeriod)
+      throw InputError(s.file, spec.line, key + "." + k,
+                       fmt::format("{} {} rad/s at {} Hz makes the sampled loop unstable or "
+                                   "underdamped: bandwidth x period must be at most {} (is {})",
+                                   k, w, spec.rate_hz, kMaxBandwidthPeriod, w * T_));
+  if (!alloc_.fullyControllable())
+    throw InputError(s.file, spec.line, key,
+                     "the base's thrusters cannot produce every planar force and torque "
+                     "(+-x, +-y, +-z torque) with non-negative thrusts");
+  // What the actuators can give along each axis: the smallest pure force over +-x, +-y (in
+  // B), and the pure torque of the thrusters plus the wheel's.
+  force_authority_ = std::min(alloc_.authority(0), alloc_.authority(1));
+  torque_authority_ = alloc_.authority(2) + (tb.base.actuators.wheel.fitted && spec.use_wheel
+                                                 ? tb.base.actuators.wheel.torque_limit
+                                                 : 0.0);
+  hold_ = spec.hold.value_or(s.base_initial);
+  marker_xy_ = tb.base.marker.head<2>();
+  z_ = tb.base.com_height;
+  base_body_ = cm.index().base_body;
+  for (int a = 0; a < 3; ++a)
+    obs_[a] = AlphaBeta(spec.estimator_bandwidth, 1.0 / mocap_rate, a == 2);
+  model_ = std::make_unique<dyn::Model>(tb, dyn::gravityFor(tb, BearingModel::Ideal));
+  ws_ = std::make_unique<dyn::Workspace>(*model_);
+  q_ = s.q_initial;
+  qd_ = Eigen::VectorXd::Zero(tb.numJoints());
+  const ReactionWheel& rw = tb.base.actuators.wheel;
+  wheel_ = spec.use_wheel && rw.fitted;
+  J_w_ = rw.inertia;
+  wheel_limit_ = rw.torque_limit;
+  wheel_speed_limit_ = rw.speed_limit;
+}
+
+void StationKeeping::sense(const Sensors& s) {
+  if (s.mocap == nullptr || s.mocap->t <= t_frame_ + kTimeEps) return;
+  t_frame_ = s.mocap->t;
+  const devices::Pose2& m = s.mocap->base;
+  // The marker seen, moved to the base CoM.
+  const double c = std::cos(m.theta), sn = std::sin(m.theta);
+  const double x = m.x - (c * marker_xy_.x() - sn * marker_xy_.y());
+  const double y = m.y - (sn * marker_xy_.x() + c * marker_xy_.y());
+  obs_[0].update(t_frame_, x);
+  obs_[1].update(t_frame_, y);
+  obs_[2].update(t_frame_, m.theta);
+}
+
+Eigen::Vector3d StationKeeping::feedforward(const Sensors& s, const dyn::BasePose& pose) {
+  for (std::size_t i = 0; i < s.telemetry.size(); ++i) {
+    q_[static_cast<Eigen::Index>(i)] = s.telemetry[i].position;
+    qd_[static_cast<Eigen::Index>(i)] = s.sent[i];
+  }
+  dyn::forwardKinematics(*model_, pose, q_, *ws_);
+  dyn::massMatrix(*model_, *ws_);
+  if (!spec_.feedforward) return Eigen::Vector3d::Zero();
+  // The arm's momentum relative to the base [P_x, P_y, L_z] = S^T H0m qmdot at the velocities
+  // the ground station commands (configuration from telemetry); its change since the last
+  // tick is the reaction the base must be given over this one to stay put.
+  dyn::Vec6 hm;
+  hm.noalias() = dyn::H0m(*ws_) * qd_;
+  const Eigen::Vector3d h = dyn::planarSelection().transpose() * hm;
+  w_ff_ = t_arm_ < 0.0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d((h - h_arm_) / T_);
+  h_arm_ = h;
+  t_arm_ = s.t;
+  return w_ff_;
+}
+
+void StationKeeping::tick(const Sensors& s, Commands& out) {
+  out.thrust_set = true;
+  out.wheel_set = wheel_;
+  u_.setZero();
+  out.wheel_torque = 0.0;
+  if (!obs_[0].started()) {
+    for (double& v : out.thrust) v = 0.0;
+    return;
+  }
+  const double t = s.t;
+  const Eigen::Vector3d p(obs_[0].position(t), obs_[1].position(t), obs_[2].position(t));
+  const Eigen::Vector3d v(obs_[0].velocity(), obs_[1].velocity(), obs_[2].velocity());
+  err_ << p.x() - hold_.x(), p.y() - hold_.y(), wrap(p.z() - hold_.z());
+  // Desired accelerations [x, y, yaw], then the wrench through the composite inertia.
+  const double w2 = spec_.bandwidth * spec_.bandwidth,
+               wy2 = spec_.yaw_bandwidth * spec_.yaw_bandwidth;
+  const Eigen::Vector3d a_d(
+      -w2 * err_.x() - 2.0 * spec_.damping * spec_.bandwidth * v.x(),
+      -w2 * err_.y() - 2.0 * spec_.damping * spec_.bandwidth * v.y(),
+      -wy2 * err_.z() - 2.0 * spec_.yaw_damping * spec_.yaw_bandwidth * v.z());
+  const dyn::BasePose pose = dyn::planarPose(p.x(), p.y(), p.z(), z_);
+  const Eigen::Vector3d w_ff = feedforward(s, pose);
+  const dyn::Mat63 S = dyn::planarSelection();
+  const Eigen::Matrix3d M_c = S.transpose() * dyn::H0(*ws_) * S;
+  Eigen::Vector3d w_fb = M_c * a_d;
+  // Authority gate: while the arm's reaction alone exceeds what the actuators can give on an
+  // axis, the feedback on that axis waits (it would only add impulse out of phase with the
+  // reaction, to be taken back later); the base then moves about as it would free, less what
+  // the actuators absorb in phase.
+  gated_ = false;
+  if (w_ff.head<2>().norm() > force_authority_) {
+    w_fb.head<2>().setZero();
+    gated_ = true;
+  }
+  if (std::abs(w_ff.z()) > torque_authority_) {
+    w_fb.z() = 0.0;
+    gated_ = true;
+  }
+  if (gated_) ++gated_ticks_;
+  w_ = w_fb + w_ff;
+  // The feedforward (the arm's reaction, in phase) takes the actuators first, the feedback what
+  // is left: under saturation the base is not given impulse out of phase with the reaction.
+  const double c = std::cos(p.z()), sn = std::sin(p.z());
+  const double Omega = s.wheel_speed;
+  double tau_m = 0.0;
+  bool sat = false;
+  for (int stage = 0; stage < 2; ++stage) {
+    const Eigen::Vector3d& w = stage == 0 ? w_ff : w_fb;
+    // Torque: the wheel first (unloaded by the thrusters near its speed limit), within what
+    // the first stage left of its torque range.
+    double tau_thr = w.z();
+    if (wheel_) {
+      const double tau_u = stage == 1 && std::abs(Omega) > 0.5 * wheel_speed_limit_
+                               ? -spec_.wheel_unload * J_w_ * Omega
+                               : 0.0;
+      const double tau = std::clamp(tau_u - w.z(), -wheel_limit_ - tau_m, wheel_limit_ - tau_m);
+      tau_m += tau;
+      tau_thr = w.z() + tau;  // base torque = thrusters' - the motor's
+    }
+    const Eigen::Vector3d w_B(c * w.x() + sn * w.y(), -sn * w.x() + c * w.y(), tau_thr);
+    if (stage == 0) {
+      sat = !alloc_.solve(w_B, u_);
+      u_ff_ = u_;
+      continue;
+    }
+    hi_ = Eigen::VectorXd::Constant(u_.size(), alloc_force_) - u_ff_;
+    sat = !alloc_.solve(w_B, u_, &hi_) || sat;
+    u_ += u_ff_;
+  }
+  out.wheel_torque = tau_m;
+  saturated_ = sat;
+  ++ticks_;
+  if (saturated_) ++saturated_ticks_;
+  for (std::size_t k = 0; k < out.thrust.size(); ++k)
+    out.thrust[k] = u_[static_cast<Eigen::Index>(k)];
+}
+
+void StationKeeping::observeTruth(double, const mjModel*, const mjData* d) {
+  // The base body's origin is the base CoM.
+  const mjtNum* p = d->xpos + 3 * base_body_;
+  const mjtNum* R = d->xmat + 9 * base_body_;
+  const double e_pos = std::hypot(p[0] - hold_.x(), p[1] - hold_.y());
+  const double e_yaw = wrap(std::atan2(R[3], R[0]) - hold_.z());
+  pos_.add(e_pos);
+  yaw_.add(e_yaw);
+  if (!why_.empty()) return;
+  if (e_pos > spec_.abort_error)
+    why_ = fmt::format(
+        "station keeping: the base is {:.4g} m from its hold point (abort_error "
+        "{:.4g} m): the loop does not hold it",
+        e_pos, spec_.abort_error);
+  else if (std::abs(e_yaw) > spec_.abort_yaw)
+    why_ = fmt::format(
+        "station keeping: the base is turned {:.4g} deg from its hold attitude "
+        "(abort_yaw_deg {:.4g}): the loop does not hold it",
+        e_yaw / kDeg, spec_.abort_yaw / kDeg);
+}
+
+ControllerReport StationKeeping::report() const {
+  ControllerReport r;
+  r.name = name();
+  r.figures = {{"rate_hz", spec_.rate_hz},
+               {"bandwidth_rad_s", spec_.bandwidth},
+               {"yaw_bandwidth_rad_s", spec_.yaw_bandwidth},
+               {"hold_x_m", hold_.x()},
+               {"hold_y_m", hold_.y()},
+               {"hold_yaw_rad", hold_.z()},
+               {"position_error_true_max_m", pos_.max},
+               {"position_error_true_rms_m", pos_.rms()},
+               {"yaw_error_true_max_rad", yaw_.max},
+               {"yaw_error_true_rms_rad", yaw_.rms()},
+               {"ticks", static_cast<double>(ticks_)},
+               {"force_authority_N", force_authority_},
+               {"torque_authority_Nm", torque_authority_},
+               {"feedback_gated_ticks", static_cast<double>(gated_ticks_)},
+               {"allocation_saturated_ticks", static_cast<double>(saturated_ticks_)},
+               {"allocation_saturated_s", static_cast<double>(saturated_ticks_) * T_}};
+  if (gated_ticks_ > 0)
+    r.notes.push_back(
+        fmt::format("the arm's reaction exceeded the actuators' authority ({:.3g} N, "
+                    "{:.3g} N m) in {} ticks: feedback suspended there",
+                    force_authority_, torque_authority_, gated_ticks_));
+  if (saturated_ticks_ > 0)
+    r.notes.push_back(
+        fmt::format("the thrusters could not give the demanded wrench in {} of {} "
+                    "ticks ({} s)",
+                    saturated_ticks_, ticks_, static_cast<double>(saturated_ticks_) * T_));
+  return r;
+}
+
+std::vector<std::string> StationKeeping::columns() const {
+  return {"sk_err_x", "sk_err_y", "sk_err_yaw", "sk_fx", "sk_fy", "sk_tau", "sk_saturated"};
+}
+
+void StationKeeping::sample(double* out) const {
+  for (int k = 0; k < 3; ++k) out[k] = err_[k];
+  for (int k = 0; k < 3; ++k) out[3 + k] = w_[k];
+  out[6] = saturated_ ? 1.0 : 0.0;
+}
+
+}  // namespace fssim::control
