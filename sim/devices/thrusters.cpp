@@ -50,7 +50,7 @@ void ThrusterBank::startPeriod(double t) {
   for (std::size_t k = 0; k < units_.size(); ++k) {
     Unit& un = units_[k];
     const double u = u_[k];
-    if (u > F * (1.0 + kSaturationSlack)) un.stats.saturated_time += T;
+    if (u >= F * (1.0 - kSaturationSlack)) un.stats.saturated_time += T;  // at or beyond full
     const double frac = std::clamp(u / F, 0.0, 1.0);
     if (ts_.logic == ValveLogic::Schmitt) {
       if (!un.cmd_open && frac >= ts_.schmitt_on)

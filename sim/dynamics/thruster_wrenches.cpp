@@ -1,5 +1,7 @@
 #include "fssim/dynamics/thruster_wrenches.hpp"
 
+#include <Eigen/Geometry>
+
 #include <stdexcept>
 
 namespace fssim::dyn {

@@ -62,6 +62,13 @@ TEST(Thrusters, FullDemandKeepsTheValveOpenAcrossPeriods) {
   EXPECT_EQ(onSteps(f), 500 - 6);  // open after the first 6 ms, never closed
   EXPECT_EQ(b.stats(0).firings, 1);
   EXPECT_NEAR(b.stats(0).saturated_time, 5 * 0.1, 1e-12);  // every period counted
+  // A demand of exactly the full force (what an allocator clipping its own thrusts sends) is
+  // saturation too; just below it is not.
+  ThrusterBank full(ts, kDt), below(ts, kDt);
+  run(full, ts.force, 0.5);
+  run(below, 0.99 * ts.force, 0.5);
+  EXPECT_NEAR(full.stats(0).saturated_time, 5 * 0.1, 1e-12);
+  EXPECT_EQ(below.stats(0).saturated_time, 0.0);
 }
 
 TEST(Thrusters, MinimumOnTimeExtendsOrDropsShortPulses) {

@@ -5,8 +5,9 @@
 /// budget, and what each thruster did.
 ///
 /// A controller sets a demanded thrust per thruster, u_k in [0, force] [N] (demand(); more is
-/// clipped and counted as saturation). The valve electronics run their own schedule of period
-/// T = pwm_period from the start, and at each period start t_p take the latest demand:
+/// clipped; a demand at or beyond force counts as saturation: the valve can give no more). The
+/// valve electronics run their own schedule of period T = pwm_period from the start, and at
+/// each period start t_p take the latest demand:
 /// - pulse width: the valve is commanded open at t_p for t_on = (u_k / force) T, rounded to
 ///   whole physics steps; a pulse shorter than min_on_time becomes min_on_time when at least
 ///   half of it, else no pulse; t_on = T keeps the valve open into the next period;
@@ -32,7 +33,7 @@ struct ThrusterStats {
   long firings = 0;             ///< thrust-on edges
   double on_time = 0.0;         ///< [s] with thrust on
   double impulse = 0.0;         ///< force x on_time [N s]
-  double saturated_time = 0.0;  ///< valve periods whose demand exceeded the force [s]
+  double saturated_time = 0.0;  ///< valve periods whose demand was at or beyond the force [s]
   long pulses_extended = 0;     ///< pulse-width pulses raised to the minimum on-time
   long pulses_dropped = 0;      ///< pulse-width pulses below half the minimum on-time
 };
