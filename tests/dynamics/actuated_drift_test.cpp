@@ -31,6 +31,10 @@ namespace {
 constexpr double kPosTol = 1e-9;  // [m]
 constexpr double kAngTol = 1e-9;  // [rad]
 constexpr double kImpulseRelTol = 1e-9;
+// MuJoCo's momentum in free space: its RK4 on the free joint's quaternion leaves 2e-10 rad of
+// attitude error over the run here (the analytic model's is 1e-13), and the thrusts, fixed in
+// B, turn with it: measured 1.3e-9 (P) and 2.3e-9 (L) relative.
+constexpr double kMujocoFreeImpulseRelTol = 1e-8;
 
 // Computed torque for the joints with base and wheel free: every RK4 stage sees the torques of
 // its own state, including the thrusters' and the wheel motor's generalized forces.
@@ -217,12 +221,17 @@ void runCase(const Case& cs) {
     const std::size_t k = static_cast<std::size_t>(i);
     for (int j = 0; j < nt; ++j) Fi[static_cast<std::size_t>(j)] = F(j, i);
     thr.setThrust(Fi);
-    // Impulse of the step by the trapezoid rule on the recorded base poses (about the origin).
-    const Vec6 wa = thr.baseWrench(base[k].R_IB), wb = thr.baseWrench(base[k + 1].R_IB);
-    impulse_f += 0.5 * m->opt.timestep * (wa.tail<3>() + wb.tail<3>());
-    impulse_n += 0.5 * m->opt.timestep *
-                 (wa.head<3>() + base[k].p_I_B.cross(wa.tail<3>()) + wb.head<3>() +
-                  base[k + 1].p_I_B.cross(wb.tail<3>()));
+    // Impulse of the step (about the origin) by Simpson's rule: the thrusts are fixed in B and
+    // the base turns, so the trapezoid rule's O(dt^3) error per step would be ~1e-8 of the
+    // impulse over the run; the mid-step pose comes from the propagator (thrusts held).
+    const DriftSample mid = prop.advance(0.5 * (t[k] + t[k + 1]));
+    const Vec6 wa = thr.baseWrench(base[k].R_IB), wm = thr.baseWrench(mid.pose.R_IB),
+               wb = thr.baseWrench(base[k + 1].R_IB);
+    const double h6 = (t[k + 1] - t[k]) / 6.0;
+    impulse_f += h6 * (wa.tail<3>() + 4.0 * wm.tail<3>() + wb.tail<3>());
+    impulse_n += h6 * (wa.head<3>() + base[k].p_I_B.cross(wa.tail<3>()) +
+                       4.0 * (wm.head<3>() + mid.pose.p_I_B.cross(wm.tail<3>())) + wb.head<3>() +
+                       base[k + 1].p_I_B.cross(wb.tail<3>()));
     s = prop.advance(t[k + 1]);
     worst_p = std::max(worst_p, (s.pose.p_I_B - base[k + 1].p_I_B).norm());
     worst_a = std::max(
@@ -245,11 +254,12 @@ void runCase(const Case& cs) {
   EXPECT_GT(moved, 1e-3) << cs.label;  // the thrusters did move the base
   // Momentum bookkeeping (planar: P_x, P_y, L_z; the table takes the rest).
   const int rows = planar ? 2 : 3;
-  EXPECT_LT((dP - impulse_f).head(rows).norm(), kImpulseRelTol * impulse_f.head(rows).norm());
+  const double mj_tol = planar ? kImpulseRelTol : kMujocoFreeImpulseRelTol;
+  EXPECT_LT((dP - impulse_f).head(rows).norm(), mj_tol * impulse_f.head(rows).norm());
   const Eigen::Vector3d eL = dL - impulse_n;
   const double eLn = planar ? std::abs(eL.z()) : eL.norm();
   const double nLn = planar ? std::abs(impulse_n.z()) : impulse_n.norm();
-  EXPECT_LT(eLn, kImpulseRelTol * nLn) << cs.label;
+  EXPECT_LT(eLn, mj_tol * nLn) << cs.label;
   // The analytic model's momentum moved by the same impulse.
   EXPECT_LT((s.h_O.tail<3>() - h0.tail<3>() - impulse_f).head(rows).norm(),
             kImpulseRelTol * impulse_f.head(rows).norm());

@@ -1,0 +1,59 @@
+#pragma once
+// Shared by the control tests: shipped scenarios loaded (optionally edited) and run in memory,
+// and a loop's figure by name from the run's report.
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <functional>
+#include <string>
+
+#include "fssim/control/control_spec.hpp"
+#include "fssim/model/yaml_util.hpp"
+#include "fssim/simulation/runner.hpp"
+#include "support/paths.hpp"
+
+namespace fssim::test {
+
+// The `control:` section is known to the loader in every control test program.
+inline const bool kControlSectionRegistered = (registerBuiltinSections(), true);
+
+inline std::filesystem::path scenarioPath(const std::string& name) {
+  return sourceDir() / "scenarios" / (name + ".yaml");
+}
+
+/// The shipped scenario `name`, its YAML edited by `edit` before loading.
+inline Scenario editedScenario(const std::string& name,
+                               const std::function<void(YAML::Node&)>& edit = {}) {
+  const std::filesystem::path p = scenarioPath(name);
+  YAML::Node root = loadYamlFile(p.string());
+  if (edit) edit(root);
+  return parseScenario(root, p);
+}
+
+inline RunResult runInMemory(const Scenario& s, double max_duration = 0.0) {
+  RunOptions ro;
+  ro.write_files = false;
+  ro.progress = false;
+  ro.max_duration = max_duration;
+  return runScenario(s, ro);
+}
+
+/// The report of loop `loop` in run `r` (fails the test when absent).
+inline const control::ControllerReport& loopReport(const RunResult& r, const std::string& loop) {
+  for (const auto& l : r.control.loops)
+    if (l.name == loop) return l;
+  ADD_FAILURE() << "no loop " << loop << " in the run's report";
+  static const control::ControllerReport none;
+  return none;
+}
+
+/// Figure `name` of a loop's report (NaN and a failure when absent).
+inline double figure(const control::ControllerReport& rep, const std::string& name) {
+  for (const auto& [k, v] : rep.figures)
+    if (k == name) return v;
+  ADD_FAILURE() << "no figure " << name << " in " << rep.name;
+  return std::nan("");
+}
+
+}  // namespace fssim::test

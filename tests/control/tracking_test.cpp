@@ -1,0 +1,150 @@
+// The tracking loops run through MuJoCo and the device emulation: end-effector tracking of a
+// 0.2 m straight line in 20 s with the base free (resolved rate through the planar generalized
+// Jacobian, closed on the streamed motion capture), its error by the true state and by the
+// motion capture with the base's motion beside it; joint tracking of the default maneuver on
+// the 10 Hz telemetry with the emulated servos, within a bound and beside the open-loop run of
+// the same plan; the reactionless planner's output under station keeping; bad maps refused.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "control/control_test_util.hpp"
+#include "support/mujoco_guard.hpp"
+
+namespace fssim::control {
+namespace {
+
+using test::editedScenario;
+using test::figure;
+using test::loopReport;
+using test::runInMemory;
+
+// Issue 17 acceptance bounds for end-effector tracking [m].
+constexpr double kEeMax = 2e-3;
+constexpr double kEeRms = 1e-3;
+// The motion-capture measure of the error carries the capture noise (0.5 mm per axis in the
+// scenario): its maximum over the 2200 frames of the window is about 4 sigma of the noise
+// alone, so it is held to the bound plus that noise allowance.
+constexpr double kEeMocapMax = kEeMax + 1e-3;
+
+TEST(EndEffectorTracking, FollowsTheLineWithTheBaseFree) {
+  test::MujocoWarningGuard guard;
+  const RunResult r = runInMemory(editedScenario("ee_tracking"));
+  ASSERT_TRUE(r.complete) << r.error;
+  const ControllerReport& ee = loopReport(r, "end_effector");
+  std::printf(
+      "ee tracking: true max %.3g m rms %.3g m; mocap max %.3g m rms %.3g m; base "
+      "shift %.3g m, rotation %.3g deg\n",
+      figure(ee, "error_true_max_m"), figure(ee, "error_true_rms_m"),
+      figure(ee, "error_mocap_max_m"), figure(ee, "error_mocap_rms_m"),
+      figure(ee, "base_shift_max_m"), figure(ee, "base_rotation_max_rad") * 180 / M_PI);
+  EXPECT_NEAR(figure(ee, "line_length_m"), 0.2, 1e-15);
+  EXPECT_EQ(figure(ee, "line_duration_s"), 20.0);
+  EXPECT_LT(figure(ee, "error_true_max_m"), kEeMax);
+  EXPECT_LT(figure(ee, "error_true_rms_m"), kEeRms);
+  EXPECT_LT(figure(ee, "error_mocap_rms_m"), kEeRms);
+  EXPECT_LT(figure(ee, "error_mocap_max_m"), kEeMocapMax);
+  EXPECT_EQ(figure(ee, "speed_limited_ticks"), 0.0);
+  // The base is free: it moves (momentum conservation), and by more than the error.
+  EXPECT_GT(figure(ee, "base_shift_max_m"), 10 * kEeMax);
+  EXPECT_GT(r.momentum_max_abs.head<3>().norm(), 0.0);
+  // The end effector did travel the line: its true end point is the line's end.
+  const auto ex = r.state.series("ee_ref_x"), ey = r.state.series("ee_ref_y");
+  EXPECT_NEAR(std::hypot(ex.back() - ex.front(), ey.back() - ey.front()), 0.2, 1e-9);
+}
+
+// Max |q_i(t) - q_ref,i(t)| over the state rows of the tracked links, q_ref the plan's.
+double jointErrorMax(const Scenario& s, const StateSamples& st) {
+  double e = 0.0;
+  const auto t = st.series("t");
+  for (int i = 0; i < s.testbed.numJoints(); ++i) {
+    const auto q = st.series("q_" + s.testbed.links[i].name);
+    for (std::size_t k = 0; k < t.size(); ++k)
+      e = std::max(e, std::abs(q[k] - s.q_initial[i] - s.plan.displacement(i, t[k])));
+  }
+  return e;
+}
+
+// Joint tracking bounds (measured 0.75 deg max, 0.67 deg for the open-loop plan: the Copley
+// velocity loop already integrates the commanded rates closely, and a correction on 10 Hz
+// telemetry one tick old cannot remove the servo's own lag during the 30 deg/s moves).
+constexpr double kJointErrorMax = 1.0 * M_PI / 180.0;   // [rad], during the moves
+constexpr double kJointErrorVsOpenLoop = 1.25;          // at most this x open loop
+constexpr double kJointErrorEnd = 0.02 * M_PI / 180.0;  // [rad], at the end
+
+TEST(JointTracking, ClosedOnTelemetryItTracksTheTrajectoryAsTightlyAsTheVelocityLoopAllows) {
+  test::MujocoWarningGuard guard;
+  const Scenario s = editedScenario("joint_tracking");
+  const RunResult r = runInMemory(s);
+  ASSERT_TRUE(r.complete) << r.error;
+  const Scenario open =
+      editedScenario("joint_tracking", [](YAML::Node& n) { n.remove("control"); });
+  const RunResult ro = runInMemory(open);
+  ASSERT_TRUE(ro.complete) << ro.error;
+  const double closed_err = jointErrorMax(s, r.state), open_err = jointErrorMax(open, ro.state);
+  const ControllerReport& jt = loopReport(r, "joint_tracking");
+  std::printf(
+      "joint tracking: max error %.3g deg closed (loop's own figure %.3g deg), %.3g deg "
+      "open loop\n",
+      closed_err * 180 / M_PI, figure(jt, "error_true_max_rad") * 180 / M_PI,
+      open_err * 180 / M_PI);
+  EXPECT_LT(closed_err, kJointErrorMax);
+  EXPECT_LT(closed_err, kJointErrorVsOpenLoop * open_err);
+  EXPECT_LE(figure(jt, "error_true_max_rad"), closed_err + 1e-12);  // ticks are among the rows
+  // What the loop saw on telemetry is what happened (a tick old, float32, encoder counts).
+  EXPECT_NEAR(figure(jt, "error_telemetry_max_rad"), figure(jt, "error_true_max_rad"),
+              0.1 * figure(jt, "error_true_max_rad"));
+  // At the end the trajectory is held.
+  for (int i = 0; i < s.testbed.numJoints(); ++i) {
+    const auto q = r.state.series("q_" + s.testbed.links[i].name);
+    EXPECT_LT(std::abs(q.back() - s.q_initial[i] - s.plan.displacement(i, r.t_end)), kJointErrorEnd)
+        << s.testbed.links[i].name;
+  }
+}
+
+TEST(ReactionlessStationKeeping, ThePlannersManeuverUnderStationKeepingKeepsTheBaseStill) {
+  test::MujocoWarningGuard guard;
+  const RunResult r = runInMemory(editedScenario("reactionless_station_keeping"));
+  ASSERT_TRUE(r.complete) << r.error;
+  const ControllerReport& sk = loopReport(r, "station_keeping");
+  EXPECT_LT(figure(sk, "position_error_true_max_m"), 1e-3);
+  EXPECT_LT(figure(sk, "yaw_error_true_max_rad"), 1e-3);
+  EXPECT_EQ(figure(sk, "allocation_saturated_ticks"), 0.0);
+}
+
+std::string refusal(const std::string& name, const std::function<void(YAML::Node&)>& edit) {
+  try {
+    runInMemory(editedScenario(name, edit), 0.01);
+  } catch (const InputError& e) {
+    return std::string(e.key()) + " | " + e.what();
+  }
+  return "";
+}
+
+TEST(Tracking, BadMapsAreInputErrorsAtTheirKey) {
+  // The end effector's marker is not tracked by the motion capture.
+  std::string e = refusal("ee_tracking", [](YAML::Node& n) {
+    n["control"]["mocap"]["markers"] = YAML::Load("[base]");
+  });
+  EXPECT_NE(e.find("control.end_effector.sensor"), std::string::npos) << e;
+  EXPECT_NE(e.find("does not track it"), std::string::npos) << e;
+  // Gains that make the sampled loops unstable.
+  e = refusal("ee_tracking", [](YAML::Node& n) { n["control"]["end_effector"]["gain"] = 12; });
+  EXPECT_NE(e.find("unstable"), std::string::npos) << e;
+  e = refusal("joint_tracking", [](YAML::Node& n) { n["control"]["joint_tracking"]["gain"] = 10; });
+  EXPECT_NE(e.find("control.joint_tracking.gain"), std::string::npos) << e;
+  // Not a leaf, a link commanded twice.
+  e = refusal("ee_tracking", [](YAML::Node& n) { n["control"]["end_effector"]["link"] = "B"; });
+  EXPECT_NE(e.find("not a leaf"), std::string::npos) << e;
+  e = refusal("ee_tracking", [](YAML::Node& n) {
+    n["commands"] = YAML::Load("[{type: move, link: A, start: 0.5, to_deg: 30, speed_deg_s: 30}]");
+  });
+  EXPECT_NE(e.find("commanded by the end-effector loop"), std::string::npos) << e;
+  // The free-floating model has no planar base to control.
+  e = refusal("ee_tracking", [](YAML::Node& n) { n["bearing"] = "free"; });
+  EXPECT_NE(e.find("planar"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace fssim::control
