@@ -8,6 +8,8 @@
 #include <limits>
 #include <set>
 
+#include "fssim/model/names.hpp"
+
 namespace fssim {
 
 namespace {
@@ -77,6 +79,8 @@ void readThrusterUnits(const YAML::Node& n, const YamlCtx& c, const Eigen::Vecto
     checkMap(n[i], uc, kUnitKeys, {"position", "direction"});
     Thruster t;
     t.name = n[i]["name"] ? readString(n[i]["name"], uc / "name") : fmt::format("T{}", i);
+    if (const std::string why = nameProblem(t.name); n[i]["name"] && !why.empty())
+      (uc / "name").fail(n[i]["name"], why);  // becomes MJCF names and CSV columns
     if (t.name.empty() || !names.insert(t.name).second)
       (uc / "name")
           .fail(n[i]["name"] ? n[i]["name"] : n[i],
