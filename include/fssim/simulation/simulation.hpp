@@ -46,8 +46,9 @@
 
 namespace fssim {
 
-/// Registers the scenario sections of every part (`reactionless:`, `control:`). Idempotent; done
-/// before main() in any program that links the simulation library, and by open().
+/// Registers the scenario sections of every part (`reactionless:`, `control:`, `twin:`).
+/// Idempotent; done before main() in any program that links the simulation library, and by
+/// open().
 void registerBuiltinSections();
 
 /// How a Simulation is opened from a scenario.
