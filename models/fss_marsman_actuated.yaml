@@ -13,9 +13,9 @@ base:
   inertia: [0.22, 0.22, 0.22]       # principal moments about the CoM [kg m^2]
   footprint: [0.32, 0.32, 0.40]     # box x, y, z [m]
   com_height: 0.25                  # CoM above the table [m]
-  faces:                            # joint-1 mount per face, in the face frame
-    +x: {mount: [0.2, 0.0, -0.13]}  # x out of the face, y, z relative to the base CoM [m]
-    -x: {mount: [0.2, 0.0, -0.13]}
+  faces:                            # joint-1 mount per face, in the face frame (the +x arm
+                                    # gives its own: base_to_joint1)
+    -x: {mount: [0.2, 0.0, -0.13]}  # x out of the face, y, z relative to the base CoM [m]
     +y: {mount: [0.2, 0.0, -0.13]}
     -y: {mount: [0.2, 0.0, -0.13]}
   pads:                             # air pads under the base, in the base frame [m]
@@ -63,7 +63,7 @@ link_types:
 arms:
   - name: arm
     face: +x
-    base_to_joint1: {x: 0.2, y: 0.0, theta_deg: 0.0}
+    base_to_joint1: {x: 0.2, y: 0.0, z: -0.13, theta_deg: 0.0}
     links:
       - {name: A, type: marsman}
       - {name: B, type: marsman, rgba: [0.90, 0.55, 0.15, 1.0]}
