@@ -79,17 +79,19 @@ add_library(fssim_version STATIC ${FSSIM_VERSION_CPP})
 add_dependencies(fssim_version fssim_git_revision)
 
 # Layers: util < model < {dynamics, devices} < scenario (pure description) < reactionless
-# (planner, `reactionless:` section) < simulation (compiled model run, step API, runner,
-# outputs) < {render, compare, calibrate, twin}. The twin's `twin:` section (sim/twin/config, a
-# pure description) sits below the simulation, which registers it.
-set(FSSIM_PARTS util model dynamics devices scenario reactionless simulation render compare
-                calibrate twin view)
+# (planner, `reactionless:` section) < control (closed loops, `control:` section) < simulation
+# (compiled model run, step API, runner, outputs) < {render, compare, calibrate, twin}. The
+# twin's `twin:` section (sim/twin/config, a pure description) sits below the simulation, which
+# registers it.
+set(FSSIM_PARTS util model dynamics devices scenario reactionless control simulation render
+                compare calibrate twin view)
 fssim_part(util fssim_version mujoco::mujoco fmt::fmt nlohmann_json::nlohmann_json)
 fssim_part(model fssim_util mujoco::mujoco Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 fssim_part(dynamics fssim_model)
 fssim_part(devices fssim_model)
 fssim_part(scenario fssim_devices)
 fssim_part(reactionless fssim_scenario fssim_dynamics)
+fssim_part(control fssim_scenario fssim_devices fssim_dynamics)
 file(GLOB twin_config_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/sim/twin/config/*.cpp)
 add_library(fssim_twin_config STATIC ${twin_config_srcs})
 target_include_directories(fssim_twin_config
@@ -98,7 +100,7 @@ target_include_directories(fssim_twin_config
                            PRIVATE ${PROJECT_SOURCE_DIR}/sim)
 target_link_libraries(fssim_twin_config PUBLIC fssim_scenario)
 fssim_part(simulation fssim_scenario fssim_devices fssim_dynamics fssim_reactionless
-                      fssim_twin_config)
+                      fssim_control fssim_twin_config)
 fssim_part(render fssim_model fssim_scenario ${OSMESA_LIBRARY} PNG::PNG)
 if(TARGET fssim_render)
   target_include_directories(fssim_render PUBLIC $<BUILD_INTERFACE:${OSMESA_INCLUDE_DIR}>)
@@ -167,6 +169,8 @@ if(FSSIM_BUILD_TESTS)
   enable_testing()
   # The reactionless tests run their scenarios through the simulation.
   set(FSSIM_TEST_EXTRA_reactionless fssim_simulation)
+  # The control tests run their scenarios through the simulation.
+  set(FSSIM_TEST_EXTRA_control fssim_simulation)
   # ... the simulation's tests render what a run recorded, and the calibration's tests read the
   # campaign scenarios and emulate the motion capture.
   set(FSSIM_TEST_EXTRA_simulation fssim_render)

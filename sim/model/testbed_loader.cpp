@@ -39,9 +39,11 @@ BearingModel parseBearingModel(const std::string& s) {
 
 namespace {
 
-// Base, faces and pads.
+// Base, faces, pads and the optional base actuators (base_actuators.hpp).
 void readBase(const YAML::Node& bn, const YamlCtx& bc, Base& B) {
-  checkMap(bn, bc, detail::baseKeys(), {"mass", "inertia", "footprint", "com_height"});
+  std::vector<std::string> base_keys = detail::baseKeys();
+  for (const auto& k : baseActuatorKeys()) base_keys.push_back(k);
+  checkMap(bn, bc, base_keys, {"mass", "inertia", "footprint", "com_height"});
   B.mass = readPositive(bn["mass"], bc / "mass");
   B.inertia = detail::readInertia(bn["inertia"], bc / "inertia");
   B.footprint = readVector3(bn["footprint"], bc / "footprint");
@@ -81,6 +83,7 @@ void readBase(const YAML::Node& bn, const YamlCtx& bc, Base& B) {
   }
   if (bn["marker"]) B.marker = readVector3(bn["marker"], bc / "marker");
   if (bn["rgba"]) B.rgba = detail::readRgba(bn["rgba"], bc / "rgba");
+  B.actuators = readBaseActuators(bn, bc, B.footprint, B.mass, B.inertia);
 }
 
 // The link catalogue: type name -> its map and context.

@@ -135,6 +135,7 @@ std::string summaryJson(const Scenario& s, const RunResult& r) {
   j["captures"] = r.captures.size();
   j["state_rows"] = r.state.rows();
   j["telemetry_rows"] = r.telemetry.size();
+  control::addToSummary(r.control, j);  // base actuators and closed loops, when present
   j["mujoco_warnings"] = {
       {"count", r.mujoco_warnings},
       {"first", r.first_mujoco_warning.empty() ? json(nullptr) : json(r.first_mujoco_warning)}};
