@@ -44,7 +44,7 @@ function(fssim_part name)
   target_compile_definitions(fssim_${name} PUBLIC FSSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 
-set(FSSIM_PARTS util model dynamics devices scenario render compare calibrate reactionless)
+set(FSSIM_PARTS util model dynamics devices scenario render compare calibrate reactionless sweep)
 fssim_part(util)
 fssim_part(model fssim_util mujoco::mujoco Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 fssim_part(dynamics fssim_model)
@@ -60,6 +60,7 @@ endif()
 fssim_part(compare fssim_scenario fssim_dynamics fssim_reactionless)
 fssim_part(calibrate fssim_scenario fssim_dynamics Ceres::ceres)
 fssim_part(reactionless fssim_scenario fssim_dynamics)
+fssim_part(sweep fssim_compare fssim_scenario fssim_dynamics)
 
 set(FSSIM_ALL_PARTS)
 foreach(p ${FSSIM_PARTS})
@@ -96,8 +97,19 @@ if(FSSIM_BUILD_TESTS)
         target_compile_definitions(test_${p} PRIVATE FSSIM_BINARY="$<TARGET_FILE:fssim>")
         add_dependencies(test_${p} fssim)
       endif()
-      gtest_discover_tests(test_${p} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                           DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+      if(p STREQUAL "cli")
+        # Tests whose name contains "Slurm" need a running cluster (scripts/slurm-up.sh) and
+        # skip themselves without one: label `slurm` (ctest -L slurm / -LE slurm).
+        gtest_discover_tests(test_${p} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                             TEST_FILTER "-*Slurm*"
+                             DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+        gtest_discover_tests(test_${p} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                             TEST_FILTER "*Slurm*"
+                             DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS slurm)
+      else()
+        gtest_discover_tests(test_${p} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                             DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+      endif()
     endif()
   endforeach()
 endif()

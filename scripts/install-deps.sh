@@ -18,7 +18,9 @@ packages=(
   libceres-dev                      # least squares for calibration
   libpng-dev                        # PNG stills
   ffmpeg                            # H.264 MP4 videos, ffprobe in tests
-  gnuplot-nox                       # comparison plots
+  gnuplot-nox                       # comparison plots, sweep figures
+  slurm-wlm munge                   # the slurm engine of `fssim sweep` and its tests
+                                    # (scripts/slurm-up.sh starts a one-node cluster)
 )
 if [[ $(id -u) -ne 0 ]]; then SUDO=sudo; else SUDO=; fi
 $SUDO apt-get update

@@ -43,7 +43,15 @@ std::string closestMatch(const std::string& word, const std::vector<std::string>
   }
   // A typo: at most a third of the word (and at least one edit) away.
   const int budget = std::max<int>(2, static_cast<int>(word.size()) / 3);
-  return best_d <= budget ? best : std::string();
+  if (best_d <= budget) return best;
+  // Or the start of exactly one candidate ("table" for "table_tilt").
+  std::string only;
+  for (const auto& c : candidates) {
+    if (word.size() < 3 || c.rfind(word, 0) != 0) continue;
+    if (!only.empty()) return std::string();
+    only = c;
+  }
+  return only;
 }
 
 YamlCtx YamlCtx::operator/(const std::string& key) const {

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace fssim {
@@ -49,8 +50,14 @@ void ProgressBar::draw(long done) {
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
-  std::fprintf(stderr, "\r%s [%s] %3d%%  %ld/%ld  %.1f/s ", label_.c_str(), bar,
-               static_cast<int>(frac * 100.0 + 0.5), done, total_, rate);
+  // Time left at the rate so far, once something is done.
+  char eta[32] = "";
+  if (rate > 0 && done < total_) {
+    const long s = std::lround(static_cast<double>(total_ - done) / rate);
+    std::snprintf(eta, sizeof eta, "  ETA %ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
+  }
+  std::fprintf(stderr, "\r%s [%s] %3d%%  %ld/%ld  %.1f/s%-16s", label_.c_str(), bar,
+               static_cast<int>(frac * 100.0 + 0.5), done, total_, rate, eta);
   std::fflush(stderr);
 }
 

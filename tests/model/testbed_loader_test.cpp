@@ -155,6 +155,8 @@ TEST(TestbedLoader, YamlSyntaxErrorNamesLine) {
 TEST(YamlUtil, ClosestMatchOnlyForTypos) {
   EXPECT_EQ(closestMatch("masss", {"mass", "inertia"}), "mass");
   EXPECT_EQ(closestMatch("colour", {"mass", "inertia"}), "");
+  EXPECT_EQ(closestMatch("table", {"telemetry", "table_tilt"}), "table_tilt");  // a prefix
+  EXPECT_EQ(closestMatch("tab", {"table_a", "table_b"}), "");                  // of two: none
   EXPECT_EQ(editDistance("kitten", "sitting"), 3);
 }
 

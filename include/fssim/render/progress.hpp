@@ -11,7 +11,7 @@ namespace fssim {
 /// True when stderr is a terminal.
 bool stderrIsTerminal();
 
-/// "label [#########-----------]  45%  135/300  61.2/s". Redrawn at most every 100 ms;
+/// "label [#########-----------]  45%  135/300  61.2/s  ETA 0:00:02". Redrawn at most every 100 ms;
 /// update() does not allocate.
 class ProgressBar {
  public:

@@ -1,0 +1,56 @@
+#pragma once
+/// @file case_run.hpp
+/// @brief One sweep case: its scenario made and run, its metrics taken, and its record (the
+/// case JSON, `cases/NNN/NNNNNN.json` in the sweep folder) with the parameters and seed it ran
+/// with. A record depends on nothing but the sweep's inputs (no wall time, host or worker), so
+/// every engine writes the same bytes.
+///
+/// Status: `ok`; `diverged` (the run stopped early: RunResult::error); `failed` (the loaders
+/// refused the case's values, the run threw, or a metric could not be had); `crashed` (the
+/// worker process running it died: written by the engine).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "fssim/scenario/runner.hpp"
+#include "fssim/sweep/case_builder.hpp"
+#include "fssim/sweep/spec.hpp"
+
+namespace fssim::sweep {
+
+struct CaseRecord {
+  long index = 0;
+  uint64_t seed = 0;
+  std::vector<Value> values;    ///< one per SweepSpec::parameters
+  std::string status;           ///< ok | diverged | failed | crashed
+  std::string reason;           ///< why, when not ok
+  std::vector<double> metrics;  ///< one per SweepSpec::metrics, NaN when missing
+  double t_end = 0.0;           ///< simulated time reached [s]
+  long steps = 0;               ///< physics steps done
+
+  bool ok() const { return status == "ok"; }
+};
+
+/// The record of case i before it runs: index, seed, parameter values.
+CaseRecord caseSkeleton(const SweepSpec& spec, const CaseBuilder& b, long i);
+
+/// What a case ran, kept for `fssim sweep rerun` (to write the run's files).
+struct CaseOutputs {
+  bool ran = false;  ///< false when the case's scenario did not load
+  Scenario scenario;
+  RunResult run;
+};
+
+/// Runs case i and returns its record. Never throws for a problem of the case itself.
+/// `keep`, when given, receives the scenario and the run.
+CaseRecord runCase(const SweepSpec& spec, const CaseBuilder& b, long i,
+                   CaseOutputs* keep = nullptr);
+
+/// The case JSON (ordered keys, shortest round-trip numbers, NaN as null).
+std::string caseJson(const SweepSpec& spec, const CaseRecord& r);
+/// Reads a case JSON written by caseJson; throws std::runtime_error naming `file` when it does
+/// not match the sweep (other parameters or metrics).
+CaseRecord parseCaseJson(const SweepSpec& spec, const std::string& text, const std::string& file);
+
+}  // namespace fssim::sweep

@@ -1,0 +1,267 @@
+#include "fssim/sweep/case_builder.hpp"
+
+#include <fmt/format.h>
+
+#include <optional>
+#include <stdexcept>
+
+#include "fssim/model/yaml_util.hpp"
+#include "fssim/sweep/param_space.hpp"
+#include "fssim/util/atomic_file.hpp"
+
+namespace fssim::sweep {
+
+namespace {
+
+// Why a path cannot be written (turned into an InputError at the path's line).
+struct PathProblem : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+const char* kindOf(const YAML::Node& n) {
+  if (n.IsMap()) return "a map";
+  if (n.IsSequence()) return "a list";
+  if (n.IsScalar()) return "a value";
+  return "empty";
+}
+
+bool startsWith(const std::string& s, const std::string& p) { return s.rfind(p, 0) == 0; }
+
+// a and b name the same node, or one lies inside the other.
+bool related(const std::string& a, const std::string& b) {
+  const auto inside = [](const std::string& x, const std::string& y) {
+    return startsWith(x, y + ".") || startsWith(x, y + "[");
+  };
+  return a == b || inside(a, b) || inside(b, a);
+}
+
+// The message of an InputError without "file:line: " (and without "key 'k': " when asked).
+std::string bare(const InputError& e, bool drop_key) {
+  std::string w = e.what();
+  const std::string at = fmt::format("{}:{}: ", e.file(), e.line());
+  if (startsWith(w, at)) w = w.substr(at.size());
+  const std::string key = fmt::format("key '{}': ", e.key());
+  if (drop_key && !e.key().empty() && startsWith(w, key)) w = w.substr(key.size());
+  return w;
+}
+
+// Writes `text` at `steps` of `root` (a map); `source` is where nodes missing from `root` are
+// taken from (the testbed file under the overrides; undefined for the scenario). Returns the
+// index of the first step the write created (-1: the path existed).
+int writeAt(YAML::Node root, const std::vector<PathStep>& steps, const std::string& text,
+            const YAML::Node& source) {
+  YAML::Node n;
+  n.reset(root);
+  YAML::Node src;
+  src.reset(source);
+  bool have_src = source.IsDefined() && !source.IsNull();  // src is the same place in source
+  int created = -1;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const PathStep& st = steps[i];
+    const bool last = i + 1 == steps.size();
+    const std::string here = keyPathText(steps, i);
+    const std::string next = keyPathText(steps, i + 1);
+    if (st.index >= 0) {
+      if (!n.IsSequence())
+        throw PathProblem(fmt::format("'{}' is {}, not a list", here, kindOf(n)));
+      const auto idx = static_cast<std::size_t>(st.index);
+      if (idx >= n.size())
+        throw PathProblem(
+            fmt::format("'{}' has {} entries: there is no [{}]", here, n.size(), idx));
+      YAML::Node child = n[idx];
+      YAML::Node schild;
+      const YAML::Node& csrc = src;
+      if (have_src && csrc.IsSequence() && idx < csrc.size())
+        schild.reset(csrc[idx]);
+      else
+        have_src = false;
+      if (last) {
+        if (child.IsMap() || child.IsSequence())
+          throw PathProblem(
+              fmt::format("'{}' is {}: a parameter sets one value", next, kindOf(child)));
+        child = text;
+        return created;
+      }
+      n.reset(child);
+      src.reset(schild);
+      continue;
+    }
+    if (!n.IsMap()) throw PathProblem(fmt::format("'{}' is {}, not a map", here, kindOf(n)));
+    YAML::Node schild;
+    const YAML::Node& csrc = src;  // const lookups never add keys to the source
+    if (have_src && csrc.IsMap() && csrc[st.key])
+      schild.reset(csrc[st.key]);
+    else
+      have_src = false;
+    if (!n[st.key]) {
+      if (have_src) {
+        // In the source only: lists are copied (overrides replace them whole), maps merge.
+        if (last) {
+          if (!schild.IsScalar())
+            throw PathProblem(
+                fmt::format("'{}' is {}: a parameter sets one value", next, kindOf(schild)));
+          n[st.key] = text;
+          return created;
+        }
+        if (schild.IsSequence()) {
+          n[st.key] = YAML::Clone(schild);
+        } else if (schild.IsMap()) {
+          n[st.key] = YAML::Node(YAML::NodeType::Map);
+        } else {
+          throw PathProblem(fmt::format("'{}' is a value, not a map or a list", next));
+        }
+      } else {
+        if (created < 0) created = static_cast<int>(i);
+        if (last) {
+          n[st.key] = text;
+          return created;
+        }
+        if (steps[i + 1].index >= 0)
+          throw PathProblem(fmt::format("there is no list '{}' to index", next));
+        n[st.key] = YAML::Node(YAML::NodeType::Map);
+      }
+    } else if (last) {
+      YAML::Node child = n[st.key];
+      if (child.IsMap() || child.IsSequence())
+        throw PathProblem(
+            fmt::format("'{}' is {}: a parameter sets one value", next, kindOf(child)));
+      child = text;
+      return created;
+    }
+    YAML::Node child = n[st.key];
+    n.reset(child);
+    src.reset(schild);
+  }
+  return created;
+}
+
+}  // namespace
+
+CaseBuilder::CaseBuilder(const SweepSpec& spec) : spec_(spec) {
+  try {
+    scenario_text_ = readFile(spec.scenario);
+  } catch (const std::exception& e) {
+    throw InputError(spec.scenario.string(), 0, "", e.what());
+  }
+  base_ = parseScenario(loadYamlFile(spec.scenario.string()), spec.scenario);
+  testbed_doc_ = loadYamlFile(base_.testbed_file);
+}
+
+std::vector<std::filesystem::path> CaseBuilder::inputFiles() const {
+  return {spec_.scenario, base_.testbed_file};
+}
+
+uint64_t CaseBuilder::caseSeed(long i) const {
+  return spec_.per_case_seed ? perCaseSeed(spec_.seed, i) : base_.seed;
+}
+
+int CaseBuilder::apply(YAML::Node& doc, const ParamPath& path, const Value& v) const {
+  if (path.root == ParamPath::Root::Scenario) return writeAt(doc, path.steps, v.text, YAML::Node());
+  // The testbed: through `testbed: {file, overrides}`.
+  YAML::Node tb = doc["testbed"];
+  if (!tb.IsMap()) {
+    const std::string file = tb.Scalar();
+    YAML::Node m(YAML::NodeType::Map);
+    m["file"] = file;
+    doc["testbed"] = m;
+    tb.reset(doc["testbed"]);
+  }
+  if (!tb["overrides"]) tb["overrides"] = YAML::Node(YAML::NodeType::Map);
+  const PathStep& top = path.steps.front();
+  if (top.key == "link_types" && path.steps.size() > 1 && path.steps[1].index < 0 &&
+      !testbed_doc_["link_types"][path.steps[1].key]) {
+    std::vector<std::string> types;
+    for (const auto& kv : testbed_doc_["link_types"]) types.push_back(kv.first.as<std::string>());
+    const std::string hint = closestMatch(path.steps[1].key, types);
+    std::string list;
+    for (const auto& t : types) list += (list.empty() ? "" : ", ") + t;
+    throw PathProblem(fmt::format("testbed '{}' has no link type '{}' (types: {}){}",
+                                  base_.testbed.name, path.steps[1].key, list,
+                                  hint.empty() ? "" : fmt::format("; did you mean '{}'?", hint)));
+  }
+  YAML::Node over = tb["overrides"];
+  return writeAt(over, path.steps, v.text, testbed_doc_);
+}
+
+void CaseBuilder::checkPath(const ParamPath& path, const Value& first) const {
+  const auto refuse = [&](const std::string& why) {
+    throw InputError(spec_.file, path.line, path.key,
+                     fmt::format("unknown parameter path '{}': {}", path.text, why));
+  };
+  YAML::Node doc = YAML::Load(scenario_text_);
+  int created = -1;
+  try {
+    created = apply(doc, path, first);
+  } catch (const PathProblem& p) {
+    refuse(p.what());
+  }
+  try {
+    (void)parseScenario(doc, spec_.scenario);
+  } catch (const InputError& e) {
+    if (e.file() != spec_.scenario.string()) return;  // not where this path wrote
+    std::string key = e.key();
+    const std::string over = "testbed.overrides.";
+    if (path.root == ParamPath::Root::Testbed) {
+      if (!startsWith(key, over)) return;
+      key = key.substr(over.size());
+    }
+    const std::string rel = path.relative();
+    if (!related(key, rel)) return;
+    const std::string msg = bare(e, true);
+    if (startsWith(msg, "unknown key")) refuse(fmt::format("key '{}': {}", key, msg));
+    // A map the path created, refused as a whole (e.g. a required key missing beside it).
+    if (created >= 0 && key != rel && startsWith(rel, key) &&
+        key.size() >= keyPathText(path.steps, static_cast<std::size_t>(created) + 1).size())
+      refuse(fmt::format("it creates '{}', which the loader refuses: {}", key, msg));
+    // A known key whose first value the loader refuses: that case fails, the path is fine.
+  }
+}
+
+void CaseBuilder::validatePaths() const {
+  for (const Parameter& p : spec_.parameters)
+    for (const ParamPath& path : p.paths) checkPath(path, p.values.front());
+}
+
+YAML::Node CaseBuilder::caseDocument(long i) const {
+  YAML::Node doc = YAML::Load(scenario_text_);
+  if (spec_.per_case_seed) doc["seed"] = fmt::format("{}", caseSeed(i));
+  const std::vector<int> idx = spec_.valueIndices(i);
+  for (std::size_t p = 0; p < spec_.parameters.size(); ++p) {
+    const Parameter& par = spec_.parameters[p];
+    for (const ParamPath& path : par.paths) {
+      try {
+        apply(doc, path, par.values[static_cast<std::size_t>(idx[p])]);
+      } catch (const PathProblem& e) {  // validatePaths() found none: a logic error
+        throw std::logic_error(e.what());
+      }
+    }
+  }
+  return doc;
+}
+
+Scenario CaseBuilder::caseScenario(long i) const {
+  const YAML::Node doc = caseDocument(i);
+  try {
+    return parseScenario(doc, spec_.scenario);
+  } catch (const InputError& e) {
+    // Name the parameter whose value the loader refused.
+    std::string key = e.key();
+    const std::vector<int> idx = spec_.valueIndices(i);
+    for (std::size_t p = 0; p < spec_.parameters.size(); ++p) {
+      const Parameter& par = spec_.parameters[p];
+      for (const ParamPath& path : par.paths) {
+        const std::string k = path.root == ParamPath::Root::Testbed
+                                  ? fmt::format("testbed.overrides.{}", path.relative())
+                                  : path.relative();
+        if (e.file() == spec_.scenario.string() && related(key, k))
+          throw InputError(spec_.file, par.line, "",
+                           fmt::format("{} = {} ({}): {}", par.name,
+                                       par.values[static_cast<std::size_t>(idx[p])].text, path.text,
+                                       bare(e, true)));
+      }
+    }
+    throw;
+  }
+}
+
+}  // namespace fssim::sweep
