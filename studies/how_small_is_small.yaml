@@ -61,10 +61,10 @@ figures:
     y_label: base / manipulator inertia ratio
     size: [640, 480]
   - name: error_vs_inertia
-    title: "fixed-base error against the inertia ratio, per base mass (nominal links)"
+    title: "fixed-base error against the inertia ratio, per mass ratio (nominal links)"
     x: inertia_ratio
     y: error
-    series: base_mass
+    series: mass_ratio
     where: {link_mass: 2.88}
     log: [x, y]
     levels: [0.1, 0.01]
@@ -72,10 +72,10 @@ figures:
     y_label: "|end-effector error| / end-effector travel"
     size: [720, 420]
   - name: error_vs_mass
-    title: "fixed-base error against the mass ratio, per base inertia (nominal links)"
+    title: "fixed-base error against the mass ratio, per inertia ratio (nominal links)"
     x: mass_ratio
     y: error
-    series: base_izz
+    series: inertia_ratio
     where: {link_mass: 2.88}
     log: [x, y]
     levels: [0.1, 0.01]

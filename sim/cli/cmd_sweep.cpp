@@ -33,7 +33,7 @@ using namespace fssim::sweep;
 
 struct SweepArgs {
   std::string sweep, out, engine = "local";
-  int workers = 0, max_running = 0;
+  int workers = 0;
   long cases_per_task = 0;
   bool no_wait = false, no_figures = false;
   std::string dir;  // collect, run-case
@@ -121,7 +121,7 @@ int runSweep(const SweepArgs& a) {
     if (!pending.empty()) {
       SlurmOptions so;
       so.cases_per_task = a.cases_per_task;
-      so.max_running = a.max_running;
+      so.max_running = a.workers;
       const SlurmJob job = submitSlurm(spec, dir, pending, so);
       std::printf("fssim sweep %s: submitted job %s: %ld task(s) of up to %ld case(s) (%s)\n",
                   spec.name.c_str(), job.id.c_str(), job.tasks, job.cases_per_task,
@@ -152,7 +152,14 @@ int collect(const SweepArgs& a) {
   for (long i = 0; i < l.spec.cases(); ++i) all[static_cast<std::size_t>(i)] = i;
   std::string head = "collected";
   for (const std::string& id : slurmJobs(dir)) {
-    if (!slurmJobActive(id)) continue;
+    bool active = false;
+    try {
+      active = slurmJobActive(id);
+    } catch (const std::runtime_error& e) {  // no Slurm here: what the folder holds
+      std::fprintf(stderr, "fssim sweep: cannot ask Slurm about job %s (%s)\n", id.c_str(),
+                   e.what());
+    }
+    if (!active) continue;
     if (!a.wait) {
       head = fmt::format("job {} still queued or running: {} of {} case(s) have records so far", id,
                          dir.countFinished(all), l.spec.cases());
@@ -237,12 +244,12 @@ std::function<int()> setupSweep(CLI::App& app) {
   app.add_option("-o,--output", a->out, "sweep folder (default: out/sweeps/<name>)");
   app.add_option("--engine", a->engine, "local (worker processes) or slurm (a job array)")
       ->check(CLI::IsMember({"local", "slurm"}));
-  app.add_option("--workers", a->workers, "local: worker processes (default: one per CPU)")
+  app.add_option("--workers", a->workers,
+                 "local: worker processes (default: one per CPU); slurm: at most N array tasks "
+                 "at once (default: no limit)")
       ->check(CLI::PositiveNumber);
   app.add_option("--cases-per-task", a->cases_per_task,
                  "slurm: cases per array task (default: automatic, docs/SWEEPS.md)")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--max-running", a->max_running, "slurm: at most N array tasks at once")
       ->check(CLI::PositiveNumber);
   app.add_flag("--no-wait", a->no_wait,
                "slurm: submit, print the job id and return; `fssim sweep collect` gathers later");

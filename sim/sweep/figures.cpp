@@ -16,6 +16,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Curve colours (12 distinct ones; further curves repeat them dashed).
+const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b",
+                          "#e377c2", "#17becf", "#bcbd22", "#7f7f7f", "#000000", "#aec7e8"};
+constexpr std::size_t kNumColours = sizeof kColours / sizeof kColours[0];
+
 // Relative slack when a `where` value is compared with a numeric column.
 constexpr double kWhereTol = 1e-9;
 
@@ -40,9 +45,11 @@ bool passes(const SweepSpec& spec, const FigureSpec& f, const CaseRecord& r) {
   return true;
 }
 
+// A series' value as its legend shows it: words as written, numbers to 4 digits.
 std::string seriesLabel(const SweepSpec& spec, const std::string& series, const CaseRecord& r) {
   const int p = spec.parameterIndex(series);
-  if (p >= 0) return r.values[static_cast<std::size_t>(p)].text;
+  if (p >= 0 && !r.values[static_cast<std::size_t>(p)].numeric)
+    return r.values[static_cast<std::size_t>(p)].text;
   return fmt::format("{:.4g}", columnValue(spec, r, series));
 }
 
@@ -101,11 +108,11 @@ std::string figureScript(const FigureSpec& f, const FigureData& data) {
                                                : f.y_label;
   g += fmt::format("set ylabel '{}'\n", gp(ylabel));
   g += "set grid\nset key outside right top\nset datafile missing 'NaN'\n";
-  if (f.log_x) g += "set logscale x\n";
-  if (f.log_y) g += "set logscale y\n";
+  if (f.log_x) g += "set logscale x\nset format x '%g'\n";
+  if (f.log_y) g += "set logscale y\nset format y '%g'\n";
   const std::string dat = gp(f.name) + ".dat";
   if (f.type == FigureSpec::Type::Map) {
-    if (f.log_z) g += "set logscale cb\n";
+    if (f.log_z) g += "set logscale cb\nset format cb '%g'\n";
     g += fmt::format("set cblabel '{}'\nset palette rgbformulae 33,13,10\n", gp(f.z));
     g += fmt::format("plot '{}' using 1:2:3 with points pt 5 ps 2.5 palette notitle\n", dat);
     g += "set output\n";
@@ -119,8 +126,10 @@ std::string figureScript(const FigureSpec& f, const FigureData& data) {
       std::string title = f.y.size() > 1 ? f.y[y] : std::string();
       if (!data.blocks[b].empty())
         title += fmt::format("{}{} = {}", title.empty() ? "" : ", ", f.series, data.blocks[b]);
-      items.push_back(fmt::format("'{}' index {} using 1:{} with {} title '{}'", dat, b, y + 2,
-                                  style, gp(title.empty() ? f.y[y] : title)));
+      const std::size_t k = items.size();
+      items.push_back(fmt::format("'{}' index {} using 1:{} with {} lc rgb '{}' dt {} title '{}'",
+                                  dat, b, y + 2, style, kColours[k % kNumColours],
+                                  1 + k / kNumColours, gp(title.empty() ? f.y[y] : title)));
     }
   for (double level : f.levels)
     items.push_back(fmt::format("{} with lines dt 2 lw 1 lc rgb '#555555' title '{}'", level,

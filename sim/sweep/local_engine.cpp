@@ -115,110 +115,150 @@ long runWorkerCases(const SweepSpec& spec, const CaseBuilder& b, const SweepDir&
   return bad;
 }
 
-EngineRun runLocal(const SweepSpec& spec, const CaseBuilder& b, const SweepDir& dir,
-                   const std::vector<long>& pending, const LocalOptions& opt) {
-  EngineRun run;
-  std::deque<long> queue(pending.begin(), pending.end());
-  const int n = std::max(1, std::min<int>(opt.workers > 0 ? opt.workers : onlineCpus(),
-                                          static_cast<int>(pending.size())));
-  run.workers = n;
-  if (pending.empty()) return run;
-  const std::filesystem::path exe = opt.exe.empty() ? selfExecutable() : opt.exe;
-  std::filesystem::create_directories(dir.logsDir());
-  const StopSignals signals;
-  std::vector<Worker> workers(static_cast<std::size_t>(n));
-  const auto start = [&](std::size_t k) {
-    Worker& w = workers[k];
-    w.log = dir.logsDir() / fmt::format("worker-{}.log", k);
-    w.child = std::make_unique<Child>(
-        std::vector<std::string>{exe.string(), "sweep", "run-case", dir.root().string(), "--stdin"},
-        w.log);
+namespace {
+
+// The driver of the local engine: workers, the queue of cases, the progress bar.
+class Pool {
+ public:
+  Pool(const SweepSpec& spec, const CaseBuilder& b, const SweepDir& dir,
+       const std::vector<long>& pending, const LocalOptions& opt, int n)
+      : spec_(spec),
+        b_(b),
+        dir_(dir),
+        queue_(pending.begin(), pending.end()),
+        exe_(opt.exe.empty() ? selfExecutable() : opt.exe),
+        workers_(static_cast<std::size_t>(n)),
+        bar_(fmt::format("fssim sweep {}", spec.name), static_cast<long>(pending.size()),
+             opt.progress && stderrIsTerminal()) {
+    std::filesystem::create_directories(dir.logsDir());
+    for (std::size_t k = 0; k < workers_.size(); ++k) start(k);
+  }
+
+  EngineRun run() {
+    while (alive_ > 0) {
+      if (g_stop) stop();
+      std::vector<pollfd> fds;
+      std::vector<std::size_t> owner;
+      for (std::size_t k = 0; k < workers_.size(); ++k)
+        if (workers_[k].child && workers_[k].child->outputFd() >= 0) {
+          fds.push_back({workers_[k].child->outputFd(), POLLIN, 0});
+          owner.push_back(k);
+        }
+      if (::poll(fds.data(), fds.size(), kPollMs) <= 0) continue;  // timeout or a signal
+      for (std::size_t q = 0; q < fds.size(); ++q)
+        if (fds[q].revents) service(owner[q]);
+    }
+    bar_.finish();
+    run_.workers = static_cast<int>(workers_.size());
+    return run_;
+  }
+
+ private:
+  void start(std::size_t k) {
+    Worker& w = workers_[k];
+    w.log = dir_.logsDir() / fmt::format("worker-{}.log", k);
+    w.child = std::make_unique<Child>(std::vector<std::string>{exe_.string(), "sweep", "run-case",
+                                                               dir_.root().string(), "--stdin"},
+                                      w.log);
     w.busy = -1;
     w.ready = false;
-  };
-  const auto feed = [&](Worker& w) {
-    if (queue.empty()) {
+    ++alive_;
+  }
+
+  void stop() {
+    for (auto& w : workers_)
+      if (w.child) w.child->kill(SIGTERM);
+    run_.interrupted = true;
+  }
+
+  // The next case to worker w, or end of input when there is none.
+  void feed(Worker& w) {
+    if (run_.interrupted || queue_.empty()) {
       w.child->closeInput();
       return;
     }
-    w.busy = queue.front();
-    queue.pop_front();
+    w.busy = queue_.front();
+    queue_.pop_front();
     if (!w.child->send(fmt::format("{}", w.busy))) {  // it died: the case goes back
-      queue.push_front(w.busy);
+      queue_.push_front(w.busy);
       w.busy = -1;
     }
-  };
-  for (std::size_t k = 0; k < workers.size(); ++k) start(k);
-  ProgressBar bar(fmt::format("fssim sweep {}", spec.name), static_cast<long>(pending.size()),
-                  opt.progress && stderrIsTerminal());
-  long alive = n;
-  while (alive > 0) {
-    if (g_stop) {
-      for (auto& w : workers)
-        if (w.child) w.child->kill(SIGTERM);
-      run.interrupted = true;
-    }
-    std::vector<pollfd> fds;
-    std::vector<std::size_t> owner;
-    for (std::size_t k = 0; k < workers.size(); ++k)
-      if (workers[k].child && workers[k].child->outputFd() >= 0) {
-        fds.push_back({workers[k].child->outputFd(), POLLIN, 0});
-        owner.push_back(k);
-      }
-    if (::poll(fds.data(), fds.size(), kPollMs) <= 0) continue;  // timeout or a signal
-    for (std::size_t q = 0; q < fds.size(); ++q) {
-      if (!fds[q].revents) continue;
-      Worker& w = workers[owner[q]];
-      std::vector<std::string> lines;
-      const bool open = w.child->receive(lines);
-      for (const std::string& l : lines) {
-        if (l == "ready") {
-          w.ready = true;
-          if (!run.interrupted) feed(w);
-          continue;
-        }
-        std::istringstream ls(l);
-        std::string word, status;
-        long i = -1;
-        ls >> word >> i >> status;
-        if (word != "done" || i != w.busy) continue;
-        ++run.ran;
-        if (status != "ok" && status != "skipped") ++run.bad;
-        bar.update(run.ran);
-        w.busy = -1;
-        if (!run.interrupted) feed(w);
-      }
-      if (open) continue;
-      // The worker ended.
-      const ProcessResult st = w.child->wait();
-      const long lost = w.busy;
-      const bool was_ready = w.ready;
-      w.child.reset();
-      --alive;
-      if (run.interrupted || g_stop || stopSignal(st.signal)) {
-        run.interrupted = true;
-        continue;
-      }
-      if (!was_ready)
-        throw std::runtime_error(fmt::format("a sweep worker did not start ({}): see {}",
-                                             st.describe(), w.log.string()));
-      if (lost >= 0 && !dir.finished(lost)) {
-        CaseRecord r = caseSkeleton(spec, b, lost);
-        r.status = "crashed";
-        r.reason = fmt::format("the worker process running it ended: {}", st.describe());
-        writeFileAtomic(dir.caseFile(lost), caseJson(spec, r));
-        ++run.ran;
-        ++run.bad;
-        bar.update(run.ran);
-      }
-      if (!queue.empty()) {
-        start(owner[q]);
-        ++alive;
-      }
-    }
   }
-  bar.finish();
-  return run;
+
+  // Worker k has output or has ended.
+  void service(std::size_t k) {
+    Worker& w = workers_[k];
+    std::vector<std::string> lines;
+    const bool open = w.child->receive(lines);
+    for (const std::string& l : lines) {
+      std::istringstream ls(l);
+      std::string word, status;
+      long i = -1;
+      ls >> word >> i >> status;
+      if (word == "ready") {
+        w.ready = true;
+        feed(w);
+      } else if (word == "done" && i == w.busy) {
+        count(status != "ok" && status != "skipped");
+        w.busy = -1;
+        feed(w);
+      }
+    }
+    if (!open) ended(k);
+  }
+
+  void count(bool bad) {
+    ++run_.ran;
+    if (bad) ++run_.bad;
+    bar_.update(run_.ran);
+  }
+
+  // Worker k closed its output: it ended. A case it was running is recorded as crashed (unless
+  // it was stopped), and a replacement starts while cases remain.
+  void ended(std::size_t k) {
+    Worker& w = workers_[k];
+    const ProcessResult st = w.child->wait();
+    const long lost = w.busy;
+    w.child.reset();
+    --alive_;
+    if (run_.interrupted || g_stop || stopSignal(st.signal)) {
+      run_.interrupted = true;
+      return;
+    }
+    if (!w.ready)
+      throw std::runtime_error(
+          fmt::format("a sweep worker did not start ({}): see {}", st.describe(), w.log.string()));
+    if (lost >= 0 && !dir_.finished(lost)) {
+      CaseRecord r = caseSkeleton(spec_, b_, lost);
+      r.status = "crashed";
+      r.reason = fmt::format("the worker process running it ended: {}", st.describe());
+      writeFileAtomic(dir_.caseFile(lost), caseJson(spec_, r));
+      count(true);
+    }
+    if (!queue_.empty()) start(k);
+  }
+
+  const SweepSpec& spec_;
+  const CaseBuilder& b_;
+  const SweepDir& dir_;
+  std::deque<long> queue_;
+  std::filesystem::path exe_;
+  std::vector<Worker> workers_;
+  ProgressBar bar_;
+  EngineRun run_;
+  long alive_ = 0;
+};
+
+}  // namespace
+
+EngineRun runLocal(const SweepSpec& spec, const CaseBuilder& b, const SweepDir& dir,
+                   const std::vector<long>& pending, const LocalOptions& opt) {
+  if (pending.empty()) return EngineRun{};
+  const int n = std::max(1, std::min<int>(opt.workers > 0 ? opt.workers : onlineCpus(),
+                                          static_cast<int>(pending.size())));
+  const StopSignals signals;
+  Pool pool(spec, b, dir, pending, opt, n);
+  return pool.run();
 }
 
 }  // namespace fssim::sweep

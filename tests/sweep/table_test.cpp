@@ -100,7 +100,7 @@ TEST(Figures, DataBlocksPerSeriesSortedByX) {
   EXPECT_EQ(d.rows, 12);
   EXPECT_THAT(d.text, HasSubstr("# b = 2\n1 2\n10 0.02\n"));
   const std::string g = figureScript(p.spec.figures[0], d);
-  EXPECT_THAT(g, HasSubstr("set logscale x\nset logscale y\n"));
+  EXPECT_THAT(g, HasSubstr("set logscale x\nset format x '%g'\nset logscale y\n"));
   EXPECT_THAT(g, HasSubstr("'f.dat' index 1 using 1:2"));
   EXPECT_THAT(g, HasSubstr("0.01 with lines dt 2"));
 }
