@@ -55,7 +55,15 @@ Loaded load(const fs::path& file) {
   Loaded l{loadSweep(file), nullptr};
   l.builder = std::make_unique<CaseBuilder>(l.spec);
   l.builder->validatePaths();
-  validateMetrics(l.spec, l.builder->base());
+  // The metric paths against case 0 (its documents have what the cases' have, e.g. the
+  // `informed` prediction of a disturbed case), or the base scenario when case 0 is refused.
+  Scenario probe;
+  try {
+    probe = l.builder->caseScenario(0);
+  } catch (const InputError&) {  // that case fails when it runs
+    probe = l.builder->base();
+  }
+  validateMetrics(l.spec, probe);
   return l;
 }
 

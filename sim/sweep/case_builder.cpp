@@ -183,11 +183,31 @@ int CaseBuilder::apply(YAML::Node& doc, const ParamPath& path, const Value& v) c
   return writeAt(over, path.steps, v.text, testbed_doc_);
 }
 
+namespace {
+
+// The key path (relative to `path`'s root) an InputError of the loaders points at, when it is
+// about a node `path` wrote (at it, inside it, or a map containing it); nullopt otherwise.
+std::optional<std::string> errorAt(const InputError& e, const ParamPath& path,
+                                   const std::filesystem::path& scenario) {
+  if (e.file() != scenario.string()) return std::nullopt;  // not where paths write
+  std::string key = e.key();
+  const std::string over = "testbed.overrides.";
+  if (path.root == ParamPath::Root::Testbed) {
+    if (!startsWith(key, over)) return std::nullopt;
+    key = key.substr(over.size());
+  }
+  if (!related(key, path.relative())) return std::nullopt;
+  return key;
+}
+
+}  // namespace
+
 void CaseBuilder::checkPath(const ParamPath& path, const Value& first) const {
   const auto refuse = [&](const std::string& why) {
     throw InputError(spec_.file, path.line, path.key,
                      fmt::format("unknown parameter path '{}': {}", path.text, why));
   };
+  // This path alone: an unknown key is the loaders' first complaint about its map.
   YAML::Node doc = YAML::Load(scenario_text_);
   int created = -1;
   try {
@@ -195,29 +215,45 @@ void CaseBuilder::checkPath(const ParamPath& path, const Value& first) const {
   } catch (const PathProblem& p) {
     refuse(p.what());
   }
+  std::optional<std::string> key;
+  std::string msg;
   try {
     (void)parseScenario(doc, spec_.scenario);
   } catch (const InputError& e) {
-    if (e.file() != spec_.scenario.string()) return;  // not where this path wrote
-    std::string key = e.key();
-    const std::string over = "testbed.overrides.";
-    if (path.root == ParamPath::Root::Testbed) {
-      if (!startsWith(key, over)) return;
-      key = key.substr(over.size());
-    }
-    const std::string rel = path.relative();
-    if (!related(key, rel)) return;
-    const std::string msg = bare(e, true);
-    if (startsWith(msg, "unknown key")) refuse(fmt::format("key '{}': {}", key, msg));
-    // A map the path created, refused as a whole (e.g. a required key missing beside it).
-    if (created >= 0 && key != rel && startsWith(rel, key) &&
-        key.size() >= keyPathText(path.steps, static_cast<std::size_t>(created) + 1).size())
-      refuse(fmt::format("it creates '{}', which the loader refuses: {}", key, msg));
-    // A known key whose first value the loader refuses: that case fails, the path is fine.
+    key = errorAt(e, path, spec_.scenario);
+    msg = bare(e, true);
+  }
+  if (!key) return;
+  if (startsWith(msg, "unknown key")) refuse(fmt::format("key '{}': {}", *key, msg));
+  // A map the path created, refused as a whole (a required key missing beside it), even with
+  // every other parameter written too (they may supply it).
+  const std::string rel = path.relative();
+  if (created < 0 || *key == rel || !startsWith(rel, *key) ||
+      key->size() < keyPathText(path.steps, static_cast<std::size_t>(created) + 1).size())
+    return;  // a known key whose first value the loader refuses: that case fails, not the path
+  YAML::Node all = YAML::Load(scenario_text_);
+  for (const Parameter& p : spec_.parameters)
+    for (const ParamPath& q : p.paths) apply(all, q, p.values.front());
+  try {
+    (void)parseScenario(all, spec_.scenario);
+  } catch (const InputError& e) {
+    if (errorAt(e, path, spec_.scenario) == key && bare(e, true) == msg)
+      refuse(fmt::format("it creates '{}', which the loader refuses: {}", *key, msg));
   }
 }
 
 void CaseBuilder::validatePaths() const {
+  // Paths first (the structural problems of any path come before what the loaders say).
+  for (const Parameter& p : spec_.parameters)
+    for (const ParamPath& path : p.paths) {
+      YAML::Node doc = YAML::Load(scenario_text_);
+      try {
+        apply(doc, path, p.values.front());
+      } catch (const PathProblem& e) {
+        throw InputError(spec_.file, path.line, path.key,
+                         fmt::format("unknown parameter path '{}': {}", path.text, e.what()));
+      }
+    }
   for (const Parameter& p : spec_.parameters)
     for (const ParamPath& path : p.paths) checkPath(path, p.values.front());
 }

@@ -134,12 +134,12 @@ MetricValues evaluateMetrics(const SweepSpec& spec, const Scenario& s, const Run
   return out;
 }
 
-void validateMetrics(const SweepSpec& spec, const Scenario& base) {
+void validateMetrics(const SweepSpec& spec, const Scenario& s) {
   if (!needsSummary(spec) && !spec.needsCompare()) return;
-  const double t = std::min(
-      base.duration, static_cast<double>(kValidationTicks * base.steps_per_tick) * base.timestep);
-  const RunResult r = runCaseScenario(spec, base, t);
-  const Documents d = documents(spec, base, r);
+  const double t =
+      std::min(s.duration, static_cast<double>(kValidationTicks * s.steps_per_tick) * s.timestep);
+  const RunResult r = runCaseScenario(spec, s, t);
+  const Documents d = documents(spec, s, r);
   for (std::size_t k = 0; k < spec.metrics.size(); ++k) {
     const MetricSpec& m = spec.metrics[k];
     if (m.source != MetricSpec::Source::Summary && m.source != MetricSpec::Source::Compare)

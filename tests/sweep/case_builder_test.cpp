@@ -126,6 +126,19 @@ TEST(CaseBuilder, OtherUnknownPaths) {
               HasSubstr("missing required key 'angle_urad'"));
 }
 
+TEST(CaseBuilder, AMapTwoPathsCreateTogetherIsAccepted) {
+  // table_tilt needs angle_urad: direction_deg alone is refused (above), with it accepted.
+  const test::SweepFiles f("cb_together");
+  const SweepSpec s = f.spec(R"(combination: zip
+parameters:
+  - {name: d, path: scenario.devices.table_tilt.direction_deg, values: [10, 20]}
+  - {name: a, path: scenario.devices.table_tilt.angle_urad, values: [5, 50]}
+)");
+  const CaseBuilder b(s);
+  b.validatePaths();
+  EXPECT_NEAR(b.caseScenario(1).devices.tilt.angle, 50e-6, 1e-18);
+}
+
 TEST(CaseBuilder, RefusedValueFailsItsCaseNamingTheParameter) {
   const test::SweepFiles f("cb_badvalue");
   const SweepSpec s =

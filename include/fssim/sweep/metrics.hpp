@@ -28,10 +28,10 @@ MetricValues evaluateMetrics(const SweepSpec& spec, const Scenario& s, const Run
 /// physics step when a metric needs it. `max_duration` > 0 shortens it.
 RunResult runCaseScenario(const SweepSpec& spec, const Scenario& s, double max_duration = 0.0);
 
-/// Checks the JSON paths of the `summary:` and `compare:` metrics against a short run of the
-/// base scenario (a few ground-station ticks): a key the documents do not have is an
+/// Checks the JSON paths of the `summary:` and `compare:` metrics against a short run of `s`
+/// (case 0, a few ground-station ticks): a key the documents do not have is an
 /// InputError at the metric's line with a did-you-mean from the document's keys. An index past
 /// the end of a list (the short run has fewer maneuvers or captures) is left to the cases.
-void validateMetrics(const SweepSpec& spec, const Scenario& base);
+void validateMetrics(const SweepSpec& spec, const Scenario& s);
 
 }  // namespace fssim::sweep
