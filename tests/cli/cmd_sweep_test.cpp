@@ -137,6 +137,33 @@ TEST(FssimSweep, FailingCaseIsMarkedAndTheSweepExitsOne) {
   EXPECT_THAT(csv, HasSubstr("\n2,ok,3,13,"));
 }
 
+TEST(FssimSweep, DivergingCaseIsMarkedWithItsReason) {
+  // Nearly massless links driven hard, free base, Euler: stable at 1 ms, not at 50 ms.
+  const sweep::test::SweepFiles f("cli_sweep_diverge", R"(testbed:
+  file: models/fss_marsman_nominal.yaml
+  overrides:
+    link_types: {marsman: {mass: 0.001, inertia: [1.0e-9, 1.0e-9, 1.0e-9], armature: 0}}
+bearing: free
+integrator: Euler
+duration: 2
+devices: {servo: ideal}
+commands:
+  - {type: step, link: A, start: 0, duration: 1.5, velocity_deg_s: 80}
+)");
+  fssim::test::writeText(f.file(),
+                         "scenario: scenario.yaml\nparameters:\n"
+                         "  - {name: dt, path: scenario.timestep, values: [0.001, 0.05]}\n"
+                         "metrics:\n  - {name: t, summary: t_end}\n");
+  const fs::path out = f.dir() / "out";
+  const auto r = sweep({f.file(), "-o", out});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("2 case(s): 1 ok, 1 diverged"));
+  const std::string csv = fssim::test::readText(out / "results.csv");
+  EXPECT_THAT(csv, HasSubstr("\n0,ok,0,0.001,2,\n"));
+  EXPECT_THAT(csv, HasSubstr("\n1,diverged,0,0.05,"));
+  EXPECT_THAT(csv, HasSubstr("MuJoCo warning"));
+}
+
 // Starts `fssim ARGS` in its own process group, returns its pid.
 pid_t startFssim(const std::vector<std::string>& args) {
   const pid_t pid = fork();
