@@ -21,6 +21,7 @@ packages=(
   gnuplot-nox                       # comparison plots, sweep figures
   slurm-wlm munge                   # the slurm engine of `fssim sweep` and its tests
                                     # (scripts/slurm-up.sh starts a one-node cluster)
+  liburdfdom-tools                  # check_urdf: the tests validate the URDF export with it
 )
 if [[ $(id -u) -ne 0 ]]; then SUDO=sudo; else SUDO=; fi
 $SUDO apt-get update

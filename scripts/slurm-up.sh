@@ -104,11 +104,18 @@ if [[ ! -e /etc/slurm/slurm.conf ]]; then
 fi
 
 # ---- daemons --------------------------------------------------------------------------------
-pid_alive() { [[ -f $1 ]] && kill -0 "$(cat "$1")" 2>/dev/null; }
-pid_alive "$DIR/slurmctld.pid" || slurmctld -f "$CONF"
+# Is the daemon of pid file $1 running as $2? (A pid file left by a machine restart may name an
+# unrelated process now.)
+pid_alive() {
+  local pid
+  [[ -f $1 ]] || return 1
+  pid=$(cat "$1")
+  [[ $pid =~ ^[0-9]+$ && $(cat "/proc/$pid/comm" 2>/dev/null) == "$2" ]]
+}
+pid_alive "$DIR/slurmctld.pid" slurmctld || slurmctld -f "$CONF"
 for _ in $(seq 100); do scontrol ping 2>/dev/null | grep -q UP && break; sleep 0.1; done
 scontrol ping | grep -q UP || die "slurmctld did not come up (see $DIR/log/slurmctld.log)"
-pid_alive "$DIR/slurmd.pid" || slurmd -f "$CONF"
+pid_alive "$DIR/slurmd.pid" slurmd || slurmd -f "$CONF"
 
 # ---- wait for the node ----------------------------------------------------------------------
 state=

@@ -4,4 +4,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DFSSIM_BUILD_TESTS=ON -DFSSIM_BUILD_BENCH=ON
 cmake --build build -j"$(nproc)"
+# The Slurm tests run on a one-node cluster started here and stopped on exit (scripts/slurm-ci.sh);
+# without one they skip, and a banner says why.
+source scripts/slurm-ci.sh
+trap slurm_ci_stop EXIT
+slurm_ci_start
 ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600
+# The installed package: examples/step built against it in a separate folder.
+scripts/test-install.sh build

@@ -7,8 +7,10 @@
 #include <cstdio>
 
 #include "cli/command.hpp"
+#include "cli/run_outputs.hpp"
 #include "fssim/reactionless/maneuver.hpp"
 #include "fssim/util/atomic_file.hpp"
+#include "fssim/util/progress.hpp"
 
 namespace fssim::cli {
 namespace {
@@ -30,34 +32,37 @@ std::function<int()> setupReactionless(CLI::App& app) {
   app.add_flag("--no-files", a->no_files, "write nothing, print the summary only");
   return [a] {
     reactionless::ManeuverScenario ms = reactionless::loadManeuverScenario(a->scenario);
-    const std::filesystem::path dir = a->out_dir.empty()
-                                          ? ms.scenario.outputs.dir.parent_path()
-                                          : std::filesystem::path(a->out_dir);
-    RunOptions ro;
-    ro.write_files = !a->no_files;
-    ro.render = !a->no_render && !a->no_files;
-    ro.out_dir = dir / "reactionless";
-    const RunResult r = runScenario(ms.scenario, ro);
+    const std::filesystem::path dir = a->out_dir.empty() ? ms.scenario.outputs.dir.parent_path()
+                                                         : std::filesystem::path(a->out_dir);
+    const bool files = !a->no_files, render = !a->no_render && !a->no_files;
+    // One simulation (one compiled model) per run, its renders included.
+    const auto run = [&](const Scenario& s, const std::filesystem::path& out) {
+      Simulation sim(std::make_shared<const Scenario>(s));
+      RunResult r = runSimulation(sim);
+      if (files)
+        writeRunAndRenders(sim, r, out, render ? s.render : std::vector<RenderRequest>{},
+                           stderrIsTerminal());
+      return r;
+    };
+    const RunResult r = run(ms.scenario, dir / "reactionless");
     if (!r.complete) {
       std::fprintf(stderr, "fssim reactionless: run stopped at %.3f s: %s\n", r.t_end,
                    r.error.c_str());
       return kFailure;
     }
-    const reactionless::MoveMetrics rl = reactionless::measureRun(ms.scenario, r, ms.plan);
+    const reactionless::MoveMetrics rl = reactionless::measureRun(ms.scenario, r.state, ms.plan);
     reactionless::MoveMetrics nv;
     const bool naive = ms.spec.naive && !a->no_naive;
     if (naive) {
-      ro.out_dir = dir / "naive";
-      const RunResult rn = runScenario(ms.naive, ro);
+      const RunResult rn = run(ms.naive, dir / "naive");
       if (!rn.complete) {
         std::fprintf(stderr, "fssim reactionless: naive run stopped at %.3f s: %s\n", rn.t_end,
                      rn.error.c_str());
         return kFailure;
       }
-      nv = reactionless::measureRun(ms.naive, rn, ms.naive_plan);
+      nv = reactionless::measureRun(ms.naive, rn.state, ms.naive_plan);
     }
-    std::fputs(reactionless::formatManeuverSummary(ms, rl, naive ? &nv : nullptr).c_str(),
-               stdout);
+    std::fputs(reactionless::formatManeuverSummary(ms, rl, naive ? &nv : nullptr).c_str(), stdout);
     if (!a->no_files) {
       const auto json_path = dir / "reactionless.json";
       writeFileAtomic(json_path, reactionless::maneuverJson(ms, rl, naive ? &nv : nullptr));

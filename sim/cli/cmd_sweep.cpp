@@ -9,11 +9,10 @@
 #include <memory>
 
 #include "cli/command.hpp"
+#include "cli/run_outputs.hpp"
 #include "fssim/compare/comparison.hpp"
 #include "fssim/compare/report.hpp"
 #include "fssim/model/yaml_util.hpp"
-#include "fssim/render/progress.hpp"
-#include "fssim/scenario/outputs.hpp"
 #include "fssim/sweep/case_builder.hpp"
 #include "fssim/sweep/case_run.hpp"
 #include "fssim/sweep/engine.hpp"
@@ -24,6 +23,7 @@
 #include "fssim/sweep/sweep_dir.hpp"
 #include "fssim/sweep/table.hpp"
 #include "fssim/util/atomic_file.hpp"
+#include "fssim/util/progress.hpp"
 
 namespace fssim::cli {
 namespace {
@@ -35,7 +35,7 @@ struct SweepArgs {
   std::string sweep, out, engine = "local";
   int workers = 0;
   long cases_per_task = 0;
-  bool no_wait = false, no_figures = false;
+  bool no_wait = false, no_figures = false, no_render = false;
   std::string dir;  // collect, run-case
   bool wait = false;
   long case_index = -1;     // rerun
@@ -195,11 +195,12 @@ int rerun(const SweepArgs& a) {
   const CaseRecord r = runCase(spec, *l.builder, a.case_index, &keep);
   const std::string json = caseJson(spec, r);
   writeFileAtomic(out / "case.json", json);
-  if (keep.ran) {
-    writeRunOutputs(keep.scenario, keep.run, out);
+  if (keep.sim) {  // as `fssim run` writes it, renders on the case's own compiled model
+    const Scenario& s = keep.sim->scenario();
+    writeRunAndRenders(*keep.sim, keep.run, out,
+                       a.no_render ? std::vector<RenderRequest>{} : s.render, stderrIsTerminal());
     if (spec.needsCompare())
-      compare::writeComparison(compare::compareRun(keep.scenario, keep.run), out / "compare",
-                               !a.no_figures);
+      compare::writeComparison(compare::compareRun(s, keep.run), out / "compare", !a.no_figures);
   }
   std::printf("fssim sweep rerun %s case %ld: %s%s\n", spec.name.c_str(), a.case_index,
               r.status.c_str(), r.reason.empty() ? "" : (" (" + r.reason + ")").c_str());
@@ -275,6 +276,7 @@ std::function<int()> setupSweep(CLI::App& app) {
   re->add_option("-d,--dir", a->dir,
                  "sweep folder whose record is compared (default: out/sweeps/<name>)");
   re->add_flag("--no-figures", a->no_figures, "do not run gnuplot");
+  re->add_flag("--no-render", a->no_render, "skip the case scenario's render requests");
 
   CLI::App* rc = app.add_subcommand("run-case", "worker side: run cases of a sweep folder");
   rc->group("");  // hidden

@@ -48,10 +48,9 @@ CaseRecord runCase(const SweepSpec& spec, const CaseBuilder& b, long i, CaseOutp
   CaseOutputs local;
   CaseOutputs& out = keep ? *keep : local;
   try {
-    out.scenario = b.caseScenario(i);
-    out.run = runCaseScenario(spec, out.scenario);
-    out.ran = true;
-    const Scenario& s = out.scenario;
+    out.sim = std::make_unique<Simulation>(std::make_shared<const Scenario>(b.caseScenario(i)));
+    out.run = runCaseSimulation(spec, *out.sim);
+    const Scenario& s = out.sim->scenario();
     const RunResult& r = out.run;
     rec.t_end = r.t_end;
     rec.steps = r.steps;

@@ -9,11 +9,11 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "fssim/render/progress.hpp"
 #include "fssim/sweep/case_run.hpp"
 #include "fssim/sweep/engine.hpp"
 #include "fssim/sweep/process.hpp"
 #include "fssim/util/atomic_file.hpp"
+#include "fssim/util/progress.hpp"
 
 namespace fssim::sweep {
 

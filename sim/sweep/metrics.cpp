@@ -9,7 +9,7 @@
 #include "fssim/compare/comparison.hpp"
 #include "fssim/compare/report.hpp"
 #include "fssim/model/yaml_util.hpp"
-#include "fssim/scenario/outputs.hpp"
+#include "fssim/simulation/outputs.hpp"
 #include "fssim/sweep/derived.hpp"
 #include "fssim/sweep/json_path.hpp"
 #include "fssim/sweep/param_space.hpp"
@@ -66,14 +66,13 @@ double columnValue(const SweepSpec& spec, const std::string& name, const std::ve
 
 }  // namespace
 
-RunResult runCaseScenario(const SweepSpec& spec, const Scenario& s, double max_duration) {
-  if (spec.needsEveryStep()) return compare::runForComparison(s, max_duration, false);
+RunResult runCaseSimulation(const SweepSpec& spec, Simulation& sim, double max_duration) {
+  if (spec.needsEveryStep()) return compare::runForComparison(sim, max_duration, false);
   RunOptions ro;
   ro.write_files = false;
-  ro.render = false;
   ro.progress = false;
   ro.max_duration = max_duration;
-  return runScenario(s, ro);
+  return runSimulation(sim, ro);
 }
 
 MetricValues evaluateMetrics(const SweepSpec& spec, const Scenario& s, const RunResult& r,
@@ -138,7 +137,8 @@ void validateMetrics(const SweepSpec& spec, const Scenario& s) {
   if (!needsSummary(spec) && !spec.needsCompare()) return;
   const double t =
       std::min(s.duration, static_cast<double>(kValidationTicks * s.steps_per_tick) * s.timestep);
-  const RunResult r = runCaseScenario(spec, s, t);
+  Simulation sim(std::make_shared<const Scenario>(s));
+  const RunResult r = runCaseSimulation(spec, sim, t);
   const Documents d = documents(spec, s, r);
   for (std::size_t k = 0; k < spec.metrics.size(); ++k) {
     const MetricSpec& m = spec.metrics[k];

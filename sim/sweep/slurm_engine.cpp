@@ -11,10 +11,10 @@
 #include <thread>
 
 #include "fssim/model/yaml_util.hpp"
-#include "fssim/render/progress.hpp"
 #include "fssim/sweep/engine.hpp"
 #include "fssim/sweep/process.hpp"
 #include "fssim/util/atomic_file.hpp"
+#include "fssim/util/progress.hpp"
 
 namespace fssim::sweep {
 

@@ -9,6 +9,7 @@
 #include "fssim/model/yaml_util.hpp"
 #include "fssim/sweep/derived.hpp"
 #include "fssim/sweep/param_space.hpp"
+#include "fssim/util/data_paths.hpp"
 #include "sweep/spec_sections.hpp"
 
 namespace fssim::sweep {
@@ -25,18 +26,13 @@ const std::vector<std::string> kReserved = {"case", "status", "seed", "reason"};
 // Most cases one sweep may have.
 constexpr long kMaxCases = 100'000'000;
 
+// A relative scenario is looked up as a scenario's testbed is (fssim/util/data_paths.hpp):
+// beside the sweep file and above it, then the data folders.
 std::filesystem::path resolveScenario(const std::string& name, const std::filesystem::path& sweep,
                                       const YAML::Node& at, const YamlCtx& ctx) {
-  const std::filesystem::path p(name);
   std::vector<std::filesystem::path> tried;
-  if (p.is_absolute()) {
-    tried.push_back(p);
-  } else {
-    tried.push_back(sweep.parent_path() / p);
-    tried.push_back(std::filesystem::path(FSSIM_SOURCE_DIR) / p);
-  }
-  for (const auto& t : tried)
-    if (std::filesystem::is_regular_file(t)) return std::filesystem::absolute(t).lexically_normal();
+  const auto found = findDataFile(name, sweep, &tried);
+  if (found) return std::filesystem::absolute(*found).lexically_normal();
   std::string list;
   for (const auto& t : tried) list += (list.empty() ? "" : ", ") + t.lexically_normal().string();
   ctx.fail(at, fmt::format("scenario file '{}' not found (looked for {})", name, list));

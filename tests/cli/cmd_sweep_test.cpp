@@ -1,7 +1,8 @@
 // `fssim sweep`: bad paths refused before anything runs; the same table byte for byte with 1
 // and 2 local workers and on Slurm; an interrupted sweep resumes with only the missing cases;
 // `rerun --case N` reproduces a case; a failing case is marked and the command exits 1.
-// Tests named *Slurm* need a cluster (scripts/slurm-up.sh) and skip without one.
+// Tests named *Slurm* need a cluster (scripts/test.sh starts one: scripts/slurm-ci.sh) and
+// skip without one.
 #include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -73,10 +75,17 @@ bool slurmUp() {
          s.find("alloc") != std::string::npos;
 }
 
-#define SKIP_WITHOUT_SLURM()                                                            \
-  if (!slurmUp())                                                                       \
-  GTEST_SKIP() << "no Slurm cluster answers sinfo: start one with scripts/slurm-up.sh " \
-                  "(as root), then export SLURM_CONF=/tmp/fssim-slurm/slurm.conf"
+// Without a cluster the Slurm tests skip, saying how to get one; when scripts/test.sh started
+// one (FSSIM_SLURM_REQUIRED=1, scripts/slurm-ci.sh) a cluster that does not answer is a failure.
+#define SKIP_WITHOUT_SLURM()                                                                 \
+  if (!slurmUp()) {                                                                          \
+    if (std::getenv("FSSIM_SLURM_REQUIRED"))                                                 \
+      FAIL() << "FSSIM_SLURM_REQUIRED is set (scripts/test.sh started a cluster) but sinfo " \
+                "shows no usable node";                                                      \
+    GTEST_SKIP() << "SLURM TEST SKIPPED: no Slurm cluster answers sinfo; scripts/test.sh "   \
+                    "starts one as root (scripts/slurm-ci.sh), or run scripts/slurm-up.sh "  \
+                    "and export SLURM_CONF=/tmp/fssim-slurm/slurm.conf";                     \
+  }
 
 TEST(FssimSweep, UnknownPathIsRefusedBeforeAnythingRuns) {
   const sweep::test::SweepFiles f("cli_sweep_path");

@@ -5,6 +5,7 @@
 
 #include <sys/wait.h>
 
+#include <cstdlib>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -16,6 +17,10 @@
 namespace fssim::test {
 
 inline std::filesystem::path sourceDir() { return FSSIM_SOURCE_DIR; }
+
+/// Test programs find the shipped models and scenarios through the documented data-folder
+/// variable (fssim/util/data_paths.hpp), as an installed fssim would; set before main().
+inline const bool kDataDirSet = (::setenv("FSSIM_DATA_DIR", FSSIM_SOURCE_DIR, 0), true);
 inline std::filesystem::path modelPath(const std::string& name) {
   return sourceDir() / "models" / name;
 }
@@ -56,10 +61,11 @@ struct CliResult {
   std::string output;  ///< stdout and stderr together
 };
 
-/// Runs the fssim binary with `args` (a shell-quoted string), from the source folder.
-inline CliResult runFssim(const std::string& args) {
-  const std::string cmd =
-      "cd '" + sourceDir().string() + "' && '" + std::string(FSSIM_BINARY) + "' " + args + " 2>&1";
+/// Runs the fssim binary with `args` (a shell-quoted string), from the source folder; `env`
+/// (e.g. "FSSIM_STATS=1") is put before the command.
+inline CliResult runFssim(const std::string& args, const std::string& env = "") {
+  const std::string cmd = "cd '" + sourceDir().string() + "' && " + env + " '" +
+                          std::string(FSSIM_BINARY) + "' " + args + " 2>&1";
   CliResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;

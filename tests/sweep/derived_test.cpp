@@ -122,7 +122,6 @@ TEST(DerivedManeuvers, NeedOneRowPerStep) {
   s.outputs.state_every = 10;
   RunOptions o;
   o.write_files = false;
-  o.render = false;
   o.progress = false;
   const RunResult r = runScenario(s, o);
   EXPECT_THROW(maneuverFigures(s, r), std::invalid_argument);

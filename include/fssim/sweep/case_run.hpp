@@ -10,10 +10,12 @@
 /// worker process running it died: written by the engine).
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "fssim/scenario/runner.hpp"
+#include "fssim/simulation/runner.hpp"
+#include "fssim/simulation/simulation.hpp"
 #include "fssim/sweep/case_builder.hpp"
 #include "fssim/sweep/spec.hpp"
 
@@ -35,15 +37,17 @@ struct CaseRecord {
 /// The record of case i before it runs: index, seed, parameter values.
 CaseRecord caseSkeleton(const SweepSpec& spec, const CaseBuilder& b, long i);
 
-/// What a case ran, kept for `fssim sweep rerun` (to write the run's files).
+/// What a case ran, kept for `fssim sweep rerun` (to write the run's files and renders on the
+/// case's own compiled model).
 struct CaseOutputs {
-  bool ran = false;  ///< false when the case's scenario did not load
-  Scenario scenario;
+  std::unique_ptr<Simulation> sim;  ///< null when the case's scenario did not load or open
   RunResult run;
 };
 
 /// Runs case i and returns its record. Never throws for a problem of the case itself.
-/// `keep`, when given, receives the scenario and the run.
+/// The case's scenario is parsed once (CaseBuilder::caseScenario) and opened once: one
+/// Simulation, so one model compilation per case (tested with CompiledModel::compileCount).
+/// `keep`, when given, receives the simulation and the run.
 CaseRecord runCase(const SweepSpec& spec, const CaseBuilder& b, long i,
                    CaseOutputs* keep = nullptr);
 

@@ -27,8 +27,8 @@
 #include <string>
 #include <vector>
 
-#include "fssim/scenario/runner.hpp"
 #include "fssim/scenario/scenario.hpp"
+#include "fssim/simulation/runner.hpp"
 
 namespace fssim::sweep {
 

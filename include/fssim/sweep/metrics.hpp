@@ -9,8 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "fssim/scenario/runner.hpp"
 #include "fssim/scenario/scenario.hpp"
+#include "fssim/simulation/runner.hpp"
+#include "fssim/simulation/simulation.hpp"
 #include "fssim/sweep/spec.hpp"
 
 namespace fssim::sweep {
@@ -24,12 +25,14 @@ struct MetricValues {
 MetricValues evaluateMetrics(const SweepSpec& spec, const Scenario& s, const RunResult& r,
                              const std::vector<Value>& param_values);
 
-/// Runs `s` as a case is run: in memory, no files, no render, no progress; one state row per
-/// physics step when a metric needs it. `max_duration` > 0 shortens it.
-RunResult runCaseScenario(const SweepSpec& spec, const Scenario& s, double max_duration = 0.0);
+/// Runs an opened case (`sim`, fresh from its Simulation constructor: the case's one compiled
+/// model) as a case is run: through runSimulation, in memory (nothing written), no progress;
+/// one state row per physics step when a metric needs it (compare::runForComparison).
+/// `max_duration` > 0 shortens it.
+RunResult runCaseSimulation(const SweepSpec& spec, Simulation& sim, double max_duration = 0.0);
 
 /// Checks the JSON paths of the `summary:` and `compare:` metrics against a short run of `s`
-/// (case 0, a few ground-station ticks): a key the documents do not have is an
+/// (case 0, a few ground-station ticks; its own Simulation): a key the documents do not have is an
 /// InputError at the metric's line with a did-you-mean from the document's keys. An index past
 /// the end of a list (the short run has fewer maneuvers or captures) is left to the cases.
 void validateMetrics(const SweepSpec& spec, const Scenario& s);
