@@ -22,6 +22,7 @@ packages=(
   slurm-wlm munge                   # the slurm engine of `fssim sweep` and its tests
                                     # (scripts/slurm-up.sh starts a one-node cluster)
   liburdfdom-tools                  # check_urdf: the tests validate the URDF export with it
+  clang-14 libfuzzer-14-dev         # libFuzzer harnesses (scripts/fuzz.sh): libFuzzer needs clang
 )
 if [[ $(id -u) -ne 0 ]]; then SUDO=sudo; else SUDO=; fi
 $SUDO apt-get update

@@ -82,7 +82,7 @@ DeviceSet::DeviceSet(const CompiledModel& cm, const DeviceConfig& cfg, uint64_t 
 
   // Workspaces of the ideal servo.
   A_.setZero(n_, n_);
-  A_ldlt_ = Eigen::LDLT<Eigen::MatrixXd>(n_);
+  A_ldlt_.compute(Eigen::MatrixXd::Identity(n_, n_));  // sized, and its state initialised
   v_prev_.setZero(n_);
   tau_prev_.setZero(n_);
   rhs_.setZero(n_);

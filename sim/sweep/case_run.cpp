@@ -23,13 +23,6 @@ Value valueFrom(const Json& j) {
   return {j.get<std::string>(), 0.0, false};
 }
 
-// An InputError's message without its "file:line: " prefix (the case's reason).
-std::string reasonOf(const InputError& e) {
-  const std::string w = e.what();
-  const std::string at = fmt::format("{}:{}: ", e.file(), e.line());
-  return w.rfind(at, 0) == 0 ? w.substr(at.size()) : w;
-}
-
 }  // namespace
 
 CaseRecord caseSkeleton(const SweepSpec& spec, const CaseBuilder& b, long i) {
@@ -67,7 +60,7 @@ CaseRecord runCase(const SweepSpec& spec, const CaseBuilder& b, long i, CaseOutp
     }
   } catch (const InputError& e) {
     rec.status = "failed";
-    rec.reason = reasonOf(e);
+    rec.reason = withoutLocation(e);
   } catch (const std::exception& e) {
     rec.status = "failed";
     rec.reason = e.what();

@@ -27,10 +27,14 @@
 #include <string>
 #include <vector>
 
+#include "fssim/model/yaml_util.hpp"
 #include "fssim/scenario/scenario.hpp"
 #include "fssim/sweep/spec.hpp"
 
 namespace fssim::sweep {
+
+/// An InputError's message without its "FILE:LINE: " (or "FILE: ") prefix: a case's reason.
+std::string withoutLocation(const InputError& e);
 
 class CaseBuilder {
  public:
