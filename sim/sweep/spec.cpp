@@ -40,7 +40,7 @@ std::filesystem::path resolveScenario(const std::string& name, const std::filesy
 
 }  // namespace
 
-std::string readName(const YAML::Node& n, const YamlCtx& ctx) {
+std::string readColumnName(const YAML::Node& n, const YamlCtx& ctx) {
   const std::string s = readString(n, ctx);
   const bool ok = !s.empty() && std::isalpha(static_cast<unsigned char>(s[0])) &&
                   std::all_of(s.begin(), s.end(), [](char c) {
@@ -94,7 +94,7 @@ class Reader {
   Combination parameter(const YAML::Node& n, const YamlCtx& ctx) {
     checkMap(n, ctx, kParamKeys, {"name", "path"});
     Parameter p;
-    p.name = readName(n["name"], ctx / "name");
+    p.name = readColumnName(n["name"], ctx / "name");
     p.line = YamlCtx::line(n);
     if (!names.insert(p.name).second)
       (ctx / "name").fail(n["name"], fmt::format("a second column called '{}'", p.name));
@@ -131,7 +131,7 @@ class Reader {
 MetricSpec readMetric(const YAML::Node& n, const YamlCtx& ctx, const SweepSpec& s) {
   checkMap(n, ctx, {"name", "summary", "compare", "derived", "ratio", "maneuver", "abs"}, {"name"});
   MetricSpec m;
-  m.name = readName(n["name"], ctx / "name");
+  m.name = readColumnName(n["name"], ctx / "name");
   m.line = YamlCtx::line(n);
   int given = 0;
   for (const auto& k : kMetricSources) given += n[k] ? 1 : 0;

@@ -50,7 +50,7 @@ FigureSpec readFigure(const YAML::Node& n, const YamlCtx& ctx, const SweepSpec& 
   checkMap(n, ctx, kFigureKeys, {"name", "x", "y"});
   FigureSpec f;
   f.line = YamlCtx::line(n);
-  f.name = readName(n["name"], ctx / "name");
+  f.name = readColumnName(n["name"], ctx / "name");
   if (!names.insert(f.name).second)
     (ctx / "name").fail(n["name"], fmt::format("a second figure called '{}'", f.name));
   if (n["type"]) {
@@ -127,7 +127,7 @@ void readThresholds(const YAML::Node& n, const YamlCtx& ctx, SweepSpec& s) {
              {"name", "metric", "along", "levels"});
     ThresholdSpec th;
     th.line = YamlCtx::line(t);
-    th.name = readName(t["name"], c / "name");
+    th.name = readColumnName(t["name"], c / "name");
     if (!names.insert(th.name).second)
       (c / "name").fail(t["name"], fmt::format("a second threshold called '{}'", th.name));
     th.metric = readColumn(t["metric"], c / "metric", s);

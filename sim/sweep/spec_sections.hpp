@@ -11,7 +11,7 @@
 namespace fssim::sweep {
 
 /// A column name: letters, digits and '_', from a letter; not one of the fixed columns.
-std::string readName(const YAML::Node& n, const YamlCtx& ctx);
+std::string readColumnName(const YAML::Node& n, const YamlCtx& ctx);
 
 /// `figures:`, `thresholds:` and `slurm:` (their columns must already be parameters or
 /// metrics of `s`).
