@@ -193,11 +193,15 @@ namespace {
 // The key path (relative to `path`'s root) an InputError of the loaders points at, when it is
 // about a node `path` wrote (at it, inside it, or a map containing it); nullopt otherwise.
 std::optional<std::string> errorAt(const InputError& e, const ParamPath& path,
-                                   const std::filesystem::path& scenario) {
-  if (e.file() != scenario.string()) return std::nullopt;  // not where paths write
+                                   const std::filesystem::path& scenario,
+                                   const std::string& testbed_file) {
   std::string key = e.key();
-  const std::string over = "testbed.overrides.";
-  if (path.root == ParamPath::Root::Testbed) {
+  if (path.root == ParamPath::Root::Testbed && e.file() == testbed_file) {
+    // The loader quotes an override by its testbed key, in the testbed file.
+  } else if (e.file() != scenario.string()) {
+    return std::nullopt;  // not where paths write
+  } else if (path.root == ParamPath::Root::Testbed) {
+    const std::string over = "testbed.overrides.";
     if (!startsWith(key, over)) return std::nullopt;
     key = key.substr(over.size());
   }
@@ -225,7 +229,7 @@ void CaseBuilder::checkPath(const ParamPath& path, const Value& first) const {
   try {
     (void)parseScenario(doc, spec_.scenario);
   } catch (const InputError& e) {
-    key = errorAt(e, path, spec_.scenario);
+    key = errorAt(e, path, spec_.scenario, base_.testbed_file);
     msg = bare(e, true);
   }
   if (!key) return;
@@ -242,7 +246,7 @@ void CaseBuilder::checkPath(const ParamPath& path, const Value& first) const {
   try {
     (void)parseScenario(all, spec_.scenario);
   } catch (const InputError& e) {
-    if (errorAt(e, path, spec_.scenario) == key && bare(e, true) == msg)
+    if (errorAt(e, path, spec_.scenario, base_.testbed_file) == key && bare(e, true) == msg)
       refuse(fmt::format("it creates '{}', which the loader refuses: {}", *key, msg));
   }
 }
@@ -294,7 +298,10 @@ Scenario CaseBuilder::caseScenario(long i) const {
         const std::string k = path.root == ParamPath::Root::Testbed
                                   ? fmt::format("testbed.overrides.{}", path.relative())
                                   : path.relative();
-        if (e.file() == spec_.scenario.string() && related(key, k))
+        const bool here = (e.file() == spec_.scenario.string() && related(key, k)) ||
+                          (path.root == ParamPath::Root::Testbed &&
+                           e.file() == base_.testbed_file && related(key, path.relative()));
+        if (here)
           throw InputError(spec_.file, par.line, "",
                            fmt::format("{} = {} ({}): {}", par.name,
                                        par.values[static_cast<std::size_t>(idx[p])].text, path.text,
