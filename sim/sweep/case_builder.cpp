@@ -233,7 +233,7 @@ void CaseBuilder::checkPath(const ParamPath& path, const Value& first) const {
     msg = bare(e, true);
   }
   if (!key) return;
-  if (startsWith(msg, "unknown key")) refuse(fmt::format("key '{}': {}", *key, msg));
+  if (msg.find("unknown key") != std::string::npos) refuse(fmt::format("key '{}': {}", *key, msg));
   // A map the path created, refused as a whole (a required key missing beside it), even with
   // every other parameter written too (they may supply it).
   const std::string rel = path.relative();
