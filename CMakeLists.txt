@@ -80,11 +80,11 @@ add_dependencies(fssim_version fssim_git_revision)
 
 # Layers: util < model < {dynamics, devices} < scenario (pure description) < reactionless
 # (planner, `reactionless:` section) < control (closed loops, `control:` section) < simulation
-# (compiled model run, step API, runner, outputs) < {render, compare, calibrate, twin}. The
+# (compiled model run, step API, runner, outputs) < {render, compare, calibrate, twin, view} < sweep (many runs). The
 # twin's `twin:` section (sim/twin/config, a pure description) sits below the simulation, which
 # registers it.
 set(FSSIM_PARTS util model dynamics devices scenario reactionless control simulation render
-                compare calibrate twin view)
+                compare calibrate twin view sweep)
 fssim_part(util fssim_version mujoco::mujoco fmt::fmt nlohmann_json::nlohmann_json)
 fssim_part(model fssim_util mujoco::mujoco Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 fssim_part(dynamics fssim_model)
@@ -144,6 +144,7 @@ if(TARGET fssim_view)
     FSSIM_THREE_VERSION="${FSSIM_THREE_VERSION}" FSSIM_DYGRAPH_VERSION="${FSSIM_DYGRAPH_VERSION}"
     FSSIM_VERSION="${PROJECT_VERSION}")
 endif()
+fssim_part(sweep fssim_compare fssim_simulation fssim_dynamics)
 
 set(FSSIM_ALL_PARTS)
 foreach(p ${FSSIM_PARTS})
@@ -197,9 +198,23 @@ if(FSSIM_BUILD_TESTS)
         target_compile_definitions(test_${p} PRIVATE FSSIM_BINARY="$<TARGET_FILE:fssim>")
         add_dependencies(test_${p} fssim)
       endif()
-      gtest_discover_tests(test_${p} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                           DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
-                           ENVIRONMENT "FSSIM_DATA_DIR=${PROJECT_SOURCE_DIR}")
+      if(p STREQUAL "cli")
+        # Tests whose name contains "Slurm" need a running cluster (scripts/test.sh starts one,
+        # scripts/slurm-ci.sh) and skip themselves without one: label `slurm` (ctest -L slurm /
+        # -LE slurm); a shorter timeout, since a job that never starts would wait to the end.
+        gtest_discover_tests(test_${p} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                             TEST_FILTER "-*Slurm*"
+                             DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+                             ENVIRONMENT "FSSIM_DATA_DIR=${PROJECT_SOURCE_DIR}")
+        gtest_discover_tests(test_${p} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                             TEST_FILTER "*Slurm*"
+                             DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240 LABELS slurm
+                             ENVIRONMENT "FSSIM_DATA_DIR=${PROJECT_SOURCE_DIR}")
+      else()
+        gtest_discover_tests(test_${p} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                             DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+                             ENVIRONMENT "FSSIM_DATA_DIR=${PROJECT_SOURCE_DIR}")
+      endif()
     endif()
   endforeach()
   # The URDF export is checked against the analytic model's mass matrix

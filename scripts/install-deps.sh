@@ -18,7 +18,9 @@ packages=(
   libceres-dev                      # least squares for calibration
   libpng-dev                        # PNG stills
   ffmpeg                            # H.264 MP4 videos, ffprobe in tests
-  gnuplot-nox                       # comparison plots
+  gnuplot-nox                       # comparison plots, sweep figures
+  slurm-wlm munge                   # the slurm engine of `fssim sweep` and its tests
+                                    # (scripts/slurm-up.sh starts a one-node cluster)
   liburdfdom-tools                  # check_urdf: the tests validate the URDF export with it
   python3-dev                       # Python headers for the `import fssim` extension module
   pybind11-dev python3-pybind11     # the extension's C++/Python bindings (CMake package)
