@@ -9,6 +9,7 @@
 #include "fssim/compare/report.hpp"
 #include "fssim/reactionless/maneuver.hpp"
 #include "fssim/util/atomic_file.hpp"
+#include "fssim/util/provenance.hpp"
 #include "py_common.hpp"
 #include "py_types.hpp"
 
@@ -98,7 +99,12 @@ void bindCompare(pyb::module_& m) {
       "report: compare.json as a dict; t (N,), sim (N, 3) x, y, yaw and\n"
       "tracks {name: (N, 3)} (analytic, frozen[, informed]): read-only views.")
       .def_property_readonly(
-          "report", [](const ComparisonRef& r) { return fromJson(compare::reportJson(r.c)); },
+          "report",
+          [](const ComparisonRef& r) {
+            nlohmann::ordered_json j = compare::reportJson(r.c);
+            j["provenance"] = provenanceJson();  // as compare.json (writeComparison)
+            return fromJson(j);
+          },
           "compare.json as a dict")
       .def_property_readonly(
           "table", [](const ComparisonRef& r) { return compare::formatTable(r.c); },

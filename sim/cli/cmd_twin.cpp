@@ -129,6 +129,8 @@ int runTwin(const TwinArgs& a) {
   if (a.state_every > 0) opt.state_every = a.state_every;
   opt.rt_priority = a.rt_priority;
   opt.status_line = stderrIsTerminal();
+  // The live server outlives the twin whose hooks point at it.
+  std::unique_ptr<view::LiveServer> live;
   std::unique_ptr<twin::Twin> t;
   try {
     t = std::make_unique<twin::Twin>(*sim, opt);
@@ -137,7 +139,6 @@ int runTwin(const TwinArgs& a) {
     throw InputError("command line", 0, flagFor(e.what()),
                      std::string(e.what()) + " (another twin or ground station running?)");
   }
-  std::unique_ptr<view::LiveServer> live;
   if (a.given("--view")) live = attachLiveView(a, *t, *sim, is_scenario);
   printEndpoints(*t, opt.config, sim->model().testbed());
   if (live) {

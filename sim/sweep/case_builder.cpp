@@ -37,10 +37,7 @@ bool related(const std::string& a, const std::string& b) {
 
 // The message of an InputError without "file:line: " (and without "key 'k': " when asked).
 std::string bare(const InputError& e, bool drop_key) {
-  std::string w = withoutLocation(e);
-  const std::string key = fmt::format("key '{}': ", e.key());
-  if (drop_key && !e.key().empty() && startsWith(w, key)) w = w.substr(key.size());
-  return w;
+  return drop_key ? e.message() : withoutLocation(e);
 }
 
 // Writes `text` at `steps` of `root` (a map); `source` is where nodes missing from `root` are
@@ -136,10 +133,7 @@ int writeAt(YAML::Node root, const std::vector<PathStep>& steps, const std::stri
 }  // namespace
 
 std::string withoutLocation(const InputError& e) {
-  const std::string w = e.what();
-  const std::string at =
-      e.line() > 0 ? fmt::format("{}:{}: ", e.file(), e.line()) : fmt::format("{}: ", e.file());
-  return startsWith(w, at) ? w.substr(at.size()) : w;
+  return e.key().empty() ? e.message() : fmt::format("key '{}': {}", e.key(), e.message());
 }
 
 CaseBuilder::CaseBuilder(const SweepSpec& spec) : spec_(spec) {

@@ -177,7 +177,12 @@ TEST(FssimTwin, LiveViewServesThePageAndFeedsTheTicks) {
     test::EventReader feed(port);
     // A socket of its own: the hellos of waitForTwin may still have answers queued on `client`.
     const twin::UdpSocket ticker = twin::UdpSocket::bound({b.ground, 0}, "test ticker");
-    for (int n = 0; n < 5; ++n)
+    // Tick 0 records the first row; the feed is connected once its reset (or a chunk) arrived.
+    EXPECT_THAT(test::request(ticker, {b.links_base, 4096}, "tick 0 0"), HasSubstr("done"));
+    for (int i = 0; i < 1000 && feed.count() == 0; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ASSERT_GT(feed.count(), 0u) << "no event from the live feed within 10 s";
+    for (int n = 1; n < 5; ++n)
       EXPECT_THAT(test::request(ticker, {b.links_base, 4096}, fmt::format("tick {} 0", n)),
                   HasSubstr("done"));
     twin.signal(SIGINT);

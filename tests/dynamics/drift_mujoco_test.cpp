@@ -69,7 +69,7 @@ struct DriftCase {
 
 void runCase(const DriftCase& dc) {
   test::MujocoWarningGuard guard;
-  const Testbed tb = loadTestbed(test::modelPath("fss_marsman_nominal"));
+  const Testbed tb = loadTestbed(test::testbedPath("fss_marsman_nominal"));
   MjcfOptions opt;
   opt.bearing = dc.bearing;
   opt.integrator = Integrator::RK4;

@@ -263,7 +263,7 @@ TEST(DriftWrenches, ForceOnAFrozenArmMovesTheCentreOfMassAsAPointMass) {
   // rotation the force at the base (off the system CoM) causes. Random 3-D tree, 6-DOF, and the
   // nominal testbed in the plane.
   const Testbed random = test::randomTestbed(43, 5);
-  const Testbed nominal = loadTestbed(test::modelPath("fss_marsman_nominal"));
+  const Testbed nominal = loadTestbed(test::testbedPath("fss_marsman_nominal"));
   for (const BaseDof dof : {BaseDof::Full, BaseDof::Planar}) {
     const Testbed& tb = dof == BaseDof::Full ? random : nominal;
     const Model m(tb, Eigen::Vector3d::Zero());

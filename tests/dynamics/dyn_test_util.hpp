@@ -88,8 +88,8 @@ inline Testbed randomTestbed(unsigned seed, int n, int arms = 2) {
     L.inertia = randomInertia(g, 0.02, 0.038);
     L.armature = uniform(g, 0.0, 0.01);
     L.T_parent_joint.R = randomRotation(g);
-    L.T_parent_joint.p = Eigen::Vector3d(uniform(g, 0.1, 0.4), uniform(g, -0.1, 0.1),
-                                         uniform(g, -0.1, 0.1));
+    L.T_parent_joint.p =
+        Eigen::Vector3d(uniform(g, 0.1, 0.4), uniform(g, -0.1, 0.1), uniform(g, -0.1, 0.1));
     L.pad.position = L.com;
     raw.push_back(r);
   }
@@ -97,14 +97,16 @@ inline Testbed randomTestbed(unsigned seed, int n, int arms = 2) {
   tb.arms.resize(static_cast<std::size_t>(arms));
   std::vector<std::vector<int>> kids(raw.size());
   for (std::size_t i = 0; i < raw.size(); ++i)
-    if (raw[i].parent >= 0) kids[static_cast<std::size_t>(raw[i].parent)].push_back(static_cast<int>(i));
+    if (raw[i].parent >= 0)
+      kids[static_cast<std::size_t>(raw[i].parent)].push_back(static_cast<int>(i));
   std::function<void(int, int)> visit = [&](int i, int parent_global) {
     const int gi = static_cast<int>(tb.links.size());
     Link L = raw[static_cast<std::size_t>(i)].L;
     L.arm = raw[static_cast<std::size_t>(i)].arm;
     L.parent = parent_global;
     tb.links.push_back(L);
-    if (parent_global >= 0) tb.links[static_cast<std::size_t>(parent_global)].children.push_back(gi);
+    if (parent_global >= 0)
+      tb.links[static_cast<std::size_t>(parent_global)].children.push_back(gi);
     tb.arms[static_cast<std::size_t>(L.arm)].links.push_back(gi);
     for (int k : kids[static_cast<std::size_t>(i)]) visit(k, gi);
   };
@@ -132,8 +134,8 @@ struct RandomState {
 inline RandomState randomState(std::mt19937& g, const dyn::Model& m, bool planar) {
   RandomState s;
   if (planar) {
-    s.pose = dyn::planarPose(uniform(g, -1, 1), uniform(g, -1, 1), uniform(g, -3, 3),
-                             m.base_com_height);
+    s.pose =
+        dyn::planarPose(uniform(g, -1, 1), uniform(g, -1, 1), uniform(g, -3, 3), m.base_com_height);
     s.t0 << 0, 0, uniform(g, -1, 1), uniform(g, -0.5, 0.5), uniform(g, -0.5, 0.5), 0;
     s.t0dot << 0, 0, uniform(g, -1, 1), uniform(g, -1, 1), uniform(g, -1, 1), 0;
   } else {
@@ -161,14 +163,18 @@ inline double relDiff(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
 }
 
-inline std::string modelPath(const std::string& name) {
+/// models/NAME.yaml of the source tree. (Not `modelPath`: tests/support/paths.hpp has that name
+/// for a file name with its extension, and two inline functions of one signature in one program
+/// are one function.)
+inline std::string testbedPath(const std::string& name) {
   return std::string(FSSIM_SOURCE_DIR) + "/models/" + name + ".yaml";
 }
 
 /// The shipped testbeds (every models/*.yaml), sorted by name.
 inline std::vector<std::string> shippedTestbeds() {
   std::vector<std::string> out;
-  for (const auto& e : std::filesystem::directory_iterator(std::string(FSSIM_SOURCE_DIR) + "/models"))
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(FSSIM_SOURCE_DIR) + "/models"))
     if (e.path().extension() == ".yaml") out.push_back(e.path().stem().string());
   std::sort(out.begin(), out.end());
   return out;

@@ -126,7 +126,7 @@ TEST(Kinematics, SystemComIsMassWeightedAndMomentumIsMassTimesComVelocity) {
 }
 
 TEST(Kinematics, NominalArmIsStraightAtZero) {
-  const Testbed tb = loadTestbed(test::modelPath("fss_marsman_nominal"));
+  const Testbed tb = loadTestbed(test::testbedPath("fss_marsman_nominal"));
   const Model m(tb, gravityFor(tb, BearingModel::Ideal));
   Workspace ws(m);
   const Eigen::VectorXd q = Eigen::VectorXd::Zero(m.n);

@@ -22,7 +22,7 @@ constexpr double kFdTol = 1e-7;        // relative, central differences
 std::vector<Testbed> cases() {
   std::vector<Testbed> v;
   for (unsigned seed : {1u, 2u, 3u, 4u}) v.push_back(test::randomTestbed(seed, 8));
-  v.push_back(loadTestbed(test::modelPath("fss_marsman_branching")));
+  v.push_back(loadTestbed(test::testbedPath("fss_marsman_branching")));
   return v;
 }
 
@@ -115,7 +115,7 @@ TEST(MassMatrix, TimeDerivativeIsCPlusCTranspose) {
 }
 
 TEST(MassMatrix, GeneralizedJacobianGivesTheEndEffectorTwistUnderZeroMomentum) {
-  const Testbed tb = loadTestbed(test::modelPath("fss_marsman_branching"));
+  const Testbed tb = loadTestbed(test::testbedPath("fss_marsman_branching"));
   const Model m(tb, Eigen::Vector3d::Zero());
   Workspace ws(m);
   std::mt19937 g(8);

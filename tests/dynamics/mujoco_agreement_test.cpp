@@ -107,7 +107,7 @@ TEST(MujocoAgreement, ShippedTestbeds) {
   ASSERT_GE(names.size(), 4u);
   unsigned seed = 1;
   for (const std::string& name : names) {
-    const Testbed tb = loadTestbed(test::modelPath(name));
+    const Testbed tb = loadTestbed(test::testbedPath(name));
     for (BearingModel b : {BearingModel::Ideal, BearingModel::Free, BearingModel::Contact}) {
       SCOPED_TRACE(name + " " + toString(b));
       checkAgreement(tb, b, seed++);

@@ -59,7 +59,7 @@ TEST(StateReport, BlocksAreTheMassMatrixAndCAtTheTwistUsed) {
 
 TEST(StateReport, ZeroMomentumTwists) {
   for (const auto& path : test::shippedTestbeds()) {
-    const Testbed tb = loadTestbed(test::modelPath(path));
+    const Testbed tb = loadTestbed(test::testbedPath(path));
     std::mt19937 g(4);
     StateQuery q;
     q.q = uniformVector(g, tb.numJoints(), 1.0);
@@ -78,7 +78,7 @@ TEST(StateReport, ZeroMomentumTwists) {
 }
 
 TEST(StateReport, JsonHoldsTheNumbers) {
-  const Testbed tb = loadTestbed(test::modelPath("fss_marsman_nominal"));
+  const Testbed tb = loadTestbed(test::testbedPath("fss_marsman_nominal"));
   StateQuery q;
   q.q = Eigen::Vector4d(0.1, 0.2, 0.3, 0.4);
   q.qdot = Eigen::Vector4d(0.0, 0.1, 0.0, 0.0);
@@ -92,7 +92,7 @@ TEST(StateReport, JsonHoldsTheNumbers) {
 }
 
 TEST(StateReport, BadInputNamesTheKey) {
-  const Testbed tb = loadTestbed(test::modelPath("fss_marsman_nominal"));
+  const Testbed tb = loadTestbed(test::testbedPath("fss_marsman_nominal"));
   StateQuery q;
   q.source = "<here>";
   q.q_key = "q";

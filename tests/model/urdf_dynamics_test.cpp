@@ -167,7 +167,7 @@ TEST(UrdfDynamics, ShippedTestbedsMassMatrixEqualsAnalyticH) {
   unsigned seed = 1;
   double worst = 0.0;
   for (const std::string& name : names)
-    worst = std::max(worst, checkEveryBase(loadTestbed(test::modelPath(name)), seed++));
+    worst = std::max(worst, checkEveryBase(loadTestbed(test::testbedPath(name)), seed++));
   std::printf("[URDF vs analytic H] shipped testbeds, 4 bases x %d states: max rel. diff %.3g\n",
               kStatesPerModel, worst);
 }

@@ -29,7 +29,7 @@ constexpr double kColourTol = 1e-6;  // MuJoCo stores colours as float
 
 const UrdfBase kBases[] = {UrdfBase::Root, UrdfBase::Fixed, UrdfBase::Floating, UrdfBase::Planar};
 
-Testbed load(const std::string& stem) { return loadTestbed(test::modelPath(stem)); }
+Testbed load(const std::string& stem) { return loadTestbed(test::testbedPath(stem)); }
 
 std::string urdfOf(const Testbed& tb, UrdfBase b) {
   UrdfOptions opt;
