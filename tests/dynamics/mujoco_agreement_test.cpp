@@ -108,6 +108,9 @@ TEST(MujocoAgreement, ShippedTestbeds) {
   unsigned seed = 1;
   for (const std::string& name : names) {
     const Testbed tb = loadTestbed(test::testbedPath(name));
+    // A reaction wheel is one more MuJoCo dof than the arm model's map: the actuated testbed's
+    // agreement is tests/dynamics/actuated_drift_test.cpp (thrusters and wheel, to 1e-13 m).
+    if (tb.base.actuators.wheel.fitted) continue;
     for (BearingModel b : {BearingModel::Ideal, BearingModel::Free, BearingModel::Contact}) {
       SCOPED_TRACE(name + " " + toString(b));
       checkAgreement(tb, b, seed++);
