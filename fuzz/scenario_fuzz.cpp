@@ -3,15 +3,15 @@
 // testbeds are found through FSSIM_DATA_DIR (set to the source tree at start-up unless given),
 // so seeds name `testbed: models/...` as the shipped scenarios do. Anything else escaping, and
 // any sanitizer report, is a finding.
-#include <yaml-cpp/yaml.h>
-
 #include <cstdint>
 #include <cstdlib>
+#include <optional>
 #include <string>
 
 #include "fssim/model/yaml_util.hpp"
 #include "fssim/scenario/scenario.hpp"
 #include "fssim/simulation/simulation.hpp"
+#include "fuzz_yaml.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   ::setenv("FSSIM_DATA_DIR", FSSIM_SOURCE_DIR, 0);
@@ -20,15 +20,10 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::string text(reinterpret_cast<const char*>(data), size);
-  YAML::Node root;
+  const std::optional<YAML::Node> root = fssim::fuzz::loadYaml(data, size);
+  if (!root) return 0;
   try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception&) {
-    return 0;
-  }
-  try {
-    (void)fssim::parseScenario(root, "fuzz.yaml");
+    (void)fssim::parseScenario(*root, "fuzz.yaml");
   } catch (const fssim::InputError&) {
   }
   return 0;

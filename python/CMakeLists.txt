@@ -107,12 +107,22 @@ if(FSSIM_BUILD_TESTS)
     return()
   endif()
   file(GLOB py_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
+  # Under AddressSanitizer (scripts/test-sanitize.sh) the module's ASan runtime must be the
+  # first library of the (uninstrumented) interpreter: preloaded. Leak checking is off for these
+  # tests only, since CPython keeps its own allocations to the end by design.
+  set(py_sanitizer_env "")
+  if(FSSIM_SANITIZE MATCHES "address" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                    OUTPUT_VARIABLE asan_lib OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set(py_sanitizer_env
+        ";LD_PRELOAD=${asan_lib};ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
   foreach(t ${py_tests})
     get_filename_component(tname ${t} NAME_WE)
     add_test(NAME python.${tname}
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t}
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(python.${tname} PROPERTIES TIMEOUT 600 ENVIRONMENT
-      "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};FSSIM_DATA_DIR=${PROJECT_SOURCE_DIR};FSSIM_BINARY=$<TARGET_FILE:fssim>;FSSIM_BUILD_DIR=${PROJECT_BINARY_DIR};FSSIM_CMAKE=${CMAKE_COMMAND};MPLBACKEND=Agg")
+      "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};FSSIM_DATA_DIR=${PROJECT_SOURCE_DIR};FSSIM_BINARY=$<TARGET_FILE:fssim>;FSSIM_BUILD_DIR=${PROJECT_BINARY_DIR};FSSIM_CMAKE=${CMAKE_COMMAND};MPLBACKEND=Agg${py_sanitizer_env}")
   endforeach()
 endif()

@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Builds fssim with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/, gcc, RelWithDebInfo,
 # undefined behaviour fatal) and runs the whole ctest suite under them. Leak reports are on, with
-# scripts/lsan.supp suppressing Mesa's (OSMesa's) own allocations only.
+# scripts/lsan.supp suppressing Mesa's (OSMesa's) own allocations only. The Python tests run the
+# instrumented module in the system interpreter with the ASan runtime preloaded (python/CMakeLists);
+# the Slurm tests on the one-node cluster of scripts/slurm-ci.sh, as in scripts/test.sh. CI runs
+# this after scripts/test.sh (.ci/run).
 #   scripts/test-sanitize.sh            # everything
 #   scripts/test-sanitize.sh -R Model   # extra arguments go to ctest (e.g. a subset)
 #   FSSIM_TARGETS="test_model test_devices" scripts/test-sanitize.sh -R 'Model|Device'
@@ -17,4 +20,7 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFSSIM_SANITIZE=addr
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DFSSIM_BUILD_TESTS=ON -DFSSIM_BUILD_BENCH=OFF ${CMAKE_CXX_COMPILER_LAUNCHER:+-DCMAKE_CXX_COMPILER_LAUNCHER=$CMAKE_CXX_COMPILER_LAUNCHER}
 cmake --build build-asan -j"$jobs" ${FSSIM_TARGETS:+--target $FSSIM_TARGETS}
+source scripts/slurm-ci.sh
+trap slurm_ci_stop EXIT
+slurm_ci_start
 ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 1800 "$@"

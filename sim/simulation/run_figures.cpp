@@ -47,28 +47,6 @@ void momentumAndCom(const StateSampler& cols, RunResult& r) {
   }
 }
 
-// A base air pad whose centre leaves the table (contact bearings): the first row it happens.
-void padsOffTable(const Testbed& tb, const RunResult& r, std::vector<std::string>& flags) {
-  const Eigen::Vector2d half = tb.table_size / 2;
-  for (int row = 0; row < r.state.rows(); ++row) {
-    const double x = r.state.at(row, StateSampler::kBaseX);
-    const double y = r.state.at(row, StateSampler::kBaseY);
-    const double yaw = r.state.at(row, StateSampler::kBaseYaw);
-    const Eigen::Rotation2Dd R_IB(yaw);
-    for (std::size_t k = 0; k < tb.base.pads.size(); ++k) {
-      const Eigen::Vector2d p_I = Eigen::Vector2d(x, y) + R_IB * tb.base.pads[k].position.head<2>();
-      if (std::abs(p_I.x()) > half.x() || std::abs(p_I.y()) > half.y()) {
-        flags.push_back(fmt::format(
-            "base pad {} left the {} m x {} m table at t = {:.6g} s (centre at x {:.4f} m, "
-            "y {:.4f} m): contact bearings do not model the table's edge",
-            k, tb.table_size.x(), tb.table_size.y(), r.state.at(row, StateSampler::kT), p_I.x(),
-            p_I.y()));
-        return;
-      }
-    }
-  }
-}
-
 // A joint past its travel while its firmware never stopped it (links[i].limit_stops 0).
 void jointsPastLimits(const Testbed& tb, const StateSampler& cols, const RunResult& r,
                       std::vector<std::string>& flags) {
@@ -105,7 +83,8 @@ void noteMujocoWarnings(std::size_t count_before, RunResult& r) {
     r.first_mujoco_warning = kept.front();
 }
 
-void fillRunFigures(const Simulation& sim, const StateSampler& cols, RunResult& r) {
+void fillRunFigures(const Simulation& sim, const StateSampler& cols, const PadEdgeWatch& pads,
+                    RunResult& r) {
   const Testbed& tb = sim.model().testbed();
   const int n = tb.numJoints();
   if (r.state.rows() > 0) {
@@ -122,7 +101,7 @@ void fillRunFigures(const Simulation& sim, const StateSampler& cols, RunResult& 
     L.commands_refused = dev.firmwareState(i).commands_refused;
     L.limit_stops = dev.firmwareState(i).limit_stops;
   }
-  if (sim.model().options().bearing == BearingModel::Contact) padsOffTable(tb, r, r.physics_flags);
+  pads.flag(tb, r.physics_flags);
   jointsPastLimits(tb, cols, r, r.physics_flags);
   for (const auto& tr : r.telemetry)
     if (tr.accepted) ++r.links[static_cast<std::size_t>(tr.link)].packets_accepted;

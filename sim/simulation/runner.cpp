@@ -142,6 +142,7 @@ RunResult runSimulation(Simulation& sim, const RunOptions& opt) {
   reserve(s, steps, every, cols, r);
   std::vector<double> row(static_cast<std::size_t>(cols), 0.0);
   CaptureScheduler captures(s);
+  PadEdgeWatch pads(sim);
   ProgressBar bar(fmt::format("fssim run {}", s.name), steps, opt.progress && stderrIsTerminal());
 
   long k = sim.stepIndex();
@@ -152,6 +153,7 @@ RunResult runSimulation(Simulation& sim, const RunOptions& opt) {
       sampler.sample(sim.mj(), sim.data(), sim.time(), sim.outputTorques().data(), row.data());
       sim.sampleExtra(row.data() + sampler.cols());
       r.state.values.insert(r.state.values.end(), row.begin(), row.end());
+      pads.check(sim);
     }
     captures.check(sim, k == steps, r.captures);
     if (k == steps) break;
@@ -167,7 +169,7 @@ RunResult runSimulation(Simulation& sim, const RunOptions& opt) {
   r.complete = r.error.empty();
   r.steps = std::min(k, steps);
   r.t_end = static_cast<double>(r.steps) * s.timestep;
-  fillRunFigures(sim, sampler, r);
+  fillRunFigures(sim, sampler, pads, r);
   noteMujocoWarnings(warned0, r);
   r.control = control::makeReport(sim.baseActuators(), sim.control(), sim.data());
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

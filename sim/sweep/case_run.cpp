@@ -9,6 +9,7 @@
 
 #include "fssim/model/yaml_util.hpp"
 #include "fssim/sweep/metrics.hpp"
+#include "fssim/util/provenance.hpp"
 
 namespace fssim::sweep {
 
@@ -91,6 +92,7 @@ std::string caseJson(const SweepSpec& spec, const CaseRecord& r) {
   j["metrics"] = metrics;
   j["t_end"] = r.t_end;
   j["steps"] = r.steps;
+  j["provenance"] = provenanceJson();  // the fssim that ran this case (a sweep may mix builds)
   return j.dump(2) + "\n";
 }
 

@@ -11,6 +11,7 @@
 #include "fssim/model/yaml_util.hpp"
 #include "fssim/sweep/param_space.hpp"
 #include "fssim/util/atomic_file.hpp"
+#include "fssim/util/provenance.hpp"
 
 namespace fssim::sweep {
 
@@ -101,6 +102,7 @@ void SweepDir::claim(const SweepSpec& spec, const CaseBuilder& b) const {
   nlohmann::ordered_json metrics = nlohmann::ordered_json::array();
   for (const auto& m : spec.metrics) metrics.push_back(m.name);
   j["metrics"] = metrics;
+  j["provenance"] = provenanceJson();
   writeFileAtomic(manifestFile(), j.dump(2) + "\n");
 }
 

@@ -74,7 +74,7 @@ std::string commandsCsv(const Testbed& tb, const std::vector<CommandRecord>& c) 
 }
 
 TwinRecorder::TwinRecorder(const Simulation& sim, int state_every, long expected_steps)
-    : sampler_(sim.model()), every_(std::max(1, state_every)) {
+    : sampler_(sim.model()), pads_(sim), every_(std::max(1, state_every)) {
   r_.state.columns = sampler_.columns();
   row_.assign(static_cast<std::size_t>(sampler_.cols()), 0.0);
   const auto steps = static_cast<std::size_t>(std::max(expected_steps, 1L));
@@ -102,6 +102,7 @@ void TwinRecorder::afterUpdate(const Simulation& sim, bool final) {
   if (sim.stepIndex() % every_ == 0 || final) {
     sampler_.sample(sim.mj(), sim.data(), sim.time(), sim.outputTorques().data(), row_.data());
     r_.state.values.insert(r_.state.values.end(), row_.begin(), row_.end());
+    pads_.check(sim);
     if (hook_) hook_(row_);
   }
 }
@@ -133,7 +134,7 @@ void TwinRecorder::finish(const Simulation& sim, const std::string& error) {
   r_.complete = error.empty();
   r_.steps = sim.stepIndex();
   r_.t_end = static_cast<double>(r_.steps) * sim.scenario().timestep;
-  fillRunFigures(sim, sampler_, r_);
+  fillRunFigures(sim, sampler_, pads_, r_);
 }
 
 std::vector<std::filesystem::path> TwinRecorder::write(const Scenario& s,

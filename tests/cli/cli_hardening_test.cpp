@@ -177,5 +177,35 @@ TEST(CliHardening, AJointPastItsTravelFlagsTheRun) {
   EXPECT_THAT(json, HasSubstr("\"git_revision\""));
 }
 
+// MuJoCo's own warnings once went to stdout ("WARNING: ...") and into MUJOCO_LOG.TXT in the
+// working folder. A 1e8-kg link makes the contact model blow up in a few steps: MuJoCo warns
+// (bad QPOS), fssim counts it into summary.json, stops the run as diverged (exit 1, outputs kept
+// and marked incomplete) and MuJoCo itself prints and writes nothing.
+TEST(CliHardening, AMujocoWarningIsCountedInTheSummaryNotPrinted) {
+  test::TempDir dir("h_mjwarn");
+  const auto file = dir / "heavy.yaml";
+  test::writeText(file,
+                  "testbed:\n  file: models/fss_marsman_nominal.yaml\n"
+                  "  overrides: {link_types: {marsman: {mass: 1e8}}}\n"
+                  "duration: 2\nbearing: contact\ncommands:\n"
+                  "  - {type: step, link: B, start: 0, end: 1.5, velocity_deg_s: 80}\n");
+  const fs::path log = test::sourceDir() / "MUJOCO_LOG.TXT";
+  const bool log_before = fs::exists(log);
+  const test::CliResult r =
+      test::runFssim("run '" + file.string() + "' --no-render -o '" + (dir / "out").string() + "'");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("diverged at t = "));
+  EXPECT_THAT(r.output, HasSubstr("** FLAGGED: MuJoCo warned 1 time; first: Nan, Inf or huge"));
+  EXPECT_THAT(r.output, Not(HasSubstr("WARNING:")));
+  if (!log_before) {
+    EXPECT_FALSE(fs::exists(log)) << "MuJoCo wrote " << log;
+  }
+  const std::string json = test::readText(dir / "out" / "summary.json");
+  EXPECT_THAT(json, HasSubstr("\"count\": 1"));
+  EXPECT_THAT(json, HasSubstr("The simulation is unstable"));
+  EXPECT_THAT(json, HasSubstr("\"flagged\": true"));
+  EXPECT_THAT(json, HasSubstr("\"complete\": false"));
+}
+
 }  // namespace
 }  // namespace fssim

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "fssim/simulation/pad_edge_watch.hpp"
 #include "fssim/simulation/runner.hpp"
 #include "fssim/simulation/simulation.hpp"
 #include "fssim/simulation/state_sampler.hpp"
@@ -95,6 +96,7 @@ class TwinRecorder {
 
  private:
   StateSampler sampler_;
+  PadEdgeWatch pads_;
   int every_ = 1;
   RunResult r_;
   std::vector<double> row_;
