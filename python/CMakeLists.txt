@@ -108,14 +108,17 @@ if(FSSIM_BUILD_TESTS)
   endif()
   file(GLOB py_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
   # Under AddressSanitizer (scripts/test-sanitize.sh) the module's ASan runtime must be the
-  # first library of the (uninstrumented) interpreter: preloaded. Leak checking is off for these
-  # tests only, since CPython keeps its own allocations to the end by design.
+  # first library of the (uninstrumented, C) interpreter: preloaded, with libstdc++, whose
+  # __cxa_throw ASan must find at start-up to intercept C++ exceptions. Leak checking is off for
+  # these tests only, since CPython keeps its own allocations to the end by design.
   set(py_sanitizer_env "")
   if(FSSIM_SANITIZE MATCHES "address" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
                     OUTPUT_VARIABLE asan_lib OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                    OUTPUT_VARIABLE stdcxx_lib OUTPUT_STRIP_TRAILING_WHITESPACE)
     set(py_sanitizer_env
-        ";LD_PRELOAD=${asan_lib};ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+        ";LD_PRELOAD=${asan_lib} ${stdcxx_lib};ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
   endif()
   foreach(t ${py_tests})
     get_filename_component(tname ${t} NAME_WE)

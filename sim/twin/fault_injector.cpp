@@ -64,8 +64,9 @@ Fate FaultChannel::enter(std::span<const uint8_t> bytes, int size, double t, int
   Delivery& d = s->d;
   d.size = size;
   d.bytes.fill(0);
-  std::memcpy(d.bytes.data(), bytes.data(),
-              std::min<std::size_t>(bytes.size(), static_cast<std::size_t>(Delivery::kMaxBytes)));
+  if (!bytes.empty())  // an empty span's data() may be null, which memcpy must not get
+    std::memcpy(d.bytes.data(), bytes.data(),
+                std::min<std::size_t>(bytes.size(), static_cast<std::size_t>(Delivery::kMaxBytes)));
   d.tag = tag;
   d.t_in = t;
   d.t_due = t + f_.delay + u_delay * f_.jitter;

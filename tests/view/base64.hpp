@@ -37,7 +37,7 @@ template <class T>
 std::vector<T> decodeArray(const std::string& b64) {
   const std::string bytes = base64Decode(b64);
   std::vector<T> v(bytes.size() / sizeof(T));
-  std::memcpy(v.data(), bytes.data(), v.size() * sizeof(T));
+  if (!v.empty()) std::memcpy(v.data(), bytes.data(), v.size() * sizeof(T));  // data() may be null
   return v;
 }
 
