@@ -1,5 +1,7 @@
 #include "fssim/simulation/physics_step.hpp"
 
+#include <cstring>
+
 namespace fssim {
 
 namespace {
@@ -11,15 +13,25 @@ bool allFinite(const mjtNum* x, int n) {
 }
 }  // namespace
 
-void stepAfterForward(const mjModel* m, mjData* d) {
-  // With constraints active MuJoCo's solver result depends on more than its inputs of this pass
-  // (measured: 1e-13 differences to mj_step), so those steps go through mj_step.
-  if ((m->opt.integrator != mjINT_EULER && m->opt.integrator != mjINT_RK4) || d->nefc > 0) {
-    mj_step(m, d);
-    return;
-  }
+bool shortenedPassApplies(const mjModel* m, const mjData* d) {
+  if (m->opt.integrator != mjINT_EULER && m->opt.integrator != mjINT_RK4) return false;
   // A bad state makes mj_step's checks reset d: leave that to mj_step.
-  if (!allFinite(d->qpos, m->nq) || !allFinite(d->qvel, m->nv)) {
+  if (!allFinite(d->qpos, m->nq) || !allFinite(d->qvel, m->nv)) return false;
+  // mj_step's position stage renormalizes the free and ball joints' quaternions in qpos in place;
+  // when that changes a bit, every derived quantity of the pass changes with it.
+  for (int j = 0; j < m->njnt; ++j) {
+    const int type = m->jnt_type[j];
+    if (type != mjJNT_FREE && type != mjJNT_BALL) continue;
+    const mjtNum* q = d->qpos + m->jnt_qposadr[j] + (type == mjJNT_FREE ? 3 : 0);
+    mjtNum unit[4] = {q[0], q[1], q[2], q[3]};
+    mju_normalize4(unit);
+    if (std::memcmp(unit, q, sizeof unit) != 0) return false;
+  }
+  return true;
+}
+
+void stepAfterForward(const mjModel* m, mjData* d) {
+  if (!shortenedPassApplies(m, d)) {
     mj_step(m, d);
     return;
   }

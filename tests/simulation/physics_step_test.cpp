@@ -1,10 +1,11 @@
 // stepAfterForward against mj_step in the scenario loop's pattern (controls from the devices,
 // step, mj_forward): the same trajectory bit for bit, for both bearing models and the explicit
 // integrators, with the devices' passive-force hook and the emulated servos in the loop. The
-// ideal model has no constraint active here and takes the shortened pass; the contact model
-// always has its pads' contacts and the implicit integrator is not exposed, so those cases check
-// the mj_step fallback; a joint driven onto its limit switches between the two; a bad state goes
-// to mj_step's reset.
+// ideal model (planar base, no quaternion) takes the shortened pass every step; the contact
+// model (free base, its pads' contacts active) takes it whenever the base quaternion is unit to
+// the bit and mj_step otherwise, so both paths alternate in one trajectory; the implicit
+// integrator is not exposed, so that case checks the mj_step fallback; a joint held on its limit
+// (a constraint) takes the shortened pass; a bad state goes to mj_step's reset.
 
 #include "fssim/simulation/physics_step.hpp"
 
@@ -58,7 +59,7 @@ TEST_P(StepAfterForward, GivesMjStepsTrajectoryBitForBit) {
   devices::DeviceSet da(*m, cfg, 7), db(*m, cfg, 7);
   const int n = tb.numJoints();
   const double dt = m->opt.timestep;
-  int short_steps = 0;  // steps that took the shortened pass (no constraint, explicit integrator)
+  int short_steps = 0;  // steps that took the shortened pass
   const bool explicit_integrator = m->opt.integrator != mjINT_IMPLICIT;
   for (int k = 0; k < 1500; ++k) {
     const double t = k * dt;
@@ -72,7 +73,7 @@ TEST_P(StepAfterForward, GivesMjStepsTrajectoryBitForBit) {
     mj_step(m.get(), a.get());
     mj_forward(m.get(), a.get());
     db.beforeStep(m.get(), b.get());
-    if (explicit_integrator && b->nefc == 0) ++short_steps;
+    if (shortenedPassApplies(m.get(), b.get())) ++short_steps;
     stepAfterForward(m.get(), b.get());
     mj_forward(m.get(), b.get());
     ASSERT_TRUE(same(a->qpos, b->qpos, m->nq)) << "step " << k;
@@ -81,18 +82,23 @@ TEST_P(StepAfterForward, GivesMjStepsTrajectoryBitForBit) {
     ASSERT_EQ(a->time, b->time);
   }
   // The arm did move, and the base with it; the ideal model with an explicit integrator took the
-  // shortened pass every step, the others (pad contacts, implicit) the mj_step fallback.
+  // shortened pass every step, the contact model on most steps but not all (both paths were
+  // compared), the implicit integrator never.
   EXPECT_GT(std::abs(a->qvel[m->nv - 1]), 0.01);
-  const bool shortened = GetParam().bearing == BearingModel::Ideal && explicit_integrator;
-  if (shortened)
+  if (!explicit_integrator)
+    EXPECT_EQ(short_steps, 0);
+  else if (GetParam().bearing == BearingModel::Ideal)
     EXPECT_EQ(short_steps, 1500);
-  else  // the pads start a hair above the table: the first step may have no contact yet
-    EXPECT_LE(short_steps, 1);
+  else {
+    EXPECT_GT(short_steps, 1500 / 2);
+    EXPECT_LT(short_steps, 1500);
+    EXPECT_GT(b->nefc, 0);  // the pads' contacts were active
+  }
   test::expectNoMujocoWarnings(a.get());
   test::expectNoMujocoWarnings(b.get());
 }
 
-TEST(StepAfterForwardLimits, SwitchesToMjStepWhileAJointIsOnItsLimit) {
+TEST(StepAfterForwardLimits, TakesTheShortenedPassWhileAJointIsOnItsLimit) {
   test::MujocoWarningGuard guard;
   const Testbed tb = loadTestbed(test::modelPath("fss_marsman_nominal.yaml"));
   const MjModelPtr m = buildMujocoModel(tb, MjcfOptions{});
@@ -106,6 +112,7 @@ TEST(StepAfterForwardLimits, SwitchesToMjStepWhileAJointIsOnItsLimit) {
     const double tau = k < 2500 ? 1.0 : -1.0;  // [N m]
     a->ctrl[act] = b->ctrl[act] = tau;
     (b->nefc > 0 ? limited_steps : free_steps)++;
+    ASSERT_TRUE(shortenedPassApplies(m.get(), b.get())) << "step " << k;
     mj_step(m.get(), a.get());
     mj_forward(m.get(), a.get());
     stepAfterForward(m.get(), b.get());

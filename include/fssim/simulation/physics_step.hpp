@@ -10,12 +10,14 @@
 /// bit for bit that of mj_step (tested), one position and velocity stage cheaper.
 ///
 /// Precondition: d->qpos, qvel, act and the passive forces are those of d's last mj_forward (as
-/// after mj_forward; mj_step leaves the last RK4 stage's quantities instead). Falls back to
-/// mj_step for the implicit integrator (MuJoCo 2.2 does not expose it on its own) and whenever
-/// constraints are active (d->nefc > 0: contacts, joint limits), where the constraint solver's
-/// result is not reproduced bit for bit by the shortened pass (1e-13 apart, measured), and for a
-/// bad state (NaN or huge qpos/qvel, which mj_step's checks reset). Not done: mj_step's
-/// forward/inverse comparison (mjENBL_FWDINV) and its step timer.
+/// after mj_forward; mj_step leaves the last RK4 stage's quantities instead). Constraints
+/// (contacts, joint limits) take the shortened pass too: from the same forward pass the solver
+/// gives the same result. What the shortened pass cannot reproduce is mj_step's position stage
+/// renormalizing the free (and ball) joints' quaternions in qpos in place: where normalizing a
+/// quaternion of qpos would change a bit (measured: about one step in six of a contact-bearing
+/// run), and for the implicit integrator (MuJoCo 2.2 does not expose it on its own) and a bad
+/// state (NaN or huge qpos/qvel, which mj_step's checks reset), it falls back to mj_step. Not
+/// done: mj_step's forward/inverse comparison (mjENBL_FWDINV) and its step timer.
 
 #include <mujoco/mujoco.h>
 
@@ -23,5 +25,10 @@ namespace fssim {
 
 /// Integrates d by one step from its current forward pass with its current controls.
 void stepAfterForward(const mjModel* m, mjData* d);
+
+/// Whether stepAfterForward takes the shortened pass from d (else it calls mj_step): an explicit
+/// integrator, a finite state, and every free or ball joint quaternion in qpos unit to the bit
+/// (mju_normalize4 leaves it unchanged).
+bool shortenedPassApplies(const mjModel* m, const mjData* d);
 
 }  // namespace fssim
