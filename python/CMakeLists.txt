@@ -110,22 +110,32 @@ if(FSSIM_BUILD_TESTS)
   # Under AddressSanitizer (scripts/test-sanitize.sh) the module's ASan runtime must be the
   # first library of the (uninstrumented, C) interpreter: preloaded, with libstdc++, whose
   # __cxa_throw ASan must find at start-up to intercept C++ exceptions. Leak checking is off for
-  # these tests only, since CPython keeps its own allocations to the end by design.
-  set(py_sanitizer_env "")
+  # these tests only, since CPython keeps its own allocations to the end by design; the
+  # instrumented code runs slower, so the time limit is longer.
+  set(py_env "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "FSSIM_DATA_DIR=${PROJECT_SOURCE_DIR}"
+             "FSSIM_BINARY=$<TARGET_FILE:fssim>" "FSSIM_BUILD_DIR=${PROJECT_BINARY_DIR}"
+             "FSSIM_CMAKE=${CMAKE_COMMAND}" "MPLBACKEND=Agg")
+  set(py_timeout 600)
   if(FSSIM_SANITIZE MATCHES "address" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
-                    OUTPUT_VARIABLE asan_lib OUTPUT_STRIP_TRAILING_WHITESPACE)
-    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
-                    OUTPUT_VARIABLE stdcxx_lib OUTPUT_STRIP_TRAILING_WHITESPACE)
-    set(py_sanitizer_env
-        ";LD_PRELOAD=${asan_lib} ${stdcxx_lib};ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+    set(preload "")
+    foreach(lib libasan.so libstdc++.so)
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${lib}
+                      OUTPUT_VARIABLE path OUTPUT_STRIP_TRAILING_WHITESPACE)
+      if(NOT IS_ABSOLUTE "${path}" OR NOT EXISTS "${path}")
+        message(FATAL_ERROR "the Python tests under ASan preload ${lib}: "
+                            "${CMAKE_CXX_COMPILER} -print-file-name does not find it")
+      endif()
+      string(APPEND preload " ${path}")
+    endforeach()
+    string(STRIP "${preload}" preload)
+    list(APPEND py_env "LD_PRELOAD=${preload}" "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+    set(py_timeout 1800)
   endif()
   foreach(t ${py_tests})
     get_filename_component(tname ${t} NAME_WE)
     add_test(NAME python.${tname}
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t}
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-    set_tests_properties(python.${tname} PROPERTIES TIMEOUT 600 ENVIRONMENT
-      "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};FSSIM_DATA_DIR=${PROJECT_SOURCE_DIR};FSSIM_BINARY=$<TARGET_FILE:fssim>;FSSIM_BUILD_DIR=${PROJECT_BINARY_DIR};FSSIM_CMAKE=${CMAKE_COMMAND};MPLBACKEND=Agg${py_sanitizer_env}")
+    set_tests_properties(python.${tname} PROPERTIES TIMEOUT ${py_timeout} ENVIRONMENT "${py_env}")
   endforeach()
 endif()

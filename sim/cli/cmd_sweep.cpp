@@ -210,7 +210,7 @@ int rerun(const SweepArgs& a) {
   std::printf("  wrote %s\n", out.c_str());
   int rc = r.ok() ? kOk : kFailure;
   if (dir.finished(a.case_index)) {
-    const bool same = readFile(dir.caseFile(a.case_index)) == json;
+    const bool same = sameCase(readFile(dir.caseFile(a.case_index)), json);  // any build
     std::printf("  %s the record %s\n", same ? "identical to" : "DIFFERS from",
                 dir.caseFile(a.case_index).c_str());
     if (!same) rc = kFailure;

@@ -11,22 +11,30 @@ bool allFinite(const mjtNum* x, int n) {
     if (mju_isBad(x[i])) return false;
   return true;
 }
+
+// Whether mju_normalize4 would leave quaternion q unchanged, bit for bit.
+bool isUnitToTheBit(const mjtNum* q) {
+  mjtNum unit[4] = {q[0], q[1], q[2], q[3]};
+  mju_normalize4(unit);
+  return std::memcmp(unit, q, sizeof unit) == 0;
+}
+
 }  // namespace
 
 bool shortenedPassApplies(const mjModel* m, const mjData* d) {
   if (m->opt.integrator != mjINT_EULER && m->opt.integrator != mjINT_RK4) return false;
   // A bad state makes mj_step's checks reset d: leave that to mj_step.
   if (!allFinite(d->qpos, m->nq) || !allFinite(d->qvel, m->nv)) return false;
-  // mj_step's position stage renormalizes the free and ball joints' quaternions in qpos in place;
-  // when that changes a bit, every derived quantity of the pass changes with it.
+  // mj_step's position stage renormalizes the free and ball joints' quaternions in qpos and the
+  // mocap bodies' quaternions in place; when that changes a bit, every derived quantity of the
+  // pass changes with it.
   for (int j = 0; j < m->njnt; ++j) {
     const int type = m->jnt_type[j];
     if (type != mjJNT_FREE && type != mjJNT_BALL) continue;
-    const mjtNum* q = d->qpos + m->jnt_qposadr[j] + (type == mjJNT_FREE ? 3 : 0);
-    mjtNum unit[4] = {q[0], q[1], q[2], q[3]};
-    mju_normalize4(unit);
-    if (std::memcmp(unit, q, sizeof unit) != 0) return false;
+    if (!isUnitToTheBit(d->qpos + m->jnt_qposadr[j] + (type == mjJNT_FREE ? 3 : 0))) return false;
   }
+  for (int b = 0; b < m->nmocap; ++b)
+    if (!isUnitToTheBit(d->mocap_quat + 4 * b)) return false;
   return true;
 }
 

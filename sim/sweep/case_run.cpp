@@ -129,4 +129,12 @@ CaseRecord parseCaseJson(const SweepSpec& spec, const std::string& text, const s
   return r;
 }
 
+bool sameCase(const std::string& a, const std::string& b) {
+  Json ja = Json::parse(a, nullptr, false), jb = Json::parse(b, nullptr, false);
+  if (ja.is_discarded() || jb.is_discarded() || !ja.is_object() || !jb.is_object()) return false;
+  ja.erase("provenance");
+  jb.erase("provenance");
+  return ja == jb;
+}
+
 }  // namespace fssim::sweep

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "support/paths.hpp"
@@ -200,11 +201,12 @@ TEST(CliHardening, AMujocoWarningIsCountedInTheSummaryNotPrinted) {
   if (!log_before) {
     EXPECT_FALSE(fs::exists(log)) << "MuJoCo wrote " << log;
   }
-  const std::string json = test::readText(dir / "out" / "summary.json");
-  EXPECT_THAT(json, HasSubstr("\"count\": 1"));
-  EXPECT_THAT(json, HasSubstr("The simulation is unstable"));
-  EXPECT_THAT(json, HasSubstr("\"flagged\": true"));
-  EXPECT_THAT(json, HasSubstr("\"complete\": false"));
+  const auto json = nlohmann::json::parse(test::readText(dir / "out" / "summary.json"));
+  EXPECT_EQ(json["mujoco_warnings"]["count"], 1);
+  EXPECT_THAT(json["mujoco_warnings"]["first"].get<std::string>(),
+              HasSubstr("The simulation is unstable"));
+  EXPECT_EQ(json["flagged"], true);
+  EXPECT_EQ(json["complete"], false);
 }
 
 }  // namespace

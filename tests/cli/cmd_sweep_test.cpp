@@ -127,6 +127,18 @@ TEST(FssimSweep, OneAndTwoWorkersGiveTheSameTableAndRerunReproducesACase) {
   EXPECT_EQ(test::readText(rr / "case.json"), test::readText(a / "cases/000/000004.json"));
   EXPECT_TRUE(fs::exists(rr / "summary.json"));
   EXPECT_TRUE(fs::exists(rr / "compare" / "compare.json"));
+  // Records and the manifest say which fssim made them; a record of another build with the same
+  // numbers is still reproduced (provenance is not part of the comparison).
+  EXPECT_THAT(test::readText(a / "sweep.json"), HasSubstr("\"git_revision\""));
+  const fs::path record = a / "cases/000/000004.json";
+  std::string other = test::readText(record);
+  const std::string key = "\"git_revision\": \"";
+  ASSERT_NE(other.find(key), std::string::npos);
+  other.insert(other.find(key) + key.size(), "another-build-");
+  fssim::test::writeText(record, other);
+  const auto r4 = sweep({"rerun", f.file(), "--case", "4", "-d", a, "-o", f.dir() / "rerun2"});
+  EXPECT_EQ(r4.exit_code, 0) << r4.output;
+  EXPECT_THAT(r4.output, HasSubstr("identical to the record"));
 }
 
 TEST(FssimSweep, FailingCaseIsMarkedAndTheSweepExitsOne) {

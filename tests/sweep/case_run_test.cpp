@@ -72,5 +72,25 @@ TEST(CaseRun, SameNumbersAsRunningTheCaseScenario) {
   EXPECT_EQ(caseJson(spec, runCase(spec, b, 1)), caseJson(spec, r));
 }
 
+// A record says which fssim ran it; a rerun by another build that gives the same numbers is the
+// same case (sameCase ignores provenance only), one with another number is not.
+TEST(CaseRun, RecordsCarryProvenanceAndSameCaseIgnoresOnlyIt) {
+  const fssim::test::MujocoWarningGuard guard;
+  const test::SweepFiles f("case_run_prov");
+  const SweepSpec spec = f.spec(kBody);
+  const CaseBuilder b(spec);
+  const std::string text = caseJson(spec, runCase(spec, b, 0));
+  auto j = nlohmann::ordered_json::parse(text);
+  ASSERT_TRUE(j.contains("provenance"));
+  EXPECT_TRUE(j["provenance"].contains("git_revision"));
+  EXPECT_TRUE(j["provenance"].contains("mujoco_version"));
+  EXPECT_TRUE(sameCase(text, text));
+  j["provenance"]["git_revision"] = "0000000";  // another build
+  EXPECT_TRUE(sameCase(text, j.dump(2)));
+  j["metrics"]["yaw"] = j["metrics"]["yaw"].get<double>() + 1e-15;  // another number
+  EXPECT_FALSE(sameCase(text, j.dump(2)));
+  EXPECT_FALSE(sameCase(text, "not json"));
+}
+
 }  // namespace
 }  // namespace fssim::sweep

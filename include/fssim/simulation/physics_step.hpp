@@ -27,8 +27,8 @@ namespace fssim {
 void stepAfterForward(const mjModel* m, mjData* d);
 
 /// Whether stepAfterForward takes the shortened pass from d (else it calls mj_step): an explicit
-/// integrator, a finite state, and every free or ball joint quaternion in qpos unit to the bit
-/// (mju_normalize4 leaves it unchanged).
+/// integrator, a finite state, and every free or ball joint quaternion in qpos and every mocap
+/// quaternion unit to the bit (mju_normalize4 leaves it unchanged).
 bool shortenedPassApplies(const mjModel* m, const mjData* d);
 
 }  // namespace fssim

@@ -57,4 +57,9 @@ std::string caseJson(const SweepSpec& spec, const CaseRecord& r);
 /// not match the sweep (other parameters or metrics).
 CaseRecord parseCaseJson(const SweepSpec& spec, const std::string& text, const std::string& file);
 
+/// Whether two case JSON texts record the same case: equal in every key but `provenance` (a
+/// rerun by another fssim build that gives the same numbers reproduces the case). A text that is
+/// not JSON equals nothing.
+bool sameCase(const std::string& a, const std::string& b);
+
 }  // namespace fssim::sweep
