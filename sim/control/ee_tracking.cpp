@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 
+#include "control/delayed_gain.hpp"
 #include "fssim/dynamics/kinematics.hpp"
 #include "fssim/dynamics/mass_matrix.hpp"
 
@@ -18,12 +19,8 @@ double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
 EeTracking::EeTracking(const EeTrackingSpec& spec, const Scenario& s, const CompiledModel& cm)
     : spec_(spec), h_(1.0 / s.ground_rate_hz) {
   const Testbed& tb = s.testbed;
-  if (!(spec_.gain * h_ < 1.0))
-    throw InputError(s.file, spec_.line, "control.end_effector.gain",
-                     fmt::format("gain {} /s at the ground station's {} Hz makes the loop "
-                                 "unstable: with the measurement one tick old it needs gain x "
-                                 "period < 1 (is {})",
-                                 spec_.gain, s.ground_rate_hz, spec_.gain * h_));
+  requireStableDelayedGain(s, spec_.line, "control.end_effector.gain", spec_.gain, h_,
+                           "measurement");
   const ModelIndex& ix = cm.index();
   for (std::size_t k = 0; k < ix.leaf_link.size(); ++k)
     if (ix.leaf_link[k] == spec_.link) leaf_ = static_cast<int>(k);

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "control/delayed_gain.hpp"
+
 namespace fssim::control {
 
 namespace {
@@ -18,13 +20,8 @@ JointTracking::JointTracking(const JointTrackingSpec& spec, const Scenario& s,
     : spec_(spec), plan_(s.plan), q0_(s.q_initial), qpos_(qpos), h_(1.0 / s.ground_rate_hz) {
   for (const auto& L : s.testbed.links) names_.push_back(L.name);
   err_meas_.assign(spec_.links.size(), 0.0);
-  // e_{k+1} = e_k - g h e_{k-1}: roots of z^2 - z + g h inside the unit circle iff g h < 1.
-  if (!(spec_.gain * h_ < 1.0))
-    throw InputError(s.file, spec_.line, "control.joint_tracking.gain",
-                     fmt::format("gain {} /s at the ground station's {} Hz makes the loop "
-                                 "unstable: with the telemetry one tick old it needs gain x "
-                                 "period < 1 (is {})",
-                                 spec_.gain, s.ground_rate_hz, spec_.gain * h_));
+  requireStableDelayedGain(s, spec_.line, "control.joint_tracking.gain", spec_.gain, h_,
+                           "telemetry");
 }
 
 double JointTracking::desired(int i, double t) const { return q0_[i] + plan_.displacement(i, t); }
