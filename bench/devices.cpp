@@ -7,10 +7,11 @@
 //   way; its overhead over BM_Devices is printed (target: at most 10 %);
 // - BM_Scenario: the whole `fssim run` of scenarios/default.yaml (20 s) with those devices on,
 //   as runScenario does it in memory (model build, recording every 10 steps, telemetry log,
-//   captures and summary included; no files, no renders).
+//   captures and summary included; no files, no renders);
+// - BM_RecorderRow: the recorder's cost per state row on its own (RunRecorder::afterUpdate).
 // Prints the ratio
 // devices / bare per bearing model (medians of 9 interleaved repetitions unless
-// --benchmark_repetitions is given); the target is at least 0.75.
+// --benchmark_repetitions is given); the target is at least 0.85 (issue 25).
 //
 //   bench_devices [--benchmark_repetitions=N]
 
@@ -18,6 +19,8 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <chrono>
+#include <memory>
 #include <map>
 #include <string>
 #include <vector>
@@ -26,6 +29,7 @@
 #include "fssim/model/mjcf.hpp"
 #include "fssim/model/testbed_loader.hpp"
 #include "fssim/scenario/scenario.hpp"
+#include "fssim/simulation/run_recorder.hpp"
 #include "fssim/simulation/runner.hpp"
 #include "fssim/simulation/simulation.hpp"
 #include "rate_reporter.hpp"
@@ -143,6 +147,38 @@ void BM_Scenario(benchmark::State& st, BearingModel b) {
   st.SetItemsProcessed(steps);
 }
 
+// The recorder's own cost per state row (run_recorder.hpp: a row of every column, the
+// end-effector poses, the telemetry log, the pad watch), timed alone: the default scenario with
+// every device on is stepped untimed, and RunRecorder::afterUpdate after each step is timed
+// (a row at every step). A fresh recorder every 5000 rows, outside the timing.
+void BM_RecorderRow(benchmark::State& st, BearingModel b) {
+  const auto s = std::make_shared<const Scenario>(scenarioWithAllDevices(b));
+  auto sim = std::make_unique<Simulation>(s);
+  constexpr long kChunk = 5000;
+  RecorderOptions ro;
+  ro.state_every = 1;
+  ro.expected_steps = kChunk;
+  auto rec = std::make_unique<RunRecorder>(*sim, ro);
+  long rows = 0;
+  for (auto _ : st) {
+    if (sim->finished()) {
+      sim->reset();
+      rec = std::make_unique<RunRecorder>(*sim, ro);
+    } else if (rows % kChunk == 0 && rows > 0) {
+      rec = std::make_unique<RunRecorder>(*sim, ro);
+    }
+    sim->updateDevices();
+    const auto t0 = std::chrono::steady_clock::now();
+    rec->afterUpdate(*sim, false);
+    const auto t1 = std::chrono::steady_clock::now();
+    st.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
+    if (!sim->finished()) sim->integrate();
+    ++rows;
+  }
+  st.SetItemsProcessed(rows);
+}
+
+BENCHMARK_CAPTURE(BM_RecorderRow, ideal, BearingModel::Ideal)->UseManualTime();
 BENCHMARK_CAPTURE(BM_Scenario, ideal, BearingModel::Ideal)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Scenario, contact, BearingModel::Contact)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Bare, ideal, BearingModel::Ideal);
@@ -163,7 +199,7 @@ void printRatios(const fssim::bench::RateReporter& rep) {
       std::string name = what;
       for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
       fmt::print("{:8s} bare {:10.0f} steps/s  {:8s} {:10.0f} steps/s  ratio {:.3f}{}\n", b, *bare,
-                 name, *dev, *dev / *bare, name == "step" ? "" : " (target >= 0.75)");
+                 name, *dev, *dev / *bare, name == "step" ? "" : " (target >= 0.85)");
     }
     // The step API's own cost per step over the device layer's bare loop.
     const auto dev = rep.rate(fmt::format("BM_Devices/{}", b));

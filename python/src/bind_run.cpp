@@ -6,6 +6,7 @@
 #include <cstddef>
 
 #include "cli/run_outputs.hpp"
+#include "fssim/model/mujoco_messages.hpp"
 #include "fssim/simulation/outputs.hpp"
 #include "py_common.hpp"
 #include "py_types.hpp"
@@ -61,41 +62,29 @@ pyb::dict telemetryDict(pyb::object self) {
   return d;
 }
 
-// captures.csv's columns (outputs.hpp), as new arrays (labels as a list).
+// captures.csv's columns (outputs.hpp's layout), as new arrays (labels as a list).
 pyb::dict capturesDict(const RunRef& run) {
   const auto& caps = run.r.captures;
-  const Testbed& tb = run.scenario->testbed;
-  const auto n = static_cast<Eigen::Index>(caps.size());
-  pyb::dict d;
-  auto column = [&](const std::string& name, auto get) {
-    Eigen::VectorXd v(n);
-    for (Eigen::Index i = 0; i < n; ++i) v[i] = get(caps[static_cast<std::size_t>(i)]);
-    d[pyb::str(name)] = copyVector(v);
-  };
-  column("t", [](const CaptureRecord& c) { return c.t; });
+  const auto n = static_cast<pyb::ssize_t>(caps.size());
+  const std::vector<std::string> names = captureValueColumns(run.scenario->testbed);
+  std::vector<Eigen::VectorXd> cols(names.size(), Eigen::VectorXd(n));
+  Eigen::VectorXd t(n);
   std::vector<std::string> labels;
-  pyb::array_t<bool> at_rest(static_cast<pyb::ssize_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) {
-    labels.push_back(caps[static_cast<std::size_t>(i)].label);
-    at_rest.mutable_data()[i] = caps[static_cast<std::size_t>(i)].at_rest;
+  pyb::array_t<bool> at_rest(n);
+  std::vector<double> v;
+  for (pyb::ssize_t i = 0; i < n; ++i) {
+    const CaptureRecord& c = caps[static_cast<std::size_t>(i)];
+    t[i] = c.t;
+    labels.push_back(c.label);
+    at_rest.mutable_data()[i] = c.at_rest;
+    captureValues(c, v);
+    for (std::size_t k = 0; k < names.size(); ++k) cols[k][i] = v[k];
   }
+  pyb::dict d;
+  d["t"] = copyVector(t);
   d["label"] = labels;
   d["at_rest"] = at_rest;
-  column("base_x", [](const CaptureRecord& c) { return c.mocap.base.x; });
-  column("base_y", [](const CaptureRecord& c) { return c.mocap.base.y; });
-  column("base_theta", [](const CaptureRecord& c) { return c.mocap.base.theta; });
-  std::size_t k = 0;
-  for (const auto& L : tb.links) {
-    if (!L.isLeaf()) continue;
-    column(L.name + "_x", [k](const CaptureRecord& c) { return c.mocap.ee[k].x; });
-    column(L.name + "_y", [k](const CaptureRecord& c) { return c.mocap.ee[k].y; });
-    column(L.name + "_theta", [k](const CaptureRecord& c) { return c.mocap.ee[k].theta; });
-    ++k;
-  }
-  for (std::size_t i = 0; i < tb.links.size(); ++i)
-    column("q_" + tb.links[i].name, [i](const CaptureRecord& c) { return c.q_reading[i]; });
-  for (std::size_t i = 0; i < tb.links.size(); ++i)
-    column("qtrue_" + tb.links[i].name, [i](const CaptureRecord& c) { return c.q_true[i]; });
+  for (std::size_t k = 0; k < names.size(); ++k) d[pyb::str(names[k])] = copyVector(cols[k]);
   return d;
 }
 
@@ -131,6 +120,9 @@ std::shared_ptr<RunRef> runToEnd(Simulation& sim, double max_duration, int state
   o.progress = progress;
   o.max_duration = max_duration;
   o.state_every = state_every;
+  // MuJoCo's warnings go into the run's summary (its own count: MujocoWarningScope), as in the
+  // CLI, not to the terminal. Idempotent.
+  installMujocoHandlers();
   pyb::gil_scoped_release release;
   run->r = runSimulation(sim, o);
   return run;

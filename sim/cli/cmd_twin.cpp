@@ -4,8 +4,11 @@
 // the end, on SIGINT/SIGTERM or a `stop` on the control port, and writes its recording.
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdio>
+#include <cstring>
 
 #include "cli/command.hpp"
 #include "fssim/model/testbed_loader.hpp"
@@ -100,6 +103,25 @@ std::unique_ptr<view::LiveServer> attachLiveView(const TwinArgs& a, twin::Twin& 
   return live;
 }
 
+// The recording's folder, checked before the first tick: created (as the write would) and a
+// probe file made and removed there, so an unwritable -o is refused up front (exit 2) and not
+// after the whole run.
+void checkWritable(const std::filesystem::path& out) {
+  checkOutputFolder(out, "-o");
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec)
+    throw InputError("command line", 0, "-o",
+                     fmt::format("cannot create '{}': {}", out.string(), ec.message()));
+  const std::filesystem::path probe = out / fmt::format(".fssim-twin-probe.{}", ::getpid());
+  FILE* f = std::fopen(probe.c_str(), "wb");
+  if (f == nullptr)
+    throw InputError("command line", 0, "-o",
+                     fmt::format("cannot write into '{}': {}", out.string(), std::strerror(errno)));
+  std::fclose(f);
+  std::filesystem::remove(probe, ec);
+}
+
 int runTwin(const TwinArgs& a) {
   registerBuiltinSections();
   const YAML::Node doc = loadYamlFile(a.input);
@@ -139,6 +161,7 @@ int runTwin(const TwinArgs& a) {
     throw InputError("command line", 0, flagFor(e.what()),
                      std::string(e.what()) + " (another twin or ground station running?)");
   }
+  checkWritable(out);
   if (a.given("--view")) live = attachLiveView(a, *t, *sim, is_scenario);
   printEndpoints(*t, opt.config, sim->model().testbed());
   if (live) {

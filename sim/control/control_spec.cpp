@@ -289,4 +289,13 @@ void registerSection() { registerScenarioSection({"control", {}, "", &parseSecti
 
 const ControlSpec* controlOf(const Scenario& s) { return s.section<ControlSpec>("control"); }
 
+std::vector<char> loopLinks(const ControlSpec& spec, int n) {
+  std::vector<char> owned(static_cast<std::size_t>(n), 0);
+  if (spec.joint_tracking)
+    for (int l : spec.joint_tracking->links) owned[static_cast<std::size_t>(l)] = 1;
+  if (spec.end_effector)
+    for (int l : spec.end_effector->links) owned[static_cast<std::size_t>(l)] = 1;
+  return owned;
+}
+
 }  // namespace fssim::control

@@ -22,11 +22,7 @@ ControlStage::ControlStage(const ControlSpec& spec, const Scenario& s, const Com
     loops_.push_back(std::make_unique<JointTracking>(*spec.joint_tracking, s, ix.link_qpos));
   if (spec.end_effector) loops_.push_back(std::make_unique<EeTracking>(*spec.end_effector, s, cm));
 
-  owned_.assign(static_cast<std::size_t>(n), 0);
-  if (spec.joint_tracking)
-    for (int l : spec.joint_tracking->links) owned_[static_cast<std::size_t>(l)] = 1;
-  if (spec.end_effector)
-    for (int l : spec.end_effector->links) owned_[static_cast<std::size_t>(l)] = 1;
+  owned_ = loopLinks(spec, n);
   heard_.assign(static_cast<std::size_t>(n), HeardLink{});
   for (int i = 0; i < n; ++i) heard_[static_cast<std::size_t>(i)].position = s.q_initial[i];
   sent_.assign(static_cast<std::size_t>(n), 0.0);

@@ -68,6 +68,7 @@ DeviceSet::DeviceSet(const CompiledModel& cm, const DeviceConfig& cfg, uint64_t 
                           0x200 + static_cast<uint64_t>(i));
   }
   rejected_.assign(n_, 0);
+  events_.reserve(static_cast<std::size_t>(n_) * (LinkFirmware::kPortCapacity + 4));
   servo_t_next_.assign(n_, 0.0);
   servo_t_last_.assign(n_, 0.0);
   sensor_tau_.assign(n_, 0.0);
@@ -126,9 +127,16 @@ std::string DeviceSet::checkTimestep(double dt) const {
   return "";
 }
 
-void DeviceSet::setVelocityCommand(int link, double rad_per_s, double t) {
+CommandEvent::Kind DeviceSet::setVelocityCommand(int link, double rad_per_s, double t,
+                                                int64_t tag) {
   // The datagram carries a float32, as the ground station sends it.
-  firmware_[link].receive(decodeCommand(encodeCommand(static_cast<float>(rad_per_s))), t);
+  const float v = decodeCommand(encodeCommand(static_cast<float>(rad_per_s)));
+  const CommandEvent::Kind k = firmware_[link].receive(v, t, tag);
+  if (events_.size() < events_.capacity())
+    events_.push_back({link, k, tag, t, v});
+  else
+    ++events_overflowed_;
+  return k;
 }
 
 void DeviceSet::start(const mjModel* m, mjData* d) {
@@ -187,6 +195,15 @@ void DeviceSet::beforeStep(const mjModel* m, mjData* d) {
       in.torque_reading = sensor_[i].read(sensor_tau_[i]);
       const double cmd = firmware_[i].tick(t, in);
       servo_[i].setCommand(cmd);
+      const LinkFirmware::TickEvents& te = firmware_[i].lastTickEvents();
+      for (int e = 0; e < te.n; ++e) {
+        if (events_.size() == events_.capacity()) {
+          ++events_overflowed_;
+          continue;
+        }
+        events_.push_back(te.ev[static_cast<std::size_t>(e)]);
+        events_.back().link = i;
+      }
       channel_[i].send(firmware_[i].state().last_packet, t);
     }
     // Servo update when due (zero-order hold in between).

@@ -24,24 +24,45 @@ LinkFirmware::LinkFirmware(double rate_hz, double counts_per_rad, double joint_l
   state_.last_packet = encodeTelemetry(0.0f, 0.0f, 0.0f);
 }
 
-void LinkFirmware::receive(float rad_per_s, double t) {
+const char* toString(CommandEvent::Kind k) {
+  switch (k) {
+    case CommandEvent::Kind::Queued:
+      return "queued";
+    case CommandEvent::Kind::Dropped:
+      return "dropped";
+    case CommandEvent::Kind::Taken:
+      return "taken";
+    case CommandEvent::Kind::Refused:
+      return "refused";
+    case CommandEvent::Kind::LimitStop:
+      return "limit_stop";
+  }
+  return "?";
+}
+
+CommandEvent::Kind LinkFirmware::receive(float rad_per_s, double t, int64_t tag) {
   if (count_ == kPortCapacity) {
     ++state_.commands_dropped;
-    return;
+    return CommandEvent::Kind::Dropped;
   }
   const int i = (head_ + count_) % kPortCapacity;
   port_[i] = rad_per_s;
   port_t_[i] = t;
+  port_tag_[i] = tag;
   ++count_;
+  return CommandEvent::Kind::Queued;
 }
 
 double LinkFirmware::tick(double t, const FirmwareInputs& in) {
   // Take at most one datagram that has arrived by now (Udp.parsePacket once per loop).
   bool has = false;
   double cmd = 0.0;
+  int64_t tag = -1;
+  tick_events_.n = 0;
   if (count_ > 0 && port_t_[head_] <= t + 1e-12) {
     has = true;
     cmd = port_[head_];
+    tag = port_tag_[head_];
     head_ = (head_ + 1) % kPortCapacity;
     --count_;
     ++state_.commands_taken;
@@ -54,16 +75,22 @@ double LinkFirmware::tick(double t, const FirmwareInputs& in) {
   auto execute = [&](double v) {
     state_.driver_command = std::round(v * counts_per_rad_ * 10.0) / (counts_per_rad_ * 10.0);
   };
+  const auto event = [&](CommandEvent::Kind k, double v) {
+    tick_events_.ev[static_cast<std::size_t>(tick_events_.n++)] = {0, k, tag, t,
+                                                                   static_cast<float>(v)};
+  };
   if (has) {
     if (dec.forward) {
       execute(cmd);
     } else {
       ++state_.commands_refused;
     }
+    event(dec.forward ? CommandEvent::Kind::Taken : CommandEvent::Kind::Refused, cmd);
   }
   if (dec.stop) {
     execute(0.0);
     ++state_.limit_stops;
+    event(CommandEvent::Kind::LimitStop, 0.0);
   }
 
   // Readings: torque (already through the HX711 chain), position r0x32, velocity r0x18 in

@@ -6,6 +6,9 @@
 
 namespace fssim {
 
+// Counts a warning into the calling thread's scope (a friend of MujocoWarningScope).
+void noteScopedMujocoWarning(const char* msg);
+
 namespace {
 
 struct Collector {
@@ -19,7 +22,10 @@ Collector& collector() {
   return c;
 }
 
+thread_local MujocoWarningScope* t_scope = nullptr;
+
 void onWarning(const char* msg) {
+  noteScopedMujocoWarning(msg);
   Collector& c = collector();
   const std::lock_guard<std::mutex> lock(c.mutex);
   ++c.total;
@@ -32,6 +38,16 @@ void onWarning(const char* msg) {
 }
 
 }  // namespace
+
+void noteScopedMujocoWarning(const char* msg) {
+  MujocoWarningScope* s = t_scope;
+  if (s == nullptr) return;
+  if (s->count_++ == 0) s->first_ = msg ? msg : "";
+}
+
+MujocoWarningScope::MujocoWarningScope() : outer_(t_scope) { t_scope = this; }
+
+MujocoWarningScope::~MujocoWarningScope() { t_scope = outer_; }
 
 void installMujocoHandlers() {
   mju_user_warning = onWarning;

@@ -1,11 +1,14 @@
 #include "fssim/simulation/ground_station.hpp"
 
+#include <utility>
+
 namespace fssim {
 
 GroundStation::GroundStation(const CommandPlan* plan, const Eigen::VectorXd& q_initial,
-                             long steps_per_tick, double dt)
+                             long steps_per_tick, double dt, std::vector<char> loop_links)
     : plan_(plan),
       q0_(q_initial.data(), q_initial.data() + q_initial.size()),
+      loop_links_(std::move(loop_links)),
       steps_per_tick_(steps_per_tick),
       h_(static_cast<double>(steps_per_tick) * dt) {
   reset();

@@ -49,22 +49,32 @@ std::string telemetryCsv(const Scenario& s, const RunResult& r) {
   return out;
 }
 
+std::vector<std::string> captureValueColumns(const Testbed& tb) {
+  std::vector<std::string> cols = {"base_x", "base_y", "base_theta"};
+  for (const auto& L : tb.links)
+    if (L.isLeaf())
+      for (const char* k : {"_x", "_y", "_theta"}) cols.push_back(L.name + k);
+  for (const auto& L : tb.links) cols.push_back("q_" + L.name);
+  for (const auto& L : tb.links) cols.push_back("qtrue_" + L.name);
+  return cols;
+}
+
+void captureValues(const CaptureRecord& c, std::vector<double>& out) {
+  out = {c.mocap.base.x, c.mocap.base.y, c.mocap.base.theta};
+  for (const auto& e : c.mocap.ee) out.insert(out.end(), {e.x, e.y, e.theta});
+  out.insert(out.end(), c.q_reading.begin(), c.q_reading.end());
+  out.insert(out.end(), c.q_true.begin(), c.q_true.end());
+}
+
 std::string capturesCsv(const Scenario& s, const RunResult& r) {
-  std::string out = "t,label,at_rest,base_x,base_y,base_theta";
-  std::vector<std::string> leaves;
-  for (const auto& L : s.testbed.links)
-    if (L.isLeaf()) leaves.push_back(L.name);
-  for (const auto& l : leaves) out += fmt::format(",{0}_x,{0}_y,{0}_theta", l);
-  for (const auto& L : s.testbed.links) out += ",q_" + L.name;
-  for (const auto& L : s.testbed.links) out += ",qtrue_" + L.name;
+  std::string out = "t,label,at_rest";
+  for (const std::string& c : captureValueColumns(s.testbed)) out += ',' + c;
   out += '\n';
+  std::vector<double> v;
   for (const auto& c : r.captures) {
-    fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{}", c.t, c.label, c.at_rest ? 1 : 0,
-                   c.mocap.base.x, c.mocap.base.y, c.mocap.base.theta);
-    for (const auto& e : c.mocap.ee)
-      fmt::format_to(std::back_inserter(out), ",{},{},{}", e.x, e.y, e.theta);
-    for (double q : c.q_reading) fmt::format_to(std::back_inserter(out), ",{}", q);
-    for (double q : c.q_true) fmt::format_to(std::back_inserter(out), ",{}", q);
+    fmt::format_to(std::back_inserter(out), "{},{},{}", c.t, c.label, c.at_rest ? 1 : 0);
+    captureValues(c, v);
+    for (double x : v) fmt::format_to(std::back_inserter(out), ",{}", x);
     out += '\n';
   }
   return out;

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "fssim/model/mujoco_messages.hpp"
 
 namespace fssim {
 
@@ -71,17 +70,6 @@ void jointsPastLimits(const Testbed& tb, const StateSampler& cols, const RunResu
 }
 
 }  // namespace
-
-void noteMujocoWarnings(std::size_t count_before, RunResult& r) {
-  r.mujoco_warnings = mujocoWarningCount() - count_before;
-  if (r.mujoco_warnings == 0) return;
-  const std::vector<std::string> kept = mujocoWarnings();
-  // The collector holds the newest kept ones last; this run's first is that many from the end.
-  if (kept.size() >= r.mujoco_warnings)
-    r.first_mujoco_warning = kept[kept.size() - r.mujoco_warnings];
-  else if (!kept.empty())
-    r.first_mujoco_warning = kept.front();
-}
 
 void fillRunFigures(const Simulation& sim, const StateSampler& cols, const PadEdgeWatch& pads,
                     RunResult& r) {

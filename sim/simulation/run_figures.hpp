@@ -17,8 +17,4 @@ void fillRunFigures(const Simulation& sim, const StateSampler& cols, const PadEd
 /// A joint this far past its travel [rad or m] (beyond MuJoCo's soft-limit give) is flagged.
 inline constexpr double kLimitFlagTol = 1e-3;
 
-/// r.mujoco_warnings and r.first_mujoco_warning: the MuJoCo warnings since the process had
-/// counted `count_before` (mujocoWarningCount()).
-void noteMujocoWarnings(std::size_t count_before, RunResult& r);
-
 }  // namespace fssim

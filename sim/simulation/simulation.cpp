@@ -110,7 +110,9 @@ void Simulation::init(const OpenOptions& opt) {
   // At most one datagram per link and firmware tick, plus what a channel held back.
   emitted_.reserve(static_cast<std::size_t>(n));
   received_.reserve(static_cast<std::size_t>(n) * (devices::UdpChannel::kCapacity + 1));
-  gs_ = GroundStation(run_plan_ ? &s.plan : nullptr, s.q_initial, s.steps_per_tick, dt_);
+  const control::ControlSpec* cs = control::controlOf(s);
+  gs_ = GroundStation(run_plan_ ? &s.plan : nullptr, s.q_initial, s.steps_per_tick, dt_,
+                      cs ? control::loopLinks(*cs, cm_->numLinks()) : std::vector<char>{});
   setInitialState();
 }
 
@@ -166,10 +168,19 @@ void Simulation::reset() {
   received_.clear();
 }
 
-void Simulation::sendVelocityCommand(int link, double rad_per_s) {
+devices::CommandEvent::Kind Simulation::sendVelocityCommand(int link, double rad_per_s,
+                                                            int64_t tag) {
   if (link < 0 || link >= numLinks())
     throw std::out_of_range(fmt::format("link {} of a testbed with {} links", link, numLinks()));
-  dev_->setVelocityCommand(link, rad_per_s, time());
+  return send(link, rad_per_s, time(), tag);
+}
+
+// One command from the ground station (the plan's or the caller's): to the firmware as the
+// float32 on the wire, and noted for the closed loops as that same float32.
+devices::CommandEvent::Kind Simulation::send(int link, double rad_per_s, double t, int64_t tag) {
+  const devices::CommandEvent::Kind k = dev_->setVelocityCommand(link, rad_per_s, t, tag);
+  if (ctl_) ctl_->noteSent(link, static_cast<double>(static_cast<float>(rad_per_s)));
+  return k;
 }
 
 void Simulation::updateDevices() {
@@ -177,14 +188,10 @@ void Simulation::updateDevices() {
   const double t = time();
   d_->time = t;
   const bool last = total_steps_ >= 0 && k_ >= total_steps_;
-  if (run_plan_ && gs_.tickAt(k_) && !last) {
-    for (int i = 0; i < numLinks(); ++i) {
-      if (ctl_ && ctl_->ownsLink(i)) continue;
-      const double v = gs_.command(i, t);
-      dev_->setVelocityCommand(i, v, t);
-      if (ctl_) ctl_->noteSent(i, v);
-    }
-  }
+  dev_->clearEvents();
+  if (gs_.tickAt(k_) && !last)
+    for (int i = 0; i < numLinks(); ++i)
+      if (gs_.plans(i)) send(i, gs_.command(i, t), t, -1);
   if (ctl_) ctl_->update(k_, cm_->mj(), d_.get(), *dev_, act_.get());
   dev_->beforeStep(cm_->mj(), d_.get());
   if (act_) act_->beforeStep(cm_->mj(), d_.get());

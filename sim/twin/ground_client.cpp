@@ -7,6 +7,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "fssim/control/control_spec.hpp"
+
 namespace fssim::twin {
 
 namespace {
@@ -36,8 +38,16 @@ GroundClientOptions GroundClientOptions::from(const TwinConfig& c) {
   return o;
 }
 
+namespace {
+// Links the scenario's closed loops command (the twin runs the loops): the plan skips them.
+std::vector<char> loopLinksOf(const Scenario& s) {
+  const control::ControlSpec* c = control::controlOf(s);
+  return c ? control::loopLinks(*c, s.testbed.numJoints()) : std::vector<char>{};
+}
+}  // namespace
+
 GroundClient::GroundClient(const Scenario& s, const GroundClientOptions& o)
-    : s_(s), o_(o), gs_(&s.plan, s.q_initial, s.steps_per_tick, s.timestep) {
+    : s_(s), o_(o), gs_(&s.plan, s.q_initial, s.steps_per_tick, s.timestep, loopLinksOf(s)) {
   const int n = s.testbed.numJoints();
   fds_ = {stop_.fd()};
   for (int k = 0; k < n; ++k) {
@@ -169,6 +179,7 @@ HelloReply GroundClient::hello(double wait_s) {
 
 void GroundClient::sendCommands(double t_plan, double t_row) {
   for (int k = 0; k < s_.testbed.numJoints(); ++k) {
+    if (!gs_.plans(k)) continue;  // a closed loop of the twin commands it
     const float v = static_cast<float>(gs_.command(k, t_plan));
     const std::array<uint8_t, 4> b = devices::encodeCommand(v);
     control_.sendTo(linkEndpoint(k), b);
@@ -193,7 +204,7 @@ void GroundClient::run() {
   const HelloReply h = hello(o_.reply_timeout);
   // The twin's step and tick (its model's): the plan's tick times are whole steps of them.
   if (h.steps_per_tick != gs_.stepsPerTick() || h.dt != s_.timestep)
-    gs_ = GroundStation(&s_.plan, s_.q_initial, h.steps_per_tick, h.dt);
+    gs_ = GroundStation(&s_.plan, s_.q_initial, h.steps_per_tick, h.dt, loopLinksOf(s_));
   if (o_.lockstep)
     runLockstep(h);
   else

@@ -70,14 +70,7 @@ Twin::Twin(Simulation& sim, const TwinOptions& opt)
     const ServoParams& sp = tb.links[k].servo;
     max_command_.push_back(static_cast<double>(INT_MAX) * sp.velocity_unit /
                            sp.encoder_counts_per_rad);
-    const devices::FirmwareState& fw = sim.devices().firmwareState(static_cast<int>(k));
-    taken_seen_.push_back(fw.commands_taken);
-    refused_seen_.push_back(fw.commands_refused);
   }
-  pending_.assign(n, {});
-  pending_head_.assign(n, 0);
-  pending_count_.assign(n, 0);
-  dropped_before_.assign(n, 0);
   const long ticks = prepareRun(sim, opt) / std::max(1L, sim.scenario().steps_per_tick) + 2;
   lateness_.reserve(static_cast<std::size_t>(ticks) * n * 2);
   send_jitter_.reserve(lateness_.capacity());
@@ -116,6 +109,7 @@ void Twin::run() {
     const std::string why = realtimeScheduling(opt_.rt_priority);
     scheduling_ = why.empty() ? fmt::format("SCHED_FIFO {}", opt_.rt_priority) : why;
   }
+  const MujocoWarningScope warnings;  // what this thread's stepping raises
   const double cpu0 = threadCpu();
   wall0_ = Clock::now();
   pacer_.start(sim_.time(), wall0_);
@@ -131,7 +125,7 @@ void Twin::run() {
     drawStatus(Clock::now());
     std::fputc('\n', stderr);
   }
-  rec_.finish(sim_, error_);
+  rec_.finish(sim_, error_, warnings);
 }
 
 // Each step at its wall time; datagrams are read while waiting.

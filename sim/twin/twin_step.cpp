@@ -84,44 +84,27 @@ void Twin::deliverCommands(double t) {
         ++counters_.commands_bad;
         continue;
       }
-      const int64_t dropped = sim_.devices().firmwareState(k).commands_dropped;
-      sim_.sendVelocityCommand(k, static_cast<double>(v));
-      if (sim_.devices().firmwareState(k).commands_dropped > dropped) {
+      if (sim_.sendVelocityCommand(k, static_cast<double>(v), idx) ==
+          devices::CommandEvent::Kind::Dropped) {
         c.status = CommandStatus::PortFull;
         ++counters_.commands_dropped;
         continue;
       }
       c.status = CommandStatus::Queued;
-      auto& q = pending_[ku];
-      if (pending_count_[ku] < kPending) {
-        q[static_cast<std::size_t>((pending_head_[ku] + pending_count_[ku]) % kPending)] = idx;
-        ++pending_count_[ku];
-      }
     }
   }
 }
 
-// After the devices' update: which waiting commands link k's firmware took (oldest first).
-void Twin::trackTaken(int k, int64_t dropped_before) {
-  const auto ku = static_cast<std::size_t>(k);
-  const devices::FirmwareState& fw = sim_.devices().firmwareState(k);
-  // A plan command the full buffer dropped is not waiting.
-  if (plan_tick_ && fw.commands_dropped > dropped_before && pending_count_[ku] > 0)
-    --pending_count_[ku];
-  const bool refused = fw.commands_refused > refused_seen_[ku];
-  while (taken_seen_[ku] < fw.commands_taken) {
-    ++taken_seen_[ku];
-    if (pending_count_[ku] == 0) continue;
-    const int64_t idx = pending_[ku][static_cast<std::size_t>(pending_head_[ku])];
-    pending_head_[ku] = (pending_head_[ku] + 1) % kPending;
-    --pending_count_[ku];
-    if (idx < 0) continue;  // the plan's
-    CommandRecord& c = rec_.command(idx);
-    c.t_taken = fw.t_tick;
+// After the devices' update: the ticks that took (or refused) the twin's commands.
+void Twin::noteTaken() {
+  using Kind = devices::CommandEvent::Kind;
+  for (const devices::CommandEvent& e : sim_.commandEvents()) {
+    if (e.tag < 0 || (e.kind != Kind::Taken && e.kind != Kind::Refused)) continue;
+    CommandRecord& c = rec_.command(e.tag);
+    c.t_taken = e.t;
     c.wall_taken = wallNow();
-    c.status = refused ? CommandStatus::Refused : CommandStatus::Taken;
+    c.status = e.kind == Kind::Refused ? CommandStatus::Refused : CommandStatus::Taken;
   }
-  refused_seen_[ku] = fw.commands_refused;
 }
 
 // Telemetry that passed the scenario's emulated UDP path enters the twin's network; what leaves
@@ -182,21 +165,9 @@ void Twin::step() {
   if (ended_) return;
   const double t = sim_.time();
   const bool final = stopping_ || sim_.finished();
-  deliverCommands(t);
-  // The plan's commands (sent inside updateDevices, as Simulation does) queue behind them.
-  plan_tick_ = sim_.runsPlan() && sim_.groundStation().tickAt(sim_.stepIndex()) && !sim_.finished();
-  for (int k = 0; k < sim_.numLinks(); ++k) {
-    const auto ku = static_cast<std::size_t>(k);
-    dropped_before_[ku] = sim_.devices().firmwareState(k).commands_dropped;
-    if (plan_tick_ && pending_count_[ku] < kPending) {
-      pending_[ku][static_cast<std::size_t>((pending_head_[ku] + pending_count_[ku]) % kPending)] =
-          -1;
-      ++pending_count_[ku];
-    }
-  }
+  deliverCommands(t);  // the plan's commands (inside updateDevices) queue behind them
   sim_.updateDevices();
-  for (int k = 0; k < sim_.numLinks(); ++k)
-    trackTaken(k, dropped_before_[static_cast<std::size_t>(k)]);
+  noteTaken();
   rec_.afterUpdate(sim_, final);
   sendTelemetry(t);
   sendVicon(t);

@@ -88,7 +88,8 @@ std::array<double, 3> eulerXYZ(const double* R) {
   return {std::atan2(-R[5], R[8]), std::asin(std::clamp(R[2], -1.0, 1.0)), std::atan2(-R[1], R[0])};
 }
 
-ViconObjects::ViconObjects(const Simulation& sim) {
+ViconObjects::ViconObjects(const Simulation& sim)
+    : mocap_(sim.model(), sim.scenario().devices.mocap, sim.scenario().seed, kStream) {
   const ModelIndex& ix = sim.model().index();
   const Testbed& tb = sim.model().testbed();
   sites_.push_back(ix.base_marker_site);
@@ -100,8 +101,8 @@ ViconObjects::ViconObjects(const Simulation& sim) {
   }
 }
 
-void ViconObjects::capture(Simulation& sim) {
-  sim.devices().mocap().capture(sim.mj(), sim.data(), sample_);
+void ViconObjects::capture(const Simulation& sim) {
+  mocap_.capture(sim.mj(), sim.data(), sample_);
   const mjData* d = sim.data();
   for (std::size_t j = 0; j < objects_.size(); ++j) {
     const devices::Pose2& p = j == 0 ? sample_.base : sample_.ee[j - 1];

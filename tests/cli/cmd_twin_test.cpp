@@ -93,6 +93,21 @@ TEST(FssimTwin, APortInUseExitsWithTwoNamingItAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
+// Issue 26 item 3: an unwritable -o was found only at the end, after the whole run (a lockstep
+// twin nobody drives would wait for good). It is refused before the first tick: exit 2, named.
+TEST(FssimTwin, AnUnwritableOutputFolderIsRefusedBeforeTheFirstTick) {
+  test::TempDir dir("cli_twin_unwritable");
+  test::writeText(dir / "file", "x");
+  for (const fs::path& out : {fs::path("/proc/fssim_twin_unwritable/out"), dir / "file" / "out"}) {
+    const test::LoopbackBlock b = test::LoopbackBlock::random();
+    Background twin(twinArgs("models/fss_marsman_nominal.yaml", b, out, {"--lockstep"}),
+                    dir / "twin.log");
+    EXPECT_EQ(twin.wait(20.0), 2) << out << "\n" << test::readText(dir / "twin.log");
+    EXPECT_THAT(test::readText(dir / "twin.log"), HasSubstr("key '-o'")) << out;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 TEST(FssimTwin, BadFlagsExitWithTwo) {
   test::TempDir dir("cli_twin_flags");
   for (const std::string flags :

@@ -93,6 +93,37 @@ TEST(LinkFirmware, RefusesBeyondTheLimitAndStops) {
   EXPECT_LT(fw.tick(0.3, at(1.49, -0.3)), 0.0);
 }
 
+// What became of each command, as events with the sender's tag: queued, then taken or refused
+// by the tick that takes it (in arrival order), a limit stop, and dropped past 32 waiting.
+TEST(LinkFirmware, ReportsEachCommandsFateWithItsTag) {
+  using Kind = CommandEvent::Kind;
+  LinkFirmware fw(10.0, kCpr, kLimit, 0.0);
+  EXPECT_EQ(fw.receive(0.3f, 0.0, 7), Kind::Queued);
+  fw.tick(0.0, at(1.50, 0.3));
+  ASSERT_EQ(fw.lastTickEvents().n, 1);
+  EXPECT_EQ(fw.lastTickEvents().ev[0].kind, Kind::Taken);
+  EXPECT_EQ(fw.lastTickEvents().ev[0].tag, 7);
+  EXPECT_FLOAT_EQ(fw.lastTickEvents().ev[0].value, 0.3f);
+  fw.receive(0.3f, 0.05, 8);  // away from zero beyond the limit: refused, and the link stopped
+  fw.tick(0.1, at(1.50, 0.0));
+  ASSERT_EQ(fw.lastTickEvents().n, 2);
+  EXPECT_EQ(fw.lastTickEvents().ev[0].kind, Kind::Refused);
+  EXPECT_EQ(fw.lastTickEvents().ev[0].tag, 8);
+  EXPECT_EQ(fw.lastTickEvents().ev[1].kind, Kind::LimitStop);
+  EXPECT_DOUBLE_EQ(fw.lastTickEvents().ev[1].t, 0.1);
+  fw.tick(0.2, at(0.0, 0.0));
+  EXPECT_EQ(fw.lastTickEvents().n, 0);  // nothing waiting, inside the limits
+  for (int i = 0; i < LinkFirmware::kPortCapacity; ++i)
+    EXPECT_EQ(fw.receive(0.1f, 0.25, 100 + i), Kind::Queued);
+  EXPECT_EQ(fw.receive(0.1f, 0.25, 999), Kind::Dropped);
+  EXPECT_EQ(fw.state().commands_dropped, 1);
+  for (int i = 0; i < 3; ++i) {  // oldest first
+    fw.tick(0.3 + 0.1 * i, at(0.0, 0.0));
+    ASSERT_EQ(fw.lastTickEvents().n, 1);
+    EXPECT_EQ(fw.lastTickEvents().ev[0].tag, 100 + i);
+  }
+}
+
 TEST(Telemetry, PacketRoundTripsLittleEndian) {
   const float p = 0.7853982f, v = -0.125f, t = 0.0421f;
   const Datagram d = encodeTelemetry(p, v, t);

@@ -119,6 +119,38 @@ TEST(Simulation, AVelocityCommandIsTakenAtTheFirmwaresNextTick) {
   for (int c : {0, 1, 5}) EXPECT_LT(std::abs(h[c]), 1e-10) << c;
 }
 
+// The fate of each command comes back as events of the updateDevices it happened in, with the
+// sender's tag: the caller's command taken at the firmware's next tick, the plan's queued.
+TEST(Simulation, CommandEventsSayWhatBecameOfEachCommand) {
+  test::MujocoWarningGuard guard;
+  using Kind = devices::CommandEvent::Kind;
+  const Testbed tb = loadTestbed(test::modelPath("fss_marsman_nominal.yaml"));
+  Simulation sim(tb, TestbedOptions{});
+  sim.advanceTo(0.05);
+  EXPECT_EQ(sim.sendVelocityCommand(2, 0.1, 42), Kind::Queued);
+  int taken = 0;
+  while (sim.stepIndex() <= sim.scenario().steps_per_tick) {
+    sim.updateDevices();
+    for (const devices::CommandEvent& e : sim.commandEvents()) {
+      EXPECT_EQ(e.kind, Kind::Taken);
+      EXPECT_EQ(e.link, 2);
+      EXPECT_EQ(e.tag, 42);
+      EXPECT_DOUBLE_EQ(e.t, 0.1);  // the firmware tick that took it
+      EXPECT_FLOAT_EQ(e.value, 0.1f);
+      ++taken;
+    }
+    sim.integrate();
+  }
+  EXPECT_EQ(taken, 1);
+  // A scenario's plan: one Queued event per link at a ground-station tick, tag -1.
+  Simulation run(load("default"));
+  run.updateDevices();
+  int queued = 0;
+  for (const devices::CommandEvent& e : run.commandEvents())
+    if (e.kind == Kind::Queued && e.tag == -1) ++queued;
+  EXPECT_EQ(queued, run.numLinks());
+}
+
 TEST(Simulation, TelemetryBytesAreTheFirmwaresDatagrams) {
   test::MujocoWarningGuard guard;
   Simulation sim(load("default"));

@@ -114,4 +114,8 @@ void registerSection();
 /// The section's data of a loaded scenario, or nullptr when it has none.
 const ControlSpec* controlOf(const Scenario& s);
 
+/// Per link (link order, `n` links), 1 when one of the loops of `spec` commands the link: the
+/// ground station's plan sends it nothing (ControlStage::ownsLink, GroundStation::plans).
+std::vector<char> loopLinks(const ControlSpec& spec, int n);
+
 }  // namespace fssim::control

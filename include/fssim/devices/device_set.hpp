@@ -36,6 +36,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -65,8 +66,18 @@ class DeviceSet {
   DeviceSet& operator=(const DeviceSet&) = delete;
 
   /// The ground station sends `rad_per_s` to `link` at time t (as float32 on UDP port 4097);
-  /// the firmware takes it at its next tick at or after t. Commands are not lost.
-  void setVelocityCommand(int link, double rad_per_s, double t);
+  /// the firmware takes it at its next tick at or after t. Returns Queued, or Dropped when the
+  /// firmware's 32-slot buffer is full; `tag` comes back in the events of what became of it.
+  CommandEvent::Kind setVelocityCommand(int link, double rad_per_s, double t, int64_t tag = -1);
+
+  /// What became of commands since clearEvents(): each send (Queued, Dropped) and each
+  /// firmware tick's Taken / Refused / LimitStop, in order. Storage is reserved for what one
+  /// step can produce (a send per link from the plan and from the loops, two events per tick,
+  /// and a full buffer's worth per link); events beyond it are not listed (counted in
+  /// eventsOverflowed), so a flood of sends between steps never allocates.
+  std::span<const CommandEvent> events() const { return events_; }
+  void clearEvents() { events_.clear(); }
+  int64_t eventsOverflowed() const { return events_overflowed_; }
 
   /// Runs everything that is due at d->time and writes d->ctrl. Call before every mj_step, always
   /// with the same d. The first call tares the torque sensors, resets the encoders and attaches
@@ -167,6 +178,8 @@ class DeviceSet {
   const mjData* data_ = nullptr;  ///< the mjData of the first beforeStep
 
   Mocap mocap_;
+  std::vector<CommandEvent> events_;
+  int64_t events_overflowed_ = 0;
 };
 
 }  // namespace fssim::devices

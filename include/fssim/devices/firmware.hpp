@@ -49,6 +49,24 @@ struct FirmwareState {
   Datagram last_packet{};        ///< the datagram emitted at the last tick
 };
 
+/// What became of one velocity command datagram at a link's firmware (an event; `tag` is the
+/// sender's, -1 for the ground station's plan and loops).
+struct CommandEvent {
+  enum class Kind : uint8_t {
+    Queued,     ///< entered the UDP receive buffer
+    Dropped,    ///< arrived while the buffer held kPortCapacity datagrams: lost
+    Taken,      ///< taken at a tick and forwarded to the driver (the joint-limit rule let it)
+    Refused,    ///< taken at a tick, refused by the joint-limit rule (|q| beyond the limit)
+    LimitStop,  ///< the tick stopped the link at its limit (zero velocity; tag of the taken one)
+  };
+  int link = 0;
+  Kind kind = Kind::Queued;
+  int64_t tag = -1;
+  double t = 0.0;       ///< arrival (Queued, Dropped) or tick (the others) [s]
+  float value = 0.0f;   ///< the command [rad/s] (0 for LimitStop)
+};
+const char* toString(CommandEvent::Kind k);
+
 /// Readings the firmware takes from the driver and the torque sensor at a tick.
 struct FirmwareInputs {
   int64_t position_counts = 0;      ///< r0x32
@@ -64,8 +82,9 @@ class LinkFirmware {
   /// `phase` is the time of the first tick [s].
   LinkFirmware(double rate_hz, double counts_per_rad, double joint_limit, double phase);
 
-  /// A command datagram arriving at time t (the ground station's UDP send to port 4097).
-  void receive(float rad_per_s, double t);
+  /// A command datagram arriving at time t (the ground station's UDP send to port 4097), with
+  /// the sender's tag; returns Queued, or Dropped when the buffer is full.
+  CommandEvent::Kind receive(float rad_per_s, double t, int64_t tag = -1);
   /// Moves the schedule so that the next tick is at `t_first` [s].
   void schedule(double t_first) { t_next_ = t_first; }
   /// True when a tick is due at time t.
@@ -73,6 +92,13 @@ class LinkFirmware {
   /// Runs one tick at time t with the readings; returns the velocity the driver must now hold
   /// [rad/s] (unchanged when nothing was forwarded).
   double tick(double t, const FirmwareInputs& in);
+  /// What the last tick did with a command: Taken or Refused (with its tag and value), and a
+  /// LimitStop when it stopped the link; `n` events (0 to 2) in `ev`.
+  struct TickEvents {
+    int n = 0;
+    std::array<CommandEvent, 2> ev{};
+  };
+  const TickEvents& lastTickEvents() const { return tick_events_; }
 
   const FirmwareState& state() const { return state_; }
   double period() const { return period_; }
@@ -84,6 +110,8 @@ class LinkFirmware {
   double t_next_ = 0.0;
   std::array<float, kPortCapacity> port_{};
   std::array<double, kPortCapacity> port_t_{};
+  std::array<int64_t, kPortCapacity> port_tag_{};
+  TickEvents tick_events_;
   int head_ = 0, count_ = 0;
   FirmwareState state_;
 };

@@ -42,6 +42,30 @@ std::vector<std::string> takeMujocoWarnings();
 /// beyond the collector's capacity).
 std::size_t mujocoWarningCount();
 
+/// The warnings of one run. MuJoCo's warning callback is process-wide and says nothing of the
+/// mjData it concerns, but a run (one mjData) is stepped by one thread at a time: while a scope
+/// lives, every warning raised on the thread that made it is also counted in it (the newest
+/// scope of the thread; an inner scope hides an outer one until it ends). Several runs in one
+/// process, each on its own thread (Python's threads, sweeps' workers), each count their own.
+/// Not copyable; must end on the thread that made it.
+class MujocoWarningScope {
+ public:
+  MujocoWarningScope();
+  ~MujocoWarningScope();
+  MujocoWarningScope(const MujocoWarningScope&) = delete;
+  MujocoWarningScope& operator=(const MujocoWarningScope&) = delete;
+
+  std::size_t count() const { return count_; }
+  /// The first warning's text ("" when none).
+  const std::string& first() const { return first_; }
+
+ private:
+  friend void noteScopedMujocoWarning(const char* msg);
+  MujocoWarningScope* outer_ = nullptr;
+  std::size_t count_ = 0;
+  std::string first_;
+};
+
 /// The collector keeps at most this many messages (later ones are counted, not kept), so a
 /// run that warns on every step cannot grow without bound.
 inline constexpr std::size_t kMaxKeptMujocoWarnings = 1000;

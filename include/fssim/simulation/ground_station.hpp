@@ -20,11 +20,17 @@ class GroundStation {
   /// `plan` (may be nullptr: no plan) must outlive the ground station. `q_initial` is what it
   /// assumes before the first datagram [rad]; ticks every `steps_per_tick` physics steps of
   /// `dt` [s].
+  /// `loop_links` (empty: none): per link, 1 when a closed loop commands it instead of the plan.
   GroundStation(const CommandPlan* plan, const Eigen::VectorXd& q_initial, long steps_per_tick,
-                double dt);
+                double dt, std::vector<char> loop_links = {});
 
   /// True when physics step k is a ground-station tick.
   bool tickAt(long k) const { return steps_per_tick_ > 0 && k % steps_per_tick_ == 0; }
+  /// True when the plan commands `link` at its ticks (it has a plan and no loop owns the link).
+  bool plans(int link) const {
+    return plan_ != nullptr &&
+           (loop_links_.empty() || loop_links_[static_cast<std::size_t>(link)] == 0);
+  }
   /// The plan's command for `link` at the tick at time t [rad/s] (0 without a plan).
   double command(int link, double t) const;
   /// A datagram from `link` sent at t_sent with `position` [rad] arrived and passed the checksum.
@@ -41,6 +47,7 @@ class GroundStation {
  private:
   const CommandPlan* plan_ = nullptr;
   std::vector<double> q0_, q_heard_, t_heard_;
+  std::vector<char> loop_links_;
   long steps_per_tick_ = 0;
   double h_ = 0.0;
 };

@@ -28,6 +28,11 @@ namespace fssim {
 std::string stateCsv(const StateSamples& s);
 std::string telemetryCsv(const Scenario& s, const RunResult& r);
 std::string capturesCsv(const Scenario& s, const RunResult& r);
+/// captures.csv's numeric columns after t, label and at_rest (base_x ... qtrue_<link>), and
+/// one capture's values in that order: the layout capturesCsv writes and Python's
+/// RunResult.captures reads.
+std::vector<std::string> captureValueColumns(const Testbed& tb);
+void captureValues(const CaptureRecord& c, std::vector<double>& out);
 std::string summaryJson(const Scenario& s, const RunResult& r);
 
 /// Writes the enabled files into `dir` atomically; returns their paths.

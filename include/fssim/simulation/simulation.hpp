@@ -139,8 +139,11 @@ class Simulation {
   // ---- Commands -------------------------------------------------------------------------------
   /// The ground station sends `rad_per_s` to `link` now (as a float32 datagram on UDP port
   /// 4097); the firmware takes it at its next tick at or after time(), through the joint-limit
-  /// rule and the driver's limits. Throws std::out_of_range for a bad link.
-  void sendVelocityCommand(int link, double rad_per_s);
+  /// rule and the driver's limits. Returns Queued, or Dropped when the firmware's 32-slot buffer
+  /// is full; `tag` (the caller's, >= 0) comes back in commandEvents() when a tick takes or
+  /// refuses it. The closed loops see the float32 sent (Sensors::sent), as for the plan's
+  /// commands. Throws std::out_of_range for a bad link.
+  devices::CommandEvent::Kind sendVelocityCommand(int link, double rad_per_s, int64_t tag = -1);
 
   // ---- Stepping ------------------------------------------------------------------------------
   /// updateDevices() then integrate(). Throws std::logic_error once diverged.
@@ -163,6 +166,10 @@ class Simulation {
   const std::vector<double>& outputTorques() const { return tau_; }
   /// The torque sensor's last reading through the HX711 chain and firmware formula [N m].
   double torqueReading(int link) const { return dev_->torqueReading(link); }
+  /// What became of velocity commands in the last updateDevices (the plan's and the loops'
+  /// sends, Queued or Dropped; every firmware tick's Taken / Refused / LimitStop with the tag
+  /// the command was sent with: firmware.hpp, CommandEvent), in order. Preallocated.
+  std::span<const devices::CommandEvent> commandEvents() const { return dev_->events(); }
   /// Telemetry of the last updateDevices.
   std::span<const EmittedTelemetry> emittedTelemetry() const { return emitted_; }
   std::span<const ReceivedTelemetry> receivedTelemetry() const { return received_; }
@@ -195,6 +202,7 @@ class Simulation {
   void setInitialState();
   void makeDevices();
   void collectTelemetry();
+  devices::CommandEvent::Kind send(int link, double rad_per_s, double t, int64_t tag);
 
   std::shared_ptr<const Scenario> scenario_;
   CompiledModelPtr cm_;

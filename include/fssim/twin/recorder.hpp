@@ -8,7 +8,7 @@
 ///   checksum, as in fssim run, and then the twin's own fault injector; `t_received` = the
 ///   simulated time it was sent on the wire (later than t by the injector's delay);
 /// - `commands.csv`: every datagram received on a link's command port (commandsCsv below);
-/// - `summary.json` as fssim run writes it (captures are not taken by the twin).
+/// - `captures.csv` and `summary.json` as fssim run writes them.
 /// Storage is reserved for the expected run; a row callback lets a live viewer publish rows.
 
 #include <cstdint>
@@ -18,10 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "fssim/simulation/pad_edge_watch.hpp"
+#include "fssim/simulation/run_recorder.hpp"
 #include "fssim/simulation/runner.hpp"
 #include "fssim/simulation/simulation.hpp"
-#include "fssim/simulation/state_sampler.hpp"
 
 namespace fssim::twin {
 
@@ -63,45 +62,46 @@ struct CommandRecord {
 /// wall_taken` (times empty when they never happened).
 std::string commandsCsv(const Testbed& tb, const std::vector<CommandRecord>& c);
 
+/// The run's recording (run_recorder.hpp: the recorder of every path) with the twin's own
+/// additions: telemetry accepted when it leaves the twin (markSent), and the command log.
 class TwinRecorder {
  public:
-  using RowHook = std::function<void(std::span<const double> row)>;
+  using RowHook = RunRecorder::RowHook;
 
   /// Storage for `expected_steps` physics steps (grown beyond if the run is longer).
   TwinRecorder(const Simulation& sim, int state_every, long expected_steps);
 
-  /// After Simulation::updateDevices: the emitted telemetry (not yet sent), and a state row
-  /// every state_every steps and when `final`.
-  void afterUpdate(const Simulation& sim, bool final);
+  /// After Simulation::updateDevices (RunRecorder::afterUpdate).
+  void afterUpdate(Simulation& sim, bool final) { run_.afterUpdate(sim, final); }
   /// Index of the telemetry record of `link` emitted at t_sent, not yet marked sent (-1: none).
-  int64_t telemetryRecord(int link, double t_sent) const;
+  int64_t telemetryRecord(int link, double t_sent) const {
+    return run_.telemetryRecord(link, t_sent);
+  }
   /// Record i left the twin at simulated time t.
-  void markSent(int64_t i, double t);
+  void markSent(int64_t i, double t) { run_.markAccepted(i, t); }
 
   int64_t addCommand(const CommandRecord& c);
   CommandRecord& command(int64_t i) { return commands_[static_cast<std::size_t>(i)]; }
   const std::vector<CommandRecord>& commands() const { return commands_; }
 
   /// Called with every state row as it is recorded (for a live viewer).
-  void setRowHook(RowHook hook) { hook_ = std::move(hook); }
-  const std::vector<std::string>& columns() const { return r_.state.columns; }
-  const RunResult& result() const { return r_; }
+  void setRowHook(RowHook hook) { run_.setRowHook(std::move(hook)); }
+  const std::vector<std::string>& columns() const { return run_.columns(); }
+  const RunResult& result() const { return run_.result(); }
 
   /// The run's figures (as fssim run's), once it stopped; `error` empty when complete.
-  void finish(const Simulation& sim, const std::string& error);
-  /// Writes state.csv, telemetry.csv and summary.json (fssim run's writer, without captures)
-  /// and commands.csv into `dir`, each atomically; returns the paths.
+  void finish(const Simulation& sim, const std::string& error,
+              const MujocoWarningScope& warnings) {
+    run_.finish(sim, error, warnings);
+  }
+  /// Writes state.csv, telemetry.csv, captures.csv and summary.json (fssim run's writer) and
+  /// commands.csv into `dir`, each atomically; returns the paths.
   std::vector<std::filesystem::path> write(const Scenario& s,
                                            const std::filesystem::path& dir) const;
 
  private:
-  StateSampler sampler_;
-  PadEdgeWatch pads_;
-  int every_ = 1;
-  RunResult r_;
-  std::vector<double> row_;
+  RunRecorder run_;
   std::vector<CommandRecord> commands_;
-  RowHook hook_;
 };
 
 }  // namespace fssim::twin

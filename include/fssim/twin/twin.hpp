@@ -11,7 +11,8 @@
 ///    ones are dropped and counted: wrong length, NaN/inf, beyond the driver's 32-bit velocity
 ///    register, |v| counts_per_rad / velocity_unit > 2^31 - 1);
 /// 2. Simulation::updateDevices (the scenario's plan, if it runs; firmware ticks take the oldest
-///    waiting command through the joint-limit rule and the driver's limits);
+///    waiting command through the joint-limit rule and the driver's limits); what became of
+///    each command comes back as the simulation's command events (tagged with its record);
 /// 3. the record (recorder.hpp), then the telemetry that passed the scenario's emulated UDP path
 ///    enters the twin's fault injector and what leaves it is sent; a motion-capture frame when
 ///    one is due;
@@ -142,7 +143,7 @@ class Twin {
   void replyTick(uint64_t seq, uint64_t commands, const Endpoint& to);
   void drainCommands(int link);
   void deliverCommands(double t);
-  void trackTaken(int link, int64_t dropped_before);
+  void noteTaken();
   long remaining() const;
   double nextFirmwareTick() const;
   void sendTelemetry(double t);
@@ -161,12 +162,6 @@ class Twin {
   LagMonitor lag_;
   TwinCounters counters_;
   std::vector<double> max_command_;  ///< per link [rad/s]: the driver register's range
-  // Commands waiting in each firmware's buffer, oldest first (record index, -1: the plan's).
-  static constexpr int kPending = 64;
-  std::vector<std::array<int64_t, kPending>> pending_;
-  std::vector<int> pending_head_, pending_count_;
-  std::vector<int64_t> taken_seen_, refused_seen_, dropped_before_;
-  bool plan_tick_ = false;
   uint64_t vicon_frame_ = 0;
   std::vector<double> lateness_;              ///< telemetry send lateness samples [s]
   std::vector<double> send_jitter_;           ///< telemetry send period jitter samples [s]

@@ -66,19 +66,23 @@ std::optional<ViconDatagram> decodeViconDatagram(std::span<const uint8_t> bytes)
 /// Euler XYZ angles (R = Rx(a) Ry(b) Rz(c)) of a row-major rotation matrix [rad].
 std::array<double, 3> eulerXYZ(const double* R);
 
-/// The objects the twin streams, from the simulation's motion capture: `base` and `<leaf>_ee`
-/// (the model's site names). TransX, TransY and RotZ are the mocap sample (with its noise);
-/// TransZ and RotX, RotY are the sites' true values (the mocap's noise model is planar).
+/// The objects the twin streams, from a motion capture of the simulation's model with the
+/// scenario's noise: `base` and `<leaf>_ee` (the model's site names). TransX, TransY and RotZ
+/// are the mocap sample (with its noise); TransZ and RotX, RotY are the sites' true values (the
+/// mocap's noise model is planar). Its noise comes from a random stream of its own (kStream),
+/// so streaming never changes the scenario's captures (those of `fssim run`).
 class ViconObjects {
  public:
+  static constexpr uint64_t kStream = 0x7669636f6eull;  ///< "vicon"
   explicit ViconObjects(const Simulation& sim);
   /// Samples the motion capture of `sim` now (drawing its noise) into objects().
-  void capture(Simulation& sim);
+  void capture(const Simulation& sim);
   std::span<const ViconObject> objects() const { return objects_; }
 
  private:
   std::vector<int> sites_;  ///< base marker, then each leaf's end-effector site
   std::vector<ViconObject> objects_;
+  devices::Mocap mocap_;
   devices::MocapSample sample_;
 };
 

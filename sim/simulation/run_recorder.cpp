@@ -1,0 +1,165 @@
+#include "fssim/simulation/run_recorder.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+#include "simulation/run_figures.hpp"
+
+namespace fssim {
+
+namespace {
+
+float readFloatLE(const uint8_t* b) {
+  const uint32_t u = static_cast<uint32_t>(b[0]) | (static_cast<uint32_t>(b[1]) << 8) |
+                     (static_cast<uint32_t>(b[2]) << 16) | (static_cast<uint32_t>(b[3]) << 24);
+  float f;
+  std::memcpy(&f, &u, sizeof f);
+  return f;
+}
+
+CaptureRecord capture(Simulation& sim, const CaptureRequest& req, bool at_rest) {
+  CaptureRecord c;
+  c.t = sim.time();
+  c.label = req.label;
+  c.at_rest = at_rest;
+  c.mocap = sim.captureMocap();
+  c.mocap.t = c.t;
+  c.q_reading = sim.groundStation().heardPositions();
+  c.q_true.resize(static_cast<std::size_t>(sim.numLinks()));
+  for (int i = 0; i < sim.numLinks(); ++i) c.q_true[static_cast<std::size_t>(i)] = sim.q(i);
+  return c;
+}
+
+}  // namespace
+
+std::vector<std::string> eeColumns(const CompiledModel& cm) {
+  std::vector<std::string> cols;
+  for (int i : cm.index().leaf_link)
+    for (const char* k : {"_ee_x", "_ee_y", "_ee_theta"})
+      cols.push_back(cm.testbed().links[static_cast<std::size_t>(i)].name + k);
+  return cols;
+}
+
+RunRecorder::RunRecorder(const Simulation& sim, const RecorderOptions& o)
+    : s_(sim.scenario()),
+      o_(o),
+      sampler_(sim.model()),
+      truth_(sim.model(), devices::MocapConfig{}, 0),
+      pads_(sim) {
+  o_.state_every = std::max(1, o_.state_every);
+  r_.state.columns = sampler_.columns();
+  const std::vector<std::string> ee = eeColumns(sim.model());
+  r_.state.columns.insert(r_.state.columns.end(), ee.begin(), ee.end());
+  truth_.capture(sim.mj(), sim.data(), pose_);  // sized once
+  const std::vector<std::string>& extra = sim.extraColumns();  // actuators, loops
+  r_.state.columns.insert(r_.state.columns.end(), extra.begin(), extra.end());
+  row_.assign(static_cast<std::size_t>(r_.state.cols()), 0.0);
+  const auto steps = static_cast<std::size_t>(std::max(o_.expected_steps, 1L));
+  r_.state.values.reserve((steps / static_cast<std::size_t>(o_.state_every) + 2) * row_.size());
+  // At most one datagram per link and firmware tick.
+  double max_rate = 0.0;
+  for (const auto& L : s_.testbed.links) max_rate = std::max(max_rate, L.servo.firmware_rate_hz);
+  r_.telemetry.reserve(static_cast<std::size_t>(
+      (static_cast<double>(steps) * sim.timestep() * max_rate + 2) * s_.testbed.numJoints()));
+  r_.captures.reserve(s_.captures.size());
+  taken_.assign(s_.captures.size(), 0);
+}
+
+void RunRecorder::afterUpdate(Simulation& sim, bool final) {
+  logTelemetry(sim);
+  if (sim.stepIndex() % o_.state_every == 0 || final) {
+    sampler_.sample(sim.mj(), sim.data(), sim.time(), sim.outputTorques().data(), row_.data());
+    double* out = row_.data() + sampler_.cols();
+    truth_.capture(sim.mj(), sim.data(), pose_);
+    for (const devices::Pose2& p : pose_.ee) {
+      *out++ = p.x;
+      *out++ = p.y;
+      *out++ = p.theta;
+    }
+    sim.sampleExtra(out);
+    r_.state.values.insert(r_.state.values.end(), row_.begin(), row_.end());
+    pads_.check(sim);
+    if (hook_) hook_(row_);
+  }
+  checkCaptures(sim, final);
+}
+
+// Every emitted datagram, marked when it reaches the ground station.
+void RunRecorder::logTelemetry(const Simulation& sim) {
+  for (const EmittedTelemetry& e : sim.emittedTelemetry()) {
+    TelemetryRecord tr;
+    tr.t = e.t_sent;
+    tr.link = e.link;
+    tr.position = readFloatLE(e.bytes.data());
+    tr.velocity = readFloatLE(e.bytes.data() + 4);
+    tr.torque = readFloatLE(e.bytes.data() + 8);
+    tr.checksum = readFloatLE(e.bytes.data() + 12);
+    r_.telemetry.push_back(tr);
+  }
+  if (!o_.accept_on_arrival) return;
+  for (const ReceivedTelemetry& rx : sim.receivedTelemetry()) {
+    const int64_t i = telemetryRecord(rx.link, rx.t_sent);
+    if (i >= 0) markAccepted(i, rx.t_received);
+  }
+}
+
+int64_t RunRecorder::telemetryRecord(int link, double t_sent) const {
+  // Records are in time order and a datagram arrives at most a few ticks late.
+  for (std::size_t j = r_.telemetry.size(); j-- > 0;) {
+    const TelemetryRecord& rec = r_.telemetry[j];
+    if (rec.t < t_sent) break;
+    if (rec.link == link && rec.t == t_sent && !rec.accepted) return static_cast<int64_t>(j);
+  }
+  return -1;
+}
+
+void RunRecorder::markAccepted(int64_t i, double t) {
+  TelemetryRecord& rec = r_.telemetry[static_cast<std::size_t>(i)];
+  if (rec.accepted) return;
+  rec.accepted = true;
+  rec.t_received = t;
+}
+
+// Captures: requests in time order; rest requests wait for the rest criteria.
+void RunRecorder::checkCaptures(Simulation& sim, bool final) {
+  if (next_capture_ >= s_.captures.size()) return;
+  const double t = sim.time();
+  const bool at_rest = devices::Mocap::atRest(sim.mj(), sim.data(), s_.rest.qvel_tol);
+  if (!at_rest)
+    rest_since_ = -1.0;
+  else if (rest_since_ < 0)
+    rest_since_ = t;
+  for (std::size_t c = next_capture_; c < s_.captures.size(); ++c) {
+    const CaptureRequest& req = s_.captures[c];
+    if (req.t > t + 1e-9) break;
+    if (taken_[c]) continue;
+    bool take = false, rest_ok = at_rest;
+    if (req.trigger == CaptureRequest::Trigger::Time) {
+      take = true;
+    } else if (rest_since_ >= 0 && t - std::max(rest_since_, req.t) >= s_.rest.hold - 1e-12) {
+      take = true;
+    } else if (t - req.t >= s_.rest.timeout || final) {
+      take = true;
+      rest_ok = false;
+    }
+    if (take) {
+      r_.captures.push_back(capture(sim, req, rest_ok));
+      taken_[c] = 1;
+    }
+  }
+  while (next_capture_ < s_.captures.size() && taken_[next_capture_]) ++next_capture_;
+}
+
+void RunRecorder::finish(const Simulation& sim, const std::string& error,
+                         const MujocoWarningScope& warnings) {
+  r_.error = error;
+  r_.complete = error.empty();
+  r_.steps = sim.stepIndex();
+  r_.t_end = static_cast<double>(r_.steps) * s_.timestep;
+  fillRunFigures(sim, sampler_, pads_, r_);
+  r_.mujoco_warnings = warnings.count();
+  r_.first_mujoco_warning = warnings.first();
+  r_.control = control::makeReport(sim.baseActuators(), sim.control(), sim.data());
+}
+
+}  // namespace fssim
