@@ -94,6 +94,8 @@ std::unique_ptr<view::LiveServer> attachLiveView(const TwinArgs& a, twin::Twin& 
   lo.summary = nlohmann::json{{"mode", "live twin"}, {"input", a.input}};
   if (is_scenario) lo.summary["scenario"] = sim.scenario().name;
   auto live = std::make_unique<view::LiveServer>(sim.modelPtr(), t.recorder().columns(), lo);
+  const std::string warn = view::exposureWarning(lo.address, "fssim twin", "--view-address");
+  if (!warn.empty()) std::fprintf(stderr, "%s\n", warn.c_str());
   view::LiveServer* feed = live.get();
   t.setRowHook([feed](std::span<const double> row) { feed->publishRow(row); });
   t.setStepObserver([feed](const Simulation& s) { feed->publishTelemetry(s.receivedTelemetry()); });
@@ -211,7 +213,8 @@ std::function<int()> setupTwin(CLI::App& app) {
                                "the address is printed)")
                     ->check(CLI::Range(0, 65535));
   app.add_option("--view-address", a->view_address,
-                 "address the live viewer binds (default 127.0.0.1)");
+                 "address the live viewer binds (default 127.0.0.1; any other is reachable "
+                 "from the network: a warning says so)");
   app.add_option("-o,--output", a->out_dir,
                  "recording folder (default: <scenario outputs>/twin, or out/twin_<testbed>)");
   return [a] { return runTwin(*a); };

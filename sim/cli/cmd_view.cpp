@@ -35,7 +35,9 @@ std::function<int()> setupView(CLI::App& app) {
                  "the run's scenario file (default: found from summary.json's scenario_file)");
   app.add_option("--serve", a->serve, "also serve the page over HTTP on this port (0: any free)")
       ->check(CLI::Range(0, 65535));
-  app.add_option("--bind", a->bind, "address to serve on (default 127.0.0.1)");
+  app.add_option("--bind", a->bind,
+                 "address to serve on (default 127.0.0.1; any other is reachable from the "
+                 "network: a warning says so)");
   app.add_option("--ghost", a->ghost,
                  "prediction drawn as the ghost when the run has a compare output: analytic | "
                  "frozen | informed");
@@ -62,6 +64,8 @@ std::function<int()> setupView(CLI::App& app) {
     if (a->serve >= 0) {
       server = std::make_unique<view::PageServer>(page);
       port = server->bind(a->bind, a->serve);
+      const std::string warn = view::exposureWarning(a->bind, "fssim view", "--bind");
+      if (!warn.empty()) std::fprintf(stderr, "%s\n", warn.c_str());
     }
     const std::filesystem::path out = a->out.empty()
                                           ? std::filesystem::path(a->run_dir) / "view.html"

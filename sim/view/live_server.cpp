@@ -3,8 +3,6 @@
 #include "fssim/view/live_server.hpp"
 
 #include <fmt/format.h>
-#include <httplib.h>
-#undef _res  // <resolv.h>'s macro (httplib.h includes it) clashes with Eigen's names
 
 #include <atomic>
 #include <chrono>
@@ -15,8 +13,8 @@
 #include <stdexcept>
 #include <thread>
 
-#include "fssim/model/yaml_util.hpp"
 #include "fssim/view/page.hpp"
+#include "view/http_guard.hpp"
 #include "view/live_feed.hpp"
 #include "view/spsc_ring.hpp"
 
@@ -39,6 +37,13 @@ struct Client {
   bool closed = false;      ///< the server is stopping: write what is queued, then end
 };
 
+// Every browser's stream holds a worker; the page and a few more requests need the rest.
+HttpLimits liveLimits(const LiveOptions& o) {
+  HttpLimits l = o.http;
+  l.workers = o.max_clients + 4;
+  return l;
+}
+
 bool powerOfTwo(int n) { return n > 0 && (n & (n - 1)) == 0; }
 
 void checkOptions(const LiveOptions& o) {
@@ -57,7 +62,8 @@ struct LiveServer::Impl {
       : opt(o),
         feed(std::move(cm), std::move(columns), o.window_rows),
         rows(static_cast<std::size_t>(o.row_capacity), feed.columns().size()),
-        datagrams(static_cast<std::size_t>(o.telemetry_capacity), 1) {}
+        datagrams(static_cast<std::size_t>(o.telemetry_capacity), 1),
+        http(liveLimits(o)) {}
 
   LiveOptions opt;
   LiveFeed feed;  // the pump's (under pump_m)
@@ -75,7 +81,7 @@ struct LiveServer::Impl {
   std::vector<std::shared_ptr<Client>> clients;
 
   std::string page;
-  httplib::Server http;
+  GuardedHttp http;
   int port = 0;
   std::thread http_thread, pump_thread;
   std::mutex wake_m;
@@ -189,37 +195,17 @@ void LiveServer::Impl::pumpLoop() {
 LiveServer::LiveServer(CompiledModelPtr cm, std::vector<std::string> columns,
                        const LiveOptions& opt) {
   checkOptions(opt);
-  if (opt.port < 0 || opt.port > 65535)
-    throw InputError("command line", 0, "--view", fmt::format("port {} is not 0-65535", opt.port));
   impl_ = std::make_unique<Impl>(std::move(cm), std::move(columns), opt);
   Impl* im = impl_.get();
   const PageAssets assets = loadPageAssets();
   nlohmann::ordered_json data = im->feed.pageData(opt.summary, opt.send_hz);
   for (const auto& [k, v] : assets.versions.items()) data["viewer"][k] = v;
   im->page = renderPage(data, assets);
-  const auto answer = [im](const httplib::Request&, httplib::Response& res) {
-    res.set_header("Cache-Control", "no-store");
-    res.set_content(im->page, "text/html; charset=utf-8");
-  };
-  im->http.Get("/", answer);
-  im->http.Get("/index.html", answer);
-  im->http.Get("/favicon.ico", [](const httplib::Request&, httplib::Response& res) {
-    res.status = 204;  // no icon (and no error in the browser's console)
-  });
+  im->http.servePage(&im->page);
   im->http.Get("/events",
                [im](const httplib::Request& q, httplib::Response& r) { im->serveEvents(q, r); });
-  // Threads: every browser's stream holds one; the page and a few more requests need the rest.
-  const std::size_t threads = static_cast<std::size_t>(opt.max_clients) + 4;
-  im->http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
-  im->http.set_read_timeout(5, 0);
-  im->http.set_write_timeout(5, 0);
-  im->http.set_keep_alive_timeout(1);
-  im->port = opt.port == 0 ? im->http.bind_to_any_port(opt.address)
-                           : (im->http.bind_to_port(opt.address, opt.port) ? opt.port : -1);
-  if (im->port <= 0)
-    throw InputError("command line", 0, "--view",
-                     fmt::format("cannot listen on {}:{} (address not local, or port in use)",
-                                 opt.address, opt.port));
+  im->http.allowStreaming("/events");
+  im->port = im->http.bindOrThrow(opt.address, opt.port, "--view-address", "--view");
   im->http_thread = std::thread([im] { im->http.listen_after_bind(); });
   // Until it listens: a stop() before that would not reach it (cpp-httplib).
   for (int i = 0; i < 500 && !im->http.is_running(); ++i)

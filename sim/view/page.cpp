@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "fssim/model/yaml_util.hpp"
 #include "fssim/util/atomic_file.hpp"
 #include "fssim/util/data_paths.hpp"
 
@@ -34,17 +35,20 @@ std::string read(const Asset& a) {
   return readFile(a.path);
 }
 
-// The viewer's own files, shipped in viewer/ beside models/ and scenarios/.
+// The viewer's own files, shipped in viewer/ beside models/ and scenarios/: looked up as every
+// shipped file is (data_paths.hpp: the data folders, then the current folder). Missing: bad
+// input (exit 2), naming where it looked.
 std::string viewerFile(const char* name) {
   const fs::path rel = fs::path("viewer") / name;
+  const fs::path found = shippedFile(rel);
+  if (fs::is_regular_file(found)) return readFile(found);
   std::string looked;
-  for (const fs::path& d : dataDirs()) {
-    if (fs::is_regular_file(d / rel)) return readFile(d / rel);
-    looked += (looked.empty() ? "" : ", ") + (d / rel).string();
-  }
-  throw std::runtime_error(rel.string() + " not found in the data folders (" +
-                           (looked.empty() ? std::string("none") : looked) +
-                           "): set FSSIM_DATA_DIR to the folder holding viewer/");
+  for (const fs::path& d : dataDirs()) looked += (d / rel).string() + ", ";
+  looked += (fs::current_path() / rel).string();
+  throw InputError(rel.string(), 0, "",
+                   "not found (looked in " + looked +
+                       "): run fssim from the source tree or an install, or set FSSIM_DATA_DIR "
+                       "to the folder holding viewer/");
 }
 
 // Replaces the one occurrence of `marker` in `s`.

@@ -1,51 +1,32 @@
 #include "fssim/view/server.hpp"
 
+#include <arpa/inet.h>
 #include <fmt/format.h>
-#include <httplib.h>
-#undef _res  // <resolv.h>'s macro (httplib.h includes it) clashes with Eigen's names
 #include <pthread.h>
 
 #include <csignal>
 #include <thread>
 
-#include "fssim/model/yaml_util.hpp"
+#include "view/http_guard.hpp"
 
 namespace fssim::view {
 
 struct PageServer::Impl {
+  explicit Impl(std::string p, const HttpLimits& l) : page(std::move(p)), http(l) {}
   std::string page;
-  httplib::Server http;
+  GuardedHttp http;
 };
 
-PageServer::PageServer(std::string page) : impl_(std::make_unique<Impl>()) {
-  impl_->page = std::move(page);
-  Impl* im = impl_.get();
-  const auto answer = [im](const httplib::Request&, httplib::Response& res) {
-    res.set_header("Cache-Control", "no-store");
-    res.set_content(im->page, "text/html; charset=utf-8");
-  };
-  im->http.Get("/", answer);
-  im->http.Get("/index.html", answer);
-  im->http.Get("/favicon.ico", [](const httplib::Request&, httplib::Response& res) {
-    res.status = 204;  // no icon (and no error in the browser's console)
-  });
-  im->http.set_read_timeout(5, 0);
-  im->http.set_write_timeout(5, 0);
-  im->http.set_keep_alive_max_count(20);
+PageServer::PageServer(std::string page, const HttpLimits& limits)
+    : impl_(std::make_unique<Impl>(std::move(page), limits)) {
+  impl_->http.servePage(&impl_->page);
 }
 
 PageServer::~PageServer() = default;
 
-int PageServer::bind(const std::string& address, int port) {
-  if (port < 0 || port > 65535)
-    throw InputError("command line", 0, "--serve", fmt::format("port {} is not 0-65535", port));
-  const int bound = port == 0 ? impl_->http.bind_to_any_port(address)
-                              : (impl_->http.bind_to_port(address, port) ? port : -1);
-  if (bound <= 0)
-    throw InputError(
-        "command line", 0, "--bind",
-        fmt::format("cannot listen on {}:{} (address not local, or port in use)", address, port));
-  return bound;
+int PageServer::bind(const std::string& address, int port, const std::string& bind_flag,
+                     const std::string& port_flag) {
+  return impl_->http.bindOrThrow(address, port, bind_flag, port_flag);
 }
 
 bool PageServer::run() { return impl_->http.listen_after_bind(); }
@@ -68,6 +49,18 @@ bool serveUntilSignal(PageServer& server) {
   pthread_kill(waiter.native_handle(), SIGTERM);
   waiter.join();
   return ok;
+}
+
+std::string exposureWarning(const std::string& address, const std::string& who,
+                            const std::string& flag) {
+  in_addr a{};
+  const bool v4 = ::inet_pton(AF_INET, address.c_str(), &a) == 1;
+  if ((v4 && (ntohl(a.s_addr) >> 24) == 127) || address == "localhost" || address == "::1")
+    return "";
+  return fmt::format(
+      "{}: warning: {} {} serves the run's data to every host that can reach this machine on "
+      "that address, without authentication (the default, 127.0.0.1, serves this machine only)",
+      who, flag, address);
 }
 
 }  // namespace fssim::view

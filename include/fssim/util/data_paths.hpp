@@ -12,8 +12,8 @@
 ///    code lives in a shared module rather than in the executable (the Python extension
 ///    `fssim/_fssim*.so`), the folders above that module holding models/ and scenarios/ (the
 ///    installed package ships them beside the module; in a build tree, the source tree).
-/// A shipped file asked for by name (the default scenario) is looked up in the data folders,
-/// then in the current folder.
+/// A shipped file asked for by name (the default scenario, the viewer's viewer/ files) is looked
+/// up in the data folders, then in the current folder.
 
 #include <filesystem>
 #include <optional>

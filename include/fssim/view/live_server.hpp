@@ -4,7 +4,8 @@
 /// page over HTTP with a live data source and pushes the recorded state rows and the telemetry
 /// to every connected browser as they happen, over server-sent events.
 ///
-/// HTTP (cpp-httplib, bound to 127.0.0.1 unless told otherwise):
+/// HTTP (cpp-httplib, bound to 127.0.0.1 unless told otherwise, every connection under
+/// HttpLimits, server.hpp):
 /// - `GET /` the same page as `fssim view` (viewer/ and the libraries inlined); its embedded data
 ///   holds the summary, the scene (from the compiled model, scene.hpp) and `live` (where the
 ///   feed is) instead of frames and plots;
@@ -32,6 +33,7 @@
 
 #include "fssim/model/compiled_model.hpp"
 #include "fssim/simulation/simulation.hpp"
+#include "fssim/view/server.hpp"
 
 namespace fssim::view {
 
@@ -47,6 +49,9 @@ struct LiveOptions {
   int window_rows = 12000;        ///< rows kept for a reset and drawn by the page (its window)
   int client_queue = 64;          ///< events queued per browser before it is reset
   int max_clients = 4;            ///< browsers connected to /events at once (more: 503)
+  /// Per-connection limits; `workers` is max_clients + 4 whatever it says here (every browser's
+  /// stream holds one).
+  HttpLimits http;
 };
 
 /// Counters since the start (any thread may read them).
@@ -66,7 +71,8 @@ class LiveServer {
  public:
   /// Binds `opt.address`:`opt.port` and starts serving. `columns`: the names of a published
   /// row's values, the state CSV's (StateSampler::columns(): t, the base pose, q_<link>, ...).
-  /// Throws fssim::InputError (key --view) when it cannot bind, std::invalid_argument for bad
+  /// Throws fssim::InputError (key --view: the port; --view-address: the address) when it cannot
+  /// bind, std::invalid_argument for bad
   /// options or columns the page cannot pose the model from.
   LiveServer(CompiledModelPtr cm, std::vector<std::string> columns, const LiveOptions& opt = {});
   /// stop().

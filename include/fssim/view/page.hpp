@@ -46,8 +46,9 @@ nlohmann::ordered_json viewData(const RunFolder& run, const ViewOptions& opt, Vi
 
 /// The libraries and templates the page inlines: the Debian packages' files (paths fixed when
 /// fssim is configured) and the viewer's own files, `viewer/` of the data folders
-/// (fssim/util/data_paths.hpp). Throws std::runtime_error naming a missing file and its package
-/// (or the folders looked at).
+/// (fssim/util/data_paths.hpp: the data folders, then the current folder). Throws
+/// std::runtime_error naming a missing library file and its package, fssim::InputError naming a
+/// missing viewer/ file and the folders looked at.
 struct PageAssets {
   std::string html;                 ///< viewer/index.html
   std::string css;                  ///< viewer/viewer.css + dygraph.css
