@@ -17,7 +17,7 @@ namespace {
 using twin::Ipv4;
 
 struct GroundArgs {
-  std::string scenario, twin, listen, out_dir;
+  std::string scenario, twin, listen, out_dir, control_token;
   bool same_host = false, lockstep = false, repeat = false, stop_twin = false, no_vicon = false;
   double speed = 1.0, duration = 0.0, timeout = 5.0;
   int control_port = 0, vicon_port = 0;
@@ -45,6 +45,9 @@ int runGround(const GroundArgs& a) {
   if (a.given("--control-port")) o.control_port = a.control_port;
   if (a.given("--vicon-port")) o.vicon_port = a.vicon_port;
   if (a.no_vicon) o.vicon = false;
+  if (a.given("--control-token")) o.control_token = a.control_token;
+  if (const std::string why = twin::controlTokenProblem(o.control_token); !why.empty())
+    throw InputError("command line", 0, "--control-token", why);
   o.duration = a.duration;
   o.repeat = a.repeat;
   o.stop_twin = a.stop_twin;
@@ -101,6 +104,9 @@ std::function<int()> setupGround(CLI::App& app) {
                                      "motion-capture port to listen on (default 51001)")
                           ->check(CLI::Range(1, 65535));
   app.add_flag("--no-vicon", a->no_vicon, "do not listen for motion capture");
+  o["--control-token"] =
+      app.add_option("--control-token", a->control_token,
+                     "the twin's control token (default: the scenario's twin.control_token)");
   app.add_option("--timeout", a->timeout, "seconds to wait for the twin's replies")
       ->check(CLI::PositiveNumber);
   app.add_option("-o,--output", a->out_dir,

@@ -24,7 +24,7 @@ struct TwinArgs {
   std::string input;
   double speed = 1.0;
   bool lockstep = false, no_plan = false, no_vicon = false;
-  std::string bind, links_base, ground;
+  std::string bind, links_base, ground, control_token;
   int vicon_port = 0, control_port = 0, state_every = 0, rt_priority = 0, view_port = 0;
   std::string view_address = "127.0.0.1";
   double vicon_rate = 0.0, duration = 0.0;
@@ -55,6 +55,7 @@ TwinConfig configure(const TwinArgs& a, const TwinConfig& base, const Testbed& t
   if (a.given("--vicon-rate")) c.vicon.rate_hz = a.vicon_rate;
   if (a.no_vicon) c.vicon.enabled = false;
   if (a.given("--control-port")) c.control_port = a.control_port;
+  if (a.given("--control-token")) c.control_token = a.control_token;
   if (a.given("--duration")) c.duration = a.duration;
   for (const std::string& f : a.faults) twin::applyFaultFlag(f, tb, c.faults);
   if (const auto bad = twin::checkTwinConfig(c, tb.numJoints()))
@@ -192,6 +193,10 @@ std::function<int()> setupTwin(CLI::App& app) {
   o["--control-port"] = app.add_option("--control-port", a->control_port,
                                        "control port (lockstep ticks, hello, stop; default 4096)")
                             ->check(CLI::Range(1, 65535));
+  o["--control-token"] = app.add_option(
+      "--control-token", a->control_token,
+      "control requests must carry this token (docs/TWIN.md, \"Threat model\"; the command "
+      "line is visible to other users: prefer twin.control_token in a private file)");
   o["--duration"] = app.add_option("--duration", a->duration,
                                    "stop after this much simulated time [s] (default: the "
                                    "scenario's; a testbed: until stopped)")

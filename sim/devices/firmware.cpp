@@ -26,7 +26,11 @@ LinkFirmware::LinkFirmware(double rate_hz, double counts_per_rad, double joint_l
 
 void LinkFirmware::receive(float rad_per_s, double t) {
   if (count_ == kPortCapacity) {
+    // Full: the Wi-Fi shield stores the newcomer in place of its newest datagram (firmware.hpp).
     ++state_.commands_dropped;
+    const int last = (head_ + count_ - 1) % kPortCapacity;
+    port_[last] = rad_per_s;
+    port_t_[last] = t;
     return;
   }
   const int i = (head_ + count_) % kPortCapacity;

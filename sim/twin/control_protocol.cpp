@@ -37,9 +37,25 @@ int put(std::span<char> out, fmt::format_to_n_result<char*> r) {
   return static_cast<int>(std::min<std::size_t>(r.size, out.size()));
 }
 
+// Compares without an early exit (the time taken does not tell how much of a guess matched).
+bool sameToken(std::string_view a, std::string_view b) {
+  unsigned diff = a.size() == b.size() ? 0u : 1u;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    diff |= static_cast<unsigned char>(a[i]) ^ static_cast<unsigned char>(i < b.size() ? b[i] : 0);
+  return diff == 0;
+}
+
 }  // namespace
 
-ControlRequest parseControlRequest(std::string_view text) {
+ControlRequest parseControlRequest(std::string_view text, std::string_view token) {
+  if (!token.empty()) {
+    constexpr std::string_view kKey = "key ";
+    const auto sp = text.find(' ', kKey.size());
+    if (text.substr(0, kKey.size()) != kKey || sp == std::string_view::npos ||
+        !sameToken(text.substr(kKey.size(), sp - kKey.size()), token))
+      return {ControlKind::Refused, 0, 0};
+    text.remove_prefix(sp + 1);
+  }
   std::array<std::string_view, kMaxFields> f;
   const int n = split(text, f);
   ControlRequest r;
@@ -48,6 +64,11 @@ ControlRequest parseControlRequest(std::string_view text) {
   if (n == 3 && f[0] == "tick" && number(f[1], r.seq) && number(f[2], r.commands))
     r.kind = ControlKind::Tick;
   return r;
+}
+
+std::string withControlToken(std::string_view token, std::string_view request) {
+  if (token.empty()) return std::string(request);
+  return fmt::format("key {} {}", token, request);
 }
 
 int formatHello(const HelloReply& r, std::span<char> out) {

@@ -33,28 +33,30 @@ GroundClientOptions GroundClientOptions::from(const TwinConfig& c) {
   o.vicon_port = c.vicon.port;
   o.lockstep = c.lockstep;
   o.speed = c.speed;
+  o.control_token = c.control_token;
   return o;
 }
 
 GroundClient::GroundClient(const Scenario& s, const GroundClientOptions& o)
     : s_(s), o_(o), gs_(&s.plan, s.q_initial, s.steps_per_tick, s.timestep) {
   const int n = s.testbed.numJoints();
-  fds_ = {stop_.fd()};
+  std::vector<int> fds = {stop_.fd()};
   for (int k = 0; k < n; ++k) {
     tlm_.push_back(
         UdpSocket::bound({o.listen, o.telemetry_port + TwinConfig::kTelemetryPortStep * k},
                          fmt::format("ground station, link {} telemetry",
                                      s.testbed.links[static_cast<std::size_t>(k)].name)));
     tlm_.back().enableArrivalTimestamps();
-    fds_.push_back(tlm_.back().fd());
+    fds.push_back(tlm_.back().fd());
   }
   if (o.vicon) {
     vicon_sock_ = UdpSocket::bound({o.listen, o.vicon_port}, "ground station, motion capture");
     vicon_sock_.enableArrivalTimestamps();
-    fds_.push_back(vicon_sock_.fd());
+    fds.push_back(vicon_sock_.fd());
   }
   control_ = UdpSocket::bound({o.listen, 0}, "ground station, commands and control");
-  fds_.push_back(control_.fd());
+  fds.push_back(control_.fd());
+  poll_ = std::make_unique<PollSet>(std::move(fds));
   if (!s.testbed.links.empty()) period_ = 1.0 / s.testbed.links.front().servo.firmware_rate_hz;
   const double ticks = (o.duration > 0 ? o.duration : s.duration) * s.ground_rate_hz + 2;
   rx_.reserve(static_cast<std::size_t>(ticks) * static_cast<std::size_t>(n));
@@ -70,9 +72,8 @@ Endpoint GroundClient::linkEndpoint(int k) const {
 }
 
 bool GroundClient::poll(Clock::time_point deadline) {
-  std::array<bool, 64> readable{};
-  const bool any = waitReadable(fds_, deadline, readable);
-  if (readable[0]) {
+  const bool any = poll_->wait(deadline);
+  if (poll_->readable(0)) {
     stop_.consume();
     stopped_ = true;
   }
@@ -131,7 +132,8 @@ void GroundClient::drain(double t_row) {
 std::string GroundClient::request(const char* text, std::size_t len, double timeout_s,
                                   double t_row) {
   const Endpoint to{o_.twin, o_.control_port};
-  control_.sendTo(to, {reinterpret_cast<const uint8_t*>(text), len});
+  const std::string msg = withControlToken(o_.control_token, {text, len});
+  control_.sendTo(to, {reinterpret_cast<const uint8_t*>(msg.data()), msg.size()});
   const Clock::time_point until = Clock::now() + seconds(timeout_s);
   while (Clock::now() < until && !stopped_) {
     if (const auto r = control_.receive(buf_))
@@ -163,8 +165,10 @@ HelloReply GroundClient::hello(double wait_s) {
                                            o_.lockstep ? "in lockstep" : "in real time"));
     return *h;
   }
-  throw std::runtime_error(
-      fmt::format("no twin answers at {} (is `fssim twin` running there?)", to.str()));
+  throw std::runtime_error(fmt::format(
+      "no twin answers at {} (is `fssim twin` running there, with --ground {} and the same "
+      "control token?)",
+      to.str(), o_.listen.str()));
 }
 
 void GroundClient::sendCommands(double t_plan, double t_row) {

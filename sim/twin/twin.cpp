@@ -167,19 +167,18 @@ void Twin::runLockstep() {
 // Waits until `deadline` (at least one poll), serving the control port and reading commands;
 // returns early on a stop request or the end.
 bool Twin::waitAndService(Clock::time_point deadline, bool lockstep) {
-  std::array<bool, 64> readable{};
-  const std::vector<int>& fds = net_->fds();
+  PollSet& ps = net_->poll();  // one slot per socket, however many links
   do {
     const Clock::time_point until = opt_.status_line ? std::min(deadline, next_status_) : deadline;
-    waitReadable(fds, until, readable);
-    if (readable[TwinSockets::kStopSlot]) {
+    ps.wait(until);
+    if (ps.readable(TwinSockets::kStopSlot)) {
       net_->stop().consume();
       stopping_ = true;
       return true;
     }
     for (int k = 0; k < sim_.numLinks(); ++k)
-      if (readable[static_cast<std::size_t>(TwinSockets::kFirstLinkSlot + k)]) drainCommands(k);
-    if (readable[TwinSockets::kControlSlot]) handleControl(lockstep);
+      if (ps.readable(static_cast<std::size_t>(TwinSockets::kFirstLinkSlot + k))) drainCommands(k);
+    if (ps.readable(TwinSockets::kControlSlot)) handleControl(lockstep);
     const Clock::time_point now = Clock::now();
     if (opt_.status_line && now >= next_status_) drawStatus(now);
   } while (Clock::now() < deadline && !stopping_ && !ended_);
@@ -192,9 +191,18 @@ void Twin::handleControl(bool lockstep) {
     if (!r) return;
     ++counters_.control_in;
     const std::size_t len = std::min<std::size_t>(static_cast<std::size_t>(r->size), buf_.size());
-    const ControlRequest q = parseControlRequest({reinterpret_cast<const char*>(buf_.data()), len});
+    // Only the ground station (its address, its token if set) is heard, and nobody else is
+    // answered: no reply can be aimed at a spoofed source (docs/TWIN.md, "Threat model").
+    const ControlRequest q =
+        r->from.addr == opt_.config.ground
+            ? parseControlRequest({reinterpret_cast<const char*>(buf_.data()), len},
+                                  opt_.config.control_token)
+            : ControlRequest{ControlKind::Refused, 0, 0};
     int n = 0;
     switch (q.kind) {
+      case ControlKind::Refused:
+        ++counters_.control_refused;
+        continue;
       case ControlKind::Hello: {
         HelloReply h;
         h.links = sim_.numLinks();
@@ -241,10 +249,9 @@ void Twin::replyTick(uint64_t seq, uint64_t commands, const Endpoint& to) {
     return;
   }
   const Clock::time_point until = Clock::now() + kCommandWait;
-  std::array<bool, 64> readable{};
   serviceNetwork();
   while (counters_.commands_in < static_cast<int64_t>(commands) && Clock::now() < until) {
-    waitReadable(net_->fds(), until, readable);
+    net_->poll().wait(until);
     serviceNetwork();
   }
   for (long j = 0; j < sim_.scenario().steps_per_tick && !ended_; ++j) step();

@@ -91,7 +91,8 @@ std::vector<std::filesystem::path> Twin::write(const std::filesystem::path& dir)
                     {"telemetry_dropped", c.telemetry_dropped},
                     {"vicon_out", c.vicon_out},
                     {"control_in", c.control_in},
-                    {"control_bad", c.control_bad}};
+                    {"control_bad", c.control_bad},
+                    {"control_refused", c.control_refused}};
   j["faults"] = {{"commands", faults(f.command_faults)}, {"telemetry", faults(f.telemetry_faults)}};
   json links = json::array();
   for (int k = 0; k < sim_.numLinks(); ++k)

@@ -15,8 +15,9 @@ TwinSockets::TwinSockets(const TwinConfig& c, const Testbed& tb) {
   control_ = UdpSocket::bound({c.hostAddress(), c.control_port}, "twin control");
   vicon_ = UdpSocket::bound({c.hostAddress(), 0}, "motion-capture sender");
   vicon_to_ = {c.viconAddress(), c.vicon.port};
-  fds_ = {stop_.fd(), control_.fd()};
-  for (const UdpSocket& s : links_) fds_.push_back(s.fd());
+  std::vector<int> fds = {stop_.fd(), control_.fd()};
+  for (const UdpSocket& s : links_) fds.push_back(s.fd());
+  poll_ = std::make_unique<PollSet>(std::move(fds));
 }
 
 }  // namespace fssim::twin

@@ -4,6 +4,7 @@
 // address, as in the lab); the control port and the motion-capture sender on the twin's host
 // address; the wake-up event. The poll set is [stop, control, link 0, link 1, ...].
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,8 +28,8 @@ class TwinSockets {
   const Endpoint& viconDestination() const { return vicon_to_; }
   const WakeEvent& stop() const { return stop_; }
 
-  /// The poll set and its slots.
-  const std::vector<int>& fds() const { return fds_; }
+  /// The poll set (sized from the link count) and its slots.
+  PollSet& poll() const { return *poll_; }
   static constexpr int kStopSlot = 0, kControlSlot = 1, kFirstLinkSlot = 2;
 
  private:
@@ -37,7 +38,7 @@ class TwinSockets {
   UdpSocket control_, vicon_;
   Endpoint vicon_to_;
   WakeEvent stop_;
-  std::vector<int> fds_;
+  std::unique_ptr<PollSet> poll_;
 };
 
 }  // namespace fssim::twin

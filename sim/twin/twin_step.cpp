@@ -29,6 +29,18 @@ CommandStatus statusOf(Fate f) {
 float commandValue(std::span<const uint8_t> b) {
   return devices::decodeCommand({b[0], b[1], b[2], b[3]});
 }
+
+// A full firmware buffer keeps a newcomer in place of its newest datagram (firmware.hpp): the
+// waiting list q[head .. head + count) does the same. Returns the entry put out (-1: none, or
+// the plan's).
+template <std::size_t N>
+int64_t replaceNewest(std::array<int64_t, N>& q, int head, int count, int64_t idx) {
+  if (count == 0) return -1;
+  int64_t& last = q[static_cast<std::size_t>((head + count - 1) % static_cast<int>(N))];
+  const int64_t out = last;
+  last = idx;
+  return out;
+}
 }  // namespace
 
 double Twin::wallNow() const { return pacer_.wallSince(Clock::now()); }
@@ -87,8 +99,10 @@ void Twin::deliverCommands(double t) {
       const int64_t dropped = sim_.devices().firmwareState(k).commands_dropped;
       sim_.sendVelocityCommand(k, static_cast<double>(v));
       if (sim_.devices().firmwareState(k).commands_dropped > dropped) {
-        c.status = CommandStatus::PortFull;
+        const int64_t out = replaceNewest(pending_[ku], pending_head_[ku], pending_count_[ku], idx);
+        if (out >= 0) rec_.command(out).status = CommandStatus::PortFull;
         ++counters_.commands_dropped;
+        rec_.command(idx).status = CommandStatus::Queued;
         continue;
       }
       c.status = CommandStatus::Queued;
@@ -105,9 +119,15 @@ void Twin::deliverCommands(double t) {
 void Twin::trackTaken(int k, int64_t dropped_before) {
   const auto ku = static_cast<std::size_t>(k);
   const devices::FirmwareState& fw = sim_.devices().firmwareState(k);
-  // A plan command the full buffer dropped is not waiting.
-  if (plan_tick_ && fw.commands_dropped > dropped_before && pending_count_[ku] > 0)
+  // A plan command the full buffer took in place of its newest one (the entry before the plan's,
+  // at the end of the list): that one is out.
+  if (plan_tick_ && fw.commands_dropped > dropped_before && pending_count_[ku] > 0) {
+    const int64_t out = pending_count_[ku] > 1 ? replaceNewest(pending_[ku], pending_head_[ku],
+                                                               pending_count_[ku] - 1, -1)
+                                               : -1;
+    if (out >= 0) rec_.command(out).status = CommandStatus::PortFull;
     --pending_count_[ku];
+  }
   const bool refused = fw.commands_refused > refused_seen_[ku];
   while (taken_seen_[ku] < fw.commands_taken) {
     ++taken_seen_[ku];

@@ -17,6 +17,7 @@
 #include <csignal>
 #include <cstring>
 #include <ctime>
+#include <stdexcept>
 
 namespace fssim::twin {
 
@@ -154,22 +155,51 @@ bool WakeEvent::consume() const {
   return ::read(fd_, &v, sizeof v) == static_cast<ssize_t>(sizeof v) && v > 0;
 }
 
-bool waitReadable(std::span<const int> fds, Clock::time_point deadline, std::span<bool> readable) {
-  constexpr std::size_t kMax = 64;
-  pollfd p[kMax];
-  const std::size_t n = std::min(fds.size(), kMax);
-  for (std::size_t i = 0; i < n; ++i) p[i] = {fds[i], POLLIN, 0};
+namespace {
+
+// ppoll over `p` until `deadline`; marks ready[i] (POLLIN or POLLERR). Returns whether any is.
+bool pollUntil(pollfd* p, std::size_t n, Clock::time_point deadline, bool* ready) {
   const auto left = std::max(deadline - Clock::now(), Clock::duration::zero());
   const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
   const timespec ts{static_cast<time_t>(ns / 1000000000), static_cast<long>(ns % 1000000000)};
   const int r = ::ppoll(p, n, &ts, nullptr);
   bool any = false;
-  for (std::size_t i = 0; i < n && i < readable.size(); ++i) {
-    readable[i] = r > 0 && (p[i].revents & (POLLIN | POLLERR)) != 0;
-    any = any || readable[i];
+  for (std::size_t i = 0; i < n; ++i) {
+    ready[i] = r > 0 && (p[i].revents & (POLLIN | POLLERR)) != 0;
+    any = any || ready[i];
   }
   return any;
 }
+
+}  // namespace
+
+bool waitReadable(std::span<const int> fds, Clock::time_point deadline, std::span<bool> readable) {
+  if (fds.size() > kMaxWaitFds || readable.size() < fds.size())
+    throw std::invalid_argument(fmt::format(
+        "waitReadable: {} descriptors, {} flags (at most {}: a larger set is a PollSet)",
+        fds.size(), readable.size(), kMaxWaitFds));
+  pollfd p[kMaxWaitFds];
+  for (std::size_t i = 0; i < fds.size(); ++i) p[i] = {fds[i], POLLIN, 0};
+  return pollUntil(p, fds.size(), deadline, readable.data());
+}
+
+struct PollSet::Fds {
+  std::vector<pollfd> p;
+  std::unique_ptr<bool[]> ready;
+};
+
+PollSet::PollSet(std::vector<int> fds) : fds_(std::make_unique<Fds>()), n_(fds.size()) {
+  for (int fd : fds) fds_->p.push_back({fd, POLLIN, 0});
+  fds_->ready = std::make_unique<bool[]>(n_);  // value-initialized: false
+}
+
+PollSet::~PollSet() = default;
+
+bool PollSet::wait(Clock::time_point deadline) {
+  return pollUntil(fds_->p.data(), n_, deadline, fds_->ready.get());
+}
+
+bool PollSet::readable(std::size_t i) const { return i < n_ && fds_->ready[i]; }
 
 StopSignals::StopSignals(const WakeEvent& ev) {
   g_signal.store(0);

@@ -78,6 +78,24 @@ TEST(LinkFirmware, TicksAtTenHertzOneCommandPerTick) {
   EXPECT_EQ(fw.state().ticks, 3);
 }
 
+// The Wi-Fi shield's buffer (firmware.hpp): 30 datagrams; a newcomer at a full buffer takes the
+// newest one's place; one is read per tick, oldest first.
+TEST(LinkFirmware, AFullBufferKeepsItsOldestAndTheNewestArrival) {
+  constexpr int kFlood = 200;
+  LinkFirmware fw(10.0, kCpr, kLimit, 0.0);
+  for (int i = 0; i < kFlood; ++i) fw.receive(0.001f * static_cast<float>(i), 0.01);
+  fw.receive(0.5f, 0.02);  // the real command, last
+  EXPECT_EQ(LinkFirmware::kPortCapacity, 30);
+  EXPECT_EQ(fw.state().commands_dropped, kFlood + 1 - LinkFirmware::kPortCapacity);
+  const double quantum = 1.0 / (10.0 * kCpr);
+  for (int n = 1; n <= LinkFirmware::kPortCapacity; ++n) {
+    const double v = fw.tick(0.1 * n, at(0, 0));
+    const double want = n < LinkFirmware::kPortCapacity ? 0.001 * (n - 1) : 0.5;
+    EXPECT_NEAR(v, want, 1e-6 + 0.5 * quantum) << "tick " << n;
+  }
+  EXPECT_EQ(fw.state().commands_taken, LinkFirmware::kPortCapacity);
+}
+
 TEST(LinkFirmware, RefusesBeyondTheLimitAndStops) {
   LinkFirmware fw(10.0, kCpr, kLimit, 0.0);
   fw.receive(0.3f, 0.0);

@@ -8,6 +8,7 @@
 #include <limits>
 #include <random>
 
+#include "fssim/devices/firmware.hpp"
 #include "fssim/devices/servo_drive.hpp"
 #include "fssim/model/testbed_loader.hpp"
 #include "support/mujoco_guard.hpp"
@@ -178,6 +179,46 @@ TEST(TwinBadDatagrams, ACommandBeyondTheDriversLimitsIsLimitedAsTheDriverLimitsI
     EXPECT_EQ(sim.q(i), direct.q(i)) << i;
     EXPECT_EQ(sim.qdot(i), direct.qdot(i)) << i;
   }
+}
+
+// A flood of a link's port from anyone (links answer nobody and take commands from anyone, as the
+// hardware does) fills the Wi-Fi shield's 30-datagram buffer: its 29 oldest are taken one per
+// firmware tick, every later one but the newest is put out (port_full), and the ground station's
+// command, the newest, is taken at the 30th tick, 2.9 s after the first (docs/TWIN.md).
+TEST(TwinBadDatagrams, AFloodFillsTheShieldsBufferAsOnTheHardware) {
+  test::MujocoWarningGuard guard;
+  Simulation sim(nominal(), TestbedOptions{});
+  twin::TwinOptions to;
+  to.config.lockstep = true;
+  test::LoopbackBlock block;
+  auto tw = test::makeTwin(sim, to, block);
+  const UdpSocket flood = UdpSocket::bound({twin::Ipv4::of(127, 200, 0, 5), 0}, "flood");
+  const UdpSocket client = UdpSocket::bound({block.ground, 0}, "test client");
+  // (Within the 128 datagrams the emulated network holds between two steps: lockstep reads them
+  // all at once.)
+  constexpr int kFlood = 100;
+  constexpr int kCapacity = devices::LinkFirmware::kPortCapacity;
+  {
+    test::TwinThread th(*tw);
+    for (int i = 0; i < kFlood; ++i) test::sendCommand(flood, tw->linkEndpoint(0), 0.0f);
+    test::sendCommand(client, tw->linkEndpoint(0), 0.3f);
+    for (int n = 0; n <= kCapacity; ++n)
+      ASSERT_NE(test::request(client, tw->controlEndpoint(),
+                              fmt::format("tick {} {}", n, kFlood + 1)),
+                "");
+    th.join();
+  }
+  const auto& log = tw->recorder().commands();
+  ASSERT_EQ(log.size(), static_cast<std::size_t>(kFlood + 1));
+  for (int i = 0; i < kFlood; ++i)
+    EXPECT_EQ(log[static_cast<std::size_t>(i)].status,
+              i < kCapacity - 1 ? CommandStatus::Taken : CommandStatus::PortFull)
+        << i;
+  const twin::CommandRecord& real = log.back();
+  ASSERT_EQ(real.status, CommandStatus::Taken);
+  constexpr double kTimeTol = 1e-9;  // [s] whole steps
+  EXPECT_NEAR(real.t_taken - log.front().t_taken, 0.1 * (kCapacity - 1), kTimeTol);
+  EXPECT_EQ(tw->counters().commands_dropped, kFlood + 1 - kCapacity);
 }
 
 TEST(TwinSockets, APortAlreadyInUseIsNamed) {

@@ -14,6 +14,13 @@
 /// 3. read torque (HX711), position (r0x32, counts / POS_Conversion) and velocity (r0x18, in
 ///    0.1 counts/s, / 10 / VEL_Conversion), and send position, velocity, torque, checksum.
 /// A command sent to the driver is quantized to its 0.1 counts/s unit.
+///
+/// The UDP buffer is the Arduino Wi-Fi shield's (its firmware, arduino/wifishield wifiHD
+/// ard_utils.c: `MAX_PBUF_STORED` 30 datagrams per socket, a ring whose insert, when full, frees
+/// the newest stored datagram and puts the newcomer in its place): kPortCapacity datagrams,
+/// oldest first; a datagram arriving at a full buffer replaces the newest one waiting (counted in
+/// commands_dropped). The loop reads one per tick (`Udp.parsePacket()` once per 100 ms), so a
+/// full buffer holds its oldest kPortCapacity - 1 commands for up to 2.9 s on the hardware too.
 
 #include <array>
 #include <cstdint>
@@ -45,7 +52,7 @@ struct FirmwareState {
   int64_t commands_taken = 0;
   int64_t commands_refused = 0;  ///< refused by the joint-limit rule
   int64_t limit_stops = 0;       ///< stops issued by the joint-limit rule
-  int64_t commands_dropped = 0;  ///< arrived while the port buffer was full
+  int64_t commands_dropped = 0;  ///< put out of the full port buffer by a newer datagram
   Datagram last_packet{};        ///< the datagram emitted at the last tick
 };
 
@@ -58,13 +65,14 @@ struct FirmwareInputs {
 
 class LinkFirmware {
  public:
-  static constexpr int kPortCapacity = 32;  ///< datagrams the UDP receive buffer holds
+  static constexpr int kPortCapacity = 30;  ///< datagrams the Wi-Fi shield holds per socket
 
   LinkFirmware() = default;
   /// `phase` is the time of the first tick [s].
   LinkFirmware(double rate_hz, double counts_per_rad, double joint_limit, double phase);
 
-  /// A command datagram arriving at time t (the ground station's UDP send to port 4097).
+  /// A command datagram arriving at time t (the ground station's UDP send to port 4097); at a
+  /// full buffer it replaces the newest one waiting.
   void receive(float rad_per_s, double t);
   /// Moves the schedule so that the next tick is at `t_first` [s].
   void schedule(double t_first) { t_next_ = t_first; }

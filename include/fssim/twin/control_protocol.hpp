@@ -18,15 +18,21 @@
 /// the number of physics steps left to the end (-1: no end); at 0 the next tick is the final one
 /// (the last sample, no physics step, no command should be sent for it). A tick whose `seq` is
 /// the one just done is answered again without advancing (a retransmission).
+///
+/// Who may ask (docs/TWIN.md, "Threat model"): the twin takes requests only from the ground
+/// station's address (TwinConfig::ground) and, when a control token is set, only requests that
+/// begin `key <token> ` (then the request as above). Anything else is Refused: counted, never
+/// answered, so a spoofed source address gets nothing back.
 
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 
 namespace fssim::twin {
 
-enum class ControlKind { Hello, Tick, Stop, Bad };
+enum class ControlKind { Hello, Tick, Stop, Bad, Refused };
 
 struct ControlRequest {
   ControlKind kind = ControlKind::Bad;
@@ -34,7 +40,12 @@ struct ControlRequest {
   uint64_t commands = 0;
 };
 
-ControlRequest parseControlRequest(std::string_view text);
+/// One request; with a non-empty `token` it must begin `key <token> ` (else Refused). No
+/// allocation.
+ControlRequest parseControlRequest(std::string_view text, std::string_view token = {});
+
+/// The client's side: `request` as the twin wants it, `key <token> ` first when a token is set.
+std::string withControlToken(std::string_view token, std::string_view request);
 
 /// The twin's answer to `hello`.
 struct HelloReply {

@@ -49,6 +49,9 @@ struct GroundClientOptions {
   bool stop_twin = false;      ///< real time: send `stop` at the end (lockstep always stops a twin
                                ///< that has not reached its own end)
   double reply_timeout = 5.0;  ///< [s] for the twin's replies (and for it to come up)
+  /// The twin's control token (TwinConfig::control_token), sent first in every control request
+  /// (`key <token> ...`); the twin also hears only `listen`, its configured ground address.
+  std::string control_token;
 
   /// The options a scenario's `twin:` section implies (its addresses and ports).
   static GroundClientOptions from(const TwinConfig& c);
@@ -128,7 +131,7 @@ class GroundClient {
   std::vector<UdpSocket> tlm_;
   UdpSocket vicon_sock_, control_;
   WakeEvent stop_;
-  std::vector<int> fds_;
+  std::unique_ptr<PollSet> poll_;  ///< stop, every telemetry port, motion capture, control
   bool stopped_ = false;
   Clock::time_point wall0_{};
   uint64_t commands_total_ = 0, tlm_total_ = 0, vicon_total_ = 0, twin_tlm_ = 0;

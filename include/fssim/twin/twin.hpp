@@ -62,6 +62,7 @@ struct TwinCounters {
   int64_t telemetry_dropped = 0;  ///< lost/silenced by the emulated network, or not sendable
   int64_t vicon_out = 0;
   int64_t control_in = 0, control_bad = 0;
+  int64_t control_refused = 0;  ///< not from the ground station, or without its token: ignored
 
   int64_t in() const { return commands_in + control_in; }
   int64_t out() const { return telemetry_out + vicon_out; }

@@ -13,6 +13,7 @@
 ///   command_port: 4097
 ///   telemetry_port: 25010
 ///   control_port: 4096      # lockstep ticks, hello, stop (docs/TWIN.md), on the twin's host
+///   control_token: ""       # set: every control request carries it (docs/TWIN.md)
 ///   vicon: {enabled: true, address: 127.0.0.1, port: 51001, rate_hz: 100}
 ///   speed: 1                # K times real time
 ///   lockstep: false         # one ground-station tick per "tick" datagram
@@ -118,8 +119,12 @@ struct TwinConfig {
   bool plan = true;
   double duration = 0.0;  ///< [s]; 0: the scenario's (from a testbed: until stopped)
   TwinFaults faults;
+  /// When set, the control port takes a request only when it begins `key <token> `
+  /// (control_protocol.hpp); it takes requests from the `ground` address only in any case.
+  std::string control_token;
 
   static constexpr int kTelemetryPortStep = 10;
+  static constexpr std::size_t kMaxTokenLength = 64;
 
   /// Where link k listens for commands.
   Ipv4 linkAddress(int k) const { return bind ? *bind : links_base.plus(static_cast<uint32_t>(k)); }
@@ -139,8 +144,12 @@ struct ConfigProblem {
   std::string key, message;
 };
 /// Checks what depends on the number of links: ports within range, link addresses within their
-/// /24 network, the control port apart from the links'.
+/// /24 network, the control port apart from the links'; and the control token.
 std::optional<ConfigProblem> checkTwinConfig(const TwinConfig& c, int num_links);
+
+/// Why `token` cannot be a control token ("" when it can: up to kMaxTokenLength printable ASCII
+/// characters, no spaces; empty = no token).
+std::string controlTokenProblem(const std::string& token);
 
 /// Applies one `--fault KEY=VALUE` flag: KEY is `commands.<fault>` or `telemetry.<fault>`
 /// (loss, duplicate, reorder, delay, jitter; telemetry also swap, swap_kind), `seed`, or

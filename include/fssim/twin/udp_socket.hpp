@@ -6,10 +6,12 @@
 
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "fssim/twin/twin_config.hpp"
 
@@ -95,7 +97,29 @@ class WakeEvent {
 
 /// Waits until one of `fds` is readable or `deadline` passes (nanosecond resolution; EINTR
 /// returns early). Marks readable[i] for each fds[i]. Returns false on timeout/interruption.
+/// At most kMaxWaitFds descriptors and `readable` at least as long as `fds` (else
+/// std::invalid_argument): a larger set is a PollSet.
+inline constexpr std::size_t kMaxWaitFds = 64;
 bool waitReadable(std::span<const int> fds, Clock::time_point deadline, std::span<bool> readable);
+
+/// A fixed set of descriptors to wait on, of any size (the twin's: one per link, and the format
+/// allows hundreds), its storage allocated once here: wait() allocates nothing.
+class PollSet {
+ public:
+  explicit PollSet(std::vector<int> fds);
+  ~PollSet();
+  PollSet(const PollSet&) = delete;
+  PollSet& operator=(const PollSet&) = delete;
+  /// Waits as waitReadable does; afterwards readable(i) says whether fds[i] is.
+  bool wait(Clock::time_point deadline);
+  bool readable(std::size_t i) const;
+  std::size_t size() const { return n_; }
+
+ private:
+  struct Fds;
+  std::unique_ptr<Fds> fds_;
+  std::size_t n_ = 0;
+};
 
 /// SIGINT and SIGTERM notify `ev` while the object lives (previous handlers restored after).
 class StopSignals {

@@ -16,7 +16,8 @@ namespace {
 
 const std::vector<std::string> kKeys = {
     "links_base", "bind",  "ground",   "command_port", "telemetry_port", "control_port",
-    "vicon",      "speed", "lockstep", "plan",         "duration",       "faults"};
+    "vicon",      "speed", "lockstep", "plan",         "duration",       "faults",
+    "control_token"};
 const std::vector<std::string> kFaultNames = {"loss",   "duplicate", "reorder",  "delay",
                                               "jitter", "swap",      "swap_kind"};
 
@@ -193,11 +194,14 @@ TwinConfig parseTwinConfig(const YAML::Node& n, const YamlCtx& ctx, const Testbe
   if (n["plan"]) c.plan = readBool(n["plan"], ctx / "plan");
   if (n["duration"]) c.duration = readNonNegative(n["duration"], ctx / "duration");
   if (n["faults"]) c.faults = readFaults(n["faults"], ctx / "faults", tb);
+  if (n["control_token"]) c.control_token = readString(n["control_token"], ctx / "control_token");
   return c;
 }
 
 std::optional<ConfigProblem> checkTwinConfig(const TwinConfig& c, int num_links) {
   const int last = std::max(num_links - 1, 0);
+  if (const std::string why = controlTokenProblem(c.control_token); !why.empty())
+    return ConfigProblem{"control_token", why};
   if (c.telemetryPort(last) > 65535)
     return ConfigProblem{"telemetry_port",
                          fmt::format("link {} would send to port {}, beyond 65535", last + 1,
@@ -216,6 +220,17 @@ std::optional<ConfigProblem> checkTwinConfig(const TwinConfig& c, int num_links)
                            fmt::format("port {} on {} is link {}'s command port", c.control_port,
                                        c.hostAddress().str(), k + 1)};
   return std::nullopt;
+}
+
+std::string controlTokenProblem(const std::string& token) {
+  if (token.size() > TwinConfig::kMaxTokenLength)
+    return fmt::format("a control token is at most {} characters, got {}",
+                       TwinConfig::kMaxTokenLength, token.size());
+  for (char ch : token)
+    if (ch <= ' ' || ch > '~')
+      return "a control token is printable ASCII without spaces (one field of the control "
+             "message)";
+  return "";
 }
 
 void applyFaultFlag(const std::string& kv, const Testbed& tb, TwinFaults& f) {
