@@ -27,7 +27,7 @@ struct TwinArgs {
   std::string input;
   double speed = 1.0;
   bool lockstep = false, no_plan = false, no_vicon = false;
-  std::string bind, links_base, ground;
+  std::string bind, links_base, ground, control_token;
   int vicon_port = 0, control_port = 0, state_every = 0, rt_priority = 0, view_port = 0;
   std::string view_address = "127.0.0.1";
   double vicon_rate = 0.0, duration = 0.0;
@@ -58,6 +58,7 @@ TwinConfig configure(const TwinArgs& a, const TwinConfig& base, const Testbed& t
   if (a.given("--vicon-rate")) c.vicon.rate_hz = a.vicon_rate;
   if (a.no_vicon) c.vicon.enabled = false;
   if (a.given("--control-port")) c.control_port = a.control_port;
+  if (a.given("--control-token")) c.control_token = a.control_token;
   if (a.given("--duration")) c.duration = a.duration;
   for (const std::string& f : a.faults) twin::applyFaultFlag(f, tb, c.faults);
   if (const auto bad = twin::checkTwinConfig(c, tb.numJoints()))
@@ -97,6 +98,8 @@ std::unique_ptr<view::LiveServer> attachLiveView(const TwinArgs& a, twin::Twin& 
   lo.summary = nlohmann::json{{"mode", "live twin"}, {"input", a.input}};
   if (is_scenario) lo.summary["scenario"] = sim.scenario().name;
   auto live = std::make_unique<view::LiveServer>(sim.modelPtr(), t.recorder().columns(), lo);
+  const std::string warn = view::exposureWarning(lo.address, "fssim twin", "--view-address");
+  if (!warn.empty()) std::fprintf(stderr, "%s\n", warn.c_str());
   view::LiveServer* feed = live.get();
   t.setRowHook([feed](std::span<const double> row) { feed->publishRow(row); });
   t.setStepObserver([feed](const Simulation& s) { feed->publishTelemetry(s.receivedTelemetry()); });
@@ -213,6 +216,10 @@ std::function<int()> setupTwin(CLI::App& app) {
   o["--control-port"] = app.add_option("--control-port", a->control_port,
                                        "control port (lockstep ticks, hello, stop; default 4096)")
                             ->check(CLI::Range(1, 65535));
+  o["--control-token"] = app.add_option(
+      "--control-token", a->control_token,
+      "control requests must carry this token (docs/TWIN.md, \"Threat model\"; the command "
+      "line is visible to other users: prefer twin.control_token in a private file)");
   o["--duration"] = app.add_option("--duration", a->duration,
                                    "stop after this much simulated time [s] (default: the "
                                    "scenario's; a testbed: until stopped)")
@@ -234,7 +241,8 @@ std::function<int()> setupTwin(CLI::App& app) {
                                "the address is printed)")
                     ->check(CLI::Range(0, 65535));
   app.add_option("--view-address", a->view_address,
-                 "address the live viewer binds (default 127.0.0.1)");
+                 "address the live viewer binds (default 127.0.0.1; any other is reachable "
+                 "from the network: a warning says so)");
   app.add_option("-o,--output", a->out_dir,
                  "recording folder (default: <scenario outputs>/twin, or out/twin_<testbed>)");
   return [a] { return runTwin(*a); };

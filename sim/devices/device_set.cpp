@@ -127,16 +127,21 @@ std::string DeviceSet::checkTimestep(double dt) const {
   return "";
 }
 
-CommandEvent::Kind DeviceSet::setVelocityCommand(int link, double rad_per_s, double t,
-                                                int64_t tag) {
+Arrival DeviceSet::setVelocityCommand(int link, double rad_per_s, double t, int64_t tag) {
   // The datagram carries a float32, as the ground station sends it.
   const float v = decodeCommand(encodeCommand(static_cast<float>(rad_per_s)));
-  const CommandEvent::Kind k = firmware_[link].receive(v, t, tag);
+  const Arrival a = firmware_[link].receive(v, t, tag);
+  addEvent({link, CommandEvent::Kind::Queued, tag, t, v});
+  if (a.displaced)
+    addEvent({link, CommandEvent::Kind::Dropped, a.displaced_tag, t, a.displaced_value});
+  return a;
+}
+
+void DeviceSet::addEvent(const CommandEvent& e) {
   if (events_.size() < events_.capacity())
-    events_.push_back({link, k, tag, t, v});
+    events_.push_back(e);
   else
     ++events_overflowed_;
-  return k;
 }
 
 void DeviceSet::start(const mjModel* m, mjData* d) {
@@ -197,12 +202,9 @@ void DeviceSet::beforeStep(const mjModel* m, mjData* d) {
       servo_[i].setCommand(cmd);
       const LinkFirmware::TickEvents& te = firmware_[i].lastTickEvents();
       for (int e = 0; e < te.n; ++e) {
-        if (events_.size() == events_.capacity()) {
-          ++events_overflowed_;
-          continue;
-        }
-        events_.push_back(te.ev[static_cast<std::size_t>(e)]);
-        events_.back().link = i;
+        CommandEvent ev = te.ev[static_cast<std::size_t>(e)];
+        ev.link = i;
+        addEvent(ev);
       }
       channel_[i].send(firmware_[i].state().last_packet, t);
     }

@@ -40,17 +40,23 @@ const char* toString(CommandEvent::Kind k) {
   return "?";
 }
 
-CommandEvent::Kind LinkFirmware::receive(float rad_per_s, double t, int64_t tag) {
+Arrival LinkFirmware::receive(float rad_per_s, double t, int64_t tag) {
   if (count_ == kPortCapacity) {
+    // Full: the Wi-Fi shield stores the newcomer in place of its newest datagram (firmware.hpp).
     ++state_.commands_dropped;
-    return CommandEvent::Kind::Dropped;
+    const int last = (head_ + count_ - 1) % kPortCapacity;
+    const Arrival a{true, port_tag_[last], port_[last]};
+    port_[last] = rad_per_s;
+    port_t_[last] = t;
+    port_tag_[last] = tag;
+    return a;
   }
   const int i = (head_ + count_) % kPortCapacity;
   port_[i] = rad_per_s;
   port_t_[i] = t;
   port_tag_[i] = tag;
   ++count_;
-  return CommandEvent::Kind::Queued;
+  return {};
 }
 
 double LinkFirmware::tick(double t, const FirmwareInputs& in) {

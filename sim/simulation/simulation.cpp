@@ -168,8 +168,7 @@ void Simulation::reset() {
   received_.clear();
 }
 
-devices::CommandEvent::Kind Simulation::sendVelocityCommand(int link, double rad_per_s,
-                                                            int64_t tag) {
+devices::Arrival Simulation::sendVelocityCommand(int link, double rad_per_s, int64_t tag) {
   if (link < 0 || link >= numLinks())
     throw std::out_of_range(fmt::format("link {} of a testbed with {} links", link, numLinks()));
   return send(link, rad_per_s, time(), tag);
@@ -177,10 +176,10 @@ devices::CommandEvent::Kind Simulation::sendVelocityCommand(int link, double rad
 
 // One command from the ground station (the plan's or the caller's): to the firmware as the
 // float32 on the wire, and noted for the closed loops as that same float32.
-devices::CommandEvent::Kind Simulation::send(int link, double rad_per_s, double t, int64_t tag) {
-  const devices::CommandEvent::Kind k = dev_->setVelocityCommand(link, rad_per_s, t, tag);
+devices::Arrival Simulation::send(int link, double rad_per_s, double t, int64_t tag) {
+  const devices::Arrival a = dev_->setVelocityCommand(link, rad_per_s, t, tag);
   if (ctl_) ctl_->noteSent(link, static_cast<double>(static_cast<float>(rad_per_s)));
-  return k;
+  return a;
 }
 
 void Simulation::updateDevices() {

@@ -84,21 +84,25 @@ void Twin::deliverCommands(double t) {
         ++counters_.commands_bad;
         continue;
       }
-      if (sim_.sendVelocityCommand(k, static_cast<double>(v), idx) ==
-          devices::CommandEvent::Kind::Dropped) {
-        c.status = CommandStatus::PortFull;
-        ++counters_.commands_dropped;
-        continue;
-      }
       c.status = CommandStatus::Queued;
+      // A full buffer keeps the newcomer in place of its newest datagram (firmware.hpp).
+      const devices::Arrival a = sim_.sendVelocityCommand(k, static_cast<double>(v), idx);
+      if (a.displaced) notePortFull(a.displaced_tag);
     }
   }
+}
+
+// A datagram a full firmware buffer lost to a newer one (tag -1: the plan's or a loop's).
+void Twin::notePortFull(int64_t tag) {
+  ++counters_.commands_dropped;
+  if (tag >= 0) rec_.command(tag).status = CommandStatus::PortFull;
 }
 
 // After the devices' update: the ticks that took (or refused) the twin's commands.
 void Twin::noteTaken() {
   using Kind = devices::CommandEvent::Kind;
   for (const devices::CommandEvent& e : sim_.commandEvents()) {
+    if (e.kind == Kind::Dropped) notePortFull(e.tag);  // lost to a plan's or a loop's command
     if (e.tag < 0 || (e.kind != Kind::Taken && e.kind != Kind::Refused)) continue;
     CommandRecord& c = rec_.command(e.tag);
     c.t_taken = e.t;

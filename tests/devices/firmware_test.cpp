@@ -78,6 +78,24 @@ TEST(LinkFirmware, TicksAtTenHertzOneCommandPerTick) {
   EXPECT_EQ(fw.state().ticks, 3);
 }
 
+// The Wi-Fi shield's buffer (firmware.hpp): 30 datagrams; a newcomer at a full buffer takes the
+// newest one's place; one is read per tick, oldest first.
+TEST(LinkFirmware, AFullBufferKeepsItsOldestAndTheNewestArrival) {
+  constexpr int kFlood = 200;
+  LinkFirmware fw(10.0, kCpr, kLimit, 0.0);
+  for (int i = 0; i < kFlood; ++i) fw.receive(0.001f * static_cast<float>(i), 0.01);
+  fw.receive(0.5f, 0.02);  // the real command, last
+  EXPECT_EQ(LinkFirmware::kPortCapacity, 30);
+  EXPECT_EQ(fw.state().commands_dropped, kFlood + 1 - LinkFirmware::kPortCapacity);
+  const double quantum = 1.0 / (10.0 * kCpr);
+  for (int n = 1; n <= LinkFirmware::kPortCapacity; ++n) {
+    const double v = fw.tick(0.1 * n, at(0, 0));
+    const double want = n < LinkFirmware::kPortCapacity ? 0.001 * (n - 1) : 0.5;
+    EXPECT_NEAR(v, want, 1e-6 + 0.5 * quantum) << "tick " << n;
+  }
+  EXPECT_EQ(fw.state().commands_taken, LinkFirmware::kPortCapacity);
+}
+
 TEST(LinkFirmware, RefusesBeyondTheLimitAndStops) {
   LinkFirmware fw(10.0, kCpr, kLimit, 0.0);
   fw.receive(0.3f, 0.0);
@@ -94,11 +112,12 @@ TEST(LinkFirmware, RefusesBeyondTheLimitAndStops) {
 }
 
 // What became of each command, as events with the sender's tag: queued, then taken or refused
-// by the tick that takes it (in arrival order), a limit stop, and dropped past 32 waiting.
+// by the tick that takes it (in arrival order), a limit stop, and the newest waiting one lost
+// when a datagram arrives at a full buffer.
 TEST(LinkFirmware, ReportsEachCommandsFateWithItsTag) {
   using Kind = CommandEvent::Kind;
   LinkFirmware fw(10.0, kCpr, kLimit, 0.0);
-  EXPECT_EQ(fw.receive(0.3f, 0.0, 7), Kind::Queued);
+  EXPECT_FALSE(fw.receive(0.3f, 0.0, 7).displaced);
   fw.tick(0.0, at(1.50, 0.3));
   ASSERT_EQ(fw.lastTickEvents().n, 1);
   EXPECT_EQ(fw.lastTickEvents().ev[0].kind, Kind::Taken);
@@ -114,8 +133,12 @@ TEST(LinkFirmware, ReportsEachCommandsFateWithItsTag) {
   fw.tick(0.2, at(0.0, 0.0));
   EXPECT_EQ(fw.lastTickEvents().n, 0);  // nothing waiting, inside the limits
   for (int i = 0; i < LinkFirmware::kPortCapacity; ++i)
-    EXPECT_EQ(fw.receive(0.1f, 0.25, 100 + i), Kind::Queued);
-  EXPECT_EQ(fw.receive(0.1f, 0.25, 999), Kind::Dropped);
+    EXPECT_FALSE(fw.receive(0.1f, 0.25, 100 + i).displaced);
+  // Full: the newcomer takes the newest one's place, and that one is reported lost.
+  const Arrival a = fw.receive(0.2f, 0.25, 999);
+  EXPECT_TRUE(a.displaced);
+  EXPECT_EQ(a.displaced_tag, 100 + LinkFirmware::kPortCapacity - 1);
+  EXPECT_FLOAT_EQ(a.displaced_value, 0.1f);
   EXPECT_EQ(fw.state().commands_dropped, 1);
   for (int i = 0; i < 3; ++i) {  // oldest first
     fw.tick(0.3 + 0.1 * i, at(0.0, 0.0));

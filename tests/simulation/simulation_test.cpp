@@ -127,7 +127,7 @@ TEST(Simulation, CommandEventsSayWhatBecameOfEachCommand) {
   const Testbed tb = loadTestbed(test::modelPath("fss_marsman_nominal.yaml"));
   Simulation sim(tb, TestbedOptions{});
   sim.advanceTo(0.05);
-  EXPECT_EQ(sim.sendVelocityCommand(2, 0.1, 42), Kind::Queued);
+  EXPECT_FALSE(sim.sendVelocityCommand(2, 0.1, 42).displaced);
   int taken = 0;
   while (sim.stepIndex() <= sim.scenario().steps_per_tick) {
     sim.updateDevices();

@@ -66,11 +66,13 @@ class DeviceSet {
   DeviceSet& operator=(const DeviceSet&) = delete;
 
   /// The ground station sends `rad_per_s` to `link` at time t (as float32 on UDP port 4097);
-  /// the firmware takes it at its next tick at or after t. Returns Queued, or Dropped when the
-  /// firmware's 32-slot buffer is full; `tag` comes back in the events of what became of it.
-  CommandEvent::Kind setVelocityCommand(int link, double rad_per_s, double t, int64_t tag = -1);
+  /// the firmware takes it at its next tick at or after t. It always enters the firmware's
+  /// buffer; at a full buffer the newest waiting datagram is lost to make room (the result and a
+  /// Dropped event say which). `tag` comes back in the events of what became of it.
+  Arrival setVelocityCommand(int link, double rad_per_s, double t, int64_t tag = -1);
 
-  /// What became of commands since clearEvents(): each send (Queued, Dropped) and each
+  /// What became of commands since clearEvents(): each send (Queued; Dropped for the datagram a
+  /// full buffer lost to it) and each
   /// firmware tick's Taken / Refused / LimitStop, in order. Storage is reserved for what one
   /// step can produce (a send per link from the plan and from the loops, two events per tick,
   /// and a full buffer's worth per link); events beyond it are not listed (counted in
@@ -178,6 +180,7 @@ class DeviceSet {
   const mjData* data_ = nullptr;  ///< the mjData of the first beforeStep
 
   Mocap mocap_;
+  void addEvent(const CommandEvent& e);  ///< listed while the reserved storage lasts
   std::vector<CommandEvent> events_;
   int64_t events_overflowed_ = 0;
 };

@@ -139,11 +139,11 @@ class Simulation {
   // ---- Commands -------------------------------------------------------------------------------
   /// The ground station sends `rad_per_s` to `link` now (as a float32 datagram on UDP port
   /// 4097); the firmware takes it at its next tick at or after time(), through the joint-limit
-  /// rule and the driver's limits. Returns Queued, or Dropped when the firmware's 32-slot buffer
-  /// is full; `tag` (the caller's, >= 0) comes back in commandEvents() when a tick takes or
-  /// refuses it. The closed loops see the float32 sent (Sensors::sent), as for the plan's
+  /// rule and the driver's limits. It always enters the firmware's buffer; at a full buffer the
+  /// newest waiting datagram is lost to make room (devices::Arrival says which, by its tag).
+  /// `tag` (the caller's, >= 0) comes back in commandEvents() when a tick takes or refuses it. The closed loops see the float32 sent (Sensors::sent), as for the plan's
   /// commands. Throws std::out_of_range for a bad link.
-  devices::CommandEvent::Kind sendVelocityCommand(int link, double rad_per_s, int64_t tag = -1);
+  devices::Arrival sendVelocityCommand(int link, double rad_per_s, int64_t tag = -1);
 
   // ---- Stepping ------------------------------------------------------------------------------
   /// updateDevices() then integrate(). Throws std::logic_error once diverged.
@@ -202,7 +202,7 @@ class Simulation {
   void setInitialState();
   void makeDevices();
   void collectTelemetry();
-  devices::CommandEvent::Kind send(int link, double rad_per_s, double t, int64_t tag);
+  devices::Arrival send(int link, double rad_per_s, double t, int64_t tag);
 
   std::shared_ptr<const Scenario> scenario_;
   CompiledModelPtr cm_;
