@@ -110,14 +110,11 @@ void checkWritable(const std::filesystem::path& out) {
   checkOutputFolder(out, "-o");
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
-  if (ec)
-    throw InputError("command line", 0, "-o",
-                     fmt::format("cannot create '{}': {}", out.string(), ec.message()));
+  if (ec) flagError("-o", fmt::format("cannot create '{}': {}", out.string(), ec.message()));
   const std::filesystem::path probe = out / fmt::format(".fssim-twin-probe.{}", ::getpid());
   FILE* f = std::fopen(probe.c_str(), "wb");
   if (f == nullptr)
-    throw InputError("command line", 0, "-o",
-                     fmt::format("cannot write into '{}': {}", out.string(), std::strerror(errno)));
+    flagError("-o", fmt::format("cannot write into '{}': {}", out.string(), std::strerror(errno)));
   std::fclose(f);
   std::filesystem::remove(probe, ec);
 }

@@ -103,7 +103,9 @@ TEST(FssimTwin, AnUnwritableOutputFolderIsRefusedBeforeTheFirstTick) {
     Background twin(twinArgs("models/fss_marsman_nominal.yaml", b, out, {"--lockstep"}),
                     dir / "twin.log");
     EXPECT_EQ(twin.wait(20.0), 2) << out << "\n" << test::readText(dir / "twin.log");
-    EXPECT_THAT(test::readText(dir / "twin.log"), HasSubstr("key '-o'")) << out;
+    const std::string log = test::readText(dir / "twin.log");
+    EXPECT_THAT(log, HasSubstr("error: -o: ")) << out;
+    EXPECT_THAT(log, HasSubstr(out.string()));
     EXPECT_FALSE(fs::exists(out));
   }
 }
