@@ -5,6 +5,7 @@ Python's fssim.run give byte-identical state.csv, telemetry.csv, captures.csv an
 (docs/SIMULATION.md, "One recorder"). Runs are shortened to SECONDS of simulated time."""
 
 import random
+import re
 import subprocess
 
 import pytest
@@ -15,6 +16,12 @@ from conftest import SOURCE_DIR
 SECONDS = 1.5  # simulated; every scenario's t = 0 captures and first commands fall inside
 FILES = ("state.csv", "telemetry.csv", "captures.csv", "summary.json")
 SCENARIOS = sorted(SOURCE_DIR.glob("scenarios/*.yaml"))
+
+
+def without_git_revision(text):
+    """The module and the command are each their target's last link (test_run.py,
+    test_provenance_is_the_commands): their git revisions may differ; all else may not."""
+    return re.sub(rb'"git_revision": "[^"]*"', b'"git_revision": ""', text)
 
 
 def loopback_block():
@@ -61,7 +68,12 @@ def test_every_path_records_the_same_bytes(cli, fssim_binary, tmp_path, path):
             assert (tmp_path / path / name).exists() == (name in written), f"{path} {name}"
     for name in written:
         ref = (tmp_path / "run" / name).read_bytes()
-        assert (tmp_path / "py" / name).read_bytes() == ref, f"fssim.run {name}"
+        py = (tmp_path / "py" / name).read_bytes()
+        if name == "summary.json":
+            py, ref_py = without_git_revision(py), without_git_revision(ref)
+        else:
+            ref_py = ref
+        assert py == ref_py, f"fssim.run {name}"
         assert (tmp_path / "twin" / name).read_bytes() == ref, f"fssim twin {name}"
     # The run did something: rows beyond the first.
     if "state.csv" in written:
