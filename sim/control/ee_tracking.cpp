@@ -151,6 +151,11 @@ ControllerReport EeTracking::report() const {
                {"base_shift_max_m", base_shift_max_},
                {"base_rotation_max_rad", base_yaw_max_},
                {"speed_limited_ticks", static_cast<double>(speed_limited_ticks_)}};
+  r.errors = {{"error (true)", "error_true_max_m", false, truth_.max, truth_.rms(),
+               spec_.abort_error, "abort_error"},
+              {"error (mocap)", "error_mocap_max_m", false, mocap_.max, mocap_.rms(), 0.0, ""},
+              {"base shift", "base_shift_max_m", false, base_shift_max_, -1.0, 0.0, ""},
+              {"base rotation", "base_rotation_max_rad", true, base_yaw_max_, -1.0, 0.0, ""}};
   if (!spec_.mocap_sensor) r.notes.push_back("end effector measured through the model (telemetry)");
   return r;
 }

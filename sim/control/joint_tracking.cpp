@@ -65,6 +65,10 @@ ControllerReport JointTracking::report() const {
                {"error_true_rms_rad", truth_.rms()},
                {"error_telemetry_max_rad", meas_.max},
                {"error_telemetry_rms_rad", meas_.rms()}};
+  r.errors = {{"joint error (true)", "error_true_max_rad", true, truth_.max, truth_.rms(),
+               spec_.abort_error, "abort_error_deg"},
+              {"joint error (telemetry)", "error_telemetry_max_rad", true, meas_.max, meas_.rms(),
+               0.0, ""}};
   return r;
 }
 

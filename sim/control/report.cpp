@@ -93,6 +93,14 @@ void addToSummary(const RunControlReport& r, nlohmann::json& j) {
     for (const ControllerReport& l : r.loops) {
       json o;
       for (const auto& [k, v] : l.figures) o[k] = v;
+      json bounds = json::array();
+      for (const ErrorFigure& e : l.errors)
+        if (e.bound > 0.0)
+          bounds.push_back({{"figure", e.figure},
+                            {"bound", e.bound},
+                            {"key", e.bound_key},
+                            {"held", e.held()}});
+      if (!bounds.empty()) o["bounds"] = bounds;
       if (!l.notes.empty()) o["notes"] = l.notes;
       c[l.name] = o;
     }
@@ -130,11 +138,18 @@ std::string summaryText(const RunControlReport& r) {
         r.wheel_params.torque_limit, s.torque_limited_time, s.speed_limited_time));
   }
   for (const ControllerReport& l : r.loops) {
+    // Lengths in mm and angles in deg, as the drift line; each error beside its bound.
     std::string figs;
-    for (const auto& [k, v] : l.figures)
-      if (k.find("error") != std::string::npos || k.find("base_") == 0)
-        figs += fmt::format(" {} {:.3g}", k, v);
-    line(fmt::format("  {}{}", l.name, figs));
+    for (const ErrorFigure& e : l.errors) {
+      const double k = e.angle ? 180.0 / M_PI : 1e3;
+      const char* unit = e.angle ? "deg" : "mm";
+      figs += fmt::format("{}{} max {:.4g} {}", figs.empty() ? "" : "; ", e.what, k * e.max, unit);
+      if (e.rms >= 0.0) figs += fmt::format(", rms {:.4g} {}", k * e.rms, unit);
+      if (e.bound > 0.0)
+        figs += fmt::format(" ({} {:.4g} {}: {})", e.bound_key, k * e.bound, unit,
+                            e.held() ? "held" : "EXCEEDED");
+    }
+    line(fmt::format("  {:<15} {}", l.name, figs));
     for (const std::string& n : l.notes) line("    note: " + n);
   }
   return out;

@@ -232,6 +232,10 @@ ControllerReport StationKeeping::report() const {
                {"feedback_gated_ticks", static_cast<double>(gated_ticks_)},
                {"allocation_saturated_ticks", static_cast<double>(saturated_ticks_)},
                {"allocation_saturated_s", static_cast<double>(saturated_ticks_) * T_}};
+  r.errors = {{"position error", "position_error_true_max_m", false, pos_.max, pos_.rms(),
+               spec_.abort_error, "abort_error"},
+              {"yaw error", "yaw_error_true_max_rad", true, yaw_.max, yaw_.rms(), spec_.abort_yaw,
+               "abort_yaw_deg"}};
   if (gated_ticks_ > 0)
     r.notes.push_back(
         fmt::format("the arm's reaction exceeded the actuators' authority ({:.3g} N, "

@@ -87,6 +87,8 @@ DeviceSet::DeviceSet(const CompiledModel& cm, const DeviceConfig& cfg, uint64_t 
   tau_prev_.setZero(n_);
   rhs_.setZero(n_);
   dtau_.setZero(n_);
+  hold_.setZero(n_);
+  track_.setZero(n_);
   unit_.assign(m->nv, 0.0);
   col_.assign(m->nv, 0.0);
 
@@ -212,18 +214,32 @@ void DeviceSet::idealServo(const mjModel* m, mjData* d) {
   A_ldlt_.compute(A_);
   const double dt = m->opt.timestep;
   const double h = d->time - t_prev_;
-  // Deadbeat with a one-step disturbance observer: the last step's velocity change reveals the
-  // bias (coupling, drag) the last torque fought; the new torque cancels it and closes the
-  // velocity error in one step: tau = tau_prev + A^-1 [(v_cmd - v) / dt - (v - v_prev) / h].
+  // Deadbeat on the driver's profile with a one-step disturbance observer: the last step's
+  // velocity change a_prev = (v - v_prev) / h reveals the bias (coupling, drag) the last torque
+  // fought. tau_hold = tau_prev - A^-1 a_prev cancels it (no acceleration); dtau = A^-1 (sp - v)
+  // / dt closes the error to the setpoint sp at t + dt (ramped by the driver's acceleration
+  // limits) in one step.
   for (int i = 0; i < n_; ++i) {
     const double v = d->qvel[dadr_[i]];
-    const double v_cmd = firmware_[i].state().driver_command;
-    rhs_[i] = (v_cmd - v) / dt - (have_prev_ && h > 0.0 ? (v - v_prev_[i]) / h : 0.0);
+    const double sp = servo_[i].advanceSetpoint(dt);
+    rhs_[i] = have_prev_ && h > 0.0 ? -(v - v_prev_[i]) / h : 0.0;
+    track_[i] = (sp - v) / dt;
   }
-  dtau_ = A_ldlt_.solve(rhs_);
+  hold_ = A_ldlt_.solve(rhs_);
+  dtau_ = A_ldlt_.solve(track_);
+  // tau = tau_hold + s dtau with the largest s in [0, 1] that keeps every joint within its
+  // torque range: the accelerations stay in the commanded proportions, so a joint nobody
+  // commands stays at rest while a large step ramps at the torque limit.
+  double scale = 1.0;
   for (int i = 0; i < n_; ++i) {
-    const double base = have_prev_ ? tau_prev_[i] : 0.0;
-    torque_[i] = std::clamp(base + dtau_[i], ctrl_lo_[i], ctrl_hi_[i]);
+    hold_[i] += have_prev_ ? tau_prev_[i] : 0.0;
+    const double tau = hold_[i] + dtau_[i];
+    const double bound = tau > ctrl_hi_[i] ? ctrl_hi_[i] : (tau < ctrl_lo_[i] ? ctrl_lo_[i] : tau);
+    if (bound != tau && dtau_[i] != 0.0)
+      scale = std::min(scale, std::max(0.0, (bound - hold_[i]) / dtau_[i]));
+  }
+  for (int i = 0; i < n_; ++i) {
+    torque_[i] = std::clamp(hold_[i] + scale * dtau_[i], ctrl_lo_[i], ctrl_hi_[i]);
     tau_prev_[i] = torque_[i];
     v_prev_[i] = d->qvel[dadr_[i]];
   }

@@ -29,6 +29,17 @@ ServoSI servoSI(const ServoParams& p, bool use_firmware_accel) {
   return s;
 }
 
+// Acceleration limit while |setpoint| grows (or changes sign), deceleration limit while it
+// shrinks toward the target.
+double rampSetpoint(double setpoint, double cmd, const ServoSI& si, double dt) {
+  const double target = std::clamp(cmd, -si.vel_limit, si.vel_limit);
+  const double diff = target - setpoint;
+  const bool slowing = (setpoint > 0.0 && diff < 0.0 && target >= 0.0) ||
+                       (setpoint < 0.0 && diff > 0.0 && target <= 0.0);
+  const double step = (slowing ? si.decel : si.accel) * dt;
+  return setpoint + std::clamp(diff, -step, step);
+}
+
 double reflectedInertia(const ServoParams& p) {
   return p.gear_ratio * p.gear_ratio * p.motor_inertia * p.motor_inertia_unit;
 }
@@ -53,15 +64,8 @@ double ServoDrive::update(double q, double dt) {
   vel_ = dt > 0.0 ? static_cast<double>(counts - counts_) / si_.counts_per_rad / dt : 0.0;
   counts_ = counts;
 
-  // 2. Setpoint ramp: acceleration limit while |setpoint| grows (or changes sign), deceleration
-  //    limit while it shrinks toward the target.
-  const double target = std::clamp(cmd_, -si_.vel_limit, si_.vel_limit);
-  const double diff = target - setpoint_;
-  const bool slowing = (setpoint_ > 0.0 && diff < 0.0 && target >= 0.0) ||
-                       (setpoint_ < 0.0 && diff > 0.0 && target <= 0.0);
-  const double rate = slowing ? si_.decel : si_.accel;
-  const double step = rate * dt;
-  setpoint_ += std::clamp(diff, -step, step);
+  // 2. Setpoint ramp.
+  advanceSetpoint(dt);
 
   // 3. PI on the encoder velocity. The integral is frozen while the output is clamped in the
   //    direction that would wind it up further.

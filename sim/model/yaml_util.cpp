@@ -6,16 +6,26 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <unordered_map>
+#include <yaml-cpp/eventhandler.h>
 
 #include "fssim/model/names.hpp"
 
 namespace fssim {
 
+std::string shownKey(const std::string& key) {
+  if (key.size() <= kShownKeyMax) return key;
+  std::size_t n = kShownKeyHead;  // cut on a UTF-8 character boundary
+  while (n > 0 && (static_cast<unsigned char>(key[n]) & 0xC0) == 0x80) --n;
+  return fmt::format("{}... ({} bytes)", key.substr(0, n), key.size());
+}
+
 // "FILE:LINE: key 'KEY': MESSAGE"; a message without a line (0) leaves it out, never "FILE:0:".
 InputError::InputError(std::string file, int line, std::string key, const std::string& message)
     : std::runtime_error(fmt::format("{}{}: {}{}", file,
                                      line > 0 ? fmt::format(":{}", line) : std::string(),
-                                     key.empty() ? std::string() : fmt::format("key '{}': ", key),
+                                     key.empty() ? std::string()
+                                                 : fmt::format("key '{}': ", shownKey(key)),
                                      message)),
       file_(std::move(file)),
       line_(line),
@@ -75,13 +85,87 @@ void YamlCtx::fail(const YAML::Node& at, const std::string& message) const {
   throw InputError(file, line(at), path, message);
 }
 
+namespace {
+
+// Parser events -> InputError at the second occurrence of a key in one mapping, at any depth.
+// yaml-cpp keeps both pairs and `node[key]` returns the first, so the check runs on the events
+// (linear in the text; an alias is one event, never expanded again).
+class DuplicateKeyCheck : public YAML::EventHandler {
+ public:
+  explicit DuplicateKeyCheck(std::string file) : file_(std::move(file)) {}
+  void OnDocumentStart(const YAML::Mark&) override { stack_.clear(); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { node(m, nullptr); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { node(m, nullptr); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                const std::string& value) override {
+    node(m, &value);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    stack_.push_back(Frame{false, true, node(m, nullptr), 0, {}, {}});
+  }
+  void OnSequenceEnd() override { stack_.pop_back(); }
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    stack_.push_back(Frame{true, true, node(m, nullptr), 0, {}, {}});
+  }
+  void OnMapEnd() override { stack_.pop_back(); }
+
+ private:
+  struct Frame {
+    bool map;
+    bool want_key;            // a map's next node is a key
+    std::string path;         // key path of this node, for messages
+    std::size_t index;        // a sequence's next element
+    std::string key;          // a map's last key
+    std::unordered_map<std::string, int> lines;  // a map's keys -> 1-based line
+  };
+
+  // One node starts at `m` (`scalar` when it is a scalar): checks it when it is a key, returns
+  // its key path.
+  std::string node(const YAML::Mark& m, const std::string* scalar) {
+    if (stack_.empty()) return "";
+    Frame& f = stack_.back();
+    const auto child = [&](const std::string& k) { return f.path.empty() ? k : f.path + "." + k; };
+    if (!f.map) return fmt::format("{}[{}]", f.path, f.index++);
+    if (!f.want_key) {
+      f.want_key = true;
+      return child(f.key);
+    }
+    f.want_key = false;
+    f.key = scalar ? *scalar : std::string();
+    if (scalar) {
+      const int line = m.line + 1;
+      const auto [it, fresh] = f.lines.emplace(*scalar, line);
+      if (!fresh)
+        throw InputError(file_, line, child(*scalar),
+                         fmt::format("duplicate key: first on line {}, again on line {} (a key "
+                                     "may appear once in a map)",
+                                     it->second, line));
+    }
+    return child(f.key);
+  }
+
+  std::string file_;
+  std::vector<Frame> stack_;
+};
+
+}  // namespace
+
 YAML::Node loadYamlFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "", "cannot open file");
   std::stringstream ss;
   ss << in.rdbuf();
   try {
-    return YAML::Load(ss.str());
+    YAML::Node doc = YAML::Load(ss.str());
+    std::istringstream events(ss.str());
+    YAML::Parser parser(events);
+    DuplicateKeyCheck check(path);
+    while (parser.HandleNextDocument(check)) {
+    }
+    return doc;
   } catch (const YAML::Exception& e) {
     throw InputError(path, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
   }

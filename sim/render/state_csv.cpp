@@ -11,6 +11,7 @@
 
 #include "fssim/model/yaml_util.hpp"
 #include "fssim/util/atomic_file.hpp"
+#include "fssim/util/text.hpp"
 
 namespace fssim {
 
@@ -51,8 +52,14 @@ StateTable parseStateCsv(const std::string& text, const std::string& file) {
   int lineno = 0;
   // Header: column indices by name.
   std::vector<std::string> header;
+  // Column (link) names go into the viewer's JSON, which holds UTF-8 only: name the line.
+  const auto requireUtf8 = [&] {
+    const std::string bad = utf8Problem(line);
+    if (!bad.empty()) throw InputError(file, lineno, "", bad);
+  };
   while (std::getline(in, line)) {
     ++lineno;
+    requireUtf8();
     if (!trim(line).empty()) {
       header = splitCells(line);
       break;
@@ -83,6 +90,7 @@ StateTable parseStateCsv(const std::string& text, const std::string& file) {
   std::vector<double> row_values(header.size());
   while (std::getline(in, line)) {
     ++lineno;
+    requireUtf8();
     if (trim(line).empty()) continue;
     const auto cells = splitCells(line);
     if (cells.size() != header.size())

@@ -11,6 +11,7 @@
 #include "fssim/scenario/scenario_section.hpp"
 #include "fssim/util/data_paths.hpp"
 #include "fssim/util/text.hpp"
+#include "scenario/command_checks.hpp"
 #include "scenario/command_reader.hpp"
 #include "scenario/scenario_readers.hpp"
 #include "scenario/testbed_ref.hpp"
@@ -45,6 +46,16 @@ void readSeed(const YAML::Node& sn, const YamlCtx& ctx, Scenario& s) {
 void readGroundStation(const YAML::Node& root, const YamlCtx& top, Scenario& s) {
   s.ground_rate_hz =
       s.testbed.links.empty() ? 10.0 : s.testbed.links.front().servo.firmware_rate_hz;
+  // The devices' timestep bound comes first: its model-free part (at most the firmware period,
+  // DeviceSet::maxTimestep) is known here; the velocity loops' part needs the compiled model.
+  for (const Link& L : s.testbed.links)
+    if (s.timestep > (1.0 + 1e-12) / L.servo.firmware_rate_hz)
+      (top / "timestep")
+          .fail(root["timestep"] ? root["timestep"] : root,
+                fmt::format("timestep {} s is too large for the devices: at most the firmware "
+                            "period {} s of link {} (and the velocity loops' bound, about 1.4 ms "
+                            "on the shipped testbeds: docs/DEVICES.md)",
+                            s.timestep, 1.0 / L.servo.firmware_rate_hz, L.name));
   YAML::Node rate_at;
   rate_at.reset(root["timestep"] ? root["timestep"] : root);
   YamlCtx rate_ctx = top / "timestep";
@@ -205,6 +216,7 @@ Scenario parseScenario(const YAML::Node& root, const std::filesystem::path& file
   cr.finish(s.duration);
   s.commands = cr.commands;
   s.plan = cr.plan();
+  s.warnings = commandWarnings(root, s);
 
   if (root["captures"]) readCaptures(root["captures"], top / "captures", s);
   for (const auto& c : cr.rest_captures) s.captures.push_back(c);
@@ -213,6 +225,11 @@ Scenario parseScenario(const YAML::Node& root, const std::filesystem::path& file
 
   s.outputs.dir = std::filesystem::path("out") / s.name;
   if (root["outputs"]) readOutputs(root["outputs"], top / "outputs", s);
+  const YAML::Node outs = root["outputs"];
+  s.where.state_every = {"outputs.state_every",
+                         YamlCtx::line(outs && outs.IsMap() && outs["state_every"]
+                                           ? outs["state_every"]
+                                           : (outs ? outs : root))};
   if (s.steps / s.outputs.state_every + 1 > kMaxStateRows)
     (top / "outputs" / "state_every")
         .fail(root["outputs"] ? root["outputs"] : root,

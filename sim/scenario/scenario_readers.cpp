@@ -41,7 +41,7 @@ std::string fmtDeg(double rad) { return fmt::format("{:.6g} deg", rad / kDeg); }
 // Message part of an InputError (what() without "file:line: key 'k': ").
 std::string bareMessage(const InputError& e) {
   std::string prefix = fmt::format("{}:{}: ", e.file(), e.line());
-  if (!e.key().empty()) prefix += fmt::format("key '{}': ", e.key());
+  if (!e.key().empty()) prefix += fmt::format("key '{}': ", shownKey(e.key()));
   const std::string w = e.what();
   return w.rfind(prefix, 0) == 0 ? w.substr(prefix.size()) : w;
 }
@@ -116,7 +116,10 @@ void readCaptures(const YAML::Node& n, const YamlCtx& ctx, Scenario& s) {
 }
 
 void readOutputs(const YAML::Node& n, const YamlCtx& ctx, Scenario& s) {
-  checkMap(n, ctx, {"dir", "telemetry", "state", "captures", "state_every"});
+  checkMap(n, ctx,
+           {"dir", "telemetry", "state", "captures", "state_every", "allow_large_output"});
+  if (n["allow_large_output"])
+    s.outputs.allow_large = readBool(n["allow_large_output"], ctx / "allow_large_output");
   if (n["dir"]) s.outputs.dir = readString(n["dir"], ctx / "dir");
   if (n["telemetry"]) s.outputs.telemetry = readBool(n["telemetry"], ctx / "telemetry");
   if (n["state"]) s.outputs.state = readBool(n["state"], ctx / "state");

@@ -17,6 +17,40 @@ const char* servoName(devices::ServoMode m) {
 
 nlohmann::json pose(double x, double y, double yaw) { return {{"x", x}, {"y", y}, {"yaw", yaw}}; }
 
+// The units of summary.json's numbers, by key path ("base.*.x": every pose under base;
+// "links[].peak_torque": that key of every element). Keys not listed are counts, flags or
+// names; the `base_actuators` and `control` objects name their units in each key's suffix
+// (`suffixes`; the longest suffix that matches applies: "_rad_s" before "_s").
+nlohmann::json unitsJson() {
+  nlohmann::json u = {{"timestep", "s"},
+                      {"duration", "s"},
+                      {"t_end", "s"},
+                      {"ground_rate_hz", "Hz"},
+                      {"devices.torque_noise_counts", "HX711 counts"},
+                      {"devices.table_tilt_rad", "rad"},
+                      {"devices.mocap_position_sigma", "m"},
+                      {"devices.mocap_angle_sigma_rad", "rad"},
+                      {"base.*.x", "m"},
+                      {"base.*.y", "m"},
+                      {"base.*.yaw", "rad"},
+                      {"end_effectors[].x", "m"},
+                      {"end_effectors[].y", "m"},
+                      {"end_effectors[].theta", "rad"},
+                      {"links[].q_end", "rad (m for a prismatic joint)"},
+                      {"links[].peak_torque", "N m (N for a prismatic joint)"},
+                      {"links[].peak_speed", "rad/s (m/s for a prismatic joint)"},
+                      {"momentum_max_abs.P_*", "kg m/s"},
+                      {"momentum_max_abs.L_*", "kg m^2/s"},
+                      {"com_drift", "m"},
+                      {"commands[].start", "s"},
+                      {"commands[].end", "s"}};
+  u["suffixes"] = {{"_m", "m"},         {"_rad", "rad"},     {"_s", "s"},
+                   {"_hz", "Hz"},       {"_per_s", "1/s"},   {"_rad_s", "rad/s"},
+                   {"_N", "N"},         {"_Nm", "N m"},      {"_Ns", "N s"},
+                   {"_kg", "kg"},       {"_kg_m2", "kg m^2"}};
+  return u;
+}
+
 }  // namespace
 
 std::string stateCsv(const StateSamples& s) {
@@ -140,7 +174,9 @@ std::string summaryJson(const Scenario& s, const RunResult& r) {
       {"count", r.mujoco_warnings},
       {"first", r.first_mujoco_warning.empty() ? json(nullptr) : json(r.first_mujoco_warning)}};
   j["physics_flags"] = r.physics_flags;
-  j["flagged"] = !r.physics_flags.empty() || r.mujoco_warnings > 0;
+  j["input_warnings"] = s.warnings;
+  j["flagged"] = !r.physics_flags.empty() || r.mujoco_warnings > 0 || !s.warnings.empty();
+  j["units"] = unitsJson();
   j["provenance"] = provenanceJson();
   // Text that is not UTF-8 (a file name) is replaced, not an exception after the run.
   return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";

@@ -22,6 +22,7 @@ std::string formatSummary(const Scenario& s, const RunResult& r) {
                    r.t_end, s.duration, r.complete ? "" : "  ** INCOMPLETE **"));
   if (!r.complete) line("  stopped: " + r.error);
   for (const auto& f : r.physics_flags) line("  ** FLAGGED: " + f);
+  for (const auto& w : s.warnings) line("  ** FLAGGED: " + w);
   if (r.mujoco_warnings > 0)
     line(fmt::format("  ** FLAGGED: MuJoCo warned {} time{}; first: {}", r.mujoco_warnings,
                      r.mujoco_warnings == 1 ? "" : "s", r.first_mujoco_warning));

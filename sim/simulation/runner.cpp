@@ -24,13 +24,6 @@ float readFloatLE(const uint8_t* b) {
   return f;
 }
 
-// Steps the run takes: the scenario's, or fewer for a shortened run.
-long runSteps(const Scenario& s, const RunOptions& opt) {
-  if (!(opt.max_duration > 0)) return s.steps;
-  const double k = opt.max_duration / s.timestep;  // compared in double: no overflow
-  if (k >= static_cast<double>(s.steps)) return s.steps;
-  return std::max(1L, std::lround(k));
-}
 
 // The telemetry log: every emitted datagram, marked when it reaches the ground station.
 void logTelemetry(const Simulation& sim, std::vector<TelemetryRecord>& log) {
@@ -122,6 +115,13 @@ void reserve(const Scenario& s, long steps, int every, int cols, RunResult& r) {
 }
 
 }  // namespace
+
+long runSteps(const Scenario& s, const RunOptions& opt) {
+  if (!(opt.max_duration > 0)) return s.steps;
+  const double k = opt.max_duration / s.timestep;  // compared in double: no overflow
+  if (k >= static_cast<double>(s.steps)) return s.steps;
+  return std::max(1L, std::lround(k));
+}
 
 RunResult runSimulation(Simulation& sim, const RunOptions& opt) {
   const auto wall0 = std::chrono::steady_clock::now();

@@ -227,7 +227,9 @@ void CaseBuilder::checkPath(const ParamPath& path, const Value& first) const {
     msg = bare(e, true);
   }
   if (!key) return;
-  if (msg.find("unknown key") != std::string::npos) refuse(fmt::format("key '{}': {}", *key, msg));
+  // The key once: the path already names it when the complaint is about the path itself.
+  if (msg.find("unknown key") != std::string::npos)
+    refuse(*key == path.relative() ? msg : fmt::format("key '{}': {}", *key, msg));
   // A map the path created, refused as a whole (a required key missing beside it), even with
   // every other parameter written too (they may supply it).
   const std::string rel = path.relative();

@@ -58,8 +58,11 @@ TwinFigures Twin::figures() const {
 }
 
 std::vector<std::filesystem::path> Twin::write(const std::filesystem::path& dir) const {
-  std::vector<std::filesystem::path> files = rec_.write(sim_.scenario(), dir);
   const TwinFigures f = figures();
+  // A twin opened from a testbed has no planned duration: its summary gives the span it ran.
+  Scenario s = sim_.scenario();
+  if (!(s.duration > 0)) s.duration = f.t_end;
+  std::vector<std::filesystem::path> files = rec_.write(s, dir);
   using nlohmann::json;
   json lag = json::array();
   for (const LagWindow& w : f.lag)

@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -11,6 +13,16 @@ namespace fssim {
 
 namespace fs = std::filesystem;
 
+namespace {
+// "error while writing X: No space left on device": what the failed call left in errno (the
+// streams set no reason of their own); errno is cleared before each file is opened.
+std::runtime_error ioError(const char* what, const fs::path& file) {
+  const int err = errno;
+  return std::runtime_error(std::string(what) + " " + file.string() + ": " +
+                            (err != 0 ? std::strerror(err) : "unknown I/O error"));
+}
+}  // namespace
+
 void writeFileAtomic(const fs::path& path, const std::function<void(std::ostream&)>& fill) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
   // Temporary name beside the target (same filesystem, so rename is atomic), unique per process.
@@ -18,11 +30,14 @@ void writeFileAtomic(const fs::path& path, const std::function<void(std::ostream
   tmp += ".tmp." + std::to_string(::getpid());
   try {
     {
+      errno = 0;
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      if (!out) throw std::runtime_error("cannot write " + tmp.string());
+      if (!out) throw ioError("cannot write", tmp);
       fill(out);
       out.flush();
-      if (!out) throw std::runtime_error("error while writing " + tmp.string());
+      if (!out) throw ioError("error while writing", tmp);
+      out.close();
+      if (!out) throw ioError("error while writing", tmp);
     }
     fs::rename(tmp, path);
   } catch (...) {
@@ -48,11 +63,14 @@ std::vector<fs::path> writeFileSetAtomic(const fs::path& dir, const std::vector<
     for (const NamedText& f : files) {
       paths.push_back(dir / f.name);
       tmps.push_back(dir / (f.name + ".tmp." + std::to_string(::getpid())));
+      errno = 0;
       std::ofstream out(tmps.back(), std::ios::binary | std::ios::trunc);
-      if (!out) throw std::runtime_error("cannot write " + tmps.back().string());
+      if (!out) throw ioError("cannot write", tmps.back());
       out.write(f.text.data(), static_cast<std::streamsize>(f.text.size()));
       out.flush();
-      if (!out) throw std::runtime_error("error while writing " + tmps.back().string());
+      if (!out) throw ioError("error while writing", tmps.back());
+      out.close();
+      if (!out) throw ioError("error while writing", tmps.back());
     }
     // The old set's last file goes first: an interrupted replacement leaves no stale marker.
     if (!paths.empty()) fs::remove(paths.back());

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "fssim/model/yaml_util.hpp"
+#include "fssim/util/text.hpp"
 
 namespace fssim::view {
 
@@ -67,6 +68,9 @@ CsvTable parseCsvTable(const std::string& text, const std::string& file, const C
     line.assign(text, pos, nl - pos);
     pos = nl + 1;
     ++lineno;
+    // Header and text cells go into JSON, which holds UTF-8 only: name the line here.
+    const std::string bad = utf8Problem(line);
+    if (!bad.empty()) throw InputError(file, lineno, "", bad);
     return true;
   };
   std::vector<std::string> cells;

@@ -33,8 +33,9 @@ namespace fssim::devices {
 
 enum class ServoMode {
   Emulated,  ///< Copley velocity loop, limits, encoder quantization (servo_drive.hpp)
-  Ideal,     ///< joints follow the driver's programmed velocity exactly (within the actuator
-             ///< torque range), by a deadbeat loop on MuJoCo's joint-space mass matrix
+  Ideal,     ///< joints follow the driver's velocity profile (the programmed velocity ramped by
+             ///< its acceleration limits) exactly while the actuator torque range allows, by a
+             ///< deadbeat loop on MuJoCo's joint-space mass matrix (docs/DEVICES.md)
 };
 
 /// An imperfection of one air pad, or of all pads of one body.

@@ -152,7 +152,7 @@ class DeviceSet {
   // Ideal servo workspace: A = S M^-1 S^T, the previous step's velocity and torque.
   Eigen::MatrixXd A_;
   Eigen::LDLT<Eigen::MatrixXd> A_ldlt_;
-  Eigen::VectorXd v_prev_, tau_prev_, rhs_, dtau_;
+  Eigen::VectorXd v_prev_, tau_prev_, rhs_, dtau_, hold_, track_;
   std::vector<mjtNum> unit_, col_;
   double t_prev_ = 0.0;
   bool have_prev_ = false;

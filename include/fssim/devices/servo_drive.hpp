@@ -43,6 +43,11 @@ struct ServoSI {
 /// acceleration limits when `use_firmware_accel`, else the driver file's r0x36/r0x37.
 ServoSI servoSI(const ServoParams& p, bool use_firmware_accel = true);
 
+/// Step 2 of the update: `setpoint` [rad/s] moved toward `cmd` clamped to +-si.vel_limit, by at
+/// most si.accel dt while |setpoint| grows (or changes sign) and si.decel dt while it shrinks
+/// toward the target. The driver's velocity profile; the ideal servo follows it exactly.
+double rampSetpoint(double setpoint, double cmd, const ServoSI& si, double dt);
+
 /// Output-side reflected rotor inertia N^2 J_rotor implied by `p` [kg m^2].
 double reflectedInertia(const ServoParams& p);
 
@@ -58,6 +63,9 @@ class ServoDrive {
   /// One servo update after `dt` seconds (normally si.T) with the joint at `q`. Returns the
   /// output torque [N m].
   double update(double q, double dt);
+  /// Step 2 alone (the ideal servo, which has no PI loop): ramps the setpoint over `dt` seconds
+  /// toward the command and returns it [rad/s].
+  double advanceSetpoint(double dt) { return setpoint_ = rampSetpoint(setpoint_, cmd_, si_, dt); }
 
   double command() const { return cmd_; }
   double setpoint() const { return setpoint_; }      ///< ramped velocity setpoint [rad/s]

@@ -14,7 +14,14 @@
 
 namespace fssim {
 
-/// Bad user input. what() reads "FILE:LINE: key 'KEY': MESSAGE". CLI exit code 2.
+/// A key as messages show it: whole up to kShownKeyMax bytes, else its first kShownKeyHead bytes
+/// (cut on a UTF-8 character boundary) and "... (N bytes)".
+inline constexpr std::size_t kShownKeyMax = 80;
+inline constexpr std::size_t kShownKeyHead = 60;
+std::string shownKey(const std::string& key);
+
+/// Bad user input. what() reads "FILE:LINE: key 'KEY': MESSAGE" (KEY as shownKey() gives it;
+/// key() keeps it whole). CLI exit code 2.
 class InputError : public std::runtime_error {
  public:
   InputError(std::string file, int line, std::string key, const std::string& message);
@@ -51,7 +58,9 @@ struct YamlCtx {
   [[noreturn]] void fail(const YAML::Node& at, const std::string& message) const;
 };
 
-/// Loads a YAML file; a parse error becomes InputError with the parser's line.
+/// Loads a YAML file; a parse error becomes InputError with the parser's line, and so does a key
+/// that appears twice in one mapping at any depth (yaml-cpp keeps the first silently): the
+/// message names the key path and both lines.
 YAML::Node loadYamlFile(const std::string& path);
 
 /// Requires `n` to be a map whose keys are all in `allowed` (unknown key: error with a

@@ -65,6 +65,9 @@ struct OutputOptions {
   bool state = true;          ///< state.csv
   bool captures = true;       ///< captures.csv
   int state_every = 1;        ///< one state row every N physics steps
+  /// Run even when the expected outputs exceed kLargeOutputBytes (simulation/output_estimate.hpp;
+  /// YAML `allow_large_output`, or `fssim run --allow-large-output`).
+  bool allow_large = false;
 };
 
 /// Where a key was written (for errors found after loading).
@@ -77,6 +80,7 @@ struct KeyLocation {
 struct ScenarioOrigin {
   KeyLocation model;     ///< `bearing` when given, else `testbed` (the MJCF generator's checks)
   KeyLocation timestep;  ///< `timestep` when given, else the scenario map
+  KeyLocation state_every;  ///< `outputs.state_every` when given, else `outputs` or the map
 };
 
 /// Base of what a registered section keeps in Scenario::sections.
@@ -110,6 +114,11 @@ struct Scenario {
   OutputOptions outputs;
   std::vector<RenderRequest> render;
   ScenarioOrigin where;
+  /// Input that is accepted but that a lab would only type by mistake (a command beyond the
+  /// driver's velocity limit, a move shorter than one ground-station period), each as an
+  /// InputError's text "FILE:LINE: key 'KEY': MESSAGE". They flag the run (summary.json
+  /// `input_warnings`, `flagged`) and `fssim run` prints them on stderr before it runs.
+  std::vector<std::string> warnings;
   /// Results of the registered sections present in the file, by their key.
   std::map<std::string, std::shared_ptr<const ScenarioSectionData>> sections;
 

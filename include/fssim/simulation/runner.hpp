@@ -103,6 +103,10 @@ struct RunResult {
   std::vector<std::string> notices;  ///< e.g. render notices
 };
 
+/// Physics steps a run of `s` takes: the scenario's, or fewer for a shortened run
+/// (opt.max_duration), at least 1.
+long runSteps(const Scenario& s, const RunOptions& opt);
+
 /// Runs `sim` from its current state (normally just opened or reset) to the end of its
 /// scenario, recording as the scenario says; writes nothing. Divergence is reported in the
 /// result, not thrown. Needs a Simulation opened from a scenario.

@@ -220,7 +220,7 @@ std::optional<ConfigProblem> checkTwinConfig(const TwinConfig& c, int num_links)
 
 void applyFaultFlag(const std::string& kv, const Testbed& tb, TwinFaults& f) {
   const Fail fail = [&](const std::string& m) {
-    throw InputError("command line", 0, "--fault", fmt::format("'{}': {}", kv, m));
+    throw InputError("command line", 0, "--fault", fmt::format("'{}': {}", shownKey(kv), m));
   };
   const auto eq = kv.find('=');
   if (eq == std::string::npos) fail("expected KEY=VALUE");
@@ -253,10 +253,16 @@ void applyFaultFlag(const std::string& kv, const Testbed& tb, TwinFaults& f) {
   const std::string dir = key.substr(0, dot);
   const std::string name = dot == std::string::npos ? std::string() : key.substr(dot + 1);
   if ((dir != "commands" && dir != "telemetry") ||
-      std::find(kFaultNames.begin(), kFaultNames.end(), name) == kFaultNames.end())
-    fail(
+      std::find(kFaultNames.begin(), kFaultNames.end(), name) == kFaultNames.end()) {
+    std::vector<std::string> keys = {"seed", "silent"};
+    for (const char* d : {"commands", "telemetry"})
+      for (const std::string& n : kFaultNames) keys.push_back(std::string(d) + "." + n);
+    const std::string hint = closestMatch(key, keys);
+    fail(fmt::format(
         "KEY is commands.FAULT or telemetry.FAULT (FAULT: loss, duplicate, reorder, delay, "
-        "jitter; telemetry also swap, swap_kind), seed or silent");
+        "jitter; telemetry also swap, swap_kind), seed or silent{}",
+        hint.empty() ? "" : fmt::format(" (did you mean '{}'?)", hint)));
+  }
   FaultSettings& fs = dir == "commands" ? f.commands : f.telemetry;
   if (name == "swap_kind") {
     if (dir != "telemetry") fail("the byte-swap fault is a telemetry fault");
