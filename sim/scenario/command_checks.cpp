@@ -12,6 +12,9 @@ namespace fssim::scenario_detail {
 
 namespace {
 
+// A segment shorter than this fraction of a ground-station period is warned about.
+constexpr double kShortFraction = 0.1;
+
 // The keys that set a command's speed, most specific first.
 const char* const kSpeedKeys[] = {"speed",    "speed_deg_s", "duration",  "velocity",
                                   "velocity_deg_s", "to_deg_s", "from_deg_s", "max_speed",
@@ -68,10 +71,11 @@ std::vector<std::string> commandWarnings(const YAML::Node& root, const Scenario&
            fmt::format("link {} is asked for {}, beyond its driver's velocity limit {} (r0x3a): "
                        "the driver clamps it there{}",
                        L.name, speedText(peak), speedText(limit), unitHint(root, seg.command)));
-    if (seg.duration() < period * (1.0 - 1e-9))
+    if (seg.duration() < kShortFraction * period * (1.0 - 1e-9))
       warn(seg.command,
-           fmt::format("link {} is to move {} in {} ms at {}, shorter than one ground-station "
-                       "period ({} ms): it cannot be sent as planned{}",
+           fmt::format("link {} is to move {} in {} ms at {}, shorter than a tenth of a "
+                       "ground-station period ({} ms): the ground station spreads it over the "
+                       "period, at a tenth of the planned speed or less{}",
                        L.name, fmtDeg(std::abs(seg.total())), shortNumber(seg.duration() * 1e3, 3),
                        speedText(peak), shortNumber(period * 1e3, 3), unitHint(root, seg.command)));
   }

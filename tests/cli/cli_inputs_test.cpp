@@ -99,8 +99,8 @@ TEST(CliInputs, ImplausibleCommandsAreWarnedAndFlagged) {
                                   ":4: key 'commands[0].speed': link A is asked for 100 rad/s "
                                   "(5730 deg/s), beyond its driver's velocity limit 20.99 rad/s"));
   EXPECT_THAT(r.output, HasSubstr(":5: key 'commands[1].speed': link B is to move 0.785 deg in "
-                                  "0.913 ms at 15 rad/s (859.4 deg/s), shorter than one "
-                                  "ground-station period (100 ms)"));
+                                  "0.913 ms at 15 rad/s (859.4 deg/s), shorter than a tenth "
+                                  "of a ground-station period (100 ms)"));
   EXPECT_THAT(r.output, HasSubstr("did you mean 'speed_deg_s'?"));
   const auto j = nlohmann::json::parse(test::readText(dir / "out" / "summary.json"));
   EXPECT_TRUE(j["flagged"].get<bool>());
@@ -108,11 +108,13 @@ TEST(CliInputs, ImplausibleCommandsAreWarnedAndFlagged) {
   ASSERT_EQ(j["input_warnings"].size(), 3u);
   EXPECT_THAT(j["input_warnings"][0].get<std::string>(), HasSubstr("velocity limit"));
   EXPECT_THAT(r.output, HasSubstr("** FLAGGED: " + file.string() + ":5:"));
-  // A shipped scenario warns about nothing.
-  const test::CliResult ok =
-      test::runFssim(run(test::sourceDir() / "scenarios/joint_B.yaml", dir / "b",
-                         "--max-duration 0.1"));
-  EXPECT_THAT(ok.output, Not(HasSubstr("warning")));
+  // Shipped scenarios warn about nothing (the calibration campaigns' 40-95 ms moves included).
+  for (const char* name : {"joint_B", "calibration_campaign_designed"}) {
+    const test::CliResult ok = test::runFssim(
+        run(test::sourceDir() / "scenarios" / (std::string(name) + ".yaml"), dir / name,
+            "--max-duration 0.1"));
+    EXPECT_THAT(ok.output, Not(HasSubstr("warning"))) << name;
+  }
 }
 
 // Item 14: 1999 s at state_every 1 wrote 1.31 GB with no estimate; now refused up front naming

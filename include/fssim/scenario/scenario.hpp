@@ -115,7 +115,7 @@ struct Scenario {
   std::vector<RenderRequest> render;
   ScenarioOrigin where;
   /// Input that is accepted but that a lab would only type by mistake (a command beyond the
-  /// driver's velocity limit, a move shorter than one ground-station period), each as an
+  /// driver's velocity limit, a move shorter than a tenth of a ground-station period), each as an
   /// InputError's text "FILE:LINE: key 'KEY': MESSAGE". They flag the run (summary.json
   /// `input_warnings`, `flagged`) and `fssim run` prints them on stderr before it runs.
   std::vector<std::string> warnings;
