@@ -2,6 +2,7 @@
 // 13, 14): duplicate keys in every kind of YAML file, implausible commands, files too large,
 // non-UTF-8 run files, write errors without a reason, and a few messages that named the wrong
 // thing or nothing.
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -12,6 +13,9 @@
 
 #include "support/paths.hpp"
 #include "twin/twin_test_util.hpp"
+
+// GCC 12's -Wrestrict false positive on std::string concatenation (GCC bug 105329).
+#pragma GCC diagnostic ignored "-Wrestrict"
 
 namespace fssim {
 namespace {
@@ -95,7 +99,7 @@ TEST(CliInputs, ImplausibleCommandsAreWarnedAndFlagged) {
                   "  - {type: move, link: B, start: 1.0, to_deg: 0.785, speed: 15}\n");
   const test::CliResult r = test::runFssim(run(file, dir / "out", "--max-duration 0.2"));
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("fssim run: warning: " + file.string() +
+  EXPECT_THAT(r.output, HasSubstr(fmt::format("fssim run: warning: {}", file.string()) +
                                   ":4: key 'commands[0].speed': link A is asked for 100 rad/s "
                                   "(5730 deg/s), beyond its driver's velocity limit 20.99 rad/s"));
   EXPECT_THAT(r.output, HasSubstr(":5: key 'commands[1].speed': link B is to move 0.785 deg in "
@@ -107,11 +111,11 @@ TEST(CliInputs, ImplausibleCommandsAreWarnedAndFlagged) {
   // A's move: beyond the limit and 5 ms long; B's: 0.9 ms long.
   ASSERT_EQ(j["input_warnings"].size(), 3u);
   EXPECT_THAT(j["input_warnings"][0].get<std::string>(), HasSubstr("velocity limit"));
-  EXPECT_THAT(r.output, HasSubstr("** FLAGGED: " + file.string() + ":5:"));
+  EXPECT_THAT(r.output, HasSubstr(fmt::format("** FLAGGED: {}:5:", file.string())));
   // Shipped scenarios warn about nothing (the calibration campaigns' 40-95 ms moves included).
   for (const char* name : {"joint_B", "calibration_campaign_designed"}) {
     const test::CliResult ok = test::runFssim(
-        run(test::sourceDir() / "scenarios" / (std::string(name) + ".yaml"), dir / name,
+        run(test::sourceDir() / "scenarios" / fmt::format("{}.yaml", name), dir / name,
             "--max-duration 0.1"));
     EXPECT_THAT(ok.output, Not(HasSubstr("warning"))) << name;
   }
@@ -155,11 +159,11 @@ TEST(CliInputs, ViewNamesTheFileAndLineOfANonUtf8Byte) {
     for (int l = 1; l < line; ++l) at = text.find('\n', at) + 1;
     text.insert(at + 1, "\xff");  // inside the header's first name, or a row's time
     test::writeText(copy / name, text);
-    const fs::path html = dir / (name + ".html");
+    const fs::path html = dir / fmt::format("{}.html", name);
     const test::CliResult r =
         test::runFssim("view '" + copy.path().string() + "' -o '" + html.string() + "'");
-    EXPECT_THAT(r.output, HasSubstr(name + ":" + std::to_string(line) +
-                                    ": byte 0xFF at column 2 is not UTF-8 text"));
+    EXPECT_THAT(r.output,
+                HasSubstr(fmt::format("{}:{}: byte 0xFF at column 2 is not UTF-8 text", name, line)));
     EXPECT_THAT(r.output, Not(HasSubstr("json.exception")));
     if (name == "state.csv") {  // the scene cannot be shown: refused
       EXPECT_EQ(r.exit_code, 2) << r.output;

@@ -19,8 +19,9 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// The estimate's stated accuracy (output_estimate.hpp): the files' sizes within 20 %.
-constexpr double kEstimateRelTol = 0.2;
+// The estimate's stated accuracy (output_estimate.hpp): an upper estimate, the files 0.5 to 1
+// times it (10 % slack above: a run may write longer numbers than the measured mean).
+constexpr double kLowShare = 0.5, kHighShare = 1.1;
 
 TEST(OutputEstimate, MatchesTheFilesOfEveryShippedScenario) {
   test::MujocoWarningGuard guard;
@@ -41,11 +42,13 @@ TEST(OutputEstimate, MatchesTheFilesOfEveryShippedScenario) {
     EXPECT_EQ(est.state_cols, r.state.cols());
     if (s->outputs.state) {
       const double bytes = static_cast<double>(stateCsv(r.state).size());
-      EXPECT_NEAR(est.state_bytes, bytes, kEstimateRelTol * bytes);
+      EXPECT_GE(bytes, kLowShare * est.state_bytes);
+      EXPECT_LE(bytes, kHighShare * est.state_bytes);
     }
     if (s->outputs.telemetry) {
       const double bytes = static_cast<double>(telemetryCsv(*s, r).size());
-      EXPECT_NEAR(est.telemetry_bytes, bytes, kEstimateRelTol * bytes);
+      EXPECT_GE(bytes, kLowShare * est.telemetry_bytes);
+      EXPECT_LE(bytes, kHighShare * est.telemetry_bytes);
     }
     EXPECT_NO_THROW(checkOutputSize(*s, est, false));
   }

@@ -10,8 +10,10 @@
 ///                kTelemetryRowBytes;
 /// memory:        the recording (8 bytes per state cell, sizeof(TelemetryRecord) per datagram)
 ///                plus the largest file's text, which is built whole before it is written.
-/// The byte widths are means measured on the shipped scenarios' outputs (shortest round-trip
-/// numbers); an estimate is good to about 20 %.
+/// The byte widths are those of a moving run (shortest round-trip numbers: the 1999-s
+/// run wrote 1.31 GB for 1,999,001 rows x 36 columns, 18.2 bytes a cell); a run that is mostly
+/// at rest writes shorter numbers, so the estimate is an upper one: the shipped scenarios'
+/// files are 0.5 to 1 times it.
 
 #include <string>
 
@@ -20,10 +22,10 @@
 
 namespace fssim {
 
-/// Mean bytes of one state.csv cell with its separator (measured: docs/SCENARIOS.md).
-inline constexpr double kStateCellBytes = 20.0;
-/// Mean bytes of one telemetry.csv row.
-inline constexpr double kTelemetryRowBytes = 100.0;
+/// Bytes of one state.csv cell with its separator (a moving run's mean).
+inline constexpr double kStateCellBytes = 18.5;
+/// Bytes of one telemetry.csv row (a moving run's mean).
+inline constexpr double kTelemetryRowBytes = 55.0;
 /// Above this many bytes of expected output files a run is refused unless asked (500 MB).
 inline constexpr double kLargeOutputBytes = 500e6;
 
