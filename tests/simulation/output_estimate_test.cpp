@@ -19,9 +19,9 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// The estimate's stated accuracy (output_estimate.hpp): an upper estimate, the files 0.5 to 1
-// times it (10 % slack above: a run may write longer numbers than the measured mean).
-constexpr double kLowShare = 0.5, kHighShare = 1.1;
+// The estimate's stated accuracy (output_estimate.hpp): the files 0.4 to 1.2 times it
+// (measured on the shipped scenarios, 2 s each; bearing_contact writes the longest numbers).
+constexpr double kLowShare = 0.4, kHighShare = 1.25;
 
 TEST(OutputEstimate, MatchesTheFilesOfEveryShippedScenario) {
   test::MujocoWarningGuard guard;

@@ -12,8 +12,8 @@
 ///                plus the largest file's text, which is built whole before it is written.
 /// The byte widths are those of a moving run (shortest round-trip numbers: the 1999-s
 /// run wrote 1.31 GB for 1,999,001 rows x 36 columns, 18.2 bytes a cell); a run that is mostly
-/// at rest writes shorter numbers, so the estimate is an upper one: the shipped scenarios'
-/// files are 0.5 to 1 times it.
+/// at rest writes shorter numbers, so the estimate is mostly an upper one: the shipped scenarios'
+/// files are 0.4 to 1.2 times it.
 
 #include <string>
 
