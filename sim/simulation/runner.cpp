@@ -12,17 +12,12 @@
 
 namespace fssim {
 
-namespace {
-
-// Steps the run takes: the scenario's, or fewer for a shortened run.
 long runSteps(const Scenario& s, const RunOptions& opt) {
   if (!(opt.max_duration > 0)) return s.steps;
   const double k = opt.max_duration / s.timestep;  // compared in double: no overflow
   if (k >= static_cast<double>(s.steps)) return s.steps;
   return std::max(1L, std::lround(k));
 }
-
-}  // namespace
 
 RunResult runSimulation(Simulation& sim, const RunOptions& opt) {
   const auto wall0 = std::chrono::steady_clock::now();
