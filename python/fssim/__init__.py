@@ -34,6 +34,7 @@ from ._fssim import (  # noqa: F401  (the public API)
     RunResult,
     Scenario,
     Simulation,
+    SimulationBusyError,
     Testbed,
     UndeterminedError,
     __version__,
@@ -50,8 +51,8 @@ from ._fssim import (  # noqa: F401  (the public API)
 
 __all__ = [
     "AnalyticState", "BaseState", "Comparison", "InputError", "Link", "RunResult", "Scenario",
-    "Simulation", "Testbed", "UndeterminedError", "calibrate_design", "calibrate_dynamic",
-    "calibrate_kinematic", "compare", "data_dirs", "data_file", "default_scenario", "dynamics",
+    "Simulation", "SimulationBusyError", "Testbed", "UndeterminedError", "calibrate_design",
+    "calibrate_dynamic", "calibrate_kinematic", "compare", "data_dirs", "data_file", "default_scenario", "dynamics",
     "load_scenario", "load_testbed", "provenance", "reactionless", "run",
 ]
 

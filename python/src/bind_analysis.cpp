@@ -23,24 +23,20 @@ using OptPath = std::optional<fs::path>;
 
 constexpr double kDeg = M_PI / 180.0;
 
-Testbed testbedArg(const pyb::object& o) {
-  if (pyb::isinstance<Testbed>(o)) return o.cast<const Testbed&>();
-  return loadTestbed(inputPath(o.cast<fs::path>()).string());
-}
-
 std::optional<Testbed> optionalTestbed(const pyb::object& o) {
   if (o.is_none()) return std::nullopt;
-  return testbedArg(o);
+  return testbedArg(o, "truth");
 }
 
 // A captures/maneuvers table: a CSV file, or a RunResult's captures (its captures.csv text).
-calib::CsvTable tableArg(const pyb::object& o) {
+calib::CsvTable tableArg(const pyb::object& o, const char* arg) {
   if (pyb::isinstance<RunRef>(o)) {
     const RunRef& run = o.cast<const RunRef&>();
     return calib::parseCsv(capturesCsv(*run.scenario, run.r),
                            (run.scenario->outputs.dir / "captures.csv").string());
   }
-  return calib::readCsv(inputPath(o.cast<fs::path>()).string());
+  return calib::readCsv(
+      inputPath(castArg<fs::path>(o, arg, "an fssim.RunResult or a path")).string());
 }
 
 calib::SolveSettings solveSettings(const std::string& robust, double sigma_pos,
@@ -80,9 +76,9 @@ pyb::object calibrateKinematic(const pyb::object& captures, const pyb::object& t
                                const std::string& base_pose, std::optional<double> sigma_base_pos,
                                std::optional<double> sigma_base_angle_deg, const OptPath& output,
                                const OptPath& json) {
-  const Testbed tb = testbedArg(testbed);
+  const Testbed tb = testbedArg(testbed, "testbed");
   const std::optional<Testbed> tr = optionalTestbed(truth);
-  const calib::CsvTable table = tableArg(captures);
+  const calib::CsvTable table = tableArg(captures, "captures");
   calib::KinematicOptions opt;
   opt.arm = arm;
   opt.ee = ee;
@@ -106,9 +102,9 @@ pyb::object calibrateDynamic(const pyb::object& maneuvers, const pyb::object& te
                              const std::string& robust, const std::string& arm, bool masses,
                              double step, double sigma_pos, double sigma_angle_deg,
                              const OptPath& output, const OptPath& json) {
-  const Testbed tb = testbedArg(testbed);
+  const Testbed tb = testbedArg(testbed, "testbed");
   const std::optional<Testbed> tr = optionalTestbed(truth);
-  const calib::CsvTable table = tableArg(maneuvers);
+  const calib::CsvTable table = tableArg(maneuvers, "maneuvers");
   calib::DynamicOptions opt;
   opt.arm = arm;
   opt.group = calib::parseGroup(group);
@@ -134,7 +130,7 @@ pyb::object calibrateDesign(const pyb::object& testbed, int captures, unsigned s
                      fmt::format("need at least 1 capture, not {}", captures));
   if (base_pose != "estimated" && base_pose != "measured")
     throw InputError("<python>", 0, "base_pose", "'" + base_pose + "': estimated or measured");
-  const Testbed tb = testbedArg(testbed);
+  const Testbed tb = testbedArg(testbed, "testbed");
   calib::DesignOptions opt;
   opt.kin.arm = arm;
   opt.kin.ee = ee;

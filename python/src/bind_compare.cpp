@@ -20,13 +20,6 @@ namespace {
 namespace fs = std::filesystem;
 using OptPath = std::optional<fs::path>;
 
-std::shared_ptr<const Scenario> scenarioArg(const pyb::object& o) {
-  if (pyb::isinstance<ScenarioRef>(o)) return o.cast<const ScenarioRef&>().s;
-  const fs::path p = inputPath(o.cast<fs::path>());
-  registerBuiltinSections();
-  return std::make_shared<const Scenario>(loadScenario(p));
-}
-
 /// A finished comparison (immutable: its arrays are views).
 struct ComparisonRef {
   compare::Comparison c;
@@ -42,7 +35,7 @@ pyb::array posesView(const std::vector<Eigen::Vector3d>& v, pyb::handle owner) {
 
 std::unique_ptr<ComparisonRef> runCompare(const pyb::object& scenario, double max_duration,
                                           const OptPath& output, bool plots, bool progress) {
-  const std::shared_ptr<const Scenario> s = scenarioArg(scenario);
+  const std::shared_ptr<const Scenario> s = scenarioArg(scenario, "scenario");
   auto out = std::make_unique<ComparisonRef>();
   pyb::gil_scoped_release release;
   Simulation sim(s);
@@ -70,7 +63,7 @@ RunResult runManeuver(const Scenario& s, const OptPath& dir, bool render) {
 
 pyb::object runReactionless(const pyb::object& scenario, bool naive, const OptPath& output,
                             bool render) {
-  const std::shared_ptr<const Scenario> s = scenarioArg(scenario);
+  const std::shared_ptr<const Scenario> s = scenarioArg(scenario, "scenario");
   std::string json;
   {
     pyb::gil_scoped_release release;

@@ -18,19 +18,6 @@ namespace {
 
 using dyn::StateReport;
 
-int linkArg(const Testbed& tb, const pyb::object& link) {
-  if (pyb::isinstance<pyb::str>(link)) {
-    const std::string name = link.cast<std::string>();
-    const int i = tb.linkIndex(name);
-    if (i < 0) throw pyb::key_error(fmt::format("no link '{}' in testbed {}", name, tb.name));
-    return i;
-  }
-  const int i = link.cast<int>();
-  if (i < 0 || i >= tb.numJoints())
-    throw pyb::index_error(fmt::format("link {} of a testbed with {} links", i, tb.numJoints()));
-  return i;
-}
-
 MjcfOptions mjcfOptions(const Testbed& tb, const std::optional<std::string>& bearing,
                         const std::string& integrator, double timestep, int offwidth,
                         int offheight) {
@@ -62,14 +49,14 @@ std::string checkedUrdf(const Testbed& tb, const std::string& base) {
 Testbed withLink(const Testbed& tb, const pyb::object& link, std::optional<double> mass,
                  const pyb::object& com, const pyb::object& inertia) {
   Testbed out = tb;
-  Link& L = out.links[static_cast<std::size_t>(linkArg(tb, link))];
+  Link& L = out.links[static_cast<std::size_t>(linkArg(tb, link, "link"))];
   if (mass) L.mass = *mass;
   if (!com.is_none()) {
-    const Eigen::VectorXd c = vectorArg(com);
+    const Eigen::VectorXd c = vectorArg(com, "com");
     if (c.size() != 3) throw pyb::value_error("com: expected 3 values [m]");
     L.com = c;
   }
-  if (!inertia.is_none()) L.inertia = inertia.cast<Eigen::Matrix3d>();
+  if (!inertia.is_none()) L.inertia = castArg<Eigen::Matrix3d>(inertia, "inertia", "a 3x3 matrix");
   validateTestbed(out);
   return out;
 }
@@ -180,12 +167,12 @@ StateReport testbedDynamics(const Testbed& t, const pyb::object& q, const pyb::o
   query.q_key = "q";
   query.qdot_key = "qdot";
   query.base_key = "base";
-  query.q = vectorArg(q);
-  query.qdot = vectorArg(qdot);
-  query.base = vectorArg(base);
+  query.q = vectorArg(q, "q");
+  query.qdot = vectorArg(qdot, "qdot");
+  query.base = vectorArg(base, "base");
   if (bearing) query.bearing = parseBearingModel(*bearing);
   if (!base_twist.is_none()) {
-    const Eigen::VectorXd t0 = vectorArg(base_twist);
+    const Eigen::VectorXd t0 = vectorArg(base_twist, "base_twist");
     if (t0.size() != 6)
       throw InputError("<python>", 0, "base_twist", "expected 6 values [omega; rdot]");
     query.base_twist = dyn::Vec6(t0);
@@ -276,7 +263,7 @@ void bindModel(pyb::module_& m) {
           "com_height", [](const Testbed& t) { return t.base.com_height; },
           "base CoM above the table [m]")
       .def(
-          "link_index", [](const Testbed& t, const pyb::object& l) { return linkArg(t, l); },
+          "link_index", [](const Testbed& t, const pyb::object& l) { return linkArg(t, l, "link"); },
           pyb::arg("link"), "Index of a link given by name (or index, checked).")
       .def("with_link", &withLink, pyb::arg("link"), pyb::kw_only(), pyb::arg("mass") = pyb::none(),
            pyb::arg("com") = pyb::none(), pyb::arg("inertia") = pyb::none(),

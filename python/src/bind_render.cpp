@@ -24,13 +24,15 @@ std::shared_ptr<OffscreenGl> gl() {
 
 CameraSpec cameraArg(const pyb::object& cam) {
   if (pyb::isinstance<pyb::str>(cam)) return CameraSpec::named(cam.cast<std::string>());
-  const pyb::dict d = cam.cast<pyb::dict>();
+  if (!pyb::isinstance<pyb::dict>(cam))
+    throw typeError(cam, "camera", "a camera name (str) or a dict");
+  const auto d = cam.cast<pyb::dict>();
   CameraSpec c = CameraSpec::free(CameraSpec().lookat, CameraSpec().distance,
                                   CameraSpec().azimuth_deg, CameraSpec().elevation_deg);
   for (auto item : d) {
     const std::string k = item.first.cast<std::string>();
     if (k == "lookat") {
-      const Eigen::VectorXd v = vectorArg(pyb::reinterpret_borrow<pyb::object>(item.second));
+      const Eigen::VectorXd v = vectorArg(pyb::reinterpret_borrow<pyb::object>(item.second), "camera lookat");
       if (v.size() != 3) throw pyb::value_error("camera lookat: expected x, y, z [m]");
       c.lookat = v;
     } else if (k == "distance") {
@@ -72,6 +74,7 @@ bool sameOptions(const RenderOptions& a, const RenderOptions& b) {
 
 pyb::array renderSim(SimRef& s, int width, int height, const pyb::object& camera, bool time,
                      int samples) {
+  const SimUse use(s, "render");
   RenderOptions o;
   o.width = width;
   o.height = height;

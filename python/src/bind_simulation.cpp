@@ -4,6 +4,10 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
 #include "fssim/model/testbed_loader.hpp"
 #include "py_common.hpp"
 #include "py_types.hpp"
@@ -14,15 +18,45 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int linkIndex(const Simulation& sim, const pyb::object& link) {
-  const Testbed& tb = sim.model().testbed();
-  if (pyb::isinstance<pyb::str>(link)) {
-    const std::string name = link.cast<std::string>();
-    const int i = tb.linkIndex(name);
-    if (i < 0) throw pyb::key_error(fmt::format("no link '{}' in testbed {}", name, tb.name));
-    return i;
+// Wall time between two looks at Python's signal handlers during a long stepping call.
+constexpr auto kSignalPeriod = std::chrono::milliseconds(50);
+// Steps between two readings of the clock.
+constexpr long kClockStride = 64;
+
+// Runs up to n steps (fewer at the scenario's end) with the GIL released, taking it back every
+// kSignalPeriod of wall time to run Python's signal handlers: Ctrl-C raises KeyboardInterrupt
+// from the call (the steps done stay done). `asked`: the caller asked to move on, so a
+// simulation that has already ended is an error rather than nothing done. RuntimeError when the
+// simulation diverged (before or during the call). Returns the steps done.
+long stepFor(Simulation& sim, long n, bool asked) {
+  if (sim.diverged()) throw std::runtime_error("the simulation diverged: " + sim.error());
+  if (asked && sim.finished())
+    throw std::runtime_error(
+        fmt::format("the scenario has ended (step {} of {}): reset() or end "
+                    "here",
+                    sim.stepIndex(), sim.totalSteps()));
+  long done = 0;
+  while (done < n && !sim.finished() && !sim.diverged()) {
+    {
+      pyb::gil_scoped_release release;
+      const auto until = std::chrono::steady_clock::now() + kSignalPeriod;
+      do {
+        sim.step();
+        ++done;
+      } while (done < n && !sim.finished() && !sim.diverged() &&
+               (done % kClockStride != 0 || std::chrono::steady_clock::now() < until));
+    }
+    if (PyErr_CheckSignals() != 0) throw pyb::error_already_set();
   }
-  return link.cast<int>();  // checked by the simulation
+  if (sim.diverged()) throw std::runtime_error(sim.error());
+  return done;
+}
+
+// A finite argument `arg` [unit], else a ValueError naming it.
+double finiteArg(double v, const char* call, const char* arg) {
+  if (!std::isfinite(v))
+    throw pyb::value_error(fmt::format("{}: {} = {} is not finite", call, arg, v));
+  return v;
 }
 
 std::unique_ptr<SimRef> openScenario(const pyb::object& scenario, bool run_plan, int min_w,
@@ -31,15 +65,7 @@ std::unique_ptr<SimRef> openScenario(const pyb::object& scenario, bool run_plan,
   o.run_plan = run_plan;
   o.min_offwidth = min_w;
   o.min_offheight = min_h;
-  std::shared_ptr<const Scenario> s;
-  if (pyb::isinstance<ScenarioRef>(scenario)) {
-    s = scenario.cast<const ScenarioRef&>().s;
-  } else {
-    const fs::path path = inputPath(scenario.cast<fs::path>());
-    pyb::gil_scoped_release release;
-    registerBuiltinSections();
-    s = std::make_shared<const Scenario>(loadScenario(path));
-  }
+  std::shared_ptr<const Scenario> s = scenarioArg(scenario, "scenario");
   auto r = std::make_unique<SimRef>();
   pyb::gil_scoped_release release;
   r->sim = std::make_unique<Simulation>(std::move(s), o);
@@ -50,16 +76,14 @@ std::unique_ptr<SimRef> openTestbed(const pyb::object& testbed, std::optional<st
                                     const std::string& integrator, double timestep, uint64_t seed,
                                     const pyb::object& q_initial, const pyb::object& base_initial,
                                     double ground_rate_hz) {
-  const Testbed tb = pyb::isinstance<Testbed>(testbed)
-                         ? testbed.cast<const Testbed&>()
-                         : loadTestbed(inputPath(testbed.cast<fs::path>()).string());
+  const Testbed tb = testbedArg(testbed, "testbed");
   TestbedOptions o;
   if (bearing) o.bearing = parseBearingModel(*bearing);
   o.integrator = parseIntegrator(integrator);
   o.timestep = timestep;
   o.seed = seed;
-  o.q_initial = vectorArg(q_initial);
-  const Eigen::VectorXd b = vectorArg(base_initial);
+  o.q_initial = vectorArg(q_initial, "q_initial");
+  const Eigen::VectorXd b = vectorArg(base_initial, "base_initial");
   if (b.size() != 0 && b.size() != 3)
     throw pyb::value_error("base_initial: expected x, y [m], yaw [rad]");
   if (b.size() == 3) o.base_initial = b;
@@ -127,39 +151,63 @@ const char* kSimDoc =
     "state at time; a later step does not change them. Deterministic: same scenario, seed and\n"
     "calls give the same numbers bit for bit.";
 
-// Commands and stepping.
+// Commands and stepping. Each call holds the simulation for its whole length (SimUse).
 void addStepping(pyb::class_<SimRef>& c) {
   using S = SimRef;
   c.def(
-       "step", [](S& s) { s.sim->step(); },
-       "One physics step: update_devices() then integrate(). RuntimeError once diverged.")
+       "step",
+       [](S& s) {
+         const SimUse sim(s, "step");
+         sim->step();
+         if (sim->diverged()) throw std::runtime_error(sim->error());
+       },
+       "One physics step: update_devices() then integrate(). RuntimeError when the simulation\n"
+       "diverges in it (or had diverged) or the scenario has ended.")
       .def(
           "step",
           [](S& s, long n) {
-            pyb::gil_scoped_release release;
-            for (long i = 0; i < n && !s.sim->finished() && !s.sim->diverged(); ++i) s.sim->step();
+            if (n < 0) throw pyb::value_error(fmt::format("step: n = {} is negative", n));
+            const SimUse sim(s, "step");
+            return stepFor(*sim, n, n > 0);
           },
-          pyb::arg("n"), "n steps (fewer at the scenario's end or on divergence; GIL released).")
+          pyb::arg("n"),
+          "n steps (fewer at the scenario's end; GIL released, Ctrl-C stops it); returns the\n"
+          "steps done. ValueError: n < 0; RuntimeError: diverged, or the scenario had ended.")
       .def(
           "advance_to",
           [](S& s, double t) {
-            pyb::gil_scoped_release release;
-            return s.sim->advanceTo(t);
+            finiteArg(t, "advance_to", "t");
+            const SimUse sim(s, "advance_to");
+            return stepFor(*sim, sim->stepsTo(t), t > sim->time());
           },
-          pyb::arg("t"), "Steps until time >= t [s] (never past the end); returns the steps done.")
+          pyb::arg("t"),
+          "Steps until time >= t [s] (never past the end; none when t is not ahead); returns\n"
+          "the steps done. ValueError: t not finite; RuntimeError as step(n).")
       .def(
           "advance",
           [](S& s, double dt) {
-            pyb::gil_scoped_release release;
-            return s.sim->advanceTo(s.sim->time() + dt);
+            finiteArg(dt, "advance", "seconds");
+            if (dt < 0)
+              throw pyb::value_error(fmt::format("advance: seconds = {} is negative", dt));
+            const SimUse sim(s, "advance");
+            return stepFor(*sim, sim->stepsTo(sim->time() + dt), dt > 0);
           },
-          pyb::arg("seconds"), "Steps for `seconds` of simulated time; returns the steps done.")
+          pyb::arg("seconds"),
+          "Steps for `seconds` of simulated time; returns the steps done. ValueError: seconds\n"
+          "negative or not finite; RuntimeError as step(n).")
       .def(
-          "update_devices", [](S& s) { s.sim->updateDevices(); }, "Stage 1 of a step.")
+          "update_devices", [](S& s) { SimUse(s, "update_devices")->updateDevices(); },
+          "Stage 1 of a step.")
       .def(
-          "integrate", [](S& s) { s.sim->integrate(); }, "Stage 2 of a step.")
+          "integrate",
+          [](S& s) {
+            const SimUse sim(s, "integrate");
+            sim->integrate();
+            if (sim->diverged()) throw std::runtime_error(sim->error());
+          },
+          "Stage 2 of a step (RuntimeError when the simulation diverges in it).")
       .def(
-          "reset", [](S& s) { s.sim->reset(); },
+          "reset", [](S& s) { SimUse(s, "reset")->reset(); },
           "Back to the initial state, devices fresh and seeded as at the start.");
 }
 
@@ -167,83 +215,127 @@ void addStepping(pyb::class_<SimRef>& c) {
 void addReads(pyb::class_<SimRef>& c) {
   using S = SimRef;
   c.def_property_readonly(
-       "base", [](const S& s) { return s.sim->base(); }, "fssim.BaseState now (a snapshot)")
+       "base",
+       [](const S& s) {
+         const SimUse sim(s, "base");
+         return sim->base();
+       },
+       "fssim.BaseState now (a snapshot)")
       .def_property_readonly(
           "q",
           [](const S& s) {
-            Eigen::VectorXd q(s.sim->numLinks());
-            for (int i = 0; i < s.sim->numLinks(); ++i) q[i] = s.sim->q(i);
+            const SimUse sim(s, "q");
+            Eigen::VectorXd q(sim->numLinks());
+            for (int i = 0; i < sim->numLinks(); ++i) q[i] = sim->q(i);
             return copyVector(q);
           },
           "joint positions [rad] (n,), a copy")
       .def_property_readonly(
           "qdot",
           [](const S& s) {
-            Eigen::VectorXd v(s.sim->numLinks());
-            for (int i = 0; i < s.sim->numLinks(); ++i) v[i] = s.sim->qdot(i);
+            const SimUse sim(s, "qdot");
+            Eigen::VectorXd v(sim->numLinks());
+            for (int i = 0; i < sim->numLinks(); ++i) v[i] = sim->qdot(i);
             return copyVector(v);
           },
           "joint rates [rad/s] (n,), a copy")
       .def_property_readonly(
           "qpos",
           [](const S& s) {
-            return copyVector(
-                Eigen::Map<const Eigen::VectorXd>(s.sim->data()->qpos, s.sim->mj()->nq));
+            const SimUse sim(s, "qpos");
+            return copyVector(Eigen::Map<const Eigen::VectorXd>(sim->data()->qpos, sim->mj()->nq));
           },
           "MuJoCo qpos (nq,), a copy")
       .def_property_readonly(
           "qvel",
           [](const S& s) {
-            return copyVector(
-                Eigen::Map<const Eigen::VectorXd>(s.sim->data()->qvel, s.sim->mj()->nv));
+            const SimUse sim(s, "qvel");
+            return copyVector(Eigen::Map<const Eigen::VectorXd>(sim->data()->qvel, sim->mj()->nv));
           },
           "MuJoCo qvel (nv,), a copy")
       .def_property_readonly(
-          "output_torques", [](const S& s) { return copyVector(s.sim->outputTorques()); },
+          "output_torques",
+          [](const S& s) {
+            const SimUse sim(s, "output_torques");
+            return copyVector(sim->outputTorques());
+          },
           "motor output torques decided at the last update_devices [N m] (n,)")
       .def_property_readonly(
           "torque_readings",
           [](const S& s) {
-            Eigen::VectorXd t(s.sim->numLinks());
-            for (int i = 0; i < s.sim->numLinks(); ++i) t[i] = s.sim->torqueReading(i);
+            const SimUse sim(s, "torque_readings");
+            Eigen::VectorXd t(sim->numLinks());
+            for (int i = 0; i < sim->numLinks(); ++i) t[i] = sim->torqueReading(i);
             return copyVector(t);
           },
           "the torque sensors' last readings through the HX711 chain [N m] (n,)")
       .def_property_readonly(
-          "emitted_telemetry", [](const S& s) { return emitted(*s.sim); },
+          "emitted_telemetry",
+          [](const S& s) {
+            const SimUse sim(s, "emitted_telemetry");
+            return emitted(*sim);
+          },
           "datagrams the firmwares sent at the last update_devices:\n"
           "list of (link, t_sent, 16 bytes)")
       .def_property_readonly(
-          "received_telemetry", [](const S& s) { return received(*s.sim); },
+          "received_telemetry",
+          [](const S& s) {
+            const SimUse sim(s, "received_telemetry");
+            return received(*sim);
+          },
           "what reached the ground station at the last update_devices: list\n"
           "of (link, t_sent, t_received, position, velocity, torque, checksum)")
       .def_property_readonly(
           "heard_positions",
-          [](const S& s) { return copyVector(s.sim->groundStation().heardPositions()); },
+          [](const S& s) {
+            const SimUse sim(s, "heard_positions");
+            return copyVector(sim->groundStation().heardPositions());
+          },
           "newest joint position the ground station heard per link [rad] (n,)")
       .def(
-          "capture_mocap", [](S& s) { return mocapDict(s.sim->captureMocap()); },
+          "capture_mocap",
+          [](S& s) {
+            const SimUse sim(s, "capture_mocap");
+            return mocapDict(sim->captureMocap());
+          },
           "A VICON capture of the current state with the scenario's noise: dict with t, base\n"
           "(x, y, theta) (3,), ee (k, 3), ee_names. Each call draws from the mocap's stream.")
       .def_property_readonly(
-          "momentum", [](const S& s) { return copyVector(s.sim->momentum()); },
+          "momentum",
+          [](const S& s) {
+            const SimUse sim(s, "momentum");
+            return copyVector(sim->momentum());
+          },
           "[P; L]: linear [kg m/s] and angular about the system CoM\n"
           "[kg m^2/s], in I (6,) (the state CSV's P_*, L_*)")
       .def_property_readonly(
-          "center_of_mass", [](const S& s) { return copyVector(s.sim->centerOfMass()); },
+          "center_of_mass",
+          [](const S& s) {
+            const SimUse sim(s, "center_of_mass");
+            return copyVector(sim->centerOfMass());
+          },
           "system CoM in I [m] (3,)")
       .def(
           "run",
           [](S& s, double max_duration, int state_every, bool progress) {
-            return runToEnd(*s.sim, max_duration, state_every, progress);
+            if (!(finiteArg(max_duration, "run", "max_duration") >= 0))
+              throw pyb::value_error(fmt::format(
+                  "run: max_duration = {} is negative (0: to the scenario's end)", max_duration));
+            if (state_every < 0)
+              throw pyb::value_error(fmt::format(
+                  "run: state_every = {} is negative (0: the scenario's)", state_every));
+            const SimUse sim(s, "run");
+            return runToEnd(*sim, max_duration, state_every, progress);
           },
           pyb::kw_only(), pyb::arg("max_duration") = 0.0, pyb::arg("state_every") = 0,
           pyb::arg("progress") = false,
           "Runs the scenario from the current state to its end with the recorders of\n"
-          "`fssim run` (GIL released); returns an fssim.RunResult. Nothing is written.")
+          "`fssim run` (GIL released); returns an fssim.RunResult. Nothing is written.\n"
+          "max_duration > 0 shortens it [s]; ValueError: negative or not finite.")
       .def("__repr__", [](const S& s) {
-        return fmt::format("<fssim.Simulation {} t={} s, step {}/{}>", s.sim->scenario().name,
-                           s.sim->time(), s.sim->stepIndex(), s.sim->totalSteps());
+        const SimUse sim(s, "__repr__");
+        return fmt::format("<fssim.Simulation {} t={} s, step {}/{}>", sim->scenario().name,
+                           sim->time(), sim->stepIndex(), sim->totalSteps());
       });
 }
 
@@ -281,25 +373,57 @@ void bindSimulation(pyb::module_& m) {
                              })
       .def_property_readonly("runs_plan", [](const S& s) { return s.sim->runsPlan(); })
       .def_property_readonly(
-          "time", [](const S& s) { return s.sim->time(); }, "k dt [s]")
-      .def_property_readonly("step_index", [](const S& s) { return s.sim->stepIndex(); })
+          "time",
+          [](const S& s) {
+            const SimUse sim(s, "time");
+            return sim->time();
+          },
+          "k dt [s]")
+      .def_property_readonly("step_index",
+                             [](const S& s) {
+                               const SimUse sim(s, "step_index");
+                               return sim->stepIndex();
+                             })
       .def_property_readonly(
           "timestep", [](const S& s) { return s.sim->timestep(); }, "[s]")
       .def_property_readonly(
-          "total_steps", [](const S& s) { return s.sim->totalSteps(); },
+          "total_steps",
+          [](const S& s) {
+            const SimUse sim(s, "total_steps");
+            return sim->totalSteps();
+          },
           "steps of the scenario; -1 without one")
-      .def_property_readonly("finished", [](const S& s) { return s.sim->finished(); })
-      .def_property_readonly("diverged", [](const S& s) { return s.sim->diverged(); })
+      .def_property_readonly("finished",
+                             [](const S& s) {
+                               const SimUse sim(s, "finished");
+                               return sim->finished();
+                             })
+      .def_property_readonly("diverged",
+                             [](const S& s) {
+                               const SimUse sim(s, "diverged");
+                               return sim->diverged();
+                             })
       .def_property_readonly(
-          "error", [](const S& s) { return s.sim->error(); },
+          "error",
+          [](const S& s) -> std::string {
+            const SimUse sim(s, "error");
+            return sim->error();
+          },
           "why the simulation stopped ('' while it runs)")
       .def(
-          "end_after", [](S& s, long steps) { s.sim->endAfter(steps); }, pyb::arg("steps"),
-          "Ends the run after `steps` steps (a shortened run).")
+          "end_after",
+          [](S& s, long steps) {
+            const SimUse sim(s, "end_after");
+            sim->endAfter(steps);
+          },
+          pyb::arg("steps"),
+          "Ends the run after `steps` steps (a shortened run; at most the scenario's end).\n"
+          "ValueError: steps before the current step.")
       .def(
           "send_velocity_command",
           [](S& s, const pyb::object& link, double w) {
-            s.sim->sendVelocityCommand(linkIndex(*s.sim, link), w);
+            const SimUse sim(s, "send_velocity_command");
+            sim->sendVelocityCommand(linkArg(sim->model().testbed(), link, "link"), w);
           },
           pyb::arg("link"), pyb::arg("rad_per_s"),
           "The ground station sends `rad_per_s` to `link` (name or index) now; the firmware\n"

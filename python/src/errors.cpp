@@ -1,11 +1,19 @@
 // Exceptions: fssim::InputError becomes fssim.InputError (a ValueError) carrying .file, .line
 // and .key; calib::UndeterminedError becomes fssim.UndeterminedError (a ValueError) with
-// .params. Both keep the C++ message as str(e). Other exceptions follow pybind11's mapping
+// .params; a call on a Simulation another thread is using raises fssim.SimulationBusyError (a
+// RuntimeError). All keep the C++ message as str(e). An argument pybind11 cannot convert is a
+// TypeError (not pybind11's RuntimeError). Other exceptions follow pybind11's mapping
 // (std::invalid_argument: ValueError, std::out_of_range: IndexError, others: RuntimeError).
+//
+// Importing the module also installs fssim's MuJoCo message handlers (mujoco_messages.hpp), as
+// the fssim command does: MuJoCo's warnings go to the collector a run reports in its summary,
+// never to the terminal or MUJOCO_LOG.TXT, and an mju_error raises instead of exiting.
 
 #include "fssim/calibrate/report.hpp"
+#include "fssim/model/mujoco_messages.hpp"
 #include "fssim/model/yaml_util.hpp"
 #include "py_common.hpp"
+#include "py_types.hpp"
 
 namespace fssim::py {
 
@@ -20,6 +28,7 @@ void raiseWith(PyObject* type, const char* what, const pyb::dict& attrs) {
 
 PyObject* g_input_error = nullptr;
 PyObject* g_undetermined_error = nullptr;
+PyObject* g_busy_error = nullptr;
 
 }  // namespace
 
@@ -35,7 +44,14 @@ void bindErrors(pyb::module_& m) {
       "A calibration's data cannot determine some parameters (too few or too alike\n"
       "captures/maneuvers). Attribute: params (list of parameter names).",
       PyExc_ValueError, nullptr);
+  g_busy_error = PyErr_NewExceptionWithDoc(
+      "fssim.SimulationBusyError",
+      "A call on a Simulation that another thread is inside (step(n), advance, run, render,\n"
+      "...): a Simulation serves one call at a time, so the second is refused, never run.",
+      PyExc_RuntimeError, nullptr);
   m.add_object("InputError", pyb::handle(g_input_error));
+  m.add_object("SimulationBusyError", pyb::handle(g_busy_error));
+  installMujocoHandlers();
   m.add_object("UndeterminedError", pyb::handle(g_undetermined_error));
   pyb::register_exception_translator([](std::exception_ptr p) {
     try {
@@ -50,6 +66,10 @@ void bindErrors(pyb::module_& m) {
       pyb::dict a;
       a["params"] = e.params();
       raiseWith(g_undetermined_error, e.what(), a);
+    } catch (const SimulationBusy& e) {
+      PyErr_SetString(g_busy_error, e.what());
+    } catch (const pyb::cast_error& e) {
+      PyErr_SetString(PyExc_TypeError, e.what());
     }
   });
 }

@@ -12,8 +12,9 @@ void bindBench(pyb::module_& m) {
   m.def(
       "_bench_cxx_steps",
       [](SimRef& s, long n) {
+        const SimUse use(s, "_bench_cxx_steps");
         pyb::gil_scoped_release release;
-        Simulation& sim = *s.sim;
+        Simulation& sim = *use;
         for (long i = 0; i < n; ++i) sim.step();
       },
       pyb::arg("sim"), pyb::arg("n"),

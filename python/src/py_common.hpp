@@ -59,8 +59,23 @@ pyb::object fromJson(const nlohmann::ordered_json& j);
 /// Parses JSON text and converts it (fromJson).
 pyb::object fromJsonText(const std::string& text);
 
-/// An optional Python sequence of numbers as a vector (empty when None).
-Eigen::VectorXd vectorArg(const pyb::object& o);
+/// An optional Python sequence of numbers as a vector (empty when None); a TypeError naming
+/// `arg` when it is not one.
+Eigen::VectorXd vectorArg(const pyb::object& o, const char* arg);
+
+/// The TypeError of argument `arg` given `o` where `expected` was: "ARG: expected EXPECTED,
+/// got TYPE" (pybind11's own message, "Unable to cast Python instance", names neither).
+pyb::type_error typeError(const pyb::handle& o, const char* arg, const char* expected);
+
+/// `o` as a T, or typeError(o, arg, expected).
+template <class T>
+T castArg(const pyb::handle& o, const char* arg, const char* expected) {
+  try {
+    return o.cast<T>();
+  } catch (const pyb::cast_error&) {
+    throw typeError(o, arg, expected);
+  }
+}
 
 /// The bind functions of each binding source.
 void bindErrors(pyb::module_& m);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "fssim/reactionless/maneuver.hpp"
@@ -166,9 +167,28 @@ void Simulation::reset() {
   received_.clear();
 }
 
+void Simulation::endAfter(long steps) {
+  if (steps < k_)
+    throw std::invalid_argument(fmt::format(
+        "steps = {} is before the current step {} (the run is past it; reset() to start again)",
+        steps, k_));
+  total_steps_ = total_steps_ < 0 ? steps : std::min(total_steps_, steps);
+}
+
 void Simulation::sendVelocityCommand(int link, double rad_per_s) {
   if (link < 0 || link >= numLinks())
     throw std::out_of_range(fmt::format("link {} of a testbed with {} links", link, numLinks()));
+  const Link& L = cm_->testbed().links[static_cast<std::size_t>(link)];
+  const double limit = maxVelocityCommand(L.servo);
+  if (!std::isfinite(rad_per_s))
+    throw std::invalid_argument(fmt::format(
+        "rad_per_s = {} for link {}: not finite (the link's command decoder refuses it)", rad_per_s,
+        L.name));
+  if (std::abs(rad_per_s) > limit)
+    throw std::invalid_argument(
+        fmt::format("rad_per_s = {} for link {}: beyond the driver's 32-bit velocity register "
+                    "(|v| <= {:.2f} rad/s; the link's command decoder refuses it)",
+                    rad_per_s, L.name, limit));
   dev_->setVelocityCommand(link, rad_per_s, time());
 }
 
@@ -232,12 +252,23 @@ void Simulation::step() {
   integrate();
 }
 
+long Simulation::stepsTo(double t) const {
+  if (!std::isfinite(t)) throw std::invalid_argument(fmt::format("t = {} s is not finite", t));
+  const long end = total_steps_ >= 0 ? total_steps_ : std::numeric_limits<long>::max();
+  const double target = t - kTimeEps;
+  const double x = target / dt_;
+  if (x >= static_cast<double>(end)) return std::max(0L, end - k_);
+  // The first k with k dt >= target, as time() computes k dt.
+  long k = x <= 0.0 ? 0 : static_cast<long>(std::ceil(x));
+  while (k > 0 && static_cast<double>(k - 1) * dt_ >= target) --k;
+  while (static_cast<double>(k) * dt_ < target) ++k;
+  return std::max(0L, std::min(k, end) - k_);
+}
+
 long Simulation::advanceTo(double t) {
+  const long n = stepsTo(t);
   long done = 0;
-  while (time() < t - kTimeEps && !finished() && !diverged()) {
-    step();
-    ++done;
-  }
+  for (; done < n && !diverged(); ++done) step();
   return done;
 }
 

@@ -66,10 +66,7 @@ Twin::Twin(Simulation& sim, const TwinOptions& opt)
     // Streams apart from the devices' (0x100 + i, 0x200 + i and the named ones).
     cmd_faults_.emplace_back(f.commands, silent, seed, 0x7477696e0000ull + 2 * k);
     tlm_faults_.emplace_back(f.telemetry, silent, seed, 0x7477696e0000ull + 2 * k + 1);
-    // The firmware sends v counts_per_rad / velocity_unit to the driver as a 32-bit integer.
-    const ServoParams& sp = tb.links[k].servo;
-    max_command_.push_back(static_cast<double>(INT_MAX) * sp.velocity_unit /
-                           sp.encoder_counts_per_rad);
+    max_command_.push_back(maxVelocityCommand(tb.links[k].servo));
     const devices::FirmwareState& fw = sim.devices().firmwareState(static_cast<int>(k));
     taken_seen_.push_back(fw.commands_taken);
     refused_seen_.push_back(fw.commands_refused);

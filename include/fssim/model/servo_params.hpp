@@ -61,6 +61,14 @@ struct ServoParams {
   double joint_limit = 1.4835;      ///< firmware joint-limit rule |q| [rad] (85 deg)
 };
 
+/// Largest |velocity command| [rad/s] the firmware can hand the driver: it writes
+/// v encoder_counts_per_rad / velocity_unit into the driver's 32-bit signed velocity register,
+/// so |v| <= (2^31 - 1) velocity_unit / encoder_counts_per_rad (343.96 rad/s with the defaults).
+/// The twin's command decoder and Simulation::sendVelocityCommand refuse anything beyond.
+inline double maxVelocityCommand(const ServoParams& p) {
+  return 2147483647.0 * p.velocity_unit / p.encoder_counts_per_rad;
+}
+
 /// Applies the keys of a `servo:` YAML map onto `p`. Unknown keys, non-numbers and non-finite
 /// values throw fssim::InputError naming the file, the line and the key.
 void applyServoOverrides(const YAML::Node& node, const YamlCtx& ctx, ServoParams& p);

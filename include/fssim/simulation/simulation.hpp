@@ -130,23 +130,29 @@ class Simulation {
   /// Steps of the scenario (its duration / dt); -1 for a testbed opened without one.
   long totalSteps() const { return total_steps_; }
   bool finished() const { return total_steps_ >= 0 && k_ >= total_steps_; }
-  /// Ends the run after `steps` steps instead (a shortened run): no plan command at or after
-  /// it, and integrate() refuses to go beyond it.
-  void endAfter(long steps) {
-    total_steps_ = total_steps_ < 0 ? steps : std::min(total_steps_, steps);
-  }
+  /// Ends the run after `steps` steps instead (a shortened run; never beyond the scenario's
+  /// end): no plan command at or after it, and integrate() refuses to go beyond it. Throws
+  /// std::invalid_argument for steps < stepIndex() (the run is already past it).
+  void endAfter(long steps);
 
   // ---- Commands -------------------------------------------------------------------------------
   /// The ground station sends `rad_per_s` to `link` now (as a float32 datagram on UDP port
   /// 4097); the firmware takes it at its next tick at or after time(), through the joint-limit
-  /// rule and the driver's limits. Throws std::out_of_range for a bad link.
+  /// rule and the driver's limits. Throws std::out_of_range for a bad link, and
+  /// std::invalid_argument for what the link's command decoder refuses on the wire: NaN, inf and
+  /// |rad_per_s| > maxVelocityCommand (servo_params.hpp; 343.96 rad/s with the defaults).
   void sendVelocityCommand(int link, double rad_per_s);
 
   // ---- Stepping ------------------------------------------------------------------------------
   /// updateDevices() then integrate(). Throws std::logic_error once diverged.
   void step();
-  /// Steps until time() >= t (whole steps; never past a scenario's end). Returns the steps done.
+  /// Steps until time() >= t (whole steps; never past a scenario's end; stops at a divergence).
+  /// Returns the steps done. Throws std::invalid_argument for a non-finite t.
   long advanceTo(double t);
+  /// The steps advanceTo(t) would take from here: the first k with k dt >= t (to within 1e-9 s),
+  /// at most the scenario's end, minus stepIndex() (0 when t is not ahead). Throws
+  /// std::invalid_argument for a non-finite t.
+  long stepsTo(double t) const;
   void updateDevices();
   void integrate();
   bool diverged() const { return !error_.empty(); }
