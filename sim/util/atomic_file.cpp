@@ -1,6 +1,11 @@
 #include "fssim/util/atomic_file.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
 
 #include <fstream>
 #include <sstream>
@@ -11,8 +16,46 @@ namespace fssim {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+std::atomic<std::uint64_t> g_syncs{0};
+
+// fsync of a file or folder (opened read-only: enough for fsync on Linux); throws naming it.
+void syncPath(const fs::path& p, bool dir) {
+  const int fd = ::open(p.c_str(), (dir ? O_RDONLY | O_DIRECTORY : O_RDONLY) | O_CLOEXEC);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    const int err = errno;
+    if (fd >= 0) ::close(fd);
+    throw std::runtime_error("cannot sync " + p.string() + " to disk: " + std::strerror(err));
+  }
+  ::close(fd);
+  g_syncs.fetch_add(1, std::memory_order_relaxed);
+}
+
+// The folder a target goes into ("." for a bare name).
+fs::path folderOf(const fs::path& p) { return p.has_parent_path() ? p.parent_path() : "."; }
+
+// Creates `dir` and its missing parents; returns the folders whose entries changed (the parent
+// of each folder created), to be synced with the files.
+std::vector<fs::path> makeFolders(const fs::path& dir) {
+  std::vector<fs::path> changed;
+  fs::path p = dir;
+  while (!p.empty() && !fs::exists(p)) {
+    changed.push_back(folderOf(p));
+    if (!p.has_parent_path() || p.parent_path() == p) break;
+    p = p.parent_path();
+  }
+  fs::create_directories(dir);
+  return changed;
+}
+
+}  // namespace
+
+std::uint64_t atomicFileSyncs() { return g_syncs.load(std::memory_order_relaxed); }
+
 void writeFileAtomic(const fs::path& path, const std::function<void(std::ostream&)>& fill) {
-  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  const std::vector<fs::path> created =
+      path.has_parent_path() ? makeFolders(path.parent_path()) : std::vector<fs::path>{};
   // Temporary name beside the target (same filesystem, so rename is atomic), unique per process.
   fs::path tmp = path;
   tmp += ".tmp." + std::to_string(::getpid());
@@ -24,7 +67,10 @@ void writeFileAtomic(const fs::path& path, const std::function<void(std::ostream
       out.flush();
       if (!out) throw std::runtime_error("error while writing " + tmp.string());
     }
+    syncPath(tmp, false);
     fs::rename(tmp, path);
+    syncPath(folderOf(path), true);
+    for (const fs::path& d : created) syncPath(d, true);
   } catch (...) {
     std::error_code ec;
     fs::remove(tmp, ec);
@@ -38,7 +84,7 @@ void writeFileAtomic(const fs::path& path, const std::string& contents) {
 
 std::vector<fs::path> writeFileSetAtomic(const fs::path& dir, const std::vector<NamedText>& files,
                                          const std::vector<std::string>& stale) {
-  fs::create_directories(dir);
+  const std::vector<fs::path> created = makeFolders(dir);
   std::vector<fs::path> tmps, paths;
   const auto removeTemps = [&] {
     std::error_code ec;
@@ -53,6 +99,8 @@ std::vector<fs::path> writeFileSetAtomic(const fs::path& dir, const std::vector<
       out.write(f.text.data(), static_cast<std::streamsize>(f.text.size()));
       out.flush();
       if (!out) throw std::runtime_error("error while writing " + tmps.back().string());
+      out.close();
+      syncPath(tmps.back(), false);
     }
     // The old set's last file goes first: an interrupted replacement leaves no stale marker.
     if (!paths.empty()) fs::remove(paths.back());
@@ -62,6 +110,8 @@ std::vector<fs::path> writeFileSetAtomic(const fs::path& dir, const std::vector<
       if (!kept) fs::remove(dir / name);
     }
     for (std::size_t i = 0; i < files.size(); ++i) fs::rename(tmps[i], paths[i]);
+    syncPath(dir, true);
+    for (const fs::path& d : created) syncPath(d, true);
   } catch (...) {
     removeTemps();
     throw;

@@ -3,7 +3,15 @@
 /// @brief Writing result files so that a reader never sees a half-written file and a failed
 /// run loses nothing that was there before: write to a temporary file beside the target, then
 /// rename it over the target.
+///
+/// Power-loss safe as well as crash safe: the temporary file's data is fsync'ed before the
+/// rename, and the folder (and any folder these calls created) after it, so that after a power
+/// cut the target is either the old file or the whole new one, never an empty or partial file
+/// under the new name. Every writer takes this path: the cost is a few milliseconds per file
+/// set on a local disk (bench/atomic_file.cpp; docs/SWEEPS.md gives the figure for case
+/// records), small beside the runs that produce the files.
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <ostream>
@@ -35,6 +43,9 @@ struct NamedText {
 std::vector<std::filesystem::path> writeFileSetAtomic(const std::filesystem::path& dir,
                                                       const std::vector<NamedText>& files,
                                                       const std::vector<std::string>& stale = {});
+
+/// fsync calls the writers above have made in this process (files and folders; for tests).
+std::uint64_t atomicFileSyncs();
 
 /// Reads a whole file; throws std::runtime_error naming it when it cannot be read.
 std::string readFile(const std::filesystem::path& path);
