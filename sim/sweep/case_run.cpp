@@ -9,6 +9,7 @@
 
 #include "fssim/model/yaml_util.hpp"
 #include "fssim/sweep/metrics.hpp"
+#include "fssim/sweep/param_space.hpp"
 #include "fssim/util/provenance.hpp"
 
 namespace fssim::sweep {
@@ -18,6 +19,12 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 Json valueJson(const Value& v) { return v.numeric ? Json(v.number) : Json(v.text); }
+
+// The checksum of a record: over the compact JSON of every key but "checksum".
+std::string checksumOf(Json j) {
+  j.erase("checksum");
+  return fmt::format("fnv1a64:{:016x}", fnv1a(j.dump()));
+}
 
 Value valueFrom(const Json& j) {
   if (j.is_number()) return {fmt::format("{}", j.get<double>()), j.get<double>(), true};
@@ -93,7 +100,19 @@ std::string caseJson(const SweepSpec& spec, const CaseRecord& r) {
   j["t_end"] = r.t_end;
   j["steps"] = r.steps;
   j["provenance"] = provenanceJson();  // the fssim that ran this case (a sweep may mix builds)
+  j["checksum"] = checksumOf(j);
   return j.dump(2) + "\n";
+}
+
+std::string recordProblem(const std::string& text) {
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) return "empty";
+  const Json j = Json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return "not JSON (cut short?)";
+  const auto c = j.find("checksum");
+  if (c == j.end() || !c->is_string()) return "no checksum";
+  if (c->get<std::string>() != checksumOf(j))
+    return "its content does not match its checksum (edited?)";
+  return "";
 }
 
 CaseRecord parseCaseJson(const SweepSpec& spec, const std::string& text, const std::string& file) {
@@ -132,8 +151,10 @@ CaseRecord parseCaseJson(const SweepSpec& spec, const std::string& text, const s
 bool sameCase(const std::string& a, const std::string& b) {
   Json ja = Json::parse(a, nullptr, false), jb = Json::parse(b, nullptr, false);
   if (ja.is_discarded() || jb.is_discarded() || !ja.is_object() || !jb.is_object()) return false;
-  ja.erase("provenance");
-  jb.erase("provenance");
+  for (const char* k : {"provenance", "checksum"}) {
+    ja.erase(k);
+    jb.erase(k);
+  }
   return ja == jb;
 }
 

@@ -5,10 +5,12 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <functional>
 #include <nlohmann/json.hpp>
 
 #include "fssim/model/yaml_util.hpp"
+#include "fssim/sweep/case_run.hpp"
 #include "fssim/sweep/param_space.hpp"
 #include "fssim/util/atomic_file.hpp"
 #include "fssim/util/provenance.hpp"
@@ -69,7 +71,34 @@ fs::path SweepDir::caseFile(long i) const {
   return casesDir() / fmt::format("{:03d}", i / kPerFolder) / fmt::format("{:06d}.json", i);
 }
 
-bool SweepDir::finished(long i) const { return fs::is_regular_file(caseFile(i)); }
+bool SweepDir::hasRecord(long i) const { return fs::is_regular_file(caseFile(i)); }
+
+bool SweepDir::finished(long i) const {
+  if (!hasRecord(i)) return false;
+  const std::string why = recordProblem(readFile(caseFile(i)));
+  if (why.empty()) return true;
+  setAside(i, why);
+  return false;
+}
+
+void SweepDir::setAside(long i, const std::string& why) const {
+  const fs::path f = caseFile(i);
+  int k = 1;
+  while (fs::exists(fs::path(f.string() + fmt::format(".set-aside-{}", k)))) ++k;
+  const fs::path to = f.string() + fmt::format(".set-aside-{}", k);
+  std::error_code ec;
+  fs::rename(f, to, ec);
+  if (ec) return;  // another process set it aside (or replaced it) first
+  const std::string line =
+      fmt::format("case {}: record {} {}: set aside as {}; the case runs again\n", i,
+                  fs::relative(f, root_).string(), why, to.filename().string());
+  std::fprintf(stderr, "fssim sweep: %s", line.c_str());
+  fs::create_directories(logsDir());
+  if (std::FILE* log = std::fopen(setAsideLog().c_str(), "a")) {
+    std::fputs(line.c_str(), log);
+    std::fclose(log);
+  }
+}
 
 std::vector<long> SweepDir::pending(long n) const {
   std::vector<long> out;
@@ -80,7 +109,7 @@ std::vector<long> SweepDir::pending(long n) const {
 
 long SweepDir::countFinished(const std::vector<long>& cases) const {
   long n = 0;
-  for (long i : cases) n += finished(i) ? 1 : 0;
+  for (long i : cases) n += hasRecord(i) ? 1 : 0;
   return n;
 }
 

@@ -53,7 +53,8 @@ Table collectTable(const SweepSpec& spec, const SweepDir& dir) {
     } else {
       r.index = i;
       r.status = "missing";
-      r.reason = "no record (not run yet, or its worker/task died)";
+      r.reason = "no record (not run yet, its worker/task died, or its record was set aside: "
+                 "logs/set-aside.log)";
       const std::vector<int> idx = spec.valueIndices(i);
       for (std::size_t p = 0; p < spec.parameters.size(); ++p)
         r.values.push_back(spec.parameters[p].values[static_cast<std::size_t>(idx[p])]);

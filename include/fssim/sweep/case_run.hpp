@@ -51,13 +51,19 @@ struct CaseOutputs {
 CaseRecord runCase(const SweepSpec& spec, const CaseBuilder& b, long i,
                    CaseOutputs* keep = nullptr);
 
-/// The case JSON (ordered keys, shortest round-trip numbers, NaN as null).
+/// The case JSON (ordered keys, shortest round-trip numbers, NaN as null), ending with its
+/// "checksum": "fnv1a64:" + 16 hex digits of FNV-1a 64 over the compact JSON of every other key
+/// (recordProblem checks it).
 std::string caseJson(const SweepSpec& spec, const CaseRecord& r);
+/// Why `text` is not a whole, unedited case record, "" when it is: empty, not JSON (a write cut
+/// short), no checksum, or a checksum its content does not match (edited by hand).
+std::string recordProblem(const std::string& text);
 /// Reads a case JSON written by caseJson; throws std::runtime_error naming `file` when it does
 /// not match the sweep (other parameters or metrics).
 CaseRecord parseCaseJson(const SweepSpec& spec, const std::string& text, const std::string& file);
 
-/// Whether two case JSON texts record the same case: equal in every key but `provenance` (a
+/// Whether two case JSON texts record the same case: equal in every key but `provenance` and
+/// `checksum` (a
 /// rerun by another fssim build that gives the same numbers reproduces the case). A text that is
 /// not JSON equals nothing.
 bool sameCase(const std::string& a, const std::string& b);

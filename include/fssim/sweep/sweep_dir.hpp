@@ -8,11 +8,14 @@
 ///     DIR/results.csv, .jsonl      the table (table.hpp), rebuilt from the records
 ///     DIR/thresholds.csv           threshold crossings (when the sweep asks for them)
 ///     DIR/figures/NAME.png         figures (figures.hpp) with their .gp and .dat
-///     DIR/logs/                    worker stderr (local engine)
+///     DIR/logs/                    worker stderr (local engine); set-aside.log (below)
 ///     DIR/slurm/                   job scripts, task lists, task logs, submitted jobs
 ///
-/// A finished case is one whose record exists: an interrupted sweep resumes by running the
-/// others. The fingerprint (below) makes sure a folder is only resumed or collected with the
+/// A finished case is one whose record is whole and unedited (its checksum matches,
+/// case_run.hpp): an interrupted sweep resumes by running the others. A record that is not (a
+/// write cut short by a crash or a full disk, an empty file, a hand edit) is set aside, renamed
+/// NNNNNN.json.set-aside-K with a line in logs/set-aside.log and on stderr, and its case runs
+/// again; nothing is ever used from it. The fingerprint (below) makes sure a folder is only resumed or collected with the
 /// inputs it was started with.
 
 #include <filesystem>
@@ -44,11 +47,15 @@ class SweepDir {
   std::filesystem::path logsDir() const { return root_ / "logs"; }
   std::filesystem::path figuresDir() const { return root_ / "figures"; }
 
+  /// Whether case i has a whole, unedited record; one that is not is set aside (above).
   bool finished(long i) const;
-  /// The cases of 0..n-1 without a record, in order.
+  /// Whether case i's record file exists (a stat, no check: progress while a sweep runs).
+  bool hasRecord(long i) const;
+  /// The cases of 0..n-1 without a finished record, in order (bad records set aside).
   std::vector<long> pending(long n) const;
-  /// Number of records among `cases`.
+  /// Number of record files among `cases` (hasRecord).
   long countFinished(const std::vector<long>& cases) const;
+  std::filesystem::path setAsideLog() const { return logsDir() / "set-aside.log"; }
 
   /// Writes sweep.json for `spec`, or checks that the one there is for the same sweep and
   /// inputs (InputError naming the folder otherwise).
@@ -59,6 +66,8 @@ class SweepDir {
   void checkInputs(const SweepSpec& spec, const CaseBuilder& b) const;
 
  private:
+  void setAside(long i, const std::string& why) const;
+
   std::filesystem::path root_;
 };
 
