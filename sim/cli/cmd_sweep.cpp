@@ -237,12 +237,14 @@ int runCases(const SweepArgs& a) {
     }
     return kOk;
   }
-  const std::vector<long> cases =
-      a.task_file.empty() ? parseCaseRanges(a.cases) : taskCases(a.task_file, a.task);
-  runWorkerCases(spec, b, dir, cases, [](long c, const std::string& status) {
+  const auto done = [](long c, const std::string& status) {
     std::printf("case %ld: %s\n", c, status.c_str());
     std::fflush(stdout);
-  });
+  };
+  if (a.task_file.empty())
+    runWorkerCases(spec, b, dir, parseCaseRanges(a.cases), done);
+  else
+    runSlurmTask(spec, b, dir, a.task_file, a.task, done);
   return kOk;
 }
 

@@ -1,8 +1,11 @@
 #include "fssim/sweep/slurm_engine.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -22,9 +25,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Seconds between scans of the records: 0.25 s, longer for big sweeps (each scan stats every
-// pending case's record on what is usually a shared file system).
-constexpr double kScanMin = 0.25, kScanMax = 10.0, kCasesPerScanSecond = 4000.0;
+// Seconds between scans of the records: 0.05 s (the last record is seen within it), longer for
+// big sweeps (each scan stats every pending case's record on what is usually a shared file
+// system).
+constexpr double kScanMin = 0.05, kScanMax = 10.0, kCasesPerScanSecond = 4000.0;
 // Seconds between squeue calls (at least), and how many failed calls in a row are tolerated.
 constexpr double kSqueueMin = 2.0;
 constexpr int kSqueueFailures = 30;
@@ -239,18 +243,63 @@ std::vector<std::string> followSlurm(const SweepSpec& spec, const SweepDir& dir,
   return {};
 }
 
-std::vector<long> taskCases(const fs::path& task_file, long task) {
+namespace {
+
+// Every chunk of a tasks.txt, which must have a chunk `task`.
+std::vector<std::vector<long>> taskChunks(const fs::path& task_file, long task) {
   std::istringstream in(readFile(task_file));
+  std::vector<std::vector<long>> out;
   std::string line;
-  for (long t = 0; std::getline(in, line); ++t) {
-    if (t != task) continue;
+  for (int t = 1; std::getline(in, line); ++t) {
     try {
-      return parseCaseRanges(line);
+      out.push_back(parseCaseRanges(line));
     } catch (const std::exception& e) {
-      throw InputError(task_file.string(), static_cast<int>(t + 1), "", e.what());
+      throw InputError(task_file.string(), t, "", e.what());
     }
   }
-  throw InputError(task_file.string(), 0, "", fmt::format("no task {} in the task list", task));
+  if (task < 0 || task >= static_cast<long>(out.size()))
+    throw InputError(task_file.string(), 0, "", fmt::format("no task {} in the task list", task));
+  return out;
+}
+
+// Claims case i for `task`: true when this task made the claim file (or made it before it was
+// requeued), false when another task holds it.
+bool claimCase(const fs::path& claims, long i, long task) {
+  const fs::path f = claims / fmt::format("{:06d}", i);
+  const std::string me = fmt::format("task {}\n", task);
+  const int fd = ::open(f.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd >= 0) {
+    const bool ok = ::write(fd, me.data(), me.size()) == static_cast<ssize_t>(me.size());
+    ::close(fd);
+    if (!ok) throw std::runtime_error("cannot write the claim " + f.string());
+    return true;
+  }
+  if (errno != EEXIST) throw std::runtime_error("cannot create the claim " + f.string());
+  return readFile(f) == me;
+}
+
+}  // namespace
+
+std::vector<long> taskOrder(const std::vector<std::vector<long>>& chunks, long task) {
+  const auto n = static_cast<long>(chunks.size());
+  std::vector<long> out = chunks[static_cast<std::size_t>(task)];
+  for (long k = 1; k < n; ++k) {
+    const auto& c = chunks[static_cast<std::size_t>((task + k) % n)];
+    out.insert(out.end(), c.rbegin(), c.rend());
+  }
+  return out;
+}
+
+long runSlurmTask(const SweepSpec& spec, const CaseBuilder& b, const SweepDir& dir,
+                  const fs::path& task_file, long task,
+                  const std::function<void(long, const std::string&)>& done) {
+  const auto chunks = taskChunks(task_file, task);
+  const fs::path claims = task_file.parent_path() / "claims";
+  fs::create_directories(claims);
+  long bad = 0;
+  for (long i : taskOrder(chunks, task))
+    if (claimCase(claims, i, task)) bad += runWorkerCases(spec, b, dir, {i}, done);
+  return bad;
 }
 
 }  // namespace fssim::sweep

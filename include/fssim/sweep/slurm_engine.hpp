@@ -13,14 +13,22 @@
 /// recorded in DIR/slurm/jobs.json. A task skips cases that have a record, so a requeued task
 /// (node failure) redoes only what is missing.
 ///
+/// Balancing (runSlurmTask): a task runs its own chunk first, then takes the cases of the other
+/// chunks that no task has started yet, from their far end, so tasks that start late or run on
+/// a slower CPU do not leave the others idle at the end. A task claims each case before running
+/// it (an O_EXCL file submit-K/claims/NNNNNN naming the task; a requeued task takes back its
+/// own claims).
+///
 /// Following (followSlurm): the records are counted (progress, ETA); the job counts as done
 /// when every case has a record, or when `squeue` no longer lists it (then the cases without
 /// a record are reported, with the task states from `sacct` where accounting is on).
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "fssim/sweep/case_builder.hpp"
 #include "fssim/sweep/spec.hpp"
 #include "fssim/sweep/sweep_dir.hpp"
 
@@ -67,7 +75,15 @@ std::vector<std::string> followSlurm(const SweepSpec& spec, const SweepDir& dir,
                                      const SlurmJob& job, const std::vector<long>& cases,
                                      bool progress);
 
-/// The cases of task `task` in a tasks.txt (InputError naming the file when malformed).
-std::vector<long> taskCases(const std::filesystem::path& task_file, long task);
+/// The order task `task` of a tasks.txt of `tasks` chunks tries cases in: its own chunk, then
+/// each other chunk (task + 1, task + 2, ... round) from its last case back.
+std::vector<long> taskOrder(const std::vector<std::vector<long>>& chunks, long task);
+
+/// Runs array task `task` of `task_file` (balancing, above): each case of taskOrder that this
+/// task claims first is run with runWorkerCases. Returns the number not ok. InputError naming
+/// the file when it is malformed or has no task `task`.
+long runSlurmTask(const SweepSpec& spec, const CaseBuilder& b, const SweepDir& dir,
+                  const std::filesystem::path& task_file, long task,
+                  const std::function<void(long, const std::string&)>& done);
 
 }  // namespace fssim::sweep
