@@ -1,9 +1,12 @@
 #include "fssim/util/atomic_file.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
+
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -21,10 +24,45 @@ std::runtime_error ioError(const char* what, const fs::path& file) {
   return std::runtime_error(std::string(what) + " " + file.string() + ": " +
                             (err != 0 ? std::strerror(err) : "unknown I/O error"));
 }
+
+std::atomic<std::uint64_t> g_syncs{0};
+
+// fsync of a file or folder (opened read-only: enough for fsync on Linux); throws naming it.
+void syncPath(const fs::path& p, bool dir) {
+  const int fd = ::open(p.c_str(), (dir ? O_RDONLY | O_DIRECTORY : O_RDONLY) | O_CLOEXEC);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    const int err = errno;
+    if (fd >= 0) ::close(fd);
+    throw std::runtime_error("cannot sync " + p.string() + " to disk: " + std::strerror(err));
+  }
+  ::close(fd);
+  g_syncs.fetch_add(1, std::memory_order_relaxed);
+}
+
+// The folder a target goes into ("." for a bare name).
+fs::path folderOf(const fs::path& p) { return p.has_parent_path() ? p.parent_path() : "."; }
+
+// Creates `dir` and its missing parents; returns the folders whose entries changed (the parent
+// of each folder created), to be synced with the files.
+std::vector<fs::path> makeFolders(const fs::path& dir) {
+  std::vector<fs::path> changed;
+  fs::path p = dir;
+  while (!p.empty() && !fs::exists(p)) {
+    changed.push_back(folderOf(p));
+    if (!p.has_parent_path() || p.parent_path() == p) break;
+    p = p.parent_path();
+  }
+  fs::create_directories(dir);
+  return changed;
+}
+
 }  // namespace
 
+std::uint64_t atomicFileSyncs() { return g_syncs.load(std::memory_order_relaxed); }
+
 void writeFileAtomic(const fs::path& path, const std::function<void(std::ostream&)>& fill) {
-  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  const std::vector<fs::path> created =
+      path.has_parent_path() ? makeFolders(path.parent_path()) : std::vector<fs::path>{};
   // Temporary name beside the target (same filesystem, so rename is atomic), unique per process.
   fs::path tmp = path;
   tmp += ".tmp." + std::to_string(::getpid());
@@ -39,7 +77,10 @@ void writeFileAtomic(const fs::path& path, const std::function<void(std::ostream
       out.close();
       if (!out) throw ioError("error while writing", tmp);
     }
+    syncPath(tmp, false);
     fs::rename(tmp, path);
+    syncPath(folderOf(path), true);
+    for (const fs::path& d : created) syncPath(d, true);
   } catch (...) {
     std::error_code ec;
     fs::remove(tmp, ec);
@@ -53,7 +94,7 @@ void writeFileAtomic(const fs::path& path, const std::string& contents) {
 
 std::vector<fs::path> writeFileSetAtomic(const fs::path& dir, const std::vector<NamedText>& files,
                                          const std::vector<std::string>& stale) {
-  fs::create_directories(dir);
+  const std::vector<fs::path> created = makeFolders(dir);
   std::vector<fs::path> tmps, paths;
   const auto removeTemps = [&] {
     std::error_code ec;
@@ -71,6 +112,7 @@ std::vector<fs::path> writeFileSetAtomic(const fs::path& dir, const std::vector<
       if (!out) throw ioError("error while writing", tmps.back());
       out.close();
       if (!out) throw ioError("error while writing", tmps.back());
+      syncPath(tmps.back(), false);
     }
     // The old set's last file goes first: an interrupted replacement leaves no stale marker.
     if (!paths.empty()) fs::remove(paths.back());
@@ -80,6 +122,8 @@ std::vector<fs::path> writeFileSetAtomic(const fs::path& dir, const std::vector<
       if (!kept) fs::remove(dir / name);
     }
     for (std::size_t i = 0; i < files.size(); ++i) fs::rename(tmps[i], paths[i]);
+    syncPath(dir, true);
+    for (const fs::path& d : created) syncPath(d, true);
   } catch (...) {
     removeTemps();
     throw;
