@@ -2,9 +2,10 @@
 // (fssim's renderer with overlays + the ffmpeg pipe), beside a reference written the way MuJoCo's
 // `record` sample does it with OSMesa (per frame: mjv_updateScene, mjr_render, the time overlay,
 // mjr_readPixels of colour and depth, the depth inset, raw RGB appended to a file), on the same
-// model and the same recorded states in the same run. Reports the ratio (target >= 0.80).
+// model and the same recorded states in the same run. Reports the ratio (target >= 0.80). At
+// 1920x1080 fssim's video also carries a picture-in-picture of the tracking camera.
 //
-//   bench_render [--benchmark_repetitions=3]
+//   bench_render [--benchmark_repetitions=3] [--benchmark_filter=/640/]
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 #include <unistd.h>
@@ -38,8 +39,8 @@ const Testbed& testbed() {
 const CompiledModel& compiled() {
   static const CompiledModelPtr m = [] {
     ModelOptions mo;
-    mo.offwidth = 1280;
-    mo.offheight = 720;
+    mo.offwidth = 1920;
+    mo.offheight = 1080;
     mo.timestep = testbed().timestep;
     return CompiledModel::build(testbed(), mo);
   }();
@@ -144,6 +145,7 @@ void BM_FssimVideo(benchmark::State& st) {
   req.t_begin = 0.0;
   req.t_end = kDuration;
   req.camera = CameraSpec::named("oblique");
+  if (st.range(2)) req.pip = "track";  // picture-in-picture of the tracking camera
   RenderJobOptions opt;
   opt.out_dir = scratch();
   opt.progress = false;
@@ -160,26 +162,30 @@ void BM_FssimVideo(benchmark::State& st) {
 BENCHMARK(BM_RecordReference)
     ->Args({640, 480})
     ->Args({1280, 720})
+    ->Args({1920, 1080})
     ->Iterations(1)
     ->UseRealTime()
     ->Unit(benchmark::kSecond);
 BENCHMARK(BM_FssimVideo)
-    ->Args({640, 480})
-    ->Args({1280, 720})
+    ->Args({640, 480, 0})
+    ->Args({1280, 720, 0})
+    ->Args({1920, 1080, 1})
     ->Iterations(1)
     ->UseRealTime()
     ->Unit(benchmark::kSecond);
 
 // The ratio of fssim's frame rate to the reference's at each size.
 void printRatios(const bench::RateReporter& rep) {
-  for (const char* size : {"640/480", "1280/720"}) {
+  for (const auto& [size, ours] : {std::pair<const char*, const char*>{"640/480", "640/480/0"},
+                                   {"1280/720", "1280/720/0"},
+                                   {"1920/1080", "1920/1080/1"}}) {
     const auto ref = rep.rate(fmt::format("BM_RecordReference/{}/iterations:1/real_time", size));
-    const auto our = rep.rate(fmt::format("BM_FssimVideo/{}/iterations:1/real_time", size));
+    const auto our = rep.rate(fmt::format("BM_FssimVideo/{}/iterations:1/real_time", ours));
     if (!ref || !our) continue;
     fmt::print(
-        "{:9s} record-style raw {:6.1f} frames/s  fssim MP4 {:6.1f} frames/s  ratio {:.3f} "
+        "{:9s} record-style raw {:6.1f} frames/s  fssim MP4{} {:6.1f} frames/s  ratio {:.3f} "
         "(target >= 0.80)\n",
-        size, *ref, *our, *our / *ref);
+        size, *ref, std::string(ours).back() == '1' ? " + inset" : "", *our, *our / *ref);
   }
 }
 

@@ -12,8 +12,11 @@
   </visual>
   <asset>
     <texture name="sky" type="skybox" builtin="gradient" rgb1="0.32 0.40 0.50" rgb2="0.04 0.05 0.07" width="64" height="64"/>
-    <texture name="granite" type="2d" builtin="flat" rgb1="0.20 0.20 0.22" mark="random" random="0.25" markrgb="0.45 0.45 0.47" width="256" height="256"/>
-    <material name="granite" texture="granite" texrepeat="6 6" specular="0.15" shininess="0.3"/>
+    <texture name="granite" type="2d" builtin="flat" rgb1="0.13 0.13 0.14" width="512" height="512"/>
+    <material name="granite" texture="granite" texuniform="false" texrepeat="4 4" specular="0.35" shininess="0.7" reflectance="0.2"/>
+    <material name="granite_side" specular="0.1" rgba="0.12 0.12 0.13 1"/>
+    <texture name="floor" type="2d" builtin="checker" rgb1="0.46 0.46 0.47" rgb2="0.43 0.43 0.44" width="64" height="64"/>
+    <material name="floor" texture="floor" texrepeat="16 16" specular="0.1"/>
     <material name="base" specular="0.3" shininess="0.5" rgba="0.78 0.78 0.8 1"/>
     <material name="link" specular="0.3" shininess="0.5"/>
     <material name="pad" specular="0.2" rgba="0.08 0.08 0.08 1"/>
@@ -22,6 +25,8 @@
   <worldbody>
     <light name="sun" pos="1 -1 6" dir="-0.3 0.4 -1" directional="true" diffuse="0.7 0.7 0.7" specular="0.5 0.5 0.5" castshadow="true"/>
     <geom name="table" type="plane" size="2 2 0.05" material="granite" condim="1" contype="1" conaffinity="0"/>
+    <geom name="table_slab" type="box" size="2 2 0.15" pos="0 0 -0.151" material="granite_side" contype="0" conaffinity="0" group="0"/>
+    <geom name="lab_floor" type="plane" size="8 8 0.05" pos="0 0 -0.8" material="floor" contype="0" conaffinity="0" group="0"/>
     <camera name="top" pos="0 0 5.0698484809835" xyaxes="1 0 0 0 1 0"/>
     <camera name="oblique" pos="2.2 -2.6 2.0" xyaxes="0.7634 0.6459 0 -0.3163 0.3738 0.8719"/>
     <body name="base" pos="0 0 0.25">

@@ -29,5 +29,8 @@ captures:
 outputs:
   state_every: 10       # 100 Hz rows
 
-render:     # the table from above at the end: the base's and the end effector's trails
-  - {kind: still, name: top, times: [20.0], camera: top, width: 640, height: 480}
+render:     # the largest excursion, the maneuver's end and the run's end, oblique and from
+            # above (the base's and the end effector's trails); a contact sheet of the run
+  - {kind: still, name: oblique, times: auto, camera: oblique, width: 640, height: 480}
+  - {kind: still, name: top, times: auto, camera: top, width: 640, height: 480}
+  - {kind: sheet, name: sheet, camera: oblique, frames: 8, columns: 4, width: 1280, height: 480}

@@ -28,3 +28,4 @@ render:
     height: 360
     fps: 10
     overlays: {time: true, base_trail: true, ee_trail: true}
+  - {kind: still, name: oblique, times: auto, camera: oblique, width: 640, height: 480}

@@ -42,5 +42,6 @@ control:
 outputs:
   state_every: 10       # 100 Hz rows
 
-render:     # from above, plumes of the firing thrusters
-  - {kind: still, name: top, times: [10.0], camera: oblique, width: 640, height: 480}
+render:     # oblique, the plumes of the firing thrusters: the largest drift and the run's end
+  - {kind: still, name: oblique, times: auto, camera: oblique, width: 640, height: 480}
+  - {kind: sheet, name: sheet, camera: oblique, frames: 8, columns: 4, width: 1280, height: 480}

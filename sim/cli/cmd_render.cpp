@@ -27,7 +27,7 @@ struct RenderArgs {
   std::string testbed;
   std::string states;
   std::string ghost;
-  std::vector<double> stills;
+  std::vector<std::string> stills;  // times [s] or `auto`
   bool video = false;
   std::vector<double> span;
   std::string camera = "oblique";
@@ -48,6 +48,23 @@ std::pair<int, int> parseSize(const std::string& s) {
   if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || (in >> rest))
     flagError("--size", fmt::format("'{}' is not WIDTHxHEIGHT", s));
   return {w, h};
+}
+
+// `--still T` and `--still auto` into the request's times.
+void parseStillFlags(const std::vector<std::string>& flags, RenderRequest& r) {
+  for (const std::string& t : flags) {
+    if (t == "auto") {
+      r.auto_times = true;
+      continue;
+    }
+    try {
+      std::size_t used = 0;
+      r.times.push_back(std::stod(t, &used));
+      if (used != t.size()) throw std::invalid_argument(t);
+    } catch (const std::exception&) {
+      flagError("--still", fmt::format("'{}' is not a time [s] or auto", t));
+    }
+  }
 }
 
 // Simulates the scenario (one compiled model for the run and its renders), writes the
@@ -118,7 +135,8 @@ std::function<int()> setupRender(CLI::App& app) {
       ->required();
   app.add_option("--states", a->states,
                  "recorded states CSV (t, base_*, q_<link>); required with a testbed file");
-  app.add_option("--still", a->stills, "simulated time of a still [s] (repeatable)");
+  app.add_option("--still", a->stills, "simulated time of a still [s] (repeatable), or auto: each maneuver's largest "
+                 "excursion and end, the run's end");
   app.add_flag("--video", a->video, "render a video over the span (MP4, or PNGs without ffmpeg)");
   app.add_option("--span", a->span, "video time span T0 T1 [s] (default: whole run)")->expected(2);
   app.add_option("--camera", a->camera, "camera: top | oblique | track | any model camera");
@@ -164,7 +182,7 @@ std::function<int()> setupRender(CLI::App& app) {
     if (!a->stills.empty()) {
       RenderRequest r = base;
       r.kind = RenderKind::Still;
-      r.times = a->stills;
+      parseStillFlags(a->stills, r);
       r.name = a->name.empty() ? "still_" + a->camera : a->name;
       reqs.push_back(r);
     }

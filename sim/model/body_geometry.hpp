@@ -20,6 +20,14 @@ inline constexpr double kPadThickness = 0.012;
 // Colours of the parts that are not set per testbed (RGBA).
 inline constexpr std::array<double, 4> kPadRgba{0.08, 0.08, 0.08, 1.0};
 inline constexpr std::array<double, 4> kHousingRgba{0.25, 0.25, 0.27, 1.0};
+// The lab around the table (visual only): the granite monolith's half thickness, the gap under
+// the table plane that keeps its top face from z-fighting, its top's height above the floor,
+// the floor's half size [m], and the granite texture's size [texels].
+inline constexpr double kSlabHalfThickness = 0.15;
+inline constexpr double kSlabGap = 0.001;
+inline constexpr double kTableHeight = 0.8;
+inline constexpr double kFloorHalfSize = 8.0;
+inline constexpr int kGraniteTexels = 512;
 
 /// Link frame L_i at q = 0 in its parent's frame (B or L_parent): the joint frame J_i moved by
 /// the joint offset (revolute: rotated by `offset` about `axis`; prismatic: translated by

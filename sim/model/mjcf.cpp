@@ -87,6 +87,7 @@ class Writer {
       line(2, fmt::format("<geom name=\"table\" type=\"plane\" size=\"{} {} 0.05\" "
                           "material=\"granite\" condim=\"1\" contype=\"1\" conaffinity=\"0\"/>",
                           num(half.x()), num(half.y())));
+      writeLab(half);
     }
     // Fixed cameras: the whole table from above, and an oblique view of its centre.
     const double top_h = std::max(half.x(), half.y()) / std::tan(22.5 * M_PI / 180.0) * 1.05;
@@ -110,6 +111,21 @@ class Writer {
     out_ += '\n';
   }
 
+  // Visual only (no contacts, no mass): the granite monolith's body under its top face and the
+  // lab floor it stands on.
+  void writeLab(const Eigen::Vector2d& half) {
+    line(2, fmt::format("<geom name=\"table_slab\" type=\"box\" size=\"{} {} {}\" "
+                        "pos=\"0 0 {}\" material=\"granite_side\" contype=\"0\" "
+                        "conaffinity=\"0\" group=\"0\"/>",
+                        num(half.x()), num(half.y()), num(detail::kSlabHalfThickness),
+                        num(-detail::kSlabHalfThickness - detail::kSlabGap)));
+    line(2, fmt::format("<geom name=\"lab_floor\" type=\"plane\" size=\"{} {} 0.05\" "
+                        "pos=\"0 0 {}\" material=\"floor\" contype=\"0\" conaffinity=\"0\" "
+                        "group=\"0\"/>",
+                        num(detail::kFloorHalfSize), num(detail::kFloorHalfSize),
+                        num(-detail::kTableHeight)));
+  }
+
   void writeAssets() {
     line(1, "<asset>");
     // Texture sizes: MuJoCo builds every texel at compile time (a 512 skybox is six 512x512
@@ -117,14 +133,22 @@ class Writer {
     line(2,
          "<texture name=\"sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.32 0.40 0.50\" "
          "rgb2=\"0.04 0.05 0.07\" width=\"64\" height=\"64\"/>");
+    // The granite's texels are painted by the renderer (polished stone, render/stone_texture);
+    // the flat colour here is what a viewer without it shows. 4 x 4 seamless tiles over the
+    // table (grains of about 6 mm).
+    line(2, fmt::format("<texture name=\"granite\" type=\"2d\" builtin=\"flat\" "
+                        "rgb1=\"0.13 0.13 0.14\" width=\"{0}\" height=\"{0}\"/>",
+                        detail::kGraniteTexels));
+    // Polished: a faint mirror image of the bodies (a second pass over the scene) and a
+    // specular sheen.
     line(2,
-         "<texture name=\"granite\" type=\"2d\" builtin=\"flat\" rgb1=\"0.20 0.20 0.22\" "
-         "mark=\"random\" random=\"0.25\" markrgb=\"0.45 0.45 0.47\" width=\"256\" "
-         "height=\"256\"/>");
-    // No reflectance: a reflective plane costs a second pass over the scene.
+         "<material name=\"granite\" texture=\"granite\" texuniform=\"false\" "
+         "texrepeat=\"4 4\" specular=\"0.35\" shininess=\"0.7\" reflectance=\"0.2\"/>");
+    line(2, "<material name=\"granite_side\" specular=\"0.1\" rgba=\"0.12 0.12 0.13 1\"/>");
     line(2,
-         "<material name=\"granite\" texture=\"granite\" texrepeat=\"6 6\" specular=\"0.15\" "
-         "shininess=\"0.3\"/>");
+         "<texture name=\"floor\" type=\"2d\" builtin=\"checker\" rgb1=\"0.46 0.46 0.47\" "
+         "rgb2=\"0.43 0.43 0.44\" width=\"64\" height=\"64\"/>");
+    line(2, "<material name=\"floor\" texture=\"floor\" texrepeat=\"16 16\" specular=\"0.1\"/>");
     line(2, "<material name=\"base\" specular=\"0.3\" shininess=\"0.5\" rgba=\"" +
                 rgba(tb_.base.rgba) + "\"/>");
     line(2, "<material name=\"link\" specular=\"0.3\" shininess=\"0.5\"/>");

@@ -3,12 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <numeric>
 
 #include "fssim/model/mjcf.hpp"
 #include "fssim/model/yaml_util.hpp"
 #include "fssim/util/progress.hpp"
 #include "fssim/render/renderer.hpp"
+#include "fssim/render/still_times.hpp"
 
 namespace fssim {
 
@@ -73,17 +73,41 @@ void checkRenderRequest(const CompiledModel& cm, const StateTable& states, const
     fail("camera",
          fmt::format("no camera '{}' in the model (cameras: {})", req.camera.name, names));
   }
+  if (!req.pip.empty() && cm.cameraId(req.pip) < 0)
+    fail("pip", fmt::format("no camera '{}' in the model", req.pip));
   if (req.overlays.ghost && !opt.ghost)
     fail("overlays.ghost", "the ghost needs a second state table (the analytic model's run)");
   if (req.kind == RenderKind::Still) {
     for (double t : req.times) checkTime("times", t);
   } else {
+    if (req.kind == RenderKind::Sheet && req.t_end < 0 && req.t_begin > t1 + kSpanTol)
+      checkTime("span", req.t_begin);
     checkTime("span", req.t_begin);
     checkTime("span", req.t_end < 0 ? t1 : req.t_end);
   }
 }
 
 namespace {
+
+// The inset's share of the frame's width and height, its margin and frame width [px].
+constexpr int kPipFraction = 4;
+constexpr int kPipMargin = 8;
+constexpr int kPipBorder = 2;
+
+// `inset` into the bottom-right corner of `frame`, in a light frame.
+void pasteInset(const Image& inset, Image& frame) {
+  const int x0 = frame.width - inset.width - kPipMargin;
+  const int y0 = frame.height - inset.height - kPipMargin;
+  if (x0 < kPipBorder || y0 < kPipBorder) return;
+  for (int y = y0 - kPipBorder; y < y0 + inset.height + kPipBorder; ++y)
+    for (int x = x0 - kPipBorder; x < x0 + inset.width + kPipBorder; ++x) {
+      std::uint8_t* p = frame.pixel(x, y);
+      p[0] = p[1] = p[2] = 230;
+    }
+  for (int y = 0; y < inset.height; ++y)
+    std::copy_n(inset.pixel(0, y), static_cast<std::size_t>(inset.width) * 3,
+                frame.pixel(x0, y0 + y));
+}
 
 // Everything the frames of one request are drawn with: renderer, poser, trails, a frame.
 class FrameMaker {
@@ -96,7 +120,27 @@ class FrameMaker {
         poser_(cm, states),
         trails_(cm.mj(), poser_, renderer_),
         d_(mj_makeData(cm.mj())),
-        frame_(req.width, req.height) {}
+        frame_(renderer_.options().width, renderer_.options().height) {
+    // Recorded thrust column of each testbed thruster (-1: not recorded).
+    for (const auto& th : cm.testbed().base.actuators.thrusters.units) {
+      const auto it = std::find(states.thrusters.begin(), states.thrusters.end(), th.name);
+      thrust_col_.push_back(it == states.thrusters.end()
+                                ? -1
+                                : static_cast<int>(it - states.thrusters.begin()));
+    }
+    thrust_.assign(thrust_col_.size(), 0.0);
+    if (!req.pip.empty()) {
+      RenderOptions po = renderOptions(req);
+      po.camera = CameraSpec::named(req.pip);
+      po.width = std::max(kMinRenderSize, (po.width / kPipFraction) & ~1);
+      po.height = std::max(kMinRenderSize, (po.height / kPipFraction) & ~1);
+      po.overlays.time = false;
+      po.overlays.guides = false;
+      po.overlays.base_trail = po.overlays.ee_trail = false;
+      pip_ = std::make_unique<Renderer>(cm, po, opt.gl);
+      pip_frame_ = Image(po.width, po.height);
+    }
+  }
 
   // One frame at time t: trails up to t, the interpolated pose, the ghost, the pixels.
   const Image& at(double t) {
@@ -106,18 +150,30 @@ class FrameMaker {
     FrameOverlay ov;
     ov.time = t;
     if (req_.overlays.ghost) ov.ghost = interpolateBasePose(*opt_.ghost, t);
+    // Events of the row at or before t: valves and wheel as recorded there.
+    const StateTable& s = poser_.table();
+    const int row = poser_.rowAtOrBefore(t);
+    for (std::size_t k = 0; k < thrust_.size(); ++k)
+      thrust_[k] = thrust_col_[k] < 0 ? 0.0 : s.thrustAt(row, thrust_col_[k]);
+    ov.thrust = thrust_;
+    if (!s.wheel_speed.empty()) ov.wheel_speed = s.wheel_speed[static_cast<std::size_t>(row)];
     renderer_.renderFrame(d_.get(), ov, frame_);
+    if (pip_) {
+      pip_->renderFrame(d_.get(), ov, pip_frame_);
+      pasteInset(pip_frame_, frame_);
+    }
     return frame_;
   }
 
  private:
   static RenderOptions renderOptions(const RenderRequest& req) {
     RenderOptions ro;
-    ro.width = req.width;
-    ro.height = req.height;
+    const bool sheet = req.kind == RenderKind::Sheet;
+    ro.width = sheet ? req.tileWidth() : req.width;
+    ro.height = sheet ? req.tileHeight() : req.height;
     ro.camera = req.camera;
     ro.overlays = req.overlays;
-    if (req.kind == RenderKind::Still) ro.samples = kStillSamples;
+    if (req.kind != RenderKind::Video) ro.samples = kStillSamples;
     return ro;
   }
 
@@ -128,38 +184,85 @@ class FrameMaker {
   TrailFeeder trails_;
   MjDataPtr d_;
   Image frame_;
+  std::vector<int> thrust_col_;  // per testbed thruster: its column in the table, or -1
+  std::vector<double> thrust_;   // per testbed thruster [N], this frame's
+  std::unique_ptr<Renderer> pip_;  // the picture-in-picture camera, or none
+  Image pip_frame_;
 };
 
 }  // namespace
 
+namespace {
+
+RenderResult renderStills(FrameMaker& frames, const RenderRequest& req,
+                          const RenderJobOptions& opt) {
+  RenderResult result;
+  // In time order, so the trails grow monotonically; files are named by time.
+  std::vector<double> times = req.times;
+  std::stable_sort(times.begin(), times.end());
+  ProgressBar bar("render " + req.name, static_cast<long>(times.size()),
+                  opt.progress && stderrIsTerminal());
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    const auto path = opt.out_dir / stillFileName(req.name, times[k]);
+    writePng(path, frames.at(times[k]));
+    result.files.push_back(path);
+    ++result.frames;
+    bar.update(static_cast<long>(k + 1));
+  }
+  bar.finish();
+  return result;
+}
+
+// The frames at evenly spaced times, tiled row by row into one PNG.
+RenderResult renderSheet(FrameMaker& frames, const RenderRequest& req, double t_end,
+                         const RenderJobOptions& opt) {
+  RenderResult result;
+  Image sheet(req.width, req.height);
+  const int tw = req.tileWidth(), th = req.tileHeight();
+  const std::vector<double> times = evenTimes(req.t_begin, t_end, req.frames);
+  ProgressBar bar("render " + req.name, req.frames, opt.progress && stderrIsTerminal());
+  for (int k = 0; k < req.frames; ++k) {
+    const Image& tile = frames.at(times[static_cast<std::size_t>(k)]);
+    const int x0 = (k % req.columns) * tw, y0 = (k / req.columns) * th;
+    for (int y = 0; y < th; ++y)
+      std::copy_n(tile.pixel(0, y), static_cast<std::size_t>(tw) * 3, sheet.pixel(x0, y0 + y));
+    bar.update(k + 1);
+  }
+  bar.finish();
+  const auto path = opt.out_dir / (req.name + ".png");
+  writePng(path, sheet);
+  result.files.push_back(path);
+  result.frames = req.frames;
+  return result;
+}
+
+}  // namespace
+
+RenderRequest resolveRenderTimes(const RenderRequest& req, const StateTable& states) {
+  RenderRequest q = req;
+  if (q.kind == RenderKind::Still && q.auto_times) {
+    for (double t : informativeTimes(states)) {
+      const bool dup = std::any_of(q.times.begin(), q.times.end(), [&](double u) {
+        return stillFileName(q.name, u) == stillFileName(q.name, t);
+      });
+      if (!dup) q.times.push_back(t);
+    }
+    q.auto_times = false;
+  }
+  return q;
+}
+
 RenderResult runRenderRequest(const CompiledModel& cm, const StateTable& states,
-                              const RenderRequest& req, const RenderJobOptions& opt) {
+                              const RenderRequest& request, const RenderJobOptions& opt) {
+  const RenderRequest req = resolveRenderTimes(request, states);
   checkRenderRequest(cm, states, req, opt);
   FrameMaker frames(cm, states, req, opt);
   const double t1 = states.tEnd();
-  RenderResult result;
-
-  if (req.kind == RenderKind::Still) {
-    // In time order, so the trails grow monotonically; files are named by time.
-    std::vector<std::size_t> order(req.times.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return req.times[a] < req.times[b]; });
-    ProgressBar bar("render " + req.name, static_cast<long>(order.size()),
-                    opt.progress && stderrIsTerminal());
-    for (std::size_t k = 0; k < order.size(); ++k) {
-      const double t = req.times[order[k]];
-      const auto path = opt.out_dir / stillFileName(req.name, t);
-      writePng(path, frames.at(t));
-      result.files.push_back(path);
-      ++result.frames;
-      bar.update(static_cast<long>(k + 1));
-    }
-    bar.finish();
-    return result;
-  }
-
   const double t_end = req.t_end < 0 ? t1 : req.t_end;
+  if (req.kind == RenderKind::Still) return renderStills(frames, req, opt);
+  if (req.kind == RenderKind::Sheet) return renderSheet(frames, req, t_end, opt);
+
+  RenderResult result;
   const int n = req.frameCount(t_end);
   VideoWriter video(opt.out_dir / (req.name + ".mp4"), req.width, req.height, req.fps, opt.video);
   result.notice = video.notice();
@@ -180,6 +283,7 @@ Image renderStill(const CompiledModel& cm, const StateTable& states, const Rende
   RenderRequest still = req;
   still.kind = RenderKind::Still;
   still.times = {t};
+  still.auto_times = false;
   checkRenderRequest(cm, states, still, opt);
   FrameMaker frames(cm, states, still, opt);
   return frames.at(t);
@@ -193,6 +297,17 @@ StateTable stateTableOf(const StateSamples& st, const Testbed& tb, const std::st
   std::vector<int> cq;
   for (const auto& L : tb.links) cq.push_back(st.column("q_" + L.name));
   const int cx = st.column("base_x");
+  // The base actuators' columns, where the testbed has them and they were recorded.
+  auto has = [&](const std::string& c) {
+    return std::find(st.columns.begin(), st.columns.end(), c) != st.columns.end();
+  };
+  std::vector<int> ct;
+  for (const auto& th : tb.base.actuators.thrusters.units) {
+    if (!has("thrust_" + th.name)) continue;
+    out.thrusters.push_back(th.name);
+    ct.push_back(st.column("thrust_" + th.name));
+  }
+  const int cw = has("wheel_speed") ? st.column("wheel_speed") : -1;
   out.t.reserve(static_cast<std::size_t>(rows));
   out.base.reserve(static_cast<std::size_t>(rows));
   out.q.reserve(static_cast<std::size_t>(rows) * out.links.size());
@@ -202,6 +317,8 @@ StateTable stateTableOf(const StateSamples& st, const Testbed& tb, const std::st
     for (int k = 0; k < 7; ++k) p[static_cast<std::size_t>(k)] = st.at(row, cx + k);
     out.base.push_back(p);
     for (int c : cq) out.q.push_back(st.at(row, c));
+    for (int c : ct) out.thrust.push_back(st.at(row, c));
+    if (cw >= 0) out.wheel_speed.push_back(st.at(row, cw));
   }
   return out;
 }
@@ -219,9 +336,9 @@ std::vector<RenderResult> renderRecorded(const CompiledModel& cm, const StateSam
     q.times.erase(std::remove_if(q.times.begin(), q.times.end(),
                                  [&](double t) { return t > t_end + 1e-9; }),
                   q.times.end());
-    if (q.kind == RenderKind::Still && q.times.empty()) continue;
-    if (q.kind == RenderKind::Video && q.t_begin > t_end) continue;
-    if (q.kind == RenderKind::Video && q.t_end > t_end) q.t_end = t_end;
+    if (q.kind == RenderKind::Still && q.times.empty() && !q.auto_times) continue;
+    if (q.kind != RenderKind::Still && q.t_begin > t_end) continue;
+    if (q.kind != RenderKind::Still && q.t_end > t_end) q.t_end = t_end;
     checkRenderRequest(cm, table, q, opt);
     todo.push_back(std::move(q));
   }

@@ -1,5 +1,9 @@
 #include "fssim/render/renderer.hpp"
 
+#include "fssim/render/stone_texture.hpp"
+#include "render/overlay_2d.hpp"
+#include "render/scene_decor.hpp"
+
 #include <GL/gl.h>
 #include <fmt/format.h>
 
@@ -7,6 +11,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 
 namespace fssim {
@@ -17,12 +23,12 @@ namespace {
 constexpr int kSceneMargin = 256;
 // Trails float this far above the table so they are not z-fighting with it [m].
 constexpr double kTrailLift = 0.01;
+// Seed of the granite's texels: the same stone in every render.
+constexpr std::uint32_t kGraniteSeed = 20160601;
 // Largest multisample count accepted in RenderOptions (GL_MAX_SAMPLES may cap it lower).
 constexpr int kMaxSamples = 16;
-// Colours of the overlays (RGBA).
-constexpr float kBaseTrailRgba[4] = {0.98f, 0.78f, 0.18f, 1.0f};
-constexpr float kEeTrailRgba[4] = {0.20f, 0.92f, 0.40f, 1.0f};
-constexpr float kGhostRgba[4] = {0.35f, 0.75f, 1.0f, 0.35f};
+using render_detail::kBaseTrailRgba;
+using render_detail::kEeTrailRgba;
 
 int fontScaleFor(int height) {
   if (height >= 1000) return mjFONTSCALE_200;
@@ -55,6 +61,23 @@ struct Trail {
   }
 };
 
+// The model's `granite` 2D texture, if any, painted as polished stone.
+void paintStoneTextures(mjModel* m) {
+  const int id = mj_name2id(m, mjOBJ_TEXTURE, "granite");
+  if (id < 0 || m->tex_type[id] != mjTEXTURE_2D) return;
+  const int w = m->tex_width[id], h = m->tex_height[id];
+  // Painted once per size (every renderer of a run shares the stone).
+  static std::mutex mu;
+  static std::map<std::pair<int, int>, std::vector<std::uint8_t>> cache;
+  std::lock_guard<std::mutex> lock(mu);
+  std::vector<std::uint8_t>& texels = cache[{w, h}];
+  if (texels.empty()) {
+    texels.resize(static_cast<std::size_t>(w) * h * 3);
+    paintPolishedGranite(texels, w, h, kGraniteSeed);
+  }
+  std::copy(texels.begin(), texels.end(), m->tex_rgb + m->tex_adr[id]);
+}
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -68,8 +91,8 @@ struct Renderer::Impl {
   mjrContext con;
   mjrRect viewport{0, 0, 0, 0};
   std::vector<unsigned char> bottom_up;  // mjr_readPixels output: row 0 at the bottom
-  int base_body = -1;
-  std::vector<int> base_geoms;
+  explicit Impl(const CompiledModel& cm) : decor(cm) {}
+  render_detail::DecorTargets decor;
   std::vector<int> ee_sites;
   Trail base_trail;
   std::vector<Trail> ee_trails;
@@ -80,12 +103,6 @@ struct Renderer::Impl {
   ~Impl() {
     if (context_made) mjr_freeContext(&con);
     if (scene_made) mjv_freeScene(&scn);
-  }
-
-  // Next free scene geom, or nullptr when the scene is full (then the overlay is cut short).
-  mjvGeom* nextGeom() {
-    if (scn.ngeom >= scn.maxgeom) return nullptr;
-    return scn.geoms + scn.ngeom;
   }
 
   // Trails are drawn with OpenGL directly, one strip each, after mjr_render and into the same
@@ -114,8 +131,9 @@ struct Renderer::Impl {
     glDisable(GL_TEXTURE_2D);
     glDisable(GL_CULL_FACE);
     glDisable(GL_BLEND);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LEQUAL);
+    // Over the geometry: a base trail under the base box, an end-effector path behind a link
+    // stay visible.
+    glDisable(GL_DEPTH_TEST);
     glDepthMask(GL_FALSE);
     const double near = cam.frustum_near;
     if (opt.overlays.base_trail)
@@ -129,6 +147,35 @@ struct Renderer::Impl {
     glPopMatrix();
     glMatrixMode(GL_MODELVIEW);
     glPopAttrib();
+  }
+
+  // Time, figures and legend (overlay_2d.hpp), over everything else.
+  void drawText(const mjData* d, const RenderOptions& opt, const FrameOverlay& ov,
+                int pads_off) {
+    const OverlayOptions& o = opt.overlays;
+    if (o.time) render_detail::drawTime(&con, viewport, ov.time);
+    if (o.events) {
+      render_detail::Figures f;
+      const int b = decor.base_body;
+      if (b >= 0) {
+        f.have_base = true;
+        f.base_x = d->xipos[3 * b];
+        f.base_y = d->xipos[3 * b + 1];
+        f.base_yaw = std::atan2(d->xmat[9 * b + 3], d->xmat[9 * b]);
+      }
+      f.wheel_speed = ov.wheel_speed;
+      f.pads_off = pads_off;
+      render_detail::drawFigures(&con, viewport, f);
+    }
+    if (!o.guides) return;
+    render_detail::LegendEntry e[4];
+    int n = 0;
+    if (o.base_trail && decor.base_body >= 0) e[n++] = {kBaseTrailRgba, "base CoM path"};
+    if (o.ee_trail && !ee_sites.empty()) e[n++] = {kEeTrailRgba, "end-effector path"};
+    if (o.ghost) e[n++] = {render_detail::kGhostRgba, "analytic model (ghost)"};
+    if (o.events && !decor.thruster_sites.empty())
+      e[n++] = {render_detail::kPlumeSheathRgba, "thruster plume"};
+    render_detail::drawLegend(&con, viewport, e, n);
   }
 
   // World -> clip space of the scene's camera: glFrustum's projection times the view (rows s,
@@ -198,29 +245,6 @@ struct Renderer::Impl {
     }
     if (open) glEnd();
   }
-
-  // The base body's primitive geoms placed at `pose` instead of the base's own pose.
-  void addGhost(const mjModel* m, const BasePose& pose) {
-    const Eigen::Matrix3d R_IB = pose.q_IB.normalized().toRotationMatrix();
-    for (int gid : base_geoms) {
-      mjvGeom* g = nextGeom();
-      if (!g) return;
-      const Eigen::Vector3d p_B(m->geom_pos[3 * gid], m->geom_pos[3 * gid + 1],
-                                m->geom_pos[3 * gid + 2]);
-      const mjtNum* qg = m->geom_quat + 4 * gid;
-      const Eigen::Matrix3d R_BG =
-          Eigen::Quaterniond(qg[0], qg[1], qg[2], qg[3]).toRotationMatrix();
-      const Eigen::Vector3d p_I = pose.p_I_B + R_IB * p_B;
-      // mjvGeom.mat is row-major; Eigen's default storage is column-major.
-      const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> R_IG = R_IB * R_BG;
-      mjtNum size[3] = {m->geom_size[3 * gid], m->geom_size[3 * gid + 1],
-                        m->geom_size[3 * gid + 2]};
-      mjv_initGeom(g, m->geom_type[gid], size, p_I.data(), R_IG.data(), kGhostRgba);
-      g->category = mjCAT_DECOR;
-      g->segid = scn.ngeom;
-      ++scn.ngeom;
-    }
-  }
 };
 
 namespace {
@@ -257,16 +281,8 @@ mjvCamera makeCamera(const CompiledModel& cm, const CameraSpec& spec) {
 
 }  // namespace
 
-// What the overlays follow: the base body, its geoms (ghost), the end-effector sites.
+// What the trails follow: the base body (decor), the end-effector sites.
 void Renderer::Impl::findOverlayTargets(const CompiledModel& cm, const RenderOptions& opt) {
-  const mjModel* m = cm.mj();
-  base_body = cm.index().base_body;
-  for (int g = 0; g < m->ngeom; ++g) {
-    const int type = m->geom_type[g];
-    if (m->geom_bodyid[g] == base_body && base_body >= 0 && type != mjGEOM_MESH &&
-        type != mjGEOM_PLANE && type != mjGEOM_HFIELD && m->geom_group[g] < 3)
-      base_geoms.push_back(g);
-  }
   ee_sites = cm.index().ee_site;
   const std::size_t cap = static_cast<std::size_t>(std::max(opt.trail_capacity, 2));
   base_trail.init(cap, opt.trail_min_step);
@@ -274,8 +290,8 @@ void Renderer::Impl::findOverlayTargets(const CompiledModel& cm, const RenderOpt
   for (auto& t : ee_trails) t.init(cap, opt.trail_min_step);
 }
 
-// GL resources. The offscreen buffer's size and multisampling come from the model; a copy of
-// the model with a larger buffer or other samples is used when the request differs.
+// GL resources. The offscreen buffer's size and multisampling come from the request (at least
+// the model's buffer size).
 // Segmentation colours must not be blended at edges: no multisampling.
 void Renderer::Impl::makeGlContext(const mjModel* m, const RenderOptions& opt) {
   GLint max_samples = 0;
@@ -284,20 +300,17 @@ void Renderer::Impl::makeGlContext(const mjModel* m, const RenderOptions& opt) {
       opt.segmentation ? 0 : (opt.samples < 0 ? m->vis.quality.offsamples : opt.samples);
   const int n_samples = std::min(want, std::max<int>(max_samples, 0));
   mjr_defaultContext(&con);
-  const mjModel* mgl = m;
-  mjModel* copy = nullptr;
-  if (opt.width > m->vis.global.offwidth || opt.height > m->vis.global.offheight ||
-      n_samples != m->vis.quality.offsamples) {
-    copy = mj_copyModel(nullptr, m);
-    copy->vis.global.offwidth = std::max(opt.width, m->vis.global.offwidth);
-    copy->vis.global.offheight = std::max(opt.height, m->vis.global.offheight);
-    copy->vis.quality.offsamples = n_samples;
-    mgl = copy;
-  }
-  mjr_makeContext(mgl, &con, fontScaleFor(opt.height));
+  // A copy for the GL resources: its buffer size and samples as requested, the granite's texels
+  // painted (stone_texture.hpp); the simulation's model is never changed.
+  mjModel* copy = mj_copyModel(nullptr, m);
+  copy->vis.global.offwidth = std::max(opt.width, m->vis.global.offwidth);
+  copy->vis.global.offheight = std::max(opt.height, m->vis.global.offheight);
+  copy->vis.quality.offsamples = n_samples;
+  paintStoneTextures(copy);
+  mjr_makeContext(copy, &con, fontScaleFor(opt.height));
   context_made = true;
   samples = n_samples;
-  if (copy) mj_deleteModel(copy);
+  mj_deleteModel(copy);
   mjr_setBuffer(mjFB_OFFSCREEN, &con);
   if (con.currentBuffer != mjFB_OFFSCREEN)
     throw std::runtime_error("the GL context has no offscreen framebuffer for MuJoCo");
@@ -306,7 +319,7 @@ void Renderer::Impl::makeGlContext(const mjModel* m, const RenderOptions& opt) {
 }
 
 Renderer::Renderer(const CompiledModel& cm, RenderOptions opt, std::shared_ptr<OffscreenGl> gl)
-    : m_(cm.mj()), opt_(std::move(opt)), impl_(std::make_unique<Impl>()) {
+    : m_(cm.mj()), opt_(std::move(opt)), impl_(std::make_unique<Impl>(cm)) {
   if (opt_.width <= 0 || opt_.height <= 0 || opt_.width > 8192 || opt_.height > 8192)
     throw std::invalid_argument(
         fmt::format("Renderer: bad image size {}x{}", opt_.width, opt_.height));
@@ -327,7 +340,9 @@ Renderer::Renderer(const CompiledModel& cm, RenderOptions opt, std::shared_ptr<O
 
   // Scene with room for the model, the trails and the ghost.
   const int max_geom = m_->ngeom + m_->nsite + m_->njnt + m_->nbody + m_->ncam + m_->nlight +
-                       static_cast<int>(I.base_geoms.size()) + kSceneMargin;
+                       static_cast<int>(I.decor.base_geoms.size()) +
+                       2 * static_cast<int>(I.decor.thruster_sites.size()) +
+                       static_cast<int>(I.decor.pad_sites.size()) + kSceneMargin;
   mjv_defaultScene(&I.scn);
   mjv_makeScene(m_, &I.scn, max_geom);
   I.scene_made = true;
@@ -355,19 +370,23 @@ void Renderer::renderFrame(const mjData* d, const FrameOverlay& overlay, Image& 
   mjv_updateScene(m_, const_cast<mjData*>(d), &I.vopt, nullptr, &I.cam, mjCAT_ALL, &I.scn);
   // This renderer's framebuffer: another renderer's context may have been made since.
   mjr_setBuffer(mjFB_OFFSCREEN, &I.con);
-  if (opt_.overlays.ghost && overlay.ghost) I.addGhost(m_, *overlay.ghost);
+  if (opt_.overlays.ghost && overlay.ghost)
+    render_detail::addGhost(I.decor, m_, overlay.ghost->p_I_B, overlay.ghost->q_IB, I.scn);
+  int pads_off = 0;
+  if (opt_.overlays.events) {
+    render_detail::addPlumes(I.decor, d, overlay.thrust, I.scn);
+    pads_off = render_detail::addPadsOffTable(I.decor, d, I.scn);
+  }
+  if (opt_.overlays.guides && !opt_.segmentation) render_detail::addGuides(I.decor, I.scn);
   if (opt_.segmentation) {
     // Segment id = scene geom index, so segmentOfGeom() can map pixels back to model geoms.
     for (int i = 0; i < I.scn.ngeom; ++i) I.scn.geoms[i].segid = i;
   }
 
   mjr_render(I.viewport, &I.scn, &I.con);
-  if (!opt_.segmentation && (opt_.overlays.base_trail || opt_.overlays.ee_trail))
-    I.drawTrails(opt_);
-  if (opt_.overlays.time && !opt_.segmentation) {
-    char text[48];
-    std::snprintf(text, sizeof(text), "%.2f s", overlay.time);
-    mjr_overlay(mjFONT_BIG, mjGRID_TOPLEFT, I.viewport, "t", text, &I.con);
+  if (!opt_.segmentation) {
+    if (opt_.overlays.base_trail || opt_.overlays.ee_trail) I.drawTrails(opt_);
+    I.drawText(d, opt_, overlay, pads_off);
   }
   mjr_readPixels(I.bottom_up.data(), nullptr, I.viewport, &I.con);
 
@@ -379,8 +398,8 @@ void Renderer::renderFrame(const mjData* d, const FrameOverlay& overlay, Image& 
 
 void Renderer::recordTrail(const mjData* d) {
   Impl& I = *impl_;
-  if (I.base_body >= 0) {
-    const mjtNum* p = d->xipos + 3 * I.base_body;  // base CoM, dropped onto the table
+  if (I.decor.base_body >= 0) {
+    const mjtNum* p = d->xipos + 3 * I.decor.base_body;  // base CoM, dropped onto the table
     I.base_trail.add(Eigen::Vector3d(p[0], p[1], kTrailLift));
   }
   for (std::size_t k = 0; k < I.ee_sites.size(); ++k) {

@@ -41,6 +41,30 @@ std::vector<std::string> splitCells(const std::string& line) {
 const char* kBaseColumns[7] = {"base_x",  "base_y",  "base_z", "base_qw",
                                "base_qx", "base_qy", "base_qz"};
 
+// Columns by prefix: q_<link>, thrust_<thruster>; wheel_speed. Names go into `s`.
+struct OptionalColumns {
+  std::vector<int> q, thrust;
+  int wheel = -1;
+};
+
+OptionalColumns findOptionalColumns(const std::vector<std::string>& header, StateTable& s) {
+  OptionalColumns out;
+  const std::string thrust_prefix = "thrust_";
+  for (std::size_t c = 0; c < header.size(); ++c) {
+    if (header[c].size() > 2 && header[c].compare(0, 2, "q_") == 0) {
+      s.links.push_back(header[c].substr(2));
+      out.q.push_back(static_cast<int>(c));
+    } else if (header[c].size() > thrust_prefix.size() &&
+               header[c].compare(0, thrust_prefix.size(), thrust_prefix) == 0) {
+      s.thrusters.push_back(header[c].substr(thrust_prefix.size()));
+      out.thrust.push_back(static_cast<int>(c));
+    } else if (header[c] == "wheel_speed") {
+      out.wheel = static_cast<int>(c);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 StateTable parseStateCsv(const std::string& text, const std::string& file) {
@@ -70,13 +94,10 @@ StateTable parseStateCsv(const std::string& text, const std::string& file) {
   const int col_t = column("t");
   std::array<int, 7> col_base{};
   for (int k = 0; k < 7; ++k) col_base[k] = column(kBaseColumns[k]);
-  std::vector<int> col_q;
-  for (std::size_t c = 0; c < header.size(); ++c) {
-    if (header[c].size() > 2 && header[c].compare(0, 2, "q_") == 0) {
-      s.links.push_back(header[c].substr(2));
-      col_q.push_back(static_cast<int>(c));
-    }
-  }
+  const OptionalColumns opt = findOptionalColumns(header, s);
+  const std::vector<int>& col_q = opt.q;
+  const std::vector<int>& col_thrust = opt.thrust;
+  const int col_wheel = opt.wheel;
   const int header_line = lineno;
 
   // Rows.
@@ -111,6 +132,8 @@ StateTable parseStateCsv(const std::string& text, const std::string& file) {
     s.t.push_back(t);
     s.base.push_back(b);
     for (int c : col_q) s.q.push_back(value(c));
+    for (int c : col_thrust) s.thrust.push_back(value(c));
+    if (col_wheel >= 0) s.wheel_speed.push_back(value(col_wheel));
   }
   if (s.t.empty()) throw InputError(file, lineno, "", "no samples after the header row");
   return s;

@@ -221,7 +221,10 @@ Scenario parseScenario(const YAML::Node& root, const std::filesystem::path& file
                           s.steps, s.outputs.state_every, kMaxStateRows,
                           s.steps / (kMaxStateRows - 1) + 1));
   if (!sr.output_subdir.empty()) s.outputs.dir /= sr.output_subdir;
-  if (root["render"]) readRender(root["render"], top / "render", s);
+  if (root["render"])
+    readRender(root["render"], top / "render", s);
+  else
+    s.render = defaultRenderRequests(s.file);
   return s;
 }
 

@@ -48,8 +48,14 @@ void checkScenarioAgainstModel(const Scenario& s, const CompiledModel& cm,
                                const devices::DeviceSet& dev) {
   const std::string why = dev.checkTimestep(cm.timestep());
   if (!why.empty()) throw InputError(s.file, s.where.timestep.line, s.where.timestep.key, why);
-  for (std::size_t i = 0; i < s.render.size(); ++i)
+  for (std::size_t i = 0; i < s.render.size(); ++i) {
     checkRenderCamera(s.render[i], cm, fmt::format("render[{}].camera", i));
+    if (!s.render[i].pip.empty()) {
+      RenderRequest pip = s.render[i];
+      pip.camera = CameraSpec::named(pip.pip);
+      checkRenderCamera(pip, cm, fmt::format("render[{}].pip", i));
+    }
+  }
 }
 
 }  // namespace fssim

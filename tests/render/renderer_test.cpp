@@ -125,6 +125,12 @@ TEST(Renderer, BaseAppearsAtItsProjectedPosition) {
 // Same state, same pixels: twice with one renderer, once with a second one, and once more with
 // the first after the second was made (each renders into its own framebuffer), with the
 // model's multisampling and with 4 samples (what stills use).
+FrameOverlay timeOverlay(double t) {
+  FrameOverlay o;
+  o.time = t;
+  return o;
+}
+
 TEST(Renderer, SameStateGivesSamePixels) {
   MujocoWarningGuard guard;
   const test::TestModel m = test::nominalModel();
@@ -139,12 +145,12 @@ TEST(Renderer, SameStateGivesSamePixels) {
     opt.samples = samples;
     Renderer r(*m, opt);
     r.recordTrail(d.get());
-    const Image a = r.renderFrame(d.get(), FrameOverlay{1.5, {}});
-    const Image b = r.renderFrame(d.get(), FrameOverlay{1.5, {}});
+    const Image a = r.renderFrame(d.get(), timeOverlay(1.5));
+    const Image b = r.renderFrame(d.get(), timeOverlay(1.5));
     Renderer r2(*m, opt);
     r2.recordTrail(d.get());
-    const Image c = r2.renderFrame(d.get(), FrameOverlay{1.5, {}});
-    const Image e = r.renderFrame(d.get(), FrameOverlay{1.5, {}});
+    const Image c = r2.renderFrame(d.get(), timeOverlay(1.5));
+    const Image e = r.renderFrame(d.get(), timeOverlay(1.5));
     EXPECT_TRUE(a == b);
     EXPECT_TRUE(a == c);
     EXPECT_TRUE(a == e);

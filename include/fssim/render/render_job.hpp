@@ -41,8 +41,14 @@ struct RenderResult {
 void checkRenderRequest(const CompiledModel& cm, const StateTable& states, const RenderRequest& req,
                         const RenderJobOptions& opt);
 
-/// Renders `req` from `states` on model `cm` (checkRenderRequest first). Files appear
-/// atomically.
+/// `req` with `times: auto` replaced by the informative times of `states`
+/// (render/still_times.hpp, informativeTimes); other requests unchanged.
+RenderRequest resolveRenderTimes(const RenderRequest& req, const StateTable& states);
+
+/// Renders `req` from `states` on model `cm` (resolveRenderTimes, checkRenderRequest first):
+/// stills `<name>_t<time>.png`, a video `<name>.mp4`, or a contact sheet `<name>.png` (the
+/// request's frames evenly spaced over its span, tiled row by row, each with its time). Files
+/// appear atomically.
 RenderResult runRenderRequest(const CompiledModel& cm, const StateTable& states,
                               const RenderRequest& req, const RenderJobOptions& opt);
 

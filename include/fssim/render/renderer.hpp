@@ -2,19 +2,24 @@
 /// @file renderer.hpp
 /// @brief Offscreen frames of a MuJoCo model with overlays that make the physics visible: the
 /// simulated time, the paths of the base and of the end effectors as trails on the table, and
-/// a translucent ghost of a second base pose (the analytic model's, for the compare tool).
+/// a translucent ghost of a second base pose (the analytic model's, for the compare tool);
+/// events (plumes of firing thrusters, pads off the table, the wheel's speed) and guides (scale
+/// bar, axes glyph, legend).
 ///
 /// Uses MuJoCo's renderer (mjv_updateScene, mjr_render, mjr_readPixels) on the shared OSMesa
 /// context (fssim/render/gl_context.hpp). The ghost is extra geoms added to the abstract scene;
 /// trails are ribbons of constant width in pixels, drawn with OpenGL after mjr_render into the
-/// same depth-tested buffer. Both are hidden by the model's own geoms where those are in front.
+/// same buffer over the geometry (never hidden by it). Plumes, pad markers, the scale bar and the
+/// axes glyph are scene geoms (sim/render/scene_decor.hpp); text and legend are drawn last.
 
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <memory>
+#include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -51,6 +56,12 @@ struct BasePose {
 struct FrameOverlay {
   double time = 0.0;              ///< [s] shown when OverlayOptions::time
   std::optional<BasePose> ghost;  ///< drawn when OverlayOptions::ghost and set
+  /// Thrust per thruster of the testbed (its order) [N], drawn as plumes when
+  /// OverlayOptions::events; empty: none firing. Not owned.
+  std::span<const double> thrust;
+  /// Reaction wheel speed relative to the base [rad/s], shown when OverlayOptions::events and
+  /// finite.
+  double wheel_speed = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Renders frames of one model with one camera at one size. Construction makes the MuJoCo

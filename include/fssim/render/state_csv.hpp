@@ -5,7 +5,9 @@
 ///
 /// CSV: a header row, then one row per sample. Columns are found by name: `t`, `base_x`,
 /// `base_y`, `base_z`, `base_qw`, `base_qx`, `base_qy`, `base_qz` (base body pose in I) and
-/// `q_<link>` for every link (joint coordinate without offset); other columns are ignored.
+/// `q_<link>` for every link (joint coordinate without offset); optional, when the base has
+/// them: `thrust_<thruster>` [N] per thruster and `wheel_speed` [rad/s] (the base actuators'
+/// columns, fssim/devices/base_actuator_set.hpp); other columns are ignored.
 
 #include <mujoco/mujoco.h>
 
@@ -26,9 +28,15 @@ struct StateTable {
   /// Base pose per row: x, y, z [m], qw, qx, qy, qz (unit quaternion, R_IB).
   std::vector<std::array<double, 7>> base;
   std::vector<double> q;  ///< rows x links.size(), row-major [rad or m]
+  std::vector<std::string> thrusters;  ///< from the thrust_<name> columns, in column order
+  std::vector<double> thrust;          ///< rows x thrusters.size(), row-major [N]
+  std::vector<double> wheel_speed;     ///< per row [rad/s]; empty without a wheel column
 
   int rows() const { return static_cast<int>(t.size()); }
   double qAt(int row, int j) const { return q[static_cast<std::size_t>(row) * links.size() + j]; }
+  double thrustAt(int row, int k) const {
+    return thrust[static_cast<std::size_t>(row) * thrusters.size() + k];
+  }
   double tBegin() const { return t.front(); }
   double tEnd() const { return t.back(); }
 };

@@ -4,9 +4,11 @@
 /// out) in a scenario's `render:` list (or built by the CLI):
 ///
 ///     render:
-///       - kind: still                 # still | video
+///       - kind: still                 # still | video | sheet
 ///         name: start                 # output stem (default: kind_camera)
-///         times: [0.0, 5.0]           # still: simulated times [s]
+///         times: [0.0, 5.0]           # still: simulated times [s], or `auto`: each
+///                                     # maneuver's largest excursion and end, the run's end,
+///                                     # chosen from the recorded rows (render/still_times.hpp)
 ///         camera: top                 # top | oblique | track | any model camera, or
 ///                                     # {lookat: [x,y,z], distance: d, azimuth_deg: a,
 ///                                     #  elevation_deg: e}
@@ -15,7 +17,16 @@
 ///       - kind: video
 ///         span: [0.0, 10.0]           # video: simulated time span [s] (default: whole run)
 ///         fps: 30
-///         overlays: {time: true, base_trail: true, ee_trail: true, ghost: false}
+///         pip: track                  # a second model camera, inset at the bottom right
+///         overlays: {time: true, base_trail: true, ee_trail: true, ghost: false,
+///                    events: true, guides: true}
+///       - kind: sheet                 # contact sheet: one PNG `<name>.png` of `frames` frames
+///         frames: 8                   # evenly spaced over the span (default: whole run),
+///         columns: 4                  # tiled row by row, each with its time; width and
+///         width: 1280                 # height are the whole sheet's
+///         height: 480
+///
+/// A scenario without a `render:` key gets defaultRenderRequests() (`render: []` asks for none).
 
 #include <yaml-cpp/yaml.h>
 
@@ -50,27 +61,50 @@ struct OverlayOptions {
   bool base_trail = true;  ///< path of the base CoM projected on the table
   bool ee_trail = true;    ///< path of every end effector (`<leaf>_ee` sites)
   bool ghost = false;      ///< translucent base at FrameOverlay::ghost
+  /// Events from the recorded rows: plumes of firing thrusters (length by thrust), a red ring
+  /// at every pad off the table, the wheel's speed among the figures at the bottom left.
+  bool events = true;
+  /// Guides: a 1 m scale bar and an x/y/z axes glyph on the table, a legend of the trails and
+  /// the ghost (top right).
+  bool guides = true;
 };
 
-enum class RenderKind { Still, Video };
+enum class RenderKind { Still, Video, Sheet };
 
 struct RenderRequest {
   RenderKind kind = RenderKind::Still;
   std::string name;           ///< output stem: `<name>_t<time>.png` or `<name>.mp4`
   std::vector<double> times;  ///< still: simulated times [s]
-  double t_begin = 0.0;       ///< video: span [s]; t_end < 0 = the end of the run
+  bool auto_times = false;    ///< still: `times: auto` (times chosen when rendering)
+  int frames = 8;             ///< sheet: number of frames
+  int columns = 4;            ///< sheet: frames per row
+  double t_begin = 0.0;       ///< video, sheet: span [s]; t_end < 0 = the end of the run
   double t_end = -1.0;
   int width = 640;  ///< [px]; videos need even sizes
   int height = 480;
   double fps = 30.0;  ///< video frame rate [1/s]
   CameraSpec camera;
+  /// Picture-in-picture: a second model camera's view (empty: none) in the bottom-right
+  /// corner, a quarter of the width (stills and videos).
+  std::string pip;
   OverlayOptions overlays;
   std::string file;  ///< where the request was written, for later errors
   int line = 0;
 
   /// Number of frames of a video over [t_begin, t_end]: floor(span * fps + 1e-9) + 1.
   int frameCount(double t_end_resolved) const;
+  /// Rows of a sheet's tiles, ceil(frames / columns), and a tile's size [px].
+  int sheetRows() const { return (frames + columns - 1) / columns; }
+  int tileWidth() const { return width / columns; }
+  int tileHeight() const { return height / sheetRows(); }
 };
+
+inline constexpr int kMaxSheetFrames = 64;
+
+/// The requests of a scenario without a `render:` key, attributed to `file`: stills of the
+/// oblique camera at `times: auto` (name `oblique`, 640x480) and a contact sheet of 8 frames
+/// over the whole run (name `sheet`, 1280x480).
+std::vector<RenderRequest> defaultRenderRequests(const std::string& file);
 
 /// Size limits [px].
 inline constexpr int kMinRenderSize = 16;

@@ -1,0 +1,62 @@
+#pragma once
+// Geoms the renderer adds to MuJoCo's abstract scene besides the model's own (renderer.hpp):
+// plumes of firing thrusters, markers on pads off the table, the ghost of a second base pose.
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <span>
+#include <vector>
+
+#include "fssim/model/compiled_model.hpp"
+
+namespace fssim::render_detail {
+
+// Plume length per newton of thrust [m/N]: the standard 0.15 N valve gives a 0.24 m plume.
+inline constexpr double kPlumeMetersPerNewton = 1.6;
+// Colours shared by the drawing and the legend (RGBA).
+inline constexpr float kBaseTrailRgba[4] = {0.98f, 0.78f, 0.18f, 1.0f};
+inline constexpr float kEeTrailRgba[4] = {0.20f, 0.92f, 0.40f, 1.0f};
+inline constexpr float kGhostRgba[4] = {0.35f, 0.75f, 1.0f, 0.35f};
+inline constexpr float kPlumeSheathRgba[4] = {0.55f, 0.80f, 1.0f, 0.35f};
+inline constexpr float kPadOffRgba[4] = {0.95f, 0.10f, 0.10f, 0.9f};
+// Thrust below this is not drawn [N].
+inline constexpr double kPlumeMinThrust = 1e-6;
+
+// What the decor follows in the model, found once.
+struct DecorTargets {
+  int base_body = -1;
+  std::vector<int> base_geoms;              // primitive geoms of the base body (the ghost)
+  std::vector<int> thruster_sites;          // testbed order
+  std::vector<Eigen::Vector3d> thrust_dir;  // unit force direction on the base, in B
+  std::vector<int> pad_sites;               // base and link pads
+  Eigen::Vector2d table_half = Eigen::Vector2d::Zero();  // [m]; zero: no table (free space)
+
+  explicit DecorTargets(const CompiledModel& cm);
+};
+
+// Next free scene geom, or nullptr when the scene is full (then the decor is cut short).
+inline mjvGeom* nextGeom(mjvScene& scn) {
+  return scn.ngeom >= scn.maxgeom ? nullptr : scn.geoms + scn.ngeom;
+}
+
+// A plume per thruster whose thrust (testbed order, [N]) is above kPlumeMinThrust: a bright
+// core inside a translucent sheath, both ellipsoids along the exhaust (-direction in I) from
+// the nozzle, of length kPlumeMetersPerNewton * thrust. Kinematics must be current in `d`.
+void addPlumes(const DecorTargets& t, const mjData* d, std::span<const double> thrust,
+               mjvScene& scn);
+
+// A red ring at every pad whose centre is off the table (|x| or |y| beyond the half size);
+// returns how many are off.
+int addPadsOffTable(const DecorTargets& t, const mjData* d, mjvScene& scn);
+
+// Guides on the table (none in free space), along its far (+y) edge: an axes glyph of I (x red,
+// y green, z blue arrows, labelled) 0.72 m from the -x corner, and beside it a 1 m scale bar
+// with 0.25 m ticks and the label "1 m".
+void addGuides(const DecorTargets& t, mjvScene& scn);
+
+// The base body's primitive geoms at pose (p_I_B, q_IB) instead of the base's own pose.
+void addGhost(const DecorTargets& t, const mjModel* m, const Eigen::Vector3d& p_I_B,
+              const Eigen::Quaterniond& q_IB, mjvScene& scn);
+
+}  // namespace fssim::render_detail
