@@ -52,9 +52,10 @@ if(NOT OSMESA_LIBRARY OR NOT OSMESA_INCLUDE_DIR)
 endif()
 
 # --- Library parts: one static library per folder of sim/ ---------------------------------------
-# fssim_part(NAME DEPS...) builds sim/NAME/*.cpp into fssim_NAME.
-function(fssim_part name)
-  file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/sim/${name}/*.cpp)
+# fssim_part_in(NAME DIR DEPS...) builds sim/DIR/*.cpp into fssim_NAME; fssim_part(NAME DEPS...)
+# is fssim_part_in(NAME NAME DEPS...).
+function(fssim_part_in name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/sim/${dir}/*.cpp)
   if(NOT srcs)
     return()
   endif()
@@ -64,6 +65,9 @@ function(fssim_part name)
                                     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                              PRIVATE ${PROJECT_SOURCE_DIR}/sim)
   target_link_libraries(fssim_${name} PUBLIC ${ARGN})
+endfunction()
+function(fssim_part name)
+  fssim_part_in(${name} ${name} ${ARGN})
 endfunction()
 
 # Provenance: the git revision, captured at build time into the one-file library fssim_version
@@ -79,12 +83,13 @@ add_library(fssim_version STATIC ${FSSIM_VERSION_CPP})
 add_dependencies(fssim_version fssim_git_revision)
 
 # Layers: util < model < {dynamics, devices} < scenario (pure description) < reactionless
-# (planner, `reactionless:` section) < control (closed loops, `control:` section) < simulation
-# (compiled model run, step API, runner, outputs) < {render, compare, calibrate, twin, view} < sweep (many runs). The
-# twin's `twin:` section (sim/twin/config, a pure description) sits below the simulation, which
-# registers it.
-set(FSSIM_PARTS util model dynamics devices scenario reactionless control simulation render
-                compare calibrate twin view sweep)
+# (planner, `reactionless:` section) < control (closed loops, `control:` section), twin_config
+# (the twin's `twin:` section, sim/twin/config: a pure description) < sections (the one set of
+# every part's scenario sections) < simulation (compiled model run, step API, runner, outputs)
+# < {render, compare, calibrate, twin, view} < jobs (a run's outputs and renders; the compare,
+# reactionless and calibrate jobs the CLI and Python adapt) < sweep (many runs).
+set(FSSIM_PARTS util model dynamics devices scenario reactionless control twin_config sections
+                simulation render compare calibrate twin view jobs sweep)
 fssim_part(util fssim_version mujoco::mujoco fmt::fmt nlohmann_json::nlohmann_json)
 fssim_part(model fssim_util mujoco::mujoco Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 fssim_part(dynamics fssim_model)
@@ -92,15 +97,10 @@ fssim_part(devices fssim_model)
 fssim_part(scenario fssim_devices)
 fssim_part(reactionless fssim_scenario fssim_dynamics)
 fssim_part(control fssim_scenario fssim_devices fssim_dynamics)
-file(GLOB twin_config_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/sim/twin/config/*.cpp)
-add_library(fssim_twin_config STATIC ${twin_config_srcs})
-target_include_directories(fssim_twin_config
-                           PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-                           PRIVATE ${PROJECT_SOURCE_DIR}/sim)
-target_link_libraries(fssim_twin_config PUBLIC fssim_scenario)
+fssim_part_in(twin_config twin/config fssim_scenario)
+fssim_part(sections fssim_reactionless fssim_control fssim_twin_config)
 fssim_part(simulation fssim_scenario fssim_devices fssim_dynamics fssim_reactionless
-                      fssim_control fssim_twin_config)
+                      fssim_control fssim_sections)
 fssim_part(render fssim_model fssim_scenario ${OSMESA_LIBRARY} PNG::PNG)
 if(TARGET fssim_render)
   target_include_directories(fssim_render PUBLIC $<BUILD_INTERFACE:${OSMESA_INCLUDE_DIR}>)
@@ -144,6 +144,7 @@ if(TARGET fssim_view)
     FSSIM_THREE_VERSION="${FSSIM_THREE_VERSION}" FSSIM_DYGRAPH_VERSION="${FSSIM_DYGRAPH_VERSION}"
     FSSIM_VERSION="${PROJECT_VERSION}")
 endif()
+fssim_part(jobs fssim_simulation fssim_render fssim_compare fssim_reactionless fssim_calibrate)
 fssim_part(sweep fssim_compare fssim_simulation fssim_dynamics)
 
 set(FSSIM_ALL_PARTS)
@@ -152,8 +153,6 @@ foreach(p ${FSSIM_PARTS})
     list(APPEND FSSIM_ALL_PARTS fssim_${p})
   endif()
 endforeach()
-# The twin's section library is linked by the simulation, so it is installed and exported too.
-list(APPEND FSSIM_ALL_PARTS fssim_twin_config)
 
 # --- The fssim command --------------------------------------------------------------------------
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/sim/cli/*.cpp)

@@ -26,6 +26,7 @@
 #include "fssim/model/mjcf.hpp"
 #include "fssim/model/testbed_loader.hpp"
 #include "fssim/scenario/scenario.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/simulation/runner.hpp"
 #include "fssim/simulation/simulation.hpp"
 #include "rate_reporter.hpp"

@@ -57,7 +57,7 @@ void BM_Analytic(benchmark::State& st) {
 }
 
 void runMujoco(benchmark::State& st, bool fullM) {
-  MjcfOptions opt;
+  ModelOptions opt;
   opt.bearing = BearingModel::Ideal;
   MjModelPtr mj = buildMujocoModel(nominal(), opt);
   MjDataPtr d(mj_makeData(mj.get()));

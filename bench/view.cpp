@@ -17,6 +17,7 @@
 
 #include "../tests/view/webdriver.hpp"
 #include "fssim/render/state_csv.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/simulation/runner.hpp"
 #include "fssim/simulation/state_sampler.hpp"
 #include "fssim/util/atomic_file.hpp"

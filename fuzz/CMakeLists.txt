@@ -8,7 +8,7 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
                       "(Debian packages clang-14, libfuzzer-14-dev)")
 endif()
 set(fuzz_parts testbed fssim_model state_csv fssim_render captures fssim_calibrate
-    telemetry fssim_devices scenario fssim_simulation)
+    telemetry fssim_devices scenario fssim_sections)
 while(fuzz_parts)
   list(POP_FRONT fuzz_parts name part)
   add_executable(fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}_fuzz.cpp)

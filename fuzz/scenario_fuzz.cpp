@@ -1,5 +1,6 @@
-// Fuzzes the scenario loader on YAML text: parseScenario (after YAML::Load), every registered
-// section included (reactionless: plans at load), may only throw fssim::InputError. Shipped
+// Fuzzes the scenario loader on YAML text: parseScenario (after YAML::Load), every part's
+// section (builtinSections()) included (reactionless: plans at load), may only throw
+// fssim::InputError. Shipped
 // testbeds are found through FSSIM_DATA_DIR (set to the source tree at start-up unless given),
 // so seeds name `testbed: models/...` as the shipped scenarios do. Anything else escaping, and
 // any sanitizer report, is a finding.
@@ -10,12 +11,11 @@
 
 #include "fssim/model/yaml_util.hpp"
 #include "fssim/scenario/scenario.hpp"
-#include "fssim/simulation/simulation.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 #include "fuzz_yaml.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   ::setenv("FSSIM_DATA_DIR", FSSIM_SOURCE_DIR, 0);
-  fssim::registerBuiltinSections();
   return 0;
 }
 

@@ -18,7 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // What the loader accepted, the MJCF writer must write (every bearing model may refuse pads
     // only with InputError).
     for (const auto b : {fssim::BearingModel::Ideal, fssim::BearingModel::Contact}) {
-      fssim::MjcfOptions opt;
+      fssim::ModelOptions opt;
       opt.bearing = b;
       (void)fssim::generateMjcf(tb, opt);
     }

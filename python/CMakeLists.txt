@@ -45,7 +45,7 @@ message(STATUS "fssim Python module: built for ${Python3_EXECUTABLE} (Python "
 # semantic interposition (so the parts' own calls still inline as in the executables).
 set(fssim_py_libs ${FSSIM_ALL_PARTS})
 # ... and the static libraries they link that are not parts.
-foreach(lib fssim_version fssim_twin_config)
+foreach(lib fssim_version)
   if(TARGET ${lib})
     list(APPEND fssim_py_libs ${lib})
   endif()
@@ -57,8 +57,6 @@ endforeach()
 
 set(pkg_dir ${CMAKE_CURRENT_BINARY_DIR}/fssim)
 file(GLOB ext_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-# `fssim run`'s output writing (files, then the scenario's renders), shared with the CLI.
-list(APPEND ext_srcs ${PROJECT_SOURCE_DIR}/sim/cli/run_outputs.cpp)
 pybind11_add_module(_fssim MODULE ${ext_srcs})
 target_include_directories(_fssim PRIVATE ${PROJECT_SOURCE_DIR}/sim ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(_fssim PRIVATE ${FSSIM_ALL_PARTS})

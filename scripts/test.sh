@@ -2,6 +2,10 @@
 # Builds fssim in Release (build/) and runs the whole GoogleTest suite through ctest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# Sizes first (no build needed): the check itself on its fixture, then files over 450 lines and
+# functions over 80 in sim/ and python/src/ fail the run (scripts/check-sizes.py).
+python3 scripts/tests/check_sizes_test.py
+python3 scripts/check-sizes.py sim python/src
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DFSSIM_BUILD_TESTS=ON -DFSSIM_BUILD_BENCH=ON
 cmake --build build -j"$(nproc)"
 # The Slurm tests run on a one-node cluster started here and stopped on exit (scripts/slurm-ci.sh);

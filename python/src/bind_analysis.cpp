@@ -8,6 +8,7 @@
 #include "fssim/calibrate/design.hpp"
 #include "fssim/calibrate/dynamic.hpp"
 #include "fssim/calibrate/kinematic.hpp"
+#include "fssim/jobs/calibrate_job.hpp"
 #include "fssim/model/testbed_loader.hpp"
 #include "fssim/simulation/outputs.hpp"
 #include "fssim/util/atomic_file.hpp"
@@ -52,19 +53,20 @@ calib::SolveSettings solveSettings(const std::string& robust, double sigma_pos,
   return s;
 }
 
-// The report dict; the report JSON and the calibrated testbed written when asked for.
-pyb::object finishCalibration(calib::CalibrationReport rep, const std::string& truth_file,
-                              const Testbed& tb, calib::TestbedEdits edits, const OptPath& output,
+// Runs the job (GIL released); the report dict; the report JSON and the calibrated testbed
+// written when asked for.
+pyb::object finishCalibration(const jobs::CalibrationJob& job, const OptPath& output,
                               const OptPath& json) {
-  rep.truth_file = truth_file;
-  const std::string report = calib::reportJson(rep);
+  std::optional<jobs::CalibrationResult> r;
+  {
+    pyb::gil_scoped_release release;
+    r = jobs::runCalibration(job);
+  }
+  const std::string report = calib::reportJson(r->report);
   if (output) {
-    edits.comment = {
-        fmt::format("{} calibration by fssim.calibrate_{} (Python) from {} ({} {}),",
-                    rep.kind == "kinematic" ? "Kinematic" : "Dynamic", rep.kind, rep.input,
-                    rep.observations, rep.kind == "kinematic" ? "captures" : "maneuvers"),
-        fmt::format("starting from {}. Calibrated keys are per-link overrides.", tb.source)};
-    const std::string yaml = calib::editTestbedYaml(tb.source, tb, edits);
+    const std::string yaml =
+        jobs::calibratedTestbedYaml(*r, job.testbed, job.testbed.source,
+                                    fmt::format("fssim.calibrate_{} (Python)", r->report.kind));
     if (json) writeFileAtomic(*json, report);
     writeFileAtomic(*output, yaml);
   } else if (json) {
@@ -80,10 +82,13 @@ pyb::object calibrateKinematic(const pyb::object& captures, const pyb::object& t
                                const std::string& base_pose, std::optional<double> sigma_base_pos,
                                std::optional<double> sigma_base_angle_deg, const OptPath& output,
                                const OptPath& json) {
-  const Testbed tb = testbedArg(testbed);
-  const std::optional<Testbed> tr = optionalTestbed(truth);
-  const calib::CsvTable table = tableArg(captures);
-  calib::KinematicOptions opt;
+  jobs::CalibrationJob job;
+  job.kind = jobs::CalibrationKind::Kinematic;
+  job.testbed = testbedArg(testbed);
+  job.truth = optionalTestbed(truth);
+  job.truth_file = job.truth ? job.truth->source : "";
+  job.table = tableArg(captures);
+  calib::KinematicOptions& opt = job.kinematic;
   opt.arm = arm;
   opt.ee = ee;
   opt.group = calib::parseGroup(group);
@@ -93,12 +98,7 @@ pyb::object calibrateKinematic(const pyb::object& captures, const pyb::object& t
   opt.base.estimate = base_pose == "estimated";
   opt.base.sigma_position = sigma_base_pos.value_or(sigma_pos);
   opt.base.sigma_angle = sigma_base_angle_deg.value_or(sigma_angle_deg) * kDeg;
-  std::optional<calib::KinematicResult> r;
-  {
-    pyb::gil_scoped_release release;
-    r = calib::calibrateKinematic(tb, table, opt, tr ? &*tr : nullptr);
-  }
-  return finishCalibration(r->report, tr ? tr->source : "", tb, r->edits, output, json);
+  return finishCalibration(job, output, json);
 }
 
 pyb::object calibrateDynamic(const pyb::object& maneuvers, const pyb::object& testbed,
@@ -106,21 +106,19 @@ pyb::object calibrateDynamic(const pyb::object& maneuvers, const pyb::object& te
                              const std::string& robust, const std::string& arm, bool masses,
                              double step, double sigma_pos, double sigma_angle_deg,
                              const OptPath& output, const OptPath& json) {
-  const Testbed tb = testbedArg(testbed);
-  const std::optional<Testbed> tr = optionalTestbed(truth);
-  const calib::CsvTable table = tableArg(maneuvers);
-  calib::DynamicOptions opt;
+  jobs::CalibrationJob job;
+  job.kind = jobs::CalibrationKind::Dynamic;
+  job.testbed = testbedArg(testbed);
+  job.truth = optionalTestbed(truth);
+  job.truth_file = job.truth ? job.truth->source : "";
+  job.table = tableArg(maneuvers);
+  calib::DynamicOptions& opt = job.dynamic;
   opt.arm = arm;
   opt.group = calib::parseGroup(group);
   opt.masses = masses;
   opt.solve = solveSettings(robust, sigma_pos, sigma_angle_deg);
   opt.relative_step = step;
-  std::optional<calib::DynamicResult> r;
-  {
-    pyb::gil_scoped_release release;
-    r = calib::calibrateDynamic(tb, table, opt, tr ? &*tr : nullptr);
-  }
-  return finishCalibration(r->report, tr ? tr->source : "", tb, r->edits, output, json);
+  return finishCalibration(job, output, json);
 }
 
 pyb::object calibrateDesign(const pyb::object& testbed, int captures, unsigned seed, int candidates,

@@ -4,10 +4,9 @@
 
 #include <fmt/format.h>
 
-#include "cli/run_outputs.hpp"
-#include "fssim/compare/comparison.hpp"
-#include "fssim/compare/report.hpp"
-#include "fssim/reactionless/maneuver.hpp"
+#include "fssim/jobs/compare_job.hpp"
+#include "fssim/jobs/reactionless_job.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/util/atomic_file.hpp"
 #include "fssim/util/provenance.hpp"
 #include "py_common.hpp"
@@ -23,7 +22,6 @@ using OptPath = std::optional<fs::path>;
 std::shared_ptr<const Scenario> scenarioArg(const pyb::object& o) {
   if (pyb::isinstance<ScenarioRef>(o)) return o.cast<const ScenarioRef&>().s;
   const fs::path p = inputPath(o.cast<fs::path>());
-  registerBuiltinSections();
   return std::make_shared<const Scenario>(loadScenario(p));
 }
 
@@ -42,50 +40,38 @@ pyb::array posesView(const std::vector<Eigen::Vector3d>& v, pyb::handle owner) {
 
 std::unique_ptr<ComparisonRef> runCompare(const pyb::object& scenario, double max_duration,
                                           const OptPath& output, bool plots, bool progress) {
-  const std::shared_ptr<const Scenario> s = scenarioArg(scenario);
+  jobs::CompareJob job;
+  job.scenario = scenarioArg(scenario);
+  job.max_duration = max_duration;
+  job.progress = progress;
+  job.dir = output;
+  job.plots = plots;
   auto out = std::make_unique<ComparisonRef>();
   pyb::gil_scoped_release release;
-  Simulation sim(s);
-  const RunResult r = compare::runForComparison(sim, max_duration, progress);
-  out->c = compare::compareRun(*s, r);
-  if (output) {
-    const compare::WrittenOutputs w = compare::writeComparison(out->c, *output, plots);
-    for (const auto& f : w.files) out->files.push_back(f.string());
-    out->notices = w.notices;
-  }
+  jobs::CompareResult res = jobs::runCompare(job);
+  out->c = std::move(res.comparison);
+  for (const auto& f : res.written.files) out->files.push_back(f.string());
+  out->notices = res.written.notices;
   return out;
-}
-
-// One run of a maneuver scenario; its files (and renders) when `dir` is given.
-RunResult runManeuver(const Scenario& s, const OptPath& dir, bool render) {
-  Simulation sim(std::make_shared<const Scenario>(s));
-  RunResult r = runSimulation(sim);
-  if (dir)
-    cli::writeRunAndRenders(sim, r, *dir, render ? s.render : std::vector<RenderRequest>{}, false);
-  if (!r.complete)
-    throw std::runtime_error(
-        fmt::format("the run of {} stopped at {:.3f} s: {}", s.name, r.t_end, r.error));
-  return r;
 }
 
 pyb::object runReactionless(const pyb::object& scenario, bool naive, const OptPath& output,
                             bool render) {
-  const std::shared_ptr<const Scenario> s = scenarioArg(scenario);
+  jobs::ReactionlessJob job;
+  job.scenario = scenarioArg(scenario);
+  job.naive = naive;
+  job.write_files = output.has_value();
+  job.dir = output.value_or(fs::path());
+  job.render = render;
   std::string json;
   {
     pyb::gil_scoped_release release;
-    const reactionless::ManeuverScenario ms = reactionless::maneuverScenario(*s);
-    const auto sub = [&](const char* name) { return output ? OptPath(*output / name) : OptPath(); };
-    const RunResult r = runManeuver(ms.scenario, sub("reactionless"), render);
-    const reactionless::MoveMetrics rl = reactionless::measureRun(ms.scenario, r.state, ms.plan);
-    reactionless::MoveMetrics nv;
-    const bool with_naive = ms.spec.naive && naive;
-    if (with_naive) {
-      const RunResult rn = runManeuver(ms.naive, sub("naive"), render);
-      nv = reactionless::measureRun(ms.naive, rn.state, ms.naive_plan);
-    }
-    json = reactionless::maneuverJson(ms, rl, with_naive ? &nv : nullptr);
-    if (output) writeFileAtomic(*output / "reactionless.json", json);
+    const jobs::ReactionlessResult res = jobs::runReactionless(job);
+    if (const RunResult* r = res.stoppedRun())
+      throw std::runtime_error(fmt::format("the run of {} stopped at {:.3f} s: {}",
+                                           res.stoppedScenario().name, r->t_end, r->error));
+    json = res.json();
+    if (output) jobs::writeReactionlessReport(res);
   }
   return fromJsonText(json);
 }

@@ -31,10 +31,10 @@ int linkArg(const Testbed& tb, const pyb::object& link) {
   return i;
 }
 
-MjcfOptions mjcfOptions(const Testbed& tb, const std::optional<std::string>& bearing,
+ModelOptions mjcfOptions(const Testbed& tb, const std::optional<std::string>& bearing,
                         const std::string& integrator, double timestep, int offwidth,
                         int offheight) {
-  MjcfOptions o;
+  ModelOptions o;
   o.bearing = bearing ? parseBearingModel(*bearing) : tb.bearing;
   o.integrator = parseIntegrator(integrator);
   o.timestep = timestep;
@@ -44,7 +44,7 @@ MjcfOptions mjcfOptions(const Testbed& tb, const std::optional<std::string>& bea
 }
 
 // MJCF text, compiled before it is returned (as `fssim model` does before writing).
-std::string checkedMjcf(const Testbed& tb, const MjcfOptions& o) {
+std::string checkedMjcf(const Testbed& tb, const ModelOptions& o) {
   std::string xml = generateMjcf(tb, o);
   compileMjcf(xml);
   return xml;

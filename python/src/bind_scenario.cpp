@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/util/data_paths.hpp"
 #include "py_common.hpp"
 #include "py_types.hpp"
@@ -64,7 +65,6 @@ void bindScenario(pyb::module_& m) {
                            "bearing model, integrator, commands, captures, outputs, renders.\n"
                            "Immutable; with_testbed() and with_seed() return edited copies.")
       .def(pyb::init([](const fs::path& path) {
-             registerBuiltinSections();
              return ScenarioRef{std::make_shared<const Scenario>(loadScenario(inputPath(path)))};
            }),
            pyb::arg("path"),

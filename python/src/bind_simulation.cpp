@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "fssim/model/testbed_loader.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 #include "py_common.hpp"
 #include "py_types.hpp"
 
@@ -37,7 +38,6 @@ std::unique_ptr<SimRef> openScenario(const pyb::object& scenario, bool run_plan,
   } else {
     const fs::path path = inputPath(scenario.cast<fs::path>());
     pyb::gil_scoped_release release;
-    registerBuiltinSections();
     s = std::make_shared<const Scenario>(loadScenario(path));
   }
   auto r = std::make_unique<SimRef>();
@@ -163,26 +163,24 @@ void addStepping(pyb::class_<SimRef>& c) {
           "Back to the initial state, devices fresh and seeded as at the start.");
 }
 
-// Reading the state, the devices and the telemetry; running to the end.
-void addReads(pyb::class_<SimRef>& c) {
+// A value per link, read by `f(i)`, as an (n,) copy.
+template <typename F>
+pyb::array_t<double> perLink(const SimRef& s, F f) {
+  Eigen::VectorXd v(s.sim->numLinks());
+  for (int i = 0; i < s.sim->numLinks(); ++i) v[i] = f(i);
+  return copyVector(v);
+}
+
+// Reading the state and the motors.
+void addStateReads(pyb::class_<SimRef>& c) {
   using S = SimRef;
   c.def_property_readonly(
        "base", [](const S& s) { return s.sim->base(); }, "fssim.BaseState now (a snapshot)")
       .def_property_readonly(
-          "q",
-          [](const S& s) {
-            Eigen::VectorXd q(s.sim->numLinks());
-            for (int i = 0; i < s.sim->numLinks(); ++i) q[i] = s.sim->q(i);
-            return copyVector(q);
-          },
+          "q", [](const S& s) { return perLink(s, [&](int i) { return s.sim->q(i); }); },
           "joint positions [rad] (n,), a copy")
       .def_property_readonly(
-          "qdot",
-          [](const S& s) {
-            Eigen::VectorXd v(s.sim->numLinks());
-            for (int i = 0; i < s.sim->numLinks(); ++i) v[i] = s.sim->qdot(i);
-            return copyVector(v);
-          },
+          "qdot", [](const S& s) { return perLink(s, [&](int i) { return s.sim->qdot(i); }); },
           "joint rates [rad/s] (n,), a copy")
       .def_property_readonly(
           "qpos",
@@ -203,13 +201,14 @@ void addReads(pyb::class_<SimRef>& c) {
           "motor output torques decided at the last update_devices [N m] (n,)")
       .def_property_readonly(
           "torque_readings",
-          [](const S& s) {
-            Eigen::VectorXd t(s.sim->numLinks());
-            for (int i = 0; i < s.sim->numLinks(); ++i) t[i] = s.sim->torqueReading(i);
-            return copyVector(t);
-          },
-          "the torque sensors' last readings through the HX711 chain [N m] (n,)")
-      .def_property_readonly(
+          [](const S& s) { return perLink(s, [&](int i) { return s.sim->torqueReading(i); }); },
+          "the torque sensors' last readings through the HX711 chain [N m] (n,)");
+}
+
+// Reading the devices and the telemetry; running to the end.
+void addReads(pyb::class_<SimRef>& c) {
+  using S = SimRef;
+  c.def_property_readonly(
           "emitted_telemetry", [](const S& s) { return emitted(*s.sim); },
           "datagrams the firmwares sent at the last update_devices:\n"
           "list of (link, t_sent, 16 bytes)")
@@ -305,6 +304,7 @@ void bindSimulation(pyb::module_& m) {
           "The ground station sends `rad_per_s` to `link` (name or index) now; the firmware\n"
           "takes it at its next 10 Hz tick (joint-limit rule, driver limits).");
   addStepping(c);
+  addStateReads(c);
   addReads(c);
 }
 

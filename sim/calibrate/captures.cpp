@@ -17,22 +17,6 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> splitFields(const std::string& line) {
-  std::vector<std::string> f;
-  std::string cur;
-  std::istringstream in(line);
-  while (std::getline(in, cur, ',')) f.push_back(trim(cur));
-  if (!line.empty() && line.back() == ',') f.emplace_back();
-  return f;
-}
-
 // A column found by name, with the factor that turns its values into SI.
 struct Col {
   int index = -1;
@@ -133,71 +117,6 @@ Eigen::VectorXd readJoints(const CsvTable& t, std::size_t r, const std::vector<C
 std::string num(double v) { return fmt::format("{}", v); }
 
 }  // namespace
-
-int CsvTable::column(const std::string& name) const {
-  for (std::size_t i = 0; i < header.size(); ++i)
-    if (header[i] == name) return static_cast<int>(i);
-  return -1;
-}
-
-double CsvTable::number(std::size_t row, int col) const {
-  const std::string& s = rows[row][static_cast<std::size_t>(col)];
-  const std::string& key = header[static_cast<std::size_t>(col)];
-  if (s.empty()) throw InputError(file, lines[row], key, "empty field, expected a number");
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != s.size()) throw InputError(file, lines[row], key, fmt::format("'{}' is not a number", s));
-  if (!std::isfinite(v)) throw InputError(file, lines[row], key, fmt::format("'{}' is not finite", s));
-  return v;
-}
-
-CsvTable parseCsv(const std::string& text, const std::string& file) {
-  CsvTable t;
-  t.file = file;
-  std::istringstream in(text);
-  std::string line;
-  int lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    const std::string s = trim(line);
-    if (s.empty() || s[0] == '#') continue;
-    std::vector<std::string> f = splitFields(s);
-    if (t.header.empty()) {
-      t.header = f;
-      t.header_line = lineno;
-      std::set<std::string> seen;
-      for (const std::string& h : t.header) {
-        if (h.empty()) throw InputError(file, lineno, "", "empty column name in the header");
-        if (!seen.insert(h).second)
-          throw InputError(file, lineno, h, "column appears twice in the header");
-      }
-      continue;
-    }
-    if (f.size() != t.header.size())
-      throw InputError(file, lineno, "",
-                       fmt::format("expected {} fields as in the header (line {}), found {}",
-                                   t.header.size(), t.header_line, f.size()));
-    t.rows.push_back(std::move(f));
-    t.lines.push_back(lineno);
-  }
-  if (t.header.empty()) throw InputError(file, 0, "", "empty file: no header line");
-  return t;
-}
-
-CsvTable readCsv(const std::string& path) {
-  std::string text;
-  try {
-    text = readFile(path);
-  } catch (const std::exception& e) {
-    throw InputError(path, 0, "", e.what());
-  }
-  return parseCsv(text, path);
-}
 
 CaptureSet readCaptures(const CsvTable& t, const Testbed& tb, int ee_link,
                         const std::vector<int>& needed_links) {

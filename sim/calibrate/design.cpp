@@ -7,11 +7,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <random>
 
 #include "fssim/model/yaml_util.hpp"
-#include "fssim/util/provenance.hpp"
 
 namespace fssim::calib {
 
@@ -25,8 +23,6 @@ constexpr double kStep = 1e-6;
 constexpr double kRidge = 1e-9;
 // A swap counts as an improvement when it beats the criterion by this (relative).
 constexpr double kImprove = 1e-9;
-// Random campaigns averaged for the "random poses" column.
-constexpr int kRandomDraws = 20;
 constexpr int kPoseSize = 3;
 
 // Uniform double in [0, 1) from 53 random bits (the same on every standard library).
@@ -52,11 +48,6 @@ Eigen::VectorXd roundTo(const Eigen::VectorXd& q, double res) {
   Eigen::VectorXd r(q.size());
   for (Eigen::Index k = 0; k < q.size(); ++k) r[k] = std::round(q[k] / res) * res;
   return r;
-}
-
-std::string fmtDeg1(long tenths) {
-  return fmt::format("{}{}.{}", tenths < 0 ? "-" : "", std::labs(tenths) / 10,
-                     std::labs(tenths) % 10);
 }
 
 }  // namespace
@@ -119,13 +110,9 @@ Eigen::MatrixXd predictedCovariance(const PlanarChain& chain, const Eigen::Vecto
   return s.asDiagonal() * ldlt.solve(I) * s.asDiagonal();
 }
 
-DesignResult designKinematic(const Testbed& tb, const DesignOptions& opt) {
-  DesignResult d;
-  Eigen::VectorXd x;
-  d.chain = kinematicChain(tb, opt.kin, x, d.params);
-  const PlanarChain& c = d.chain;
-  const int n = c.size();
-  const int p = static_cast<int>(x.size());
+namespace {
+
+void checkDesignInput(const DesignOptions& opt, int p) {
   const int N = opt.captures;
   // Each capture leaves 3 residuals once its base pose is marginalized.
   const int need = (p + 2) / 3;
@@ -140,8 +127,12 @@ DesignResult designKinematic(const Testbed& tb, const DesignOptions& opt) {
         fmt::format("{} candidates cannot supply {} distinct poses", opt.candidates, N));
   if (!(opt.margin >= 0.0))
     throw InputError("<command line>", 0, "--margin-deg", "the margin must be >= 0");
+}
 
-  // The box: reach (mechanical travel and firmware limit) less the margin, on the grid.
+// The box: reach (mechanical travel and firmware limit) less the margin, on the grid.
+void reachBox(const Testbed& tb, const DesignOptions& opt, DesignResult& d) {
+  const PlanarChain& c = d.chain;
+  const int n = c.size();
   const double res = opt.resolution;
   d.lower.resize(n);
   d.upper.resize(n);
@@ -157,9 +148,13 @@ DesignResult designKinematic(const Testbed& tb, const DesignOptions& opt) {
                                    L.name, std::max(L.lower, -fw) / kDeg,
                                    std::min(L.upper, fw) / kDeg, tb.source, opt.margin / kDeg));
   }
+}
 
-  // Candidates: the box's corners and edge midpoints ({lo, 0, hi}^n when 0 is inside, else
-  // {lo, hi}^n), then seeded uniform draws.
+// Candidates: the box's corners and edge midpoints ({lo, 0, hi}^n when 0 is inside, else
+// {lo, hi}^n), then seeded uniform draws.
+std::vector<Eigen::VectorXd> candidatePoses(const DesignResult& d, const DesignOptions& opt) {
+  const int n = static_cast<int>(d.lower.size());
+  const double res = opt.resolution;
   std::vector<Eigen::VectorXd> cand;
   std::vector<std::vector<double>> levels(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
@@ -189,6 +184,104 @@ DesignResult designKinematic(const Testbed& tb, const DesignOptions& opt) {
                      d.lower[k], d.upper[k]);
     cand.push_back(q);
   }
+  return cand;
+}
+
+// The poses chosen among the candidates, with their summed scaled information M.
+struct Selection {
+  std::vector<int> chosen;
+  std::vector<bool> used;
+  Eigen::MatrixXd M;
+};
+
+// Greedy: add the candidate that improves the criterion most (ridge while singular).
+Selection greedy(const std::vector<Eigen::MatrixXd>& info, int N, DesignCriterion crit,
+                 const std::vector<int>& offsets) {
+  const Eigen::Index p = info.empty() ? 0 : info[0].rows();
+  const Eigen::MatrixXd ridge = kRidge * Eigen::MatrixXd::Identity(p, p);
+  Selection s{{}, std::vector<bool>(info.size(), false), Eigen::MatrixXd::Zero(p, p)};
+  for (int i = 0; i < N; ++i) {
+    int best = -1;
+    double best_v = -std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < info.size(); ++j) {
+      if (s.used[j]) continue;
+      const double v = criterion(s.M + info[j] + ridge, crit, offsets);
+      if (best < 0 || v > best_v) {
+        best = static_cast<int>(j);
+        best_v = v;
+      }
+    }
+    s.chosen.push_back(best);
+    s.used[static_cast<std::size_t>(best)] = true;
+    s.M += info[static_cast<std::size_t>(best)];
+  }
+  return s;
+}
+
+// Fedorov exchange: swap a chosen pose for the candidate that improves the criterion most,
+// pose by pose, until a pass improves nothing. Returns the number of swaps.
+int exchange(const std::vector<Eigen::MatrixXd>& info, const DesignOptions& opt,
+             const std::vector<int>& offsets, Selection& s) {
+  int exchanges = 0;
+  double current = criterion(s.M, opt.criterion, offsets);
+  for (int pass = 0; pass < opt.max_exchange_passes; ++pass) {
+    bool improved = false;
+    for (std::size_t i = 0; i < s.chosen.size(); ++i) {
+      const Eigen::MatrixXd M_out = s.M - info[static_cast<std::size_t>(s.chosen[i])];
+      int best = -1;
+      double best_v = current + kImprove * std::max(1.0, std::abs(current));
+      for (std::size_t j = 0; j < info.size(); ++j) {
+        if (s.used[j]) continue;
+        const double v = criterion(M_out + info[j], opt.criterion, offsets);
+        if (v > best_v) {
+          best = static_cast<int>(j);
+          best_v = v;
+        }
+      }
+      if (best < 0) continue;
+      s.used[static_cast<std::size_t>(s.chosen[i])] = false;
+      s.used[static_cast<std::size_t>(best)] = true;
+      s.chosen[i] = best;
+      s.M = M_out + info[static_cast<std::size_t>(best)];
+      current = best_v;
+      improved = true;
+      ++exchanges;
+    }
+    if (!improved) break;
+  }
+  return exchanges;
+}
+
+// The typical random campaign of the same size, for comparison: its mean standard deviations.
+Eigen::VectorXd randomSigma(const DesignResult& d, const Eigen::VectorXd& x,
+                            const DesignOptions& opt) {
+  Eigen::VectorXd sigma = Eigen::VectorXd::Zero(x.size());
+  int counted = 0;
+  for (int r = 0; r < kRandomDraws; ++r) {
+    const Eigen::MatrixXd C = predictedCovariance(
+        d.chain, x,
+        randomPoses(d, opt.captures, opt.seed + 1000u + static_cast<unsigned>(r), opt.resolution),
+        opt.kin.solve, opt.kin.base);
+    if (C.size() == 0) continue;
+    sigma += C.diagonal().cwiseSqrt();
+    ++counted;
+  }
+  if (counted) sigma /= counted;
+  return sigma;
+}
+
+}  // namespace
+
+DesignResult designKinematic(const Testbed& tb, const DesignOptions& opt) {
+  DesignResult d;
+  Eigen::VectorXd x;
+  d.chain = kinematicChain(tb, opt.kin, x, d.params);
+  const PlanarChain& c = d.chain;
+  const int n = c.size();
+  const int p = static_cast<int>(x.size());
+  checkDesignInput(opt, p);
+  reachBox(tb, opt, d);
+  const std::vector<Eigen::VectorXd> cand = candidatePoses(d, opt);
   d.candidate_count = static_cast<int>(cand.size());
 
   // Scaled information of every candidate (parameters divided by their scales).
@@ -204,75 +297,17 @@ DesignResult designKinematic(const Testbed& tb, const DesignOptions& opt) {
     if (c.offset_param[static_cast<std::size_t>(k)] >= 0)
       offsets.push_back(c.offset_param[static_cast<std::size_t>(k)]);
 
-  // Greedy: add the candidate that improves the criterion most (ridge while singular).
-  const Eigen::MatrixXd ridge = kRidge * Eigen::MatrixXd::Identity(p, p);
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(p, p);
-  std::vector<int> chosen;
-  std::vector<bool> used(cand.size(), false);
-  for (int i = 0; i < N; ++i) {
-    int best = -1;
-    double best_v = -std::numeric_limits<double>::infinity();
-    for (std::size_t j = 0; j < cand.size(); ++j) {
-      if (used[j]) continue;
-      const double v = criterion(M + info[j] + ridge, opt.criterion, offsets);
-      if (best < 0 || v > best_v) {
-        best = static_cast<int>(j);
-        best_v = v;
-      }
-    }
-    chosen.push_back(best);
-    used[static_cast<std::size_t>(best)] = true;
-    M += info[static_cast<std::size_t>(best)];
-  }
-
-  // Fedorov exchange: swap a chosen pose for the candidate that improves the criterion most,
-  // pose by pose, until a pass improves nothing.
-  double current = criterion(M, opt.criterion, offsets);
-  for (int pass = 0; pass < opt.max_exchange_passes; ++pass) {
-    bool improved = false;
-    for (std::size_t i = 0; i < chosen.size(); ++i) {
-      const Eigen::MatrixXd M_out = M - info[static_cast<std::size_t>(chosen[i])];
-      int best = -1;
-      double best_v = current + kImprove * std::max(1.0, std::abs(current));
-      for (std::size_t j = 0; j < cand.size(); ++j) {
-        if (used[j]) continue;
-        const double v = criterion(M_out + info[j], opt.criterion, offsets);
-        if (v > best_v) {
-          best = static_cast<int>(j);
-          best_v = v;
-        }
-      }
-      if (best < 0) continue;
-      used[static_cast<std::size_t>(chosen[i])] = false;
-      used[static_cast<std::size_t>(best)] = true;
-      chosen[i] = best;
-      M = M_out + info[static_cast<std::size_t>(best)];
-      current = best_v;
-      improved = true;
-      ++d.exchanges;
-    }
-    if (!improved) break;
-  }
-
-  for (int j : chosen) d.poses.push_back(cand[static_cast<std::size_t>(j)]);
+  Selection s = greedy(info, opt.captures, opt.criterion, offsets);
+  d.exchanges += exchange(info, opt, offsets, s);
+  for (int j : s.chosen) d.poses.push_back(cand[static_cast<std::size_t>(j)]);
   d.covariance = predictedCovariance(c, x, d.poses, opt.kin.solve, opt.kin.base);
   if (d.covariance.size() == 0)
     throw InputError("<command line>", 0, "--captures",
-                     fmt::format("no {} poses within the reach determine every parameter", N));
+                     fmt::format("no {} poses within the reach determine every parameter",
+                                 opt.captures));
   d.sigma = d.covariance.diagonal().cwiseSqrt();
-  d.log_det = criterion(M, DesignCriterion::D, offsets);
-  // The typical random campaign of the same size, for comparison.
-  d.random_sigma = Eigen::VectorXd::Zero(p);
-  int counted = 0;
-  for (int r = 0; r < kRandomDraws; ++r) {
-    const Eigen::MatrixXd C = predictedCovariance(
-        c, x, randomPoses(d, N, opt.seed + 1000u + static_cast<unsigned>(r), res), opt.kin.solve,
-        opt.kin.base);
-    if (C.size() == 0) continue;
-    d.random_sigma += C.diagonal().cwiseSqrt();
-    ++counted;
-  }
-  if (counted) d.random_sigma /= counted;
+  d.log_det = criterion(s.M, DesignCriterion::D, offsets);
+  d.random_sigma = randomSigma(d, x, opt);
   return d;
 }
 
@@ -311,134 +346,6 @@ std::vector<Eigen::VectorXd> visitingOrder(const std::vector<Eigen::VectorXd>& p
     out.push_back(at);
   }
   return out;
-}
-
-std::string designScenarioYaml(const Testbed& tb, const DesignResult& d,
-                               const DesignScenarioOptions& opt, double* duration) {
-  const std::vector<Eigen::VectorXd> order = visitingOrder(d.poses);
-  const int n = d.chain.size();
-  std::vector<long> at(static_cast<std::size_t>(n), 0);  // planned joint angles [0.1 deg]
-  std::string cmds;
-  double t = 0.0;  // end of the last move [s]
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    std::vector<int> moving;
-    std::vector<long> to(static_cast<std::size_t>(n));
-    for (int k = 0; k < n; ++k) {
-      to[static_cast<std::size_t>(k)] = std::lround(order[i][k] / kDeg * 10.0);
-      if (to[static_cast<std::size_t>(k)] != at[static_cast<std::size_t>(k)]) moving.push_back(k);
-    }
-    for (std::size_t m = 0; m < moving.size(); ++m) {
-      const int k = moving[m];
-      const std::string& name =
-          tb.links[static_cast<std::size_t>(d.chain.links[static_cast<std::size_t>(k)])].name;
-      const long dist =
-          std::labs(to[static_cast<std::size_t>(k)] - at[static_cast<std::size_t>(k)]);
-      std::string when;
-      if (i == 0 && m == 0) {
-        when = "start: 1.0";
-        t = 1.0;
-      } else {
-        const double delay = m == 0 ? 3.0 : 0.3;
-        when = fmt::format("delay: {:.1f}", delay);
-        t += delay;
-      }
-      // Cosine profile at peak speed v: T = 2 distance / v.
-      t += 2.0 * (static_cast<double>(dist) / 10.0) / opt.speed_deg_s;
-      cmds += fmt::format(
-          "  - {{type: move, link: {}, {}, to_deg: {}, speed_deg_s: {}, profile: cosine{}}}\n",
-          name, when, fmtDeg1(to[static_cast<std::size_t>(k)]), opt.speed_deg_s,
-          m + 1 == moving.size() ? ", capture: true" : "");
-      at[static_cast<std::size_t>(k)] = to[static_cast<std::size_t>(k)];
-    }
-  }
-  // Room for the last capture at rest (timeout 2.5 s).
-  const double dur = std::ceil(t + 3.0);
-  if (duration) *duration = dur;
-
-  std::string y;
-  y += fmt::format(
-      "# Designed kinematic calibration campaign (docs/CALIBRATION.md, \"Experiment design\"):\n"
-      "# {} poses chosen for information on the calibration parameters ({}, base poses\n"
-      "# marginalized) of {},\n"
-      "# within the joints' reach less the margin; each visited by moving the joints in turn,\n"
-      "# then a capture at rest (VICON noise as below, plus the telemetry's joint readings).\n"
-      "# Poses ordered to shorten the travel.\n",
-      order.size(), opt.criterion, opt.design_testbed);
-  if (!opt.command.empty()) y += fmt::format("# Written by\n#   {}\n", opt.command);
-  y += fmt::format(
-      "# Calibrate with\n#   fssim calibrate kinematic out/{}/captures.csv --testbed {}\n",
-      opt.name, opt.design_testbed);
-  y += fmt::format("name: {}\n", opt.name);
-  y += fmt::format("description: {} designed poses of the arm captured at rest with VICON noise\n",
-                   order.size());
-  y += fmt::format("testbed: {}\n", opt.testbed);
-  y += "bearing: ideal\nintegrator: RK4\ntimestep: 0.001\n";
-  y += fmt::format("duration: {}\n", dur);
-  y += fmt::format("seed: {}\n\n", opt.scenario_seed);
-  y += "devices:\n";
-  y += fmt::format("  mocap: {{position_sigma: {}, angle_sigma_deg: {}}}\n\n", opt.position_sigma,
-                   opt.angle_sigma_deg);
-  y += "commands:\n" + cmds + "\n";
-  y += "captures:\n  rest: {qvel_tol: 0.001, hold: 0.2, timeout: 2.5}\n\n";
-  y += "outputs:\n  telemetry: false\n  state_every: 100      # 10 Hz rows\n";
-  return y;
-}
-
-std::string designJson(const DesignResult& d, const DesignOptions& opt) {
-  nlohmann::json j;
-  j["kind"] = "kinematic_design";
-  j["criterion"] = opt.criterion == DesignCriterion::D ? "d" : "a-offsets";
-  j["captures"] = d.poses.size();
-  j["seed"] = opt.seed;
-  j["candidates"] = d.candidate_count;
-  j["exchanges"] = d.exchanges;
-  j["margin_deg"] = opt.margin / kDeg;
-  j["base_pose"] = opt.kin.base.estimate ? "estimated" : "measured";
-  j["log_det_scaled_information"] = d.log_det;
-  nlohmann::json ps = nlohmann::json::array();
-  for (std::size_t i = 0; i < d.params.size(); ++i) {
-    const Parameter& q = d.params[i];
-    const Eigen::Index k = static_cast<Eigen::Index>(i);
-    ps.push_back({{"name", q.name},
-                  {"unit", q.unit},
-                  {"initial", q.initial * q.display},
-                  {"predicted_sigma", d.sigma[k] * q.display},
-                  {"random_sigma", d.random_sigma[k] * q.display}});
-  }
-  j["parameters"] = ps;
-  nlohmann::json poses = nlohmann::json::array();
-  for (const Eigen::VectorXd& q : visitingOrder(d.poses)) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index k = 0; k < q.size(); ++k)
-      row.push_back(static_cast<double>(std::lround(q[k] / kDeg * 10.0)) / 10.0);
-    poses.push_back(row);
-  }
-  j["poses_deg"] = poses;
-  j["provenance"] = provenanceJson();
-  return j.dump(2) + "\n";
-}
-
-std::string formatDesign(const DesignResult& d) {
-  std::string s =
-      fmt::format("kinematic calibration design: {} poses from {} candidates ({} exchanges)\n",
-                  d.poses.size(), d.candidate_count, d.exchanges);
-  s += fmt::format("  reach used (deg):");
-  for (Eigen::Index k = 0; k < d.lower.size(); ++k)
-    s += fmt::format(" [{:.1f}, {:.1f}]", d.lower[k] / kDeg, d.upper[k] / kDeg);
-  s += "\n";
-  s += fmt::format("  {:<24} {:>6} {:>14} {:>16} {:>16}\n", "parameter", "unit", "initial",
-                   "predicted sigma", "random sigma");
-  for (std::size_t i = 0; i < d.params.size(); ++i) {
-    const Parameter& q = d.params[i];
-    const Eigen::Index k = static_cast<Eigen::Index>(i);
-    s += fmt::format("  {:<24} {:>6} {:>14.6f} {:>16.6f} {:>16.6f}\n", q.name, q.unit,
-                     q.initial * q.display, d.sigma[k] * q.display, d.random_sigma[k] * q.display);
-  }
-  s += fmt::format(
-      "  (sigma0 = 1; random: mean over {} campaigns of as many uniform poses in the same "
-      "reach)\n",
-      kRandomDraws);
-  return s;
 }
 
 }  // namespace fssim::calib

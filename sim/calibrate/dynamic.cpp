@@ -88,33 +88,23 @@ Pose2d predictManeuver(const Testbed& tb, const Maneuver& m, const dyn::Dopri5Op
   return Pose2d(marker1.x(), marker1.y(), th1);
 }
 
-DynamicResult calibrateDynamic(const Testbed& tb, const ManeuverSet& maneuvers,
-                               const DynamicOptions& opt, const Testbed* truth) {
-  DynamicResult res;
-  CalibrationReport& rep = res.report;
-  rep.kind = "dynamic";
-  rep.input = maneuvers.file;
-  rep.testbed = tb.source;
-  rep.prediction =
-      "analytic base-drift propagator, planar, attitude propagated, zero momentum "
-      "(fssim/dynamics/drift.hpp)";
-  rep.derivatives = fmt::format("central differences through the propagator, relative step {:g}",
-                                opt.relative_step);
-  if (maneuvers.maneuvers.empty())
-    throw InputError(maneuvers.file, 0, "", "no maneuvers to calibrate from");
+namespace {
 
-  // The arm's links and the parameter layout.
-  const Arm* arm = nullptr;
-  if (opt.arm.empty()) {
+const Arm& dynamicArm(const Testbed& tb, const std::string& name) {
+  if (name.empty()) {
     if (tb.arms.size() != 1)
       throw InputError(tb.source, 0, "arms", "the testbed has several arms: name one with --arm");
-    arm = &tb.arms[0];
-  } else {
-    for (const Arm& a : tb.arms)
-      if (a.name == opt.arm) arm = &a;
-    if (!arm) throw InputError(tb.source, 0, "arms", fmt::format("no arm named '{}'", opt.arm));
+    return tb.arms[0];
   }
-  const std::vector<int>& links = arm->links;
+  for (const Arm& a : tb.arms)
+    if (a.name == name) return a;
+  throw InputError(tb.source, 0, "arms", fmt::format("no arm named '{}'", name));
+}
+
+// The parameter layout: Izz per link (or one for the arm), b and the masses per link (or the
+// inner links grouped, each leaf on its own).
+std::vector<DynParam> dynamicLayout(const Testbed& tb, const std::vector<int>& links,
+                                    const DynamicOptions& opt) {
   std::vector<std::vector<int>> all_group, b_groups;
   if (opt.group == Group::Thesis) {
     all_group = {links};
@@ -134,40 +124,110 @@ DynamicResult calibrateDynamic(const Testbed& tb, const ManeuverSet& maneuvers,
   for (const auto& g : b_groups) layout.push_back({Kind::B, g});
   if (opt.masses)
     for (const auto& g : b_groups) layout.push_back({Kind::Mass, g});
+  return layout;
+}
 
+// One parameter of the layout, started at the mean of its links' values in `tb`.
+Parameter dynamicParameter(const Testbed& tb, const DynParam& d, const std::vector<int>& links,
+                           const Testbed* truth) {
   const bool thesis4 = links.size() == 4;
+  Parameter p;
+  std::vector<std::string> names;
+  std::string list;
+  double sum = 0;
+  for (int i : d.links) {
+    const Link& L = tb.links[static_cast<std::size_t>(i)];
+    names.push_back(L.name);
+    list += fmt::format("{}{}", list.empty() ? "" : ",", L.name);
+    sum += linkValue(L, d.kind);
+  }
+  const char* stem = d.kind == Kind::Izz ? "Izz" : d.kind == Kind::B ? "b" : "mass";
+  p.name = fmt::format("{}[{}]", stem, list);
+  p.unit = d.kind == Kind::Izz ? "kg m^2" : d.kind == Kind::B ? "m" : "kg";
+  p.links = d.links;
+  p.initial = sum / static_cast<double>(d.links.size());
+  p.scale = std::abs(p.initial);
+  if (truth) p.truth = uniformValue(*truth, d, names);
+  if (thesis4 && d.kind == Kind::Izz) p.thesis = kThesisIzz;
+  if (thesis4 && d.kind == Kind::B) {
+    double v = kNaN;
+    for (int i : d.links) {
+      const auto pos = std::find(links.begin(), links.end(), i) - links.begin();
+      const double t = kThesisB[pos];
+      v = (std::isnan(v) || v == t) ? t : kNaN;
+      if (std::isnan(v)) break;
+    }
+    p.thesis = v;
+  }
+  return p;
+}
+
+// Residuals of every maneuver at the estimate [m, rad].
+void maneuverResiduals(CalibrationReport& rep, const Testbed& est, const ManeuverSet& maneuvers,
+                       const DynamicOptions& opt) {
+  std::vector<double> pos, ang;
+  for (const Maneuver& m : maneuvers.maneuvers) {
+    const Pose2d pred = predictManeuver(est, m, opt.ode);
+    pos.push_back(std::hypot(m.base_after[0] - pred[0], m.base_after[1] - pred[1]));
+    ang.push_back(wrap(m.base_after[2] - pred[2]));
+  }
+  rep.position = residualStats(pos);
+  rep.angle = residualStats(ang);
+}
+
+// Write back the determined parameters only; the others are named in a note.
+void dynamicEdits(const Testbed& tb, const std::vector<DynParam>& layout, DynamicResult& res) {
+  CalibrationReport& rep = res.report;
+  std::vector<std::string> kept;
+  for (std::size_t j = 0; j < layout.size(); ++j) {
+    const Parameter& q = rep.params[j];
+    if (!q.determined) {
+      kept.push_back(q.name);
+      continue;
+    }
+    for (int i : layout[j].links) {
+      const Link& L = tb.links[static_cast<std::size_t>(i)];
+      auto it = std::find_if(res.edits.links.begin(), res.edits.links.end(),
+                             [&](const LinkEdit& e) { return e.name == L.name; });
+      if (it == res.edits.links.end()) {
+        res.edits.links.push_back(LinkEdit{L.name, {}, {}, {}, {}, {}});
+        it = res.edits.links.end() - 1;
+      }
+      if (layout[j].kind == Kind::Izz) it->izz = q.estimate;
+      if (layout[j].kind == Kind::B) it->com_x = L.length - q.estimate;
+      if (layout[j].kind == Kind::Mass) it->mass = q.estimate;
+    }
+  }
+  if (!kept.empty()) {
+    std::string s;
+    for (const std::string& k : kept) s += fmt::format("{}{}", s.empty() ? "" : ", ", k);
+    rep.notes.push_back(fmt::format("not determined, kept at the input values: {}", s));
+  }
+}
+
+}  // namespace
+
+DynamicResult calibrateDynamic(const Testbed& tb, const ManeuverSet& maneuvers,
+                               const DynamicOptions& opt, const Testbed* truth) {
+  DynamicResult res;
+  CalibrationReport& rep = res.report;
+  rep.kind = "dynamic";
+  rep.input = maneuvers.file;
+  rep.testbed = tb.source;
+  rep.prediction =
+      "analytic base-drift propagator, planar, attitude propagated, zero momentum "
+      "(fssim/dynamics/drift.hpp)";
+  rep.derivatives = fmt::format("central differences through the propagator, relative step {:g}",
+                                opt.relative_step);
+  if (maneuvers.maneuvers.empty())
+    throw InputError(maneuvers.file, 0, "", "no maneuvers to calibrate from");
+
+  const std::vector<int>& links = dynamicArm(tb, opt.arm).links;
+  const std::vector<DynParam> layout = dynamicLayout(tb, links, opt);
   std::vector<double> x0;
   for (const DynParam& d : layout) {
-    Parameter p;
-    std::vector<std::string> names;
-    std::string list;
-    double sum = 0;
-    for (int i : d.links) {
-      const Link& L = tb.links[static_cast<std::size_t>(i)];
-      names.push_back(L.name);
-      list += fmt::format("{}{}", list.empty() ? "" : ",", L.name);
-      sum += linkValue(L, d.kind);
-    }
-    const char* stem = d.kind == Kind::Izz ? "Izz" : d.kind == Kind::B ? "b" : "mass";
-    p.name = fmt::format("{}[{}]", stem, list);
-    p.unit = d.kind == Kind::Izz ? "kg m^2" : d.kind == Kind::B ? "m" : "kg";
-    p.links = d.links;
-    p.initial = sum / static_cast<double>(d.links.size());
-    p.scale = std::abs(p.initial);
-    if (truth) p.truth = uniformValue(*truth, d, names);
-    if (thesis4 && d.kind == Kind::Izz) p.thesis = kThesisIzz;
-    if (thesis4 && d.kind == Kind::B) {
-      double v = kNaN;
-      for (int i : d.links) {
-        const auto pos = std::find(links.begin(), links.end(), i) - links.begin();
-        const double t = kThesisB[pos];
-        v = (std::isnan(v) || v == t) ? t : kNaN;
-        if (std::isnan(v)) break;
-      }
-      p.thesis = v;
-    }
-    x0.push_back(p.initial);
-    rep.params.push_back(p);
+    rep.params.push_back(dynamicParameter(tb, d, links, truth));
+    x0.push_back(rep.params.back().initial);
   }
   const Eigen::VectorXd x_start =
       Eigen::Map<const Eigen::VectorXd>(x0.data(), static_cast<Eigen::Index>(x0.size()));
@@ -205,57 +265,11 @@ DynamicResult calibrateDynamic(const Testbed& tb, const ManeuverSet& maneuvers,
                        out.ident_start.rank, x0.size(), rep.observations, out.residuals);
     throw UndeterminedError(msg, names);
   }
-
   res.x = out.x;
-  for (std::size_t j = 0; j < layout.size(); ++j) {
-    Parameter& q = rep.params[j];
-    q.estimate = out.x[static_cast<Eigen::Index>(j)];
-    q.sigma = out.covariance.size() ? std::sqrt(out.covariance(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(j))) : kNaN;
-    q.determined = std::isfinite(q.sigma) && q.sigma < 0.1 * q.scale;
-  }
-  for (const auto& d : rep.ident.null_directions)
-    for (int j : d) rep.params[static_cast<std::size_t>(j)].determined = false;
-
-  // Residuals at the estimate [m, rad].
-  const Testbed est = applied(out.x.data());
-  std::vector<double> pos, ang;
-  for (const Maneuver& m : maneuvers.maneuvers) {
-    const Pose2d pred = predictManeuver(est, m, opt.ode);
-    pos.push_back(std::hypot(m.base_after[0] - pred[0], m.base_after[1] - pred[1]));
-    ang.push_back(wrap(m.base_after[2] - pred[2]));
-  }
-  rep.position = residualStats(pos);
-  rep.angle = residualStats(ang);
-
-  // Write back the determined parameters only.
-  std::vector<std::string> kept;
-  for (std::size_t j = 0; j < layout.size(); ++j) {
-    const Parameter& q = rep.params[j];
-    if (!q.determined) {
-      kept.push_back(q.name);
-      continue;
-    }
-    for (int i : layout[j].links) {
-      const Link& L = tb.links[static_cast<std::size_t>(i)];
-      auto it = std::find_if(res.edits.links.begin(), res.edits.links.end(),
-                             [&](const LinkEdit& e) { return e.name == L.name; });
-      if (it == res.edits.links.end()) {
-        res.edits.links.push_back(LinkEdit{L.name, {}, {}, {}, {}, {}});
-        it = res.edits.links.end() - 1;
-      }
-      if (layout[j].kind == Kind::Izz) it->izz = q.estimate;
-      if (layout[j].kind == Kind::B) it->com_x = L.length - q.estimate;
-      if (layout[j].kind == Kind::Mass) it->mass = q.estimate;
-    }
-  }
-  if (!kept.empty()) {
-    std::string s;
-    for (const std::string& k : kept) s += fmt::format("{}{}", s.empty() ? "" : ", ", k);
-    rep.notes.push_back(fmt::format("not determined, kept at the input values: {}", s));
-  }
-  if (!opt.solve.robust.kind.empty())
-    rep.notes.push_back(fmt::format("robust loss {} at {} noise sigmas", opt.solve.robust.kind,
-                                    opt.solve.robust.scale));
+  out.fillEstimates(rep);
+  maneuverResiduals(rep, applied(out.x.data()), maneuvers, opt);
+  dynamicEdits(tb, layout, res);
+  noteRobustLoss(opt.solve, rep);
   return res;
 }
 

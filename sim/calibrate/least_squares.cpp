@@ -2,6 +2,7 @@
 #include "fssim/calibrate/least_squares.hpp"
 
 #include <ceres/ceres.h>
+#include <fmt/format.h>
 #include <glog/logging.h>
 
 #include <Eigen/QR>
@@ -19,6 +20,24 @@ void SolveOutcome::fillReport(CalibrationReport& rep) const {
   rep.termination = termination;
   rep.converged = converged;
   rep.sigma0 = sigma0;
+}
+
+void SolveOutcome::fillEstimates(CalibrationReport& rep) const {
+  for (std::size_t j = 0; j < rep.params.size(); ++j) {
+    Parameter& q = rep.params[j];
+    const Eigen::Index i = static_cast<Eigen::Index>(j);
+    q.estimate = x[i];
+    q.sigma = covariance.size() ? std::sqrt(covariance(i, i)) : kNaN;
+    q.determined = std::isfinite(q.sigma) && q.sigma < 0.1 * q.scale;
+  }
+  for (const auto& d : rep.ident.null_directions)
+    for (int j : d) rep.params[static_cast<std::size_t>(j)].determined = false;
+}
+
+void noteRobustLoss(const SolveSettings& settings, CalibrationReport& rep) {
+  if (!settings.robust.kind.empty())
+    rep.notes.push_back(fmt::format("robust loss {} at {} noise sigmas", settings.robust.kind,
+                                    settings.robust.scale));
 }
 
 namespace {

@@ -11,8 +11,7 @@
 
 #include "cli/command.hpp"
 #include "fssim/calibrate/design.hpp"
-#include "fssim/calibrate/dynamic.hpp"
-#include "fssim/calibrate/kinematic.hpp"
+#include "fssim/jobs/calibrate_job.hpp"
 #include "fssim/model/testbed_loader.hpp"
 #include "fssim/util/atomic_file.hpp"
 #include "fssim/util/data_paths.hpp"
@@ -66,8 +65,8 @@ calib::SolveSettings settingsOf(const CalibrateArgs& a) {
 
 // Report on stdout; JSON and calibrated testbed written atomically, only after success (an
 // unconverged solve exits 1 with only an explicitly requested --json report written).
-int finish(const CalibrateArgs& a, const calib::CalibrationReport& rep, const Testbed& tb,
-           calib::TestbedEdits edits, const std::string& what) {
+int finish(const CalibrateArgs& a, const jobs::CalibrationResult& r, const Testbed& tb) {
+  const calib::CalibrationReport& rep = r.report;
   std::fputs(calib::formatReport(rep).c_str(), stdout);
   // An unconverged estimate is not a result: nothing is written but an explicit --json report.
   if (!rep.converged) {
@@ -79,14 +78,9 @@ int finish(const CalibrateArgs& a, const calib::CalibrationReport& rep, const Te
     return kFailure;
   }
   std::string text;
-  if (!a.output.empty()) {
-    edits.comment = {
-        fmt::format("{} calibration by `fssim calibrate {}` from {} ({} {}),", what, rep.kind,
-                    rep.input, rep.observations,
-                    rep.kind == "kinematic" ? "captures" : "maneuvers"),
-        fmt::format("starting from {}. Calibrated keys are per-link overrides.", a.testbed)};
-    text = calib::editTestbedYaml(a.testbed, tb, edits);
-  }
+  if (!a.output.empty())
+    text = jobs::calibratedTestbedYaml(r, tb, a.testbed,
+                                       fmt::format("`fssim calibrate {}`", rep.kind));
   std::string json = a.json;
   if (json.empty() && !a.output.empty())
     json = std::filesystem::path(a.output).replace_extension(".report.json").string();
@@ -101,11 +95,19 @@ int finish(const CalibrateArgs& a, const calib::CalibrationReport& rep, const Te
   return kOk;
 }
 
+// The job's testbed, truth and table from the arguments.
+jobs::CalibrationJob jobOf(const CalibrateArgs& a, jobs::CalibrationKind kind) {
+  jobs::CalibrationJob job;
+  job.kind = kind;
+  job.testbed = loadTestbed(a.testbed);
+  if (!a.truth.empty()) job.truth = loadTestbed(a.truth);
+  job.truth_file = a.truth;
+  return job;
+}
+
 int runKinematic(const CalibrateArgs& a) {
-  const Testbed tb = loadTestbed(a.testbed);
-  std::optional<Testbed> truth;
-  if (!a.truth.empty()) truth = loadTestbed(a.truth);
-  calib::KinematicOptions opt;
+  jobs::CalibrationJob job = jobOf(a, jobs::CalibrationKind::Kinematic);
+  calib::KinematicOptions& opt = job.kinematic;
   opt.arm = a.arm;
   opt.ee = a.ee;
   opt.group = calib::parseGroup(a.group);
@@ -114,29 +116,21 @@ int runKinematic(const CalibrateArgs& a) {
   opt.base.sigma_position = a.sigma_base_position > 0 ? a.sigma_base_position : a.sigma_position;
   opt.base.sigma_angle =
       (a.sigma_base_angle_deg > 0 ? a.sigma_base_angle_deg : a.sigma_angle_deg) * M_PI / 180.0;
-  const calib::KinematicResult r =
-      calib::calibrateKinematic(tb, calib::readCsv(a.input), opt, truth ? &*truth : nullptr);
-  calib::CalibrationReport rep = r.report;
-  rep.truth_file = a.truth;
-  return finish(a, rep, tb, r.edits, "Kinematic");
+  job.table = readCsv(a.input);
+  return finish(a, jobs::runCalibration(job), job.testbed);
 }
 
 int runDynamic(const CalibrateArgs& a) {
-  const Testbed tb = loadTestbed(a.testbed);
-  std::optional<Testbed> truth;
-  if (!a.truth.empty()) truth = loadTestbed(a.truth);
-  calib::DynamicOptions opt;
+  jobs::CalibrationJob job = jobOf(a, jobs::CalibrationKind::Dynamic);
+  calib::DynamicOptions& opt = job.dynamic;
   opt.arm = a.arm;
   opt.group = calib::parseGroup(a.group);
   opt.masses = a.masses;
   opt.solve = settingsOf(a);
   opt.relative_step = a.step;
   // The maneuver format, or consecutive captures (a scenario's captures.csv).
-  const calib::DynamicResult r =
-      calib::calibrateDynamic(tb, calib::readCsv(a.input), opt, truth ? &*truth : nullptr);
-  calib::CalibrationReport rep = r.report;
-  rep.truth_file = a.truth;
-  return finish(a, rep, tb, r.edits, "Dynamic");
+  job.table = readCsv(a.input);
+  return finish(a, jobs::runCalibration(job), job.testbed);
 }
 
 struct DesignArgs {

@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "cli/command.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/simulation/simulation.hpp"
 #include "fssim/twin/ground_client.hpp"
 
@@ -32,7 +33,6 @@ Ipv4 address(const std::string& s, const std::string& flag) {
 }
 
 int runGround(const GroundArgs& a) {
-  registerBuiltinSections();
   const Scenario s = loadScenario(a.scenario);
   const twin::TwinConfig* section = twin::twinConfigOf(s);
   twin::GroundClientOptions o =

@@ -47,7 +47,7 @@ int writeModel(const ModelArgs& a, const std::string& text, const std::string& s
 }
 
 int runMjcf(const ModelArgs& a, const Testbed& tb) {
-  MjcfOptions opt;
+  ModelOptions opt;
   opt.bearing = a.bearing.empty() ? tb.bearing : parseBearingModel(a.bearing);
   opt.integrator = parseIntegrator(a.integrator);
   opt.timestep = a.timestep;

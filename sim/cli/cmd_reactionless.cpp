@@ -7,9 +7,8 @@
 #include <cstdio>
 
 #include "cli/command.hpp"
-#include "cli/run_outputs.hpp"
-#include "fssim/reactionless/maneuver.hpp"
-#include "fssim/util/atomic_file.hpp"
+#include "fssim/jobs/reactionless_job.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/util/progress.hpp"
 
 namespace fssim::cli {
@@ -33,43 +32,22 @@ std::function<int()> setupReactionless(CLI::App& app) {
   app.add_flag("--no-files", a->no_files, "write nothing, print the summary only");
   return [a] {
     if (!a->out_dir.empty()) checkOutputFolder(a->out_dir, "-o");
-    reactionless::ManeuverScenario ms = reactionless::loadManeuverScenario(a->scenario);
-    const std::filesystem::path dir = a->out_dir.empty() ? ms.scenario.outputs.dir.parent_path()
-                                                         : std::filesystem::path(a->out_dir);
-    const bool files = !a->no_files, render = !a->no_render && !a->no_files;
-    // One simulation (one compiled model) per run, its renders included.
-    const auto run = [&](const Scenario& s, const std::filesystem::path& out) {
-      Simulation sim(std::make_shared<const Scenario>(s));
-      RunResult r = runSimulation(sim);
-      if (files)
-        writeRunAndRenders(sim, r, out, render ? s.render : std::vector<RenderRequest>{},
-                           stderrIsTerminal());
-      return r;
-    };
-    const RunResult r = run(ms.scenario, dir / "reactionless");
-    if (!r.complete) {
-      std::fprintf(stderr, "fssim reactionless: run stopped at %.3f s: %s\n", r.t_end,
-                   r.error.c_str());
+    jobs::ReactionlessJob job;
+    job.scenario = std::make_shared<const Scenario>(loadScenario(a->scenario));
+    job.naive = !a->no_naive;
+    job.write_files = !a->no_files;
+    job.dir = a->out_dir;
+    job.render = !a->no_render && !a->no_files;
+    job.progress = stderrIsTerminal();
+    const jobs::ReactionlessResult res = jobs::runReactionless(job);
+    if (const RunResult* r = res.stoppedRun()) {
+      std::fprintf(stderr, "fssim reactionless: %s stopped at %.3f s: %s\n",
+                   r == &res.run ? "run" : "naive run", r->t_end, r->error.c_str());
       return kFailure;
     }
-    const reactionless::MoveMetrics rl = reactionless::measureRun(ms.scenario, r.state, ms.plan);
-    reactionless::MoveMetrics nv;
-    const bool naive = ms.spec.naive && !a->no_naive;
-    if (naive) {
-      const RunResult rn = run(ms.naive, dir / "naive");
-      if (!rn.complete) {
-        std::fprintf(stderr, "fssim reactionless: naive run stopped at %.3f s: %s\n", rn.t_end,
-                     rn.error.c_str());
-        return kFailure;
-      }
-      nv = reactionless::measureRun(ms.naive, rn.state, ms.naive_plan);
-    }
-    std::fputs(reactionless::formatManeuverSummary(ms, rl, naive ? &nv : nullptr).c_str(), stdout);
-    if (!a->no_files) {
-      const auto json_path = dir / "reactionless.json";
-      writeFileAtomic(json_path, reactionless::maneuverJson(ms, rl, naive ? &nv : nullptr));
-      std::printf("wrote %s\n", json_path.string().c_str());
-    }
+    std::fputs(res.summary().c_str(), stdout);
+    if (job.write_files)
+      std::printf("wrote %s\n", jobs::writeReactionlessReport(res).string().c_str());
     return kOk;
   };
 }

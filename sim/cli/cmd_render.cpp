@@ -16,6 +16,7 @@
 #include "fssim/model/testbed_loader.hpp"
 #include "fssim/model/yaml_util.hpp"
 #include "fssim/render/render_job.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/simulation/runner.hpp"
 #include "fssim/simulation/simulation.hpp"
 #include "simulation/model_checks.hpp"
@@ -89,14 +90,9 @@ int renderStates(const std::string& states_file, const Testbed& tb,
                  const std::optional<Scenario>& scenario, const std::vector<RenderRequest>& reqs,
                  const StateTable& ghost, const RenderArgs& a) {
   const StateTable states = loadStateCsv(states_file);
-  ModelOptions mo;
-  mo.bearing = a.bearing.empty() ? (scenario ? scenario->bearing : tb.bearing)
-                                 : parseBearingModel(a.bearing);
-  mo.timestep = scenario ? scenario->timestep : tb.timestep;
-  for (const auto& r : reqs) {
-    mo.offwidth = std::max(mo.offwidth, r.width);
-    mo.offheight = std::max(mo.offheight, r.height);
-  }
+  ModelOptions mo = scenario ? modelOptions(*scenario) : testbedModelOptions(tb);
+  if (!a.bearing.empty()) mo.bearing = parseBearingModel(a.bearing);
+  fitRenders(mo, reqs);
   const CompiledModelPtr cm = CompiledModel::build(tb, mo);
   RenderJobOptions jo;
   jo.out_dir = a.out_dir;

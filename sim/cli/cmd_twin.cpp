@@ -9,6 +9,7 @@
 
 #include "cli/command.hpp"
 #include "fssim/model/testbed_loader.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/simulation/simulation.hpp"
 #include "fssim/twin/twin.hpp"
 #include "fssim/util/progress.hpp"
@@ -62,10 +63,10 @@ TwinConfig configure(const TwinArgs& a, const TwinConfig& base, const Testbed& t
   return c;
 }
 
-// Which flag moves a socket that could not be bound.
-std::string flagFor(const std::string& what) {
-  if (what.find("control") != std::string::npos) return "--control-port";
-  if (what.find("motion") != std::string::npos) return "--bind";
+// Which flag moves a socket that could not be bound, by the role it was bound for.
+std::string flagFor(const std::string& role) {
+  if (role == twin::kControlSocketRole) return "--control-port";
+  if (role == twin::kViconSocketRole) return "--bind";
   return "--links-base";
 }
 
@@ -101,7 +102,6 @@ std::unique_ptr<view::LiveServer> attachLiveView(const TwinArgs& a, twin::Twin& 
 }
 
 int runTwin(const TwinArgs& a) {
-  registerBuiltinSections();
   const YAML::Node doc = loadYamlFile(a.input);
   const bool is_scenario = doc.IsMap() && doc["testbed"];
   std::unique_ptr<Simulation> sim;
@@ -136,7 +136,7 @@ int runTwin(const TwinArgs& a) {
     t = std::make_unique<twin::Twin>(*sim, opt);
   } catch (const twin::SocketError& e) {
     if (e.code() != EADDRINUSE) throw;
-    throw InputError("command line", 0, flagFor(e.what()),
+    throw InputError("command line", 0, flagFor(e.role()),
                      std::string(e.what()) + " (another twin or ground station running?)");
   }
   if (a.given("--view")) live = attachLiveView(a, *t, *sim, is_scenario);

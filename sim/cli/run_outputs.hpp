@@ -1,23 +1,11 @@
 #pragma once
-// What `fssim run` and `fssim render SCENARIO` do after a run: the output files, then the
-// render requests from the recorded rows on the run's own compiled model.
+// The run writers live in the library (fssim/jobs/run_outputs.hpp); the CLI and the Python
+// module call them under their old names.
 
-#include <filesystem>
-#include <vector>
-
-#include "fssim/scenario/render_request.hpp"
-#include "fssim/simulation/runner.hpp"
-#include "fssim/simulation/simulation.hpp"
+#include "fssim/jobs/run_outputs.hpp"
 
 namespace fssim::cli {
 
-/// Writes r's output files into `dir` (r.out_dir, r.files) and renders `reqs` there (files and
-/// notices appended to r).
-void writeRunAndRenders(const Simulation& sim, RunResult& r, const std::filesystem::path& dir,
-                        const std::vector<RenderRequest>& reqs, bool progress);
-/// Same for a run of scenario `s` on compiled model `cm` (the Python module keeps these).
-void writeRunAndRenders(const CompiledModel& cm, const Scenario& s, RunResult& r,
-                        const std::filesystem::path& dir, const std::vector<RenderRequest>& reqs,
-                        bool progress);
+using fssim::writeRunAndRenders;
 
 }  // namespace fssim::cli

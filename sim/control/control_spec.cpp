@@ -285,7 +285,7 @@ ControlSpec parseControlSpec(const YAML::Node& n, const YamlCtx& ctx, const Scen
   return spec;
 }
 
-void registerSection() { registerScenarioSection({"control", {}, "", &parseSection}); }
+SectionSpec section() { return {"control", {}, "", &parseSection}; }
 
 const ControlSpec* controlOf(const Scenario& s) { return s.section<ControlSpec>("control"); }
 

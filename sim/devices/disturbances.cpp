@@ -15,65 +15,65 @@ void unknownName(const YamlCtx& ctx, int line, const std::string& key, const std
                    fmt::format("no {} called '{}'{}", what, name,
                                guess.empty() ? "" : fmt::format(" (did you mean '{}'?)", guess)));
 }
-}  // namespace
 
-DisturbanceModel::DisturbanceModel(const Testbed& tb, const DeviceConfig& cfg,
-                                   const YamlCtx& ctx) {
-  // Bodies: the base, then the links; pads with their site names.
-  std::vector<std::string> pad_names, body_names;
+// The names a disturbance section may use: bodies (the base, then the links) and pads.
+struct BodyNames {
+  std::vector<std::string> pads, bodies;
   std::vector<std::pair<int, int>> pad_index;  // (body, pad)
-  Body base;
+};
+
+// Bodies: the base, then the links; pads with their site names.
+BodyNames buildBodies(const Testbed& tb, const DeviceConfig& cfg,
+                      std::vector<DisturbanceModel::Body>& bodies) {
+  BodyNames names;
+  DisturbanceModel::Body base;
   base.name = "base";
   base.mass = tb.base.mass;
   for (std::size_t k = 0; k < tb.base.pads.size(); ++k) {
     base.pads.push_back({tb.base.pads[k].position, 0.0, Eigen::Vector2d::Zero()});
-    pad_names.push_back(fmt::format("base_pad{}", k));
-    pad_index.emplace_back(0, static_cast<int>(k));
+    names.pads.push_back(fmt::format("base_pad{}", k));
+    names.pad_index.emplace_back(0, static_cast<int>(k));
   }
-  bodies_.push_back(base);
-  body_names.push_back("base");
+  bodies.push_back(base);
+  names.bodies.push_back("base");
   for (std::size_t i = 0; i < tb.links.size(); ++i) {
     const Link& L = tb.links[i];
-    Body b;
+    DisturbanceModel::Body b;
     b.name = L.name;
     b.mass = L.mass;
     b.parent = L.parent + 1;  // link index -> body index; the base (-1) becomes 0
     b.axis_B = L.axis;
     b.tubing = cfg.tubing_damping;
     b.pads.push_back({L.pad.position, 0.0, Eigen::Vector2d::Zero()});
-    pad_names.push_back(L.name + "_pad");
-    pad_index.emplace_back(static_cast<int>(i) + 1, 0);
-    bodies_.push_back(b);
-    body_names.push_back(L.name);
+    names.pads.push_back(L.name + "_pad");
+    names.pad_index.emplace_back(static_cast<int>(i) + 1, 0);
+    bodies.push_back(b);
+    names.bodies.push_back(L.name);
   }
+  return names;
+}
 
-  // Drag from a time constant: c_body = m / tau, shared evenly by the body's pads, so that a
-  // uniformly translating system slows as exp(-t / tau).
-  if (cfg.drag_time_constant > 0.0) {
-    for (Body& b : bodies_) {
-      if (b.pads.empty()) continue;
-      const double c = b.mass / cfg.drag_time_constant / static_cast<double>(b.pads.size());
-      for (Pad& p : b.pads) p.drag += c;
-    }
-  }
-
-  // Named imperfections: a body name applies to all of its pads, a pad name to that pad.
-  std::vector<std::string> all = body_names;
-  all.insert(all.end(), pad_names.begin(), pad_names.end());
+// Named imperfections: a body name applies to all of its pads, a pad name to that pad; then the
+// per-link tubing damping.
+void applyNamed(const Testbed& tb, const DeviceConfig& cfg, const YamlCtx& ctx,
+                const BodyNames& names, std::vector<DisturbanceModel::Body>& bodies) {
+  std::vector<std::string> all = names.bodies;
+  all.insert(all.end(), names.pads.begin(), names.pads.end());
   for (const PadImperfection& imp : cfg.pads) {
     bool found = false;
-    for (std::size_t b = 0; b < body_names.size() && !found; ++b) {
-      if (body_names[b] != imp.target) continue;
+    for (std::size_t b = 0; b < names.bodies.size() && !found; ++b) {
+      if (names.bodies[b] != imp.target) continue;
       found = true;
-      for (Pad& p : bodies_[b].pads) {
+      for (DisturbanceModel::Pad& p : bodies[b].pads) {
         p.drag += imp.drag;
-        p.f_B += imp.misalignment / static_cast<double>(bodies_[b].pads.size());
+        p.f_B += imp.misalignment / static_cast<double>(bodies[b].pads.size());
       }
     }
-    for (std::size_t k = 0; k < pad_names.size() && !found; ++k) {
-      if (pad_names[k] != imp.target) continue;
+    for (std::size_t k = 0; k < names.pads.size() && !found; ++k) {
+      if (names.pads[k] != imp.target) continue;
       found = true;
-      Pad& p = bodies_[pad_index[k].first].pads[pad_index[k].second];
+      DisturbanceModel::Pad& p =
+          bodies[names.pad_index[k].first].pads[names.pad_index[k].second];
       p.drag += imp.drag;
       p.f_B += imp.misalignment;
     }
@@ -84,11 +84,27 @@ DisturbanceModel::DisturbanceModel(const Testbed& tb, const DeviceConfig& cfg,
   for (const auto& [name, c] : cfg.tubing_per_link) {
     const int i = tb.linkIndex(name);
     if (i < 0) {
-      std::vector<std::string> links(body_names.begin() + 1, body_names.end());
+      std::vector<std::string> links(names.bodies.begin() + 1, names.bodies.end());
       unknownName(ctx, 0, ctx.path + ".bearings.tubing_damping." + name, name, links, "link");
     }
-    bodies_[i + 1].tubing = c;
+    bodies[i + 1].tubing = c;
   }
+}
+}  // namespace
+
+DisturbanceModel::DisturbanceModel(const Testbed& tb, const DeviceConfig& cfg,
+                                   const YamlCtx& ctx) {
+  const BodyNames names = buildBodies(tb, cfg, bodies_);
+  // Drag from a time constant: c_body = m / tau, shared evenly by the body's pads, so that a
+  // uniformly translating system slows as exp(-t / tau).
+  if (cfg.drag_time_constant > 0.0) {
+    for (Body& b : bodies_) {
+      if (b.pads.empty()) continue;
+      const double c = b.mass / cfg.drag_time_constant / static_cast<double>(b.pads.size());
+      for (Pad& p : b.pads) p.drag += c;
+    }
+  }
+  applyNamed(tb, cfg, ctx, names, bodies_);
 
   // Tilt: the horizontal component of gravity on a table tilted by `angle` toward `direction`.
   const double a = tb.gravity * std::sin(cfg.tilt.angle);

@@ -9,57 +9,13 @@ namespace fssim::dyn {
 
 namespace {
 
-int jointId(const mjModel* mj, const std::string& name) {
-  const int id = mj_name2id(mj, mjOBJ_JOINT, name.c_str());
-  if (id < 0) throw std::invalid_argument("MuJoCo model has no joint '" + name + "'");
-  return id;
-}
-
 Eigen::Matrix3d quatToR(const mjtNum* q) {
   return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
 }
 
 }  // namespace
 
-MujocoIndex mujocoIndex(const mjModel* mj, const Model& model) {
-  MujocoIndex ix;
-  ix.nv = mj->nv;
-  ix.base_body = mj_name2id(mj, mjOBJ_BODY, "base");
-  if (ix.base_body < 0) throw std::invalid_argument("MuJoCo model has no body 'base'");
-  ix.base_pos0 = Eigen::Vector3d(mj->body_pos[3 * ix.base_body], mj->body_pos[3 * ix.base_body + 1],
-                                 mj->body_pos[3 * ix.base_body + 2]);
-  const int jfree = mj_name2id(mj, mjOBJ_JOINT, "base_free");
-  if (jfree >= 0) {
-    ix.free_base = true;
-    ix.base_qpos = mj->jnt_qposadr[jfree];
-    ix.base_dof = mj->jnt_dofadr[jfree];
-  } else {
-    const int jx = jointId(mj, "base_x"), jy = jointId(mj, "base_y"), jz = jointId(mj, "base_yaw");
-    if (mj->jnt_dofadr[jy] != mj->jnt_dofadr[jx] + 1 || mj->jnt_dofadr[jz] != mj->jnt_dofadr[jx] + 2)
-      throw std::invalid_argument("MuJoCo base joints are not consecutive x, y, yaw");
-    ix.base_qpos = mj->jnt_qposadr[jx];
-    ix.base_dof = mj->jnt_dofadr[jx];
-  }
-  // A reaction wheel's hinge (base_actuators.hpp) is no dof of the analytic model: the rotor
-  // is locked to the base there, its spin an internal momentum (drift_terms.hpp).
-  const int jwheel = mj_name2id(mj, mjOBJ_JOINT, "base_wheel");
-  if (jwheel >= 0) ix.wheel_dof = mj->jnt_dofadr[jwheel];
-  const int expected_nv = (ix.free_base ? 6 : 3) + model.n + (jwheel >= 0 ? 1 : 0);
-  if (mj->nv != expected_nv)
-    throw std::invalid_argument("MuJoCo model has " + std::to_string(mj->nv) +
-                                " dofs, the analytic model " + std::to_string(expected_nv));
-  for (const LinkModel& lm : model.links) {
-    const int j = jointId(mj, lm.name);
-    ix.joint_qpos.push_back(mj->jnt_qposadr[j]);
-    ix.joint_dof.push_back(mj->jnt_dofadr[j]);
-    const int b = mj_name2id(mj, mjOBJ_BODY, lm.name.c_str());
-    if (b < 0) throw std::invalid_argument("MuJoCo model has no body '" + lm.name + "'");
-    ix.link_body.push_back(b);
-  }
-  return ix;
-}
-
-void stateFromMujoco(const MujocoIndex& ix, const mjData* d, BasePose& pose,
+void stateFromMujoco(const ModelIndex& ix, const mjData* d, BasePose& pose,
                      Eigen::Ref<Eigen::VectorXd> qm, Vec6& t0,
                      Eigen::Ref<Eigen::VectorXd> qmdot) {
   const mjtNum* qp = d->qpos + ix.base_qpos;
@@ -74,13 +30,13 @@ void stateFromMujoco(const MujocoIndex& ix, const mjData* d, BasePose& pose,
                       ix.base_pos0.z());
     t0 << 0, 0, qv[2], qv[0], qv[1], 0;
   }
-  for (std::size_t i = 0; i < ix.joint_qpos.size(); ++i) {
-    qm[static_cast<Eigen::Index>(i)] = d->qpos[ix.joint_qpos[i]];
-    qmdot[static_cast<Eigen::Index>(i)] = d->qvel[ix.joint_dof[i]];
+  for (std::size_t i = 0; i < ix.link_qpos.size(); ++i) {
+    qm[static_cast<Eigen::Index>(i)] = d->qpos[ix.link_qpos[i]];
+    qmdot[static_cast<Eigen::Index>(i)] = d->qvel[ix.link_dof[i]];
   }
 }
 
-void stateToMujoco(const MujocoIndex& ix, const BasePose& pose,
+void stateToMujoco(const ModelIndex& ix, const BasePose& pose,
                    const Eigen::Ref<const Eigen::VectorXd>& qm, const Vec6& t0,
                    const Eigen::Ref<const Eigen::VectorXd>& qmdot, mjData* d, double yaw_hint) {
   mjtNum* qp = d->qpos + ix.base_qpos;
@@ -110,13 +66,13 @@ void stateToMujoco(const MujocoIndex& ix, const BasePose& pose,
     qv[1] = t0[4];
     qv[2] = t0[2];
   }
-  for (std::size_t i = 0; i < ix.joint_qpos.size(); ++i) {
-    d->qpos[ix.joint_qpos[i]] = qm[static_cast<Eigen::Index>(i)];
-    d->qvel[ix.joint_dof[i]] = qmdot[static_cast<Eigen::Index>(i)];
+  for (std::size_t i = 0; i < ix.link_qpos.size(); ++i) {
+    d->qpos[ix.link_qpos[i]] = qm[static_cast<Eigen::Index>(i)];
+    d->qvel[ix.link_dof[i]] = qmdot[static_cast<Eigen::Index>(i)];
   }
 }
 
-void velocityMap(const MujocoIndex& ix, const Model& model, const Eigen::Matrix3d& R_IB,
+void velocityMap(const ModelIndex& ix, const Model& model, const Eigen::Matrix3d& R_IB,
                  Eigen::Ref<Eigen::MatrixXd> A) {
   A.setZero();
   const int b = ix.base_dof;
@@ -128,24 +84,24 @@ void velocityMap(const MujocoIndex& ix, const Model& model, const Eigen::Matrix3
     A(3, b) = 1.0;      // rdot_x = xdot
     A(4, b + 1) = 1.0;  // rdot_y = ydot
   }
-  for (int i = 0; i < model.n; ++i) A(6 + i, ix.joint_dof[static_cast<std::size_t>(i)]) = 1.0;
+  for (int i = 0; i < model.n; ++i) A(6 + i, ix.link_dof[static_cast<std::size_t>(i)]) = 1.0;
 }
 
-Eigen::MatrixXd massMatrixToMujoco(const MujocoIndex& ix, const Model& model,
+Eigen::MatrixXd massMatrixToMujoco(const ModelIndex& ix, const Model& model,
                                    const Eigen::Matrix3d& R_IB, const Eigen::MatrixXd& H) {
   Eigen::MatrixXd A(model.nv, ix.nv);
   velocityMap(ix, model, R_IB, A);
   return A.transpose() * H * A;
 }
 
-Eigen::VectorXd forceToMujoco(const MujocoIndex& ix, const Model& model,
+Eigen::VectorXd forceToMujoco(const ModelIndex& ix, const Model& model,
                               const Eigen::Matrix3d& R_IB, const Eigen::VectorXd& tau) {
   Eigen::MatrixXd A(model.nv, ix.nv);
   velocityMap(ix, model, R_IB, A);
   return A.transpose() * tau;
 }
 
-Eigen::VectorXd accelerationToMujoco(const MujocoIndex& ix, const Model& model,
+Eigen::VectorXd accelerationToMujoco(const ModelIndex& ix, const Model& model,
                                      const Eigen::Matrix3d& R_IB, const Eigen::VectorXd& udot) {
   Eigen::MatrixXd A(model.nv, ix.nv);
   velocityMap(ix, model, R_IB, A);
@@ -153,7 +109,7 @@ Eigen::VectorXd accelerationToMujoco(const MujocoIndex& ix, const Model& model,
   return A.transpose() * udot;
 }
 
-void wrenchesToMujoco(const MujocoIndex& ix, const Wrenches& w, mjData* d) {
+void wrenchesToMujoco(const ModelIndex& ix, const Wrenches& w, mjData* d) {
   for (Eigen::Index b = 0; b < w.cols(); ++b) {
     const int body = b == 0 ? ix.base_body : ix.link_body[static_cast<std::size_t>(b - 1)];
     for (int k = 0; k < 3; ++k) {

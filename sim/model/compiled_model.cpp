@@ -18,7 +18,8 @@ int optionalId(const mjModel* m, mjtObj type, const char* name) {
   return mj_name2id(m, type, name);
 }
 
-void indexBase(const Testbed& tb, const mjModel* m, ModelIndex& ix) {
+// The base body and joints.
+void indexBaseJoints(const mjModel* m, ModelIndex& ix) {
   ix.base_body = requireId(m, mjOBJ_BODY, "base", "body");
   for (int k = 0; k < 3; ++k) ix.base_pos0[k] = m->body_pos[3 * ix.base_body + k];
   ix.base_free_joint = optionalId(m, mjOBJ_JOINT, "base_free");
@@ -37,22 +38,41 @@ void indexBase(const Testbed& tb, const mjModel* m, ModelIndex& ix) {
     ix.base_qpos = m->jnt_qposadr[j[0]];
     ix.base_dof = m->jnt_dofadr[j[0]];
   }
-  ix.base_marker_site = requireId(m, mjOBJ_SITE, "base_marker", "site");
-  for (std::size_t k = 0; k < tb.base.pads.size(); ++k)
-    ix.base_pad_site.push_back(requireId(m, mjOBJ_SITE, fmt::format("base_pad{}", k), "site"));
 }
 
-void indexLinks(const Testbed& tb, const mjModel* m, ModelIndex& ix) {
+// Every link's joint and body, the reaction wheel's hinge when the model has one; the dof count
+// checked against them.
+void indexLinkJoints(const Testbed& tb, const mjModel* m, ModelIndex& ix) {
   for (int i = 0; i < tb.numJoints(); ++i) {
     const std::string& name = tb.links[i].name;
     const int j = requireId(m, mjOBJ_JOINT, name, "joint");
-    const int a = requireId(m, mjOBJ_ACTUATOR, name, "actuator");
-    if (m->actuator_trnid[2 * a] != j)
-      throw std::runtime_error(fmt::format("actuator '{}' does not drive joint '{}'", name, name));
     ix.link_body.push_back(requireId(m, mjOBJ_BODY, name, "body"));
     ix.link_joint.push_back(j);
     ix.link_qpos.push_back(m->jnt_qposadr[j]);
     ix.link_dof.push_back(m->jnt_dofadr[j]);
+  }
+  ix.wheel_joint = optionalId(m, mjOBJ_JOINT, "base_wheel");
+  if (ix.wheel_joint >= 0) {
+    ix.wheel_body = requireId(m, mjOBJ_BODY, "base_wheel", "body");
+    ix.wheel_qpos = m->jnt_qposadr[ix.wheel_joint];
+    ix.wheel_dof = m->jnt_dofadr[ix.wheel_joint];
+  }
+  ix.nv = m->nv;
+  const int expected_nv = (ix.free_base ? 6 : 3) + tb.numJoints() + (ix.wheel_joint >= 0 ? 1 : 0);
+  if (m->nv != expected_nv)
+    throw std::runtime_error(fmt::format("model has {} dofs, the testbed {}", m->nv, expected_nv));
+}
+
+// The sites, sensors and actuators of fssim's own MJCF (mjcf.hpp's names).
+void indexDevices(const Testbed& tb, const mjModel* m, ModelIndex& ix) {
+  ix.base_marker_site = requireId(m, mjOBJ_SITE, "base_marker", "site");
+  for (std::size_t k = 0; k < tb.base.pads.size(); ++k)
+    ix.base_pad_site.push_back(requireId(m, mjOBJ_SITE, fmt::format("base_pad{}", k), "site"));
+  for (int i = 0; i < tb.numJoints(); ++i) {
+    const std::string& name = tb.links[i].name;
+    const int a = requireId(m, mjOBJ_ACTUATOR, name, "actuator");
+    if (m->actuator_trnid[2 * a] != ix.link_joint[static_cast<std::size_t>(i)])
+      throw std::runtime_error(fmt::format("actuator '{}' does not drive joint '{}'", name, name));
     ix.link_actuator.push_back(a);
     ix.link_pad_site.push_back(requireId(m, mjOBJ_SITE, name + "_pad", "site"));
     ix.link_sensor_q.push_back(requireId(m, mjOBJ_SENSOR, name + "_q", "sensor"));
@@ -63,10 +83,6 @@ void indexLinks(const Testbed& tb, const mjModel* m, ModelIndex& ix) {
       ix.ee_site.push_back(requireId(m, mjOBJ_SITE, name + "_ee", "site"));
     }
   }
-  const int expected_nv =
-      (ix.free_base ? 6 : 3) + tb.numJoints() + (tb.base.actuators.wheel.fitted ? 1 : 0);
-  if (m->nv != expected_nv)
-    throw std::runtime_error(fmt::format("model has {} dofs, the testbed {}", m->nv, expected_nv));
 }
 
 void indexBaseActuators(const Testbed& tb, const mjModel* m, ModelIndex& ix) {
@@ -76,19 +92,22 @@ void indexBaseActuators(const Testbed& tb, const mjModel* m, ModelIndex& ix) {
     ix.thruster_actuator.push_back(requireId(m, mjOBJ_ACTUATOR, name, "actuator"));
   }
   if (!tb.base.actuators.wheel.fitted) return;
-  ix.wheel_body = requireId(m, mjOBJ_BODY, "base_wheel", "body");
-  ix.wheel_joint = requireId(m, mjOBJ_JOINT, "base_wheel", "joint");
-  ix.wheel_qpos = m->jnt_qposadr[ix.wheel_joint];
-  ix.wheel_dof = m->jnt_dofadr[ix.wheel_joint];
+  requireId(m, mjOBJ_JOINT, "base_wheel", "joint");  // fitted: fssim's model has the hinge
   ix.wheel_actuator = requireId(m, mjOBJ_ACTUATOR, "base_wheel", "actuator");
 }
 
 }  // namespace
 
-ModelIndex buildModelIndex(const Testbed& tb, const mjModel* m) {
+ModelIndex jointIndex(const Testbed& tb, const mjModel* m) {
   ModelIndex ix;
-  indexBase(tb, m, ix);
-  indexLinks(tb, m, ix);
+  indexBaseJoints(m, ix);
+  indexLinkJoints(tb, m, ix);
+  return ix;
+}
+
+ModelIndex buildModelIndex(const Testbed& tb, const mjModel* m) {
+  ModelIndex ix = jointIndex(tb, m);
+  indexDevices(tb, m, ix);
   indexBaseActuators(tb, m, ix);
   ix.camera_top = optionalId(m, mjOBJ_CAMERA, "top");
   ix.camera_oblique = optionalId(m, mjOBJ_CAMERA, "oblique");
@@ -101,16 +120,12 @@ CompiledModel::CompiledModel(const Testbed& tb, const ModelOptions& opt, MjModel
 
 std::shared_ptr<const CompiledModel> CompiledModel::build(const Testbed& tb,
                                                           const ModelOptions& opt) {
-  if (!(opt.timestep > 0.0))
-    throw std::invalid_argument(fmt::format("timestep {} s must be positive", opt.timestep));
-  MjcfOptions mo;
-  mo.bearing = opt.bearing;
-  mo.integrator = opt.integrator;
-  mo.timestep = opt.timestep;
-  mo.offwidth = opt.offwidth;
-  mo.offheight = opt.offheight;
-  MjModelPtr m = buildMujocoModel(tb, mo);
-  return std::shared_ptr<const CompiledModel>(new CompiledModel(tb, opt, std::move(m)));
+  ModelOptions resolved = opt;
+  resolved.timestep = effectiveTimestep(tb, opt.timestep);
+  if (!(resolved.timestep > 0.0))
+    throw std::invalid_argument(fmt::format("timestep {} s must be positive", resolved.timestep));
+  MjModelPtr m = buildMujocoModel(tb, resolved);
+  return std::shared_ptr<const CompiledModel>(new CompiledModel(tb, resolved, std::move(m)));
 }
 
 int CompiledModel::cameraId(const std::string& name) const {

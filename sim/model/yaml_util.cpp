@@ -12,16 +12,6 @@
 namespace fssim {
 
 // "FILE:LINE: key 'KEY': MESSAGE"; a message without a line (0) leaves it out, never "FILE:0:".
-InputError::InputError(std::string file, int line, std::string key, const std::string& message)
-    : std::runtime_error(fmt::format("{}{}: {}{}", file,
-                                     line > 0 ? fmt::format(":{}", line) : std::string(),
-                                     key.empty() ? std::string() : fmt::format("key '{}': ", key),
-                                     message)),
-      file_(std::move(file)),
-      line_(line),
-      key_(std::move(key)),
-      message_(message) {}
-
 int editDistance(const std::string& a, const std::string& b) {
   std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = static_cast<int>(j);
@@ -77,7 +67,7 @@ void YamlCtx::fail(const YAML::Node& at, const std::string& message) const {
 
 YAML::Node loadYamlFile(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "", "cannot open file");
+  if (!in) throw InputError(path, 0, "", "cannot open file", ErrorKind::Io);
   std::stringstream ss;
   ss << in.rdbuf();
   try {
@@ -96,7 +86,8 @@ void checkMap(const YAML::Node& n, const YamlCtx& ctx, const std::vector<std::st
       const std::string hint = closestMatch(key, allowed);
       throw InputError(ctx.file, YamlCtx::line(kv.first), (ctx / key).path,
                        hint.empty() ? std::string("unknown key")
-                                    : fmt::format("unknown key (did you mean '{}'?)", hint));
+                                    : fmt::format("unknown key (did you mean '{}'?)", hint),
+                       ErrorKind::UnknownKey);
     }
   }
   for (const auto& r : required) {

@@ -159,9 +159,8 @@ SectionOutput parseSection(const YAML::Node& n, const YamlCtx& rc, const Section
 
 }  // namespace
 
-void registerSection() {
-  registerScenarioSection(
-      {"reactionless", {"commands"}, "a reactionless scenario plans every joint", &parseSection});
+SectionSpec section() {
+  return {"reactionless", {"commands"}, "a reactionless scenario plans every joint", &parseSection};
 }
 
 const ManeuverData* maneuverOf(const Scenario& s) {
@@ -188,10 +187,6 @@ ManeuverScenario maneuverScenario(const Scenario& s) {
   return ms;
 }
 
-ManeuverScenario loadManeuverScenario(const std::filesystem::path& path) {
-  registerSection();
-  return maneuverScenario(loadScenario(path));
-}
 
 MoveMetrics measureRun(const Scenario& s, const StateSamples& st, const Plan& plan) {
   MoveMetrics mm;

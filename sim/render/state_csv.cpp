@@ -11,6 +11,7 @@
 
 #include "fssim/model/yaml_util.hpp"
 #include "fssim/util/atomic_file.hpp"
+#include "fssim/util/csv.hpp"
 
 namespace fssim {
 
@@ -19,90 +20,37 @@ namespace {
 // A non-unit quaternion in the file is an error beyond this deviation of its norm from 1.
 constexpr double kQuatNormTol = 1e-3;
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> splitCells(const std::string& line) {
-  std::vector<std::string> cells;
-  std::size_t start = 0;
-  while (true) {
-    const auto comma = line.find(',', start);
-    cells.push_back(trim(line.substr(start, comma == std::string::npos ? comma : comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return cells;
-}
-
 const char* kBaseColumns[7] = {"base_x",  "base_y",  "base_z", "base_qw",
                                "base_qx", "base_qy", "base_qz"};
 
 }  // namespace
 
 StateTable parseStateCsv(const std::string& text, const std::string& file) {
+  const CsvTable csv = parseCsv(text, file);
   StateTable s;
   s.source = file;
-  std::istringstream in(text);
-  std::string line;
-  int lineno = 0;
-  // Header: column indices by name.
-  std::vector<std::string> header;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (!trim(line).empty()) {
-      header = splitCells(line);
-      break;
-    }
-  }
-  if (header.empty()) throw InputError(file, 0, "", "empty states file (no header row)");
-  auto column = [&](const std::string& name) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end())
-      throw InputError(file, lineno, name,
-                       "missing column (a states CSV needs t, base_x, base_y, base_z, base_qw, "
-                       "base_qx, base_qy, base_qz and q_<link> for each link)");
-    return static_cast<int>(it - header.begin());
-  };
-  const int col_t = column("t");
+  const std::string missing =
+      "missing column (a states CSV needs t, base_x, base_y, base_z, base_qw, base_qx, base_qy, "
+      "base_qz and q_<link> for each link)";
+  const int col_t = csv.require("t", missing);
   std::array<int, 7> col_base{};
-  for (int k = 0; k < 7; ++k) col_base[k] = column(kBaseColumns[k]);
+  for (int k = 0; k < 7; ++k) col_base[k] = csv.require(kBaseColumns[k], missing);
   std::vector<int> col_q;
-  for (std::size_t c = 0; c < header.size(); ++c) {
-    if (header[c].size() > 2 && header[c].compare(0, 2, "q_") == 0) {
-      s.links.push_back(header[c].substr(2));
-      col_q.push_back(static_cast<int>(c));
+  for (int c = 0; c < csv.cols(); ++c) {
+    const std::string& h = csv.header[static_cast<std::size_t>(c)];
+    if (h.size() > 2 && h.compare(0, 2, "q_") == 0) {
+      s.links.push_back(h.substr(2));
+      col_q.push_back(c);
     }
   }
-  const int header_line = lineno;
-
-  // Rows.
-  std::vector<double> row_values(header.size());
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (trim(line).empty()) continue;
-    const auto cells = splitCells(line);
-    if (cells.size() != header.size())
-      throw InputError(file, lineno, "",
-                       fmt::format("{} cells, the header (line {}) has {}", cells.size(),
-                                   header_line, header.size()));
-    auto value = [&](int c) {
-      const std::string& cell = cells[c];
-      char* end = nullptr;
-      const double v = std::strtod(cell.c_str(), &end);
-      if (cell.empty() || *end != '\0' || !std::isfinite(v))
-        throw InputError(file, lineno, header[c], fmt::format("'{}' is not a finite number", cell));
-      return v;
-    };
-    const double t = value(col_t);
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    const int lineno = csv.lines[r];
+    const double t = csv.number(r, col_t);
     if (!s.t.empty() && t < s.t.back())
       throw InputError(file, lineno, "t",
                        fmt::format("time goes backwards ({} after {})", t, s.t.back()));
     std::array<double, 7> b{};
-    for (int k = 0; k < 7; ++k) b[k] = value(col_base[k]);
+    for (int k = 0; k < 7; ++k) b[k] = csv.number(r, col_base[k]);
     const double qn = std::sqrt(b[3] * b[3] + b[4] * b[4] + b[5] * b[5] + b[6] * b[6]);
     if (std::abs(qn - 1.0) > kQuatNormTol)
       throw InputError(file, lineno, "base_qw",
@@ -110,15 +58,16 @@ StateTable parseStateCsv(const std::string& text, const std::string& file) {
     for (int k = 3; k < 7; ++k) b[k] /= qn;
     s.t.push_back(t);
     s.base.push_back(b);
-    for (int c : col_q) s.q.push_back(value(c));
+    for (int c : col_q) s.q.push_back(csv.number(r, c));
   }
-  if (s.t.empty()) throw InputError(file, lineno, "", "no samples after the header row");
+  if (s.t.empty())
+    throw InputError(file, csv.header_line, "", "no samples after the header row");
   return s;
 }
 
 StateTable loadStateCsv(const std::filesystem::path& path) {
   std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError(path.string(), 0, "", "cannot open file");
+  if (!f) throw InputError(path.string(), 0, "", "cannot open file", ErrorKind::Io);
   std::ostringstream ss;
   ss << f.rdbuf();
   return parseStateCsv(ss.str(), path.string());

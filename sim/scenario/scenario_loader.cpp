@@ -84,8 +84,8 @@ void readCore(const YAML::Node& root, const YamlCtx& top, const std::filesystem:
   if (root["integrator"])
     s.integrator = parseIntegrator(
         readChoice(root["integrator"], top / "integrator", {"Euler", "RK4", "implicit"}));
-  s.timestep =
-      root["timestep"] ? readPositive(root["timestep"], top / "timestep") : s.testbed.timestep;
+  s.timestep = effectiveTimestep(
+      s.testbed, root["timestep"] ? readPositive(root["timestep"], top / "timestep") : 0.0);
   if (root["duration"])  // a duration of whole steps, checked before what depends on the step
     wholeSteps(readPositive(root["duration"], top / "duration"), s.timestep, root["duration"],
                top / "duration", "the duration");
@@ -110,12 +110,12 @@ struct SectionsRead {
 };
 
 SectionsRead readSections(const YAML::Node& root, const YamlCtx& top, Scenario& s,
-                          CommandReader& cr) {
+                          CommandReader& cr, const ScenarioSections& sections) {
   SectionsRead out;
   const std::optional<double> duration =
       root["duration"] ? std::optional<double>(readPositive(root["duration"], top / "duration"))
                        : std::nullopt;
-  for (const SectionSpec& spec : scenarioSections()) {
+  for (const SectionSpec& spec : sections) {
     const YAML::Node n = root[spec.key];
     if (!n) continue;
     const YamlCtx ctx = top / spec.key;
@@ -175,23 +175,39 @@ void readRender(const YAML::Node& n, const YamlCtx& ctx, Scenario& s) {
 
 }  // namespace
 
+ModelOptions modelOptions(const Scenario& s) {
+  ModelOptions mo;
+  mo.bearing = s.bearing;
+  mo.integrator = s.integrator;
+  mo.timestep = s.timestep;
+  return mo;
+}
+
+void fitRenders(ModelOptions& o, const std::vector<RenderRequest>& renders) {
+  for (const RenderRequest& r : renders) {
+    o.offwidth = std::max(o.offwidth, r.width);
+    o.offheight = std::max(o.offheight, r.height);
+  }
+}
+
 std::filesystem::path defaultScenarioPath() {
   return shippedFile(std::filesystem::path("scenarios") / "default.yaml");
 }
 
-Scenario loadScenario(const std::filesystem::path& path) {
-  return parseScenario(loadYamlFile(path.string()), path);
+Scenario loadScenario(const std::filesystem::path& path, const ScenarioSections& sections) {
+  return parseScenario(loadYamlFile(path.string()), path, sections);
 }
 
-Scenario parseScenario(const YAML::Node& root, const std::filesystem::path& file) {
+Scenario parseScenario(const YAML::Node& root, const std::filesystem::path& file,
+                       const ScenarioSections& sections) {
   const YamlCtx top{file.string(), ""};
   if (!root.IsMap()) top.fail(root, "a scenario file must be a map of keys");
   std::vector<std::string> keys = kTopKeys;
-  for (const SectionSpec& spec : scenarioSections()) keys.push_back(spec.key);
+  for (const SectionSpec& spec : sections) keys.push_back(spec.key);
   checkMap(root, top, keys, {"testbed"});
 
   // Keys a present section does not go with, before either is read.
-  for (const SectionSpec& spec : scenarioSections())
+  for (const SectionSpec& spec : sections)
     for (const std::string& ex : spec.excludes)
       if (root[spec.key] && root[ex])
         (top / ex).fail(root[ex], fmt::format("give either '{}' or '{}', not both: {}", ex,
@@ -200,7 +216,7 @@ Scenario parseScenario(const YAML::Node& root, const std::filesystem::path& file
   readCore(root, top, file, s);
   CommandReader cr(s.testbed, s.q_initial);
   if (root["commands"]) cr.read(root["commands"], top / "commands");
-  const SectionsRead sr = readSections(root, top, s, cr);
+  const SectionsRead sr = readSections(root, top, s, cr, sections);
   settleDuration(root, top, sr, s);
   cr.finish(s.duration);
   s.commands = cr.commands;

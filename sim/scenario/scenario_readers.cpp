@@ -38,14 +38,6 @@ std::pair<YAML::Node, double> eitherNode(const YAML::Node& m, const YamlCtx& ctx
 
 std::string fmtDeg(double rad) { return fmt::format("{:.6g} deg", rad / kDeg); }
 
-// Message part of an InputError (what() without "file:line: key 'k': ").
-std::string bareMessage(const InputError& e) {
-  std::string prefix = fmt::format("{}:{}: ", e.file(), e.line());
-  if (!e.key().empty()) prefix += fmt::format("key '{}': ", e.key());
-  const std::string w = e.what();
-  return w.rfind(prefix, 0) == 0 ? w.substr(prefix.size()) : w;
-}
-
 void readInitial(const YAML::Node& n, const YamlCtx& ctx, const Testbed& tb, Scenario& s) {
   checkMap(n, ctx, {"q", "q_deg", "base"});
   auto [qn, scale] = eitherNode(n, ctx, "q", "q_deg");

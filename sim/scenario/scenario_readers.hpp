@@ -38,8 +38,6 @@ std::pair<YAML::Node, double> eitherNode(const YAML::Node& m, const YamlCtx& ctx
                                          const std::string& key, const std::string& deg_key);
 /// "12.5 deg".
 std::string fmtDeg(double rad);
-/// Message part of an InputError (what() without "file:line: key 'k': ").
-std::string bareMessage(const InputError& e);
 
 /// A whole number of `dt` in `span` (at most kMaxRunSteps), else an InputError at `at`.
 long wholeSteps(double span, double dt, const YAML::Node& at, const YamlCtx& ctx,

@@ -1,38 +1,22 @@
 #include "fssim/scenario/scenario_section.hpp"
 
 #include <algorithm>
-#include <map>
-#include <mutex>
+#include <stdexcept>
 
 namespace fssim {
 
-namespace {
-
-struct Registry {
-  std::mutex mutex;
-  std::map<std::string, SectionSpec> sections;
-};
-
-Registry& registry() {
-  static Registry r;
-  return r;
+ScenarioSections::ScenarioSections(std::vector<SectionSpec> specs) : specs_(std::move(specs)) {
+  std::sort(specs_.begin(), specs_.end(),
+            [](const SectionSpec& a, const SectionSpec& b) { return a.key < b.key; });
+  for (std::size_t i = 1; i < specs_.size(); ++i)
+    if (specs_[i].key == specs_[i - 1].key)
+      throw std::invalid_argument("two scenario sections named '" + specs_[i].key + "'");
 }
 
-}  // namespace
-
-void registerScenarioSection(SectionSpec spec) {
-  Registry& r = registry();
-  const std::lock_guard<std::mutex> lock(r.mutex);
-  std::string key = spec.key;
-  r.sections[key] = std::move(spec);
-}
-
-std::vector<SectionSpec> scenarioSections() {
-  Registry& r = registry();
-  const std::lock_guard<std::mutex> lock(r.mutex);
-  std::vector<SectionSpec> out;
-  for (const auto& [key, spec] : r.sections) out.push_back(spec);
-  return out;
+const SectionSpec* ScenarioSections::find(const std::string& key) const {
+  for (const SectionSpec& s : specs_)
+    if (s.key == key) return &s;
+  return nullptr;
 }
 
 }  // namespace fssim

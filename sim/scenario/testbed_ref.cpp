@@ -94,8 +94,9 @@ ResolvedTestbed readTestbed(const YAML::Node& n, const YamlCtx& ctx,
   } catch (const InputError& e) {
     if (has_overrides) {
       if (auto at = overrideAt(overrides, e.key())) {
+        // The testbed's message; without a line, its whole text (the testbed file named).
         throw InputError(ctx.file, YamlCtx::line(*at), (ctx / "overrides" / e.key()).path,
-                         bareMessage(e));
+                         e.line() > 0 ? e.message() : std::string(e.what()), e.kind());
       }
     }
     throw;

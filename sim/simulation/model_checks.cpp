@@ -7,16 +7,10 @@
 namespace fssim {
 
 CompiledModelPtr compileScenarioModel(const Scenario& s, int min_w, int min_h) {
-  ModelOptions mo;
-  mo.bearing = s.bearing;
-  mo.integrator = s.integrator;
-  mo.timestep = s.timestep;
+  ModelOptions mo = modelOptions(s);
   mo.offwidth = std::max(mo.offwidth, min_w);
   mo.offheight = std::max(mo.offheight, min_h);
-  for (const RenderRequest& r : s.render) {
-    mo.offwidth = std::max(mo.offwidth, r.width);
-    mo.offheight = std::max(mo.offheight, r.height);
-  }
+  fitRenders(mo, s.render);
   try {
     return CompiledModel::build(s.testbed, mo);
   } catch (const InputError& e) {

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "fssim/reactionless/maneuver.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/simulation/physics_step.hpp"
 #include "fssim/simulation/state_sampler.hpp"
-#include "fssim/twin/twin_config.hpp"
+#include "fssim/util/error.hpp"
 #include "simulation/model_checks.hpp"
 
 namespace fssim {
@@ -18,9 +18,6 @@ namespace {
 
 // Slack when stepping to a time [s]: a time a whole number of steps away lands on its step.
 constexpr double kTimeEps = 1e-9;
-
-// Every part's sections, registered before main() in any program that links this file.
-const bool kSectionsRegistered = (registerBuiltinSections(), true);
 
 // "" when the state is finite and MuJoCo raised no warning, else what went wrong.
 std::string divergence(const mjModel* m, const mjData* d) {
@@ -44,7 +41,7 @@ std::shared_ptr<const Scenario> testbedScenario(const Testbed& tb, const Testbed
   s->testbed = tb;
   s->bearing = o.bearing.value_or(tb.bearing);
   s->integrator = o.integrator;
-  s->timestep = o.timestep > 0 ? o.timestep : tb.timestep;
+  s->timestep = effectiveTimestep(tb, o.timestep);
   s->seed = o.seed;
   s->devices = o.devices;
   s->ground_rate_hz = o.ground_rate_hz > 0 ? o.ground_rate_hz
@@ -70,15 +67,8 @@ std::shared_ptr<const Scenario> testbedScenario(const Testbed& tb, const Testbed
 
 }  // namespace
 
-void registerBuiltinSections() {
-  reactionless::registerSection();
-  control::registerSection();
-  twin::registerSection();
-}
-
 std::unique_ptr<Simulation> Simulation::open(const std::filesystem::path& path,
                                              const OpenOptions& opt) {
-  registerBuiltinSections();
   return std::make_unique<Simulation>(std::make_shared<const Scenario>(loadScenario(path)), opt);
 }
 
@@ -96,7 +86,6 @@ Simulation::Simulation(const Testbed& tb, const TestbedOptions& opt)
 Simulation::~Simulation() = default;
 
 void Simulation::init(const OpenOptions& opt) {
-  (void)kSectionsRegistered;
   const Scenario& s = *scenario_;
   cm_ = compileScenarioModel(s, opt.min_offwidth, opt.min_offheight);
   d_.reset(mj_makeData(cm_->mj()));
@@ -173,7 +162,7 @@ void Simulation::sendVelocityCommand(int link, double rad_per_s) {
 }
 
 void Simulation::updateDevices() {
-  if (diverged()) throw std::logic_error("the simulation diverged: " + error_);
+  if (diverged()) throw Error(ErrorKind::Diverged, "", 0, "", "the simulation diverged: " + error_);
   const double t = time();
   d_->time = t;
   const bool last = total_steps_ >= 0 && k_ >= total_steps_;
@@ -213,7 +202,7 @@ void Simulation::collectTelemetry() {
 }
 
 void Simulation::integrate() {
-  if (diverged()) throw std::logic_error("the simulation diverged: " + error_);
+  if (diverged()) throw Error(ErrorKind::Diverged, "", 0, "", "the simulation diverged: " + error_);
   if (finished()) throw std::logic_error("the scenario has ended");
   const mjModel* m = cm_->mj();
   mjData* d = d_.get();

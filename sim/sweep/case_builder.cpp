@@ -1,3 +1,4 @@
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/sweep/case_builder.hpp"
 
 #include <fmt/format.h>
@@ -40,94 +41,122 @@ std::string bare(const InputError& e, bool drop_key) {
   return drop_key ? e.message() : withoutLocation(e);
 }
 
+// A walk down a path: the node reached in the document, the same place in the source while it
+// has one (have_src), and the index of the first step the walk created (-1: none yet).
+struct Walk {
+  YAML::Node n, src;
+  bool have_src = false;
+  int created = -1;
+};
+
+// Writes the value at `child` (the path's last node), refused when it holds a map or a list.
+void setScalar(YAML::Node child, const std::string& where, const std::string& text) {
+  if (child.IsMap() || child.IsSequence())
+    throw PathProblem(fmt::format("'{}' is {}: a parameter sets one value", where, kindOf(child)));
+  child = text;
+}
+
+// Step i, a list index: true when it was the last (the value written).
+bool indexStep(Walk& w, const std::vector<PathStep>& steps, std::size_t i,
+               const std::string& text) {
+  const PathStep& st = steps[i];
+  const std::string here = keyPathText(steps, i);
+  if (!w.n.IsSequence())
+    throw PathProblem(fmt::format("'{}' is {}, not a list", here, kindOf(w.n)));
+  const auto idx = static_cast<std::size_t>(st.index);
+  if (idx >= w.n.size())
+    throw PathProblem(fmt::format("'{}' has {} entries: there is no [{}]", here, w.n.size(), idx));
+  YAML::Node child = w.n[idx];
+  YAML::Node schild;
+  const YAML::Node& csrc = w.src;
+  if (w.have_src && csrc.IsSequence() && idx < csrc.size())
+    schild.reset(csrc[idx]);
+  else
+    w.have_src = false;
+  if (i + 1 == steps.size()) {
+    setScalar(child, keyPathText(steps, i + 1), text);
+    return true;
+  }
+  w.n.reset(child);
+  w.src.reset(schild);
+  return false;
+}
+
+// Step i, a map key missing from the document: taken from the source where it has the key
+// (lists are copied, since overrides replace them whole; maps merge), else created. True when
+// it was the last (the value written).
+bool createStep(Walk& w, const std::vector<PathStep>& steps, std::size_t i,
+                const std::string& text, const YAML::Node& schild) {
+  const PathStep& st = steps[i];
+  const bool last = i + 1 == steps.size();
+  const std::string next = keyPathText(steps, i + 1);
+  if (w.have_src) {
+    if (last) {
+      if (!schild.IsScalar())
+        throw PathProblem(
+            fmt::format("'{}' is {}: a parameter sets one value", next, kindOf(schild)));
+      w.n[st.key] = text;
+      return true;
+    }
+    if (schild.IsSequence()) {
+      w.n[st.key] = YAML::Clone(schild);
+    } else if (schild.IsMap()) {
+      w.n[st.key] = YAML::Node(YAML::NodeType::Map);
+    } else {
+      throw PathProblem(fmt::format("'{}' is a value, not a map or a list", next));
+    }
+    return false;
+  }
+  if (w.created < 0) w.created = static_cast<int>(i);
+  if (last) {
+    w.n[st.key] = text;
+    return true;
+  }
+  if (steps[i + 1].index >= 0)
+    throw PathProblem(fmt::format("there is no list '{}' to index", next));
+  w.n[st.key] = YAML::Node(YAML::NodeType::Map);
+  return false;
+}
+
+// Step i, a map key: true when it was the last (the value written).
+bool keyStep(Walk& w, const std::vector<PathStep>& steps, std::size_t i,
+             const std::string& text) {
+  const PathStep& st = steps[i];
+  if (!w.n.IsMap())
+    throw PathProblem(fmt::format("'{}' is {}, not a map", keyPathText(steps, i), kindOf(w.n)));
+  YAML::Node schild;
+  const YAML::Node& csrc = w.src;  // const lookups never add keys to the source
+  if (w.have_src && csrc.IsMap() && csrc[st.key])
+    schild.reset(csrc[st.key]);
+  else
+    w.have_src = false;
+  if (!w.n[st.key]) {
+    if (createStep(w, steps, i, text, schild)) return true;
+  } else if (i + 1 == steps.size()) {
+    setScalar(w.n[st.key], keyPathText(steps, i + 1), text);
+    return true;
+  }
+  YAML::Node child = w.n[st.key];
+  w.n.reset(child);
+  w.src.reset(schild);
+  return false;
+}
+
 // Writes `text` at `steps` of `root` (a map); `source` is where nodes missing from `root` are
 // taken from (the testbed file under the overrides; undefined for the scenario). Returns the
 // index of the first step the write created (-1: the path existed).
 int writeAt(YAML::Node root, const std::vector<PathStep>& steps, const std::string& text,
             const YAML::Node& source) {
-  YAML::Node n;
-  n.reset(root);
-  YAML::Node src;
-  src.reset(source);
-  bool have_src = source.IsDefined() && !source.IsNull();  // src is the same place in source
-  int created = -1;
+  Walk w;
+  w.n.reset(root);
+  w.src.reset(source);
+  w.have_src = source.IsDefined() && !source.IsNull();
   for (std::size_t i = 0; i < steps.size(); ++i) {
-    const PathStep& st = steps[i];
-    const bool last = i + 1 == steps.size();
-    const std::string here = keyPathText(steps, i);
-    const std::string next = keyPathText(steps, i + 1);
-    if (st.index >= 0) {
-      if (!n.IsSequence())
-        throw PathProblem(fmt::format("'{}' is {}, not a list", here, kindOf(n)));
-      const auto idx = static_cast<std::size_t>(st.index);
-      if (idx >= n.size())
-        throw PathProblem(
-            fmt::format("'{}' has {} entries: there is no [{}]", here, n.size(), idx));
-      YAML::Node child = n[idx];
-      YAML::Node schild;
-      const YAML::Node& csrc = src;
-      if (have_src && csrc.IsSequence() && idx < csrc.size())
-        schild.reset(csrc[idx]);
-      else
-        have_src = false;
-      if (last) {
-        if (child.IsMap() || child.IsSequence())
-          throw PathProblem(
-              fmt::format("'{}' is {}: a parameter sets one value", next, kindOf(child)));
-        child = text;
-        return created;
-      }
-      n.reset(child);
-      src.reset(schild);
-      continue;
-    }
-    if (!n.IsMap()) throw PathProblem(fmt::format("'{}' is {}, not a map", here, kindOf(n)));
-    YAML::Node schild;
-    const YAML::Node& csrc = src;  // const lookups never add keys to the source
-    if (have_src && csrc.IsMap() && csrc[st.key])
-      schild.reset(csrc[st.key]);
-    else
-      have_src = false;
-    if (!n[st.key]) {
-      if (have_src) {
-        // In the source only: lists are copied (overrides replace them whole), maps merge.
-        if (last) {
-          if (!schild.IsScalar())
-            throw PathProblem(
-                fmt::format("'{}' is {}: a parameter sets one value", next, kindOf(schild)));
-          n[st.key] = text;
-          return created;
-        }
-        if (schild.IsSequence()) {
-          n[st.key] = YAML::Clone(schild);
-        } else if (schild.IsMap()) {
-          n[st.key] = YAML::Node(YAML::NodeType::Map);
-        } else {
-          throw PathProblem(fmt::format("'{}' is a value, not a map or a list", next));
-        }
-      } else {
-        if (created < 0) created = static_cast<int>(i);
-        if (last) {
-          n[st.key] = text;
-          return created;
-        }
-        if (steps[i + 1].index >= 0)
-          throw PathProblem(fmt::format("there is no list '{}' to index", next));
-        n[st.key] = YAML::Node(YAML::NodeType::Map);
-      }
-    } else if (last) {
-      YAML::Node child = n[st.key];
-      if (child.IsMap() || child.IsSequence())
-        throw PathProblem(
-            fmt::format("'{}' is {}: a parameter sets one value", next, kindOf(child)));
-      child = text;
-      return created;
-    }
-    YAML::Node child = n[st.key];
-    n.reset(child);
-    src.reset(schild);
+    const bool done = steps[i].index >= 0 ? indexStep(w, steps, i, text)
+                                          : keyStep(w, steps, i, text);
+    if (done) return w.created;
   }
-  return created;
+  return w.created;
 }
 
 }  // namespace
@@ -220,14 +249,16 @@ void CaseBuilder::checkPath(const ParamPath& path, const Value& first) const {
   }
   std::optional<std::string> key;
   std::string msg;
+  bool unknown_key = false;
   try {
     (void)parseScenario(doc, spec_.scenario);
   } catch (const InputError& e) {
     key = errorAt(e, path, spec_.scenario, base_.testbed_file);
     msg = bare(e, true);
+    unknown_key = e.kind() == ErrorKind::UnknownKey;
   }
   if (!key) return;
-  if (msg.find("unknown key") != std::string::npos) refuse(fmt::format("key '{}': {}", *key, msg));
+  if (unknown_key) refuse(fmt::format("key '{}': {}", *key, msg));
   // A map the path created, refused as a whole (a required key missing beside it), even with
   // every other parameter written too (they may supply it).
   const std::string rel = path.relative();

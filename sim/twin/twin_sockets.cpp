@@ -1,5 +1,7 @@
 #include "twin/twin_sockets.hpp"
 
+#include "fssim/twin/twin.hpp"
+
 #include <fmt/format.h>
 
 namespace fssim::twin {
@@ -12,8 +14,8 @@ TwinSockets::TwinSockets(const TwinConfig& c, const Testbed& tb) {
     links_.back().enableArrivalTimestamps();
     ground_.push_back({c.ground, c.telemetryPort(k)});
   }
-  control_ = UdpSocket::bound({c.hostAddress(), c.control_port}, "twin control");
-  vicon_ = UdpSocket::bound({c.hostAddress(), 0}, "motion-capture sender");
+  control_ = UdpSocket::bound({c.hostAddress(), c.control_port}, kControlSocketRole);
+  vicon_ = UdpSocket::bound({c.hostAddress(), 0}, kViconSocketRole);
   vicon_to_ = {c.viconAddress(), c.vicon.port};
   fds_ = {stop_.fd(), control_.fd()};
   for (const UdpSocket& s : links_) fds_.push_back(s.fd());

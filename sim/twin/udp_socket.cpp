@@ -72,9 +72,10 @@ UdpSocket UdpSocket::bound(const Endpoint& at, const std::string& role) {
     const int e = errno;
     if (e == EADDRINUSE)
       throw SocketError(
-          e, fmt::format("UDP port {} on {} ({}) is already in use", at.port, at.addr.str(), role));
-    throw SocketError(e,
-                      fmt::format("cannot bind UDP {} ({}): {}", at.str(), role, std::strerror(e)));
+          e, fmt::format("UDP port {} on {} ({}) is already in use", at.port, at.addr.str(), role),
+          role);
+    throw SocketError(
+        e, fmt::format("cannot bind UDP {} ({}): {}", at.str(), role, std::strerror(e)), role);
   }
   sockaddr_in got{};
   socklen_t len = sizeof got;

@@ -1,3 +1,4 @@
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/view/run_folder.hpp"
 
 #include <fmt/format.h>
@@ -63,7 +64,6 @@ std::vector<fs::path> scenarioCandidates(const fs::path& dir, const std::string&
 // scenario (or another testbed), with the reason in `why`.
 bool tryScenario(const fs::path& file, const nlohmann::json& summary, RunFolder* run,
                  std::string* why) {
-  registerBuiltinSections();  // a scenario may hold any part's section (reactionless:, ...)
   const Scenario s = loadScenario(file);
   if (s.name != summary["scenario"].get<std::string>() ||
       s.testbed.name != summary["testbed"].get<std::string>()) {
@@ -73,9 +73,7 @@ bool tryScenario(const fs::path& file, const nlohmann::json& summary, RunFolder*
   }
   run->scenario_file = file;
   run->testbed = s.testbed;
-  run->model.bearing = s.bearing;
-  run->model.integrator = s.integrator;
-  run->model.timestep = s.timestep;
+  run->model = modelOptions(s);
   return true;
 }
 

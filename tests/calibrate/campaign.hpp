@@ -38,7 +38,7 @@ struct MujocoRig {
   MjDataPtr d;
   std::vector<int> qadr, dadr, act;  // per link
   explicit MujocoRig(const Testbed& tb) {
-    MjcfOptions opt;
+    ModelOptions opt;
     opt.bearing = BearingModel::Ideal;
     m = test::compile(tb, opt);
     d.reset(mj_makeData(m.get()));

@@ -72,7 +72,7 @@ TEST(Captures, MalformedRowsAreReportedByLine) {
   {
     const InputError e = captureError(kHeader + row + row + "0,0,0,1,0,0,0,0,0\n");
     EXPECT_EQ(e.line(), 4);
-    EXPECT_THAT(e.what(), HasSubstr("expected 10 fields"));
+    EXPECT_THAT(e.what(), HasSubstr("9 cells, the header (line 1) has 10"));
   }
   {
     const InputError e = captureError(kHeader + "\n" + "0,0,0,1,0,,0,0,0,0\n");

@@ -151,7 +151,7 @@ TEST(KinematicDesign, ScenarioLoadsAndCapturesEveryPose) {
   double duration = 0.0;
   const std::string text = designScenarioYaml(nominal(), d, so, &duration);
   const Scenario s =
-      parseScenario(YAML::Load(text), test::sourceDir() / "scenarios" / "designed_test.yaml");
+      parseScenario(YAML::Load(text), test::sourceDir() / "scenarios" / "designed_test.yaml", {});
   EXPECT_EQ(s.name, "designed_test");
   EXPECT_DOUBLE_EQ(s.duration, duration);
   ASSERT_EQ(s.captures.size(), d.poses.size());

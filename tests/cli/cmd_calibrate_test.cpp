@@ -10,6 +10,7 @@
 #include "calibrate/campaign.hpp"
 #include "fssim/model/testbed_loader.hpp"
 #include "fssim/scenario/scenario.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 #include "support/paths.hpp"
 
 namespace fssim {

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "fssim/compare/report.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 #include "support/mujoco_guard.hpp"
 
 namespace fssim::compare {

@@ -1,5 +1,6 @@
 // The ghost video: the predicted base poses as a render state table, and a short rendered video.
 #include "fssim/compare/ghost_video.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

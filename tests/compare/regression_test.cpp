@@ -12,6 +12,7 @@
 #include "fssim/reactionless/maneuver.hpp"
 #include "fssim/compare/baseline.hpp"
 #include "fssim/compare/comparison.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/util/atomic_file.hpp"
 #include "support/mujoco_guard.hpp"
 

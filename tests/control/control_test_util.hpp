@@ -10,13 +10,11 @@
 
 #include "fssim/control/control_spec.hpp"
 #include "fssim/model/yaml_util.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/simulation/runner.hpp"
 #include "support/paths.hpp"
 
 namespace fssim::test {
-
-// The `control:` section is known to the loader in every control test program.
-inline const bool kControlSectionRegistered = (registerBuiltinSections(), true);
 
 inline std::filesystem::path scenarioPath(const std::string& name) {
   return sourceDir() / "scenarios" / (name + ".yaml");

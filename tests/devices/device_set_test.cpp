@@ -32,7 +32,7 @@ constexpr double kRk4DecayRelTol = 1e-12;
 Testbed nominal() { return loadTestbed(test::modelPath("fss_marsman_nominal.yaml")); }
 
 test::TestModel build(const Testbed& tb, BearingModel b) {
-  MjcfOptions opt;
+  ModelOptions opt;
   opt.bearing = b;
   return test::compile(tb, opt);
 }

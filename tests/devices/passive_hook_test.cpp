@@ -36,7 +36,7 @@ int g_previous_calls = 0;
 void previousCallback(const mjModel*, mjData*) { ++g_previous_calls; }
 
 MjModelPtr model(const std::string& integrator) {
-  MjcfOptions opt;
+  ModelOptions opt;
   opt.bearing = BearingModel::Ideal;
   opt.integrator = parseIntegrator(integrator);
   return buildMujocoModel(loadTestbed(test::modelPath("fss_marsman_nominal.yaml")), opt);

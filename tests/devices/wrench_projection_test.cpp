@@ -74,7 +74,7 @@ void randomState(const mjModel* m, mjData* d, std::mt19937_64& gen) {
 TEST_P(WrenchProjection, EqualsJacobianTransposeAndMujocoVelocities) {
   test::MujocoWarningGuard guard;
   const Testbed tb = loadTestbed(test::modelPath(GetParam().testbed));
-  MjcfOptions opt;
+  ModelOptions opt;
   opt.bearing = GetParam().bearing;
   const MjModelPtr m = buildMujocoModel(tb, opt);
   MjDataPtr d(mj_makeData(m.get()));
@@ -116,7 +116,7 @@ TEST_P(WrenchProjection, EqualsJacobianTransposeAndMujocoVelocities) {
 
 TEST_P(WrenchProjection, WrenchesOfBodiesNotListedAreNotApplied) {
   const Testbed tb = loadTestbed(test::modelPath(GetParam().testbed));
-  MjcfOptions opt;
+  ModelOptions opt;
   opt.bearing = GetParam().bearing;
   const MjModelPtr m = buildMujocoModel(tb, opt);
   MjDataPtr d(mj_makeData(m.get()));

@@ -110,7 +110,7 @@ struct Case {
 void runCase(const Case& cs) {
   test::MujocoWarningGuard guard;
   const Testbed tb = loadTestbed(test::modelPath("fss_marsman_actuated.yaml"));
-  MjcfOptions opt;
+  ModelOptions opt;
   opt.bearing = cs.bearing;
   opt.integrator = Integrator::RK4;
   opt.timestep = 0.001;
@@ -119,8 +119,7 @@ void runCase(const Case& cs) {
   const ModelIndex& mix = tm.cm->index();
   MjDataPtr d(mj_makeData(m));
   const Model model(tb, gravityFor(tb, cs.bearing));
-  const MujocoIndex ix = mujocoIndex(m, model);
-  ASSERT_EQ(ix.wheel_dof, mix.wheel_dof);
+  const ModelIndex& ix = mix;
   const bool planar = cs.bearing == BearingModel::Ideal;
 
   // Start: base at rest, joints bent, the wheel already spinning.
@@ -135,7 +134,7 @@ void runCase(const Case& cs) {
   Servo servo;
   servo.q_start = q0;
   for (int v = 0; v < m->nv; ++v) {
-    const bool joint = std::find(ix.joint_dof.begin(), ix.joint_dof.end(), v) != ix.joint_dof.end();
+    const bool joint = std::find(ix.link_dof.begin(), ix.link_dof.end(), v) != ix.link_dof.end();
     (joint ? servo.joint_dof : servo.free_dof).push_back(v);
   }
   servo.M.resize(m->nv, m->nv);

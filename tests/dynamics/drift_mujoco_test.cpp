@@ -16,6 +16,7 @@
 #include "fssim/model/mjcf.hpp"
 #include "fssim/model/testbed_loader.hpp"
 #include "support/mujoco_guard.hpp"
+#include "support/test_model.hpp"
 
 namespace fssim::dyn {
 namespace {
@@ -70,14 +71,14 @@ struct DriftCase {
 void runCase(const DriftCase& dc) {
   test::MujocoWarningGuard guard;
   const Testbed tb = loadTestbed(test::testbedPath("fss_marsman_nominal"));
-  MjcfOptions opt;
+  ModelOptions opt;
   opt.bearing = dc.bearing;
   opt.integrator = Integrator::RK4;
   opt.timestep = 0.001;
-  MjModelPtr mj = buildMujocoModel(tb, opt);
+  const test::TestModel mj = test::compile(tb, opt);
   MjDataPtr d(mj_makeData(mj.get()));
   const Model m(tb, gravityFor(tb, dc.bearing));
-  const MujocoIndex ix = mujocoIndex(mj.get(), m);
+  const ModelIndex& ix = mj.cm->index();
   const bool planar = dc.bearing == BearingModel::Ideal;
 
   // Start: base at rest pose (or moving), joints at a bent configuration.
@@ -88,7 +89,7 @@ void runCase(const DriftCase& dc) {
 
   Servo servo;
   servo.nb = planar ? 3 : 6;
-  servo.joint_dof = ix.joint_dof[0];
+  servo.joint_dof = ix.link_dof[0];
   servo.q_start = q0;
   servo.M.resize(mj->nv, mj->nv);
   g_servo = &servo;

@@ -16,6 +16,7 @@
 #include "fssim/model/mjcf.hpp"
 #include "fssim/model/testbed_loader.hpp"
 #include "support/mujoco_guard.hpp"
+#include "support/test_model.hpp"
 
 namespace fssim::dyn {
 namespace {
@@ -26,13 +27,13 @@ constexpr double kAgreeTol = 1e-10;
 
 void checkAgreement(const Testbed& tb, BearingModel bearing, unsigned seed) {
   test::MujocoWarningGuard guard;
-  MjcfOptions opt;
+  ModelOptions opt;
   opt.bearing = bearing;
-  MjModelPtr mj = buildMujocoModel(tb, opt);
+  const test::TestModel mj = test::compile(tb, opt);
   MjDataPtr d(mj_makeData(mj.get()));
   const Model m(tb, gravityFor(tb, bearing));
   Workspace ws(m);
-  const MujocoIndex ix = mujocoIndex(mj.get(), m);
+  const ModelIndex& ix = mj.cm->index();
   std::mt19937 g(seed);
   const int nv = mj->nv;
   for (int trial = 0; trial < 3; ++trial) {
@@ -139,7 +140,7 @@ TEST(MujocoAgreement, GeneratedModelKeepsFullInertiasExactly) {
   constexpr double kInertiaTol = 1e-14;  // relative
   for (unsigned seed = 1; seed <= 3; ++seed) {
     const Testbed tb = test::randomTestbed(seed, 8);
-    MjcfOptions opt;
+    ModelOptions opt;
     opt.bearing = BearingModel::Free;
     const MjModelPtr mj = buildMujocoModel(tb, opt);
     for (const Link& L : tb.links) {

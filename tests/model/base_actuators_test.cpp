@@ -161,7 +161,7 @@ class ActuatedMjcf : public ::testing::TestWithParam<BearingModel> {};
 TEST_P(ActuatedMjcf, ThrustersOnSitesAndTheWheelAfterTheLinks) {
   test::MujocoWarningGuard guard;
   const Testbed tb = loadTestbed(test::modelPath("fss_marsman_actuated.yaml"));
-  MjcfOptions opt;
+  ModelOptions opt;
   opt.bearing = GetParam();
   const test::TestModel m = test::compile(tb, opt);
   const ModelIndex& ix = m.cm->index();
@@ -204,7 +204,7 @@ TEST(ActuatedMjcf, OneThrustersForceActsAtItsNozzleAlongItsDirection) {
   // generalized force equals J^T [f; (p - c) x f] of the force at the site (mj_applyFT).
   test::MujocoWarningGuard guard;
   const Testbed tb = loadTestbed(test::modelPath("fss_marsman_actuated.yaml"));
-  MjcfOptions opt;
+  ModelOptions opt;
   opt.bearing = BearingModel::Free;
   const test::TestModel m = test::compile(tb, opt);
   const ModelIndex& ix = m.cm->index();

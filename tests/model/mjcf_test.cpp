@@ -54,7 +54,7 @@ TEST_P(EveryTestbed, CompilesAndStepsWithoutWarnings) {
   test::MujocoWarningGuard guard;
   const auto [file, bearing] = GetParam();
   const Testbed tb = load(file);
-  MjcfOptions opt;
+  ModelOptions opt;
   opt.bearing = bearing;
   MjModelPtr m = buildMujocoModel(tb, opt);
   MjDataPtr d(mj_makeData(m.get()));
@@ -70,7 +70,7 @@ TEST_P(EveryTestbed, MassPropertiesAndTreeMatchTheYaml) {
   test::MujocoWarningGuard guard;
   const auto [file, bearing] = GetParam();
   const Testbed tb = load(file);
-  MjcfOptions opt;
+  ModelOptions opt;
   opt.bearing = bearing;
   MjModelPtr m = buildMujocoModel(tb, opt);
   MjDataPtr d(mj_makeData(m.get()));
@@ -161,7 +161,7 @@ TEST(Mjcf, GeneratedFilesLoadInMujocosOwnTools) {
   test::TempDir dir("compile");
   for (const char* f : kTestbeds) {
     for (BearingModel b : kBearings) {
-      MjcfOptions opt;
+      ModelOptions opt;
       opt.bearing = b;
       const std::string stem = std::string(f) + "_" + toString(b);
       const auto xml = dir / (stem + ".xml");
@@ -183,7 +183,7 @@ TEST(Mjcf, GeneratedFilesLoadInMujocosOwnTools) {
 TEST(Mjcf, ContactModelRefusesPadsOffTheTable) {
   Testbed tb = load("fss_marsman_nominal.yaml");
   tb.links[2].pad.position.z() += 0.01;
-  MjcfOptions opt;
+  ModelOptions opt;
   opt.bearing = BearingModel::Contact;
   // Bad input (CLI exit 2), naming the testbed file and the key the pad came from: the type's
   // pad entry, line 41 of the nominal file.
@@ -209,7 +209,7 @@ TEST(Mjcf, NamesAreEscaped) {
   tb.name = injected;
   tb.links[1].name = R"(B"&<'>)";
   tb.source = "x--y.yaml";
-  const std::string xml = generateMjcf(tb, MjcfOptions{});
+  const std::string xml = generateMjcf(tb, ModelOptions{});
   EXPECT_EQ(xml.find("<default>"), std::string::npos) << xml.substr(0, 200);
   MjModelPtr m = compileMjcf(xml);
   EXPECT_EQ(m->njnt, 3 + tb.numJoints());
@@ -232,7 +232,7 @@ TEST(Mjcf, DeepestAcceptedChainCompiles) {
   text = text.substr(0, at) + chain;
   const Testbed tb = parseTestbed(YAML::Load(text), "deep.yaml");
   ASSERT_EQ(tb.numJoints(), 95);
-  EXPECT_NO_THROW(buildMujocoModel(tb, MjcfOptions{}));
+  EXPECT_NO_THROW(buildMujocoModel(tb, ModelOptions{}));
 }
 
 // Base pose (x, y, yaw) of a model of either kind.
@@ -252,7 +252,7 @@ TEST(Mjcf, IdealAndContactBearingsAgreeUnderTheSameTorques) {
   constexpr double kYawTol = 1e-3;   // [rad]
   constexpr double kDuration = 5.0;  // [s]
   const Testbed tb = load("fss_marsman_nominal.yaml");
-  MjcfOptions ideal_opt, contact_opt;
+  ModelOptions ideal_opt, contact_opt;
   contact_opt.bearing = BearingModel::Contact;
   MjModelPtr mi = buildMujocoModel(tb, ideal_opt);
   MjModelPtr mc = buildMujocoModel(tb, contact_opt);

@@ -44,7 +44,7 @@ class MujocoMessages : public ::testing::Test {
 TEST_F(MujocoMessages, DivergingStepWarnsIntoTheCollector) {
   ASSERT_TRUE(mujocoHandlersInstalled());
   const MjModelPtr m =
-      buildMujocoModel(loadTestbed(test::modelPath("fss_marsman_nominal.yaml")), MjcfOptions{});
+      buildMujocoModel(loadTestbed(test::modelPath("fss_marsman_nominal.yaml")), ModelOptions{});
   const MjDataPtr d(mj_makeData(m.get()));
   const std::size_t before = mujocoWarningCount();
   d->qvel[0] = NAN;  // MuJoCo resets the state and warns "Nan, Inf or huge value in QVEL"
@@ -62,7 +62,7 @@ TEST_F(MujocoMessages, DivergingStepWarnsIntoTheCollector) {
 
 TEST_F(MujocoMessages, ErrorThrowsInsteadOfExiting) {
   const MjModelPtr m =
-      buildMujocoModel(loadTestbed(test::modelPath("fss_marsman_nominal.yaml")), MjcfOptions{});
+      buildMujocoModel(loadTestbed(test::modelPath("fss_marsman_nominal.yaml")), ModelOptions{});
   const MjDataPtr d(mj_makeData(m.get()));
   testing::internal::CaptureStdout();
   // More stack than the arena holds: mju_error inside MuJoCo.

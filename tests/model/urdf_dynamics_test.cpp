@@ -47,8 +47,8 @@ int jointDof(const mjModel* mj, const std::string& name) {
 // Where our coordinates sit in the MuJoCo model of a planar URDF: MuJoCo turns the planar joint
 // `base_planar` into slide _TX, slide _TY, hinge _RZ (x, y, yaw in I, as the MJCF's base_x,
 // base_y, base_yaw), the link joints keep the links' names.
-dyn::MujocoIndex planarIndex(const mjModel* mj, const dyn::Model& m) {
-  dyn::MujocoIndex ix;
+ModelIndex planarIndex(const mjModel* mj, const dyn::Model& m) {
+  ModelIndex ix;
   ix.nv = mj->nv;
   ix.base_body = mj_name2id(mj, mjOBJ_BODY, "base");
   EXPECT_GE(ix.base_body, 0);
@@ -61,8 +61,8 @@ dyn::MujocoIndex planarIndex(const mjModel* mj, const dyn::Model& m) {
   ix.base_dof = mj->jnt_dofadr[tx];
   for (const dyn::LinkModel& L : m.links) {
     const int j = mj_name2id(mj, mjOBJ_JOINT, L.name.c_str());
-    ix.joint_qpos.push_back(mj->jnt_qposadr[j]);
-    ix.joint_dof.push_back(mj->jnt_dofadr[j]);
+    ix.link_qpos.push_back(mj->jnt_qposadr[j]);
+    ix.link_dof.push_back(mj->jnt_dofadr[j]);
     ix.link_body.push_back(mj_name2id(mj, mjOBJ_BODY, L.name.c_str()));
   }
   return ix;
@@ -95,7 +95,7 @@ double checkMovingBase(const Testbed& tb, UrdfBase base, unsigned seed) {
   ModelPair p(tb, base);
   const auto& [mj, d, m, ws] = std::tie(p.mj, p.d, p.m, p.ws);
   const bool planar = base == UrdfBase::Planar;
-  const dyn::MujocoIndex ix = planar ? planarIndex(mj.get(), m) : dyn::mujocoIndex(mj.get(), m);
+  const ModelIndex ix = planar ? planarIndex(mj.get(), m) : jointIndex(tb, mj.get());
   EXPECT_EQ(ix.free_base, !planar);
   double worst = 0.0;
   std::mt19937 g(seed);
@@ -186,7 +186,7 @@ TEST(UrdfDynamics, MjcfModelAddsExactlyTheArmatureThatUrdfCannotHold) {
   test::MujocoWarningGuard guard;
   for (unsigned seed = 1; seed <= 3; ++seed) {
     const Testbed tb = test::randomTestbed(seed, 8);
-    MjcfOptions mo;
+    ModelOptions mo;
     mo.bearing = BearingModel::Free;
     UrdfOptions uo;
     uo.base = UrdfBase::Floating;
@@ -195,8 +195,8 @@ TEST(UrdfDynamics, MjcfModelAddsExactlyTheArmatureThatUrdfCannotHold) {
     ASSERT_EQ(mj_x->nv, mj_u->nv);
     MjDataPtr dx(mj_makeData(mj_x.get())), du(mj_makeData(mj_u.get()));
     const dyn::Model m(tb, Eigen::Vector3d::Zero());
-    const dyn::MujocoIndex ix = dyn::mujocoIndex(mj_x.get(), m);
-    const dyn::MujocoIndex iu = dyn::mujocoIndex(mj_u.get(), m);
+    const ModelIndex ix = buildModelIndex(tb, mj_x.get());
+    const ModelIndex iu = jointIndex(tb, mj_u.get());
     std::mt19937 g(seed);
     const auto s = test::randomState(g, m, false);
     dyn::stateToMujoco(ix, s.pose, s.qm, s.t0, s.qmdot, dx.get());
@@ -205,10 +205,10 @@ TEST(UrdfDynamics, MjcfModelAddsExactlyTheArmatureThatUrdfCannotHold) {
     mj_forward(mj_u.get(), du.get());
     Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(mj_x->nv, mj_x->nv);
     for (int i = 0; i < m.n; ++i)
-      expected(iu.joint_dof[static_cast<std::size_t>(i)],
-               iu.joint_dof[static_cast<std::size_t>(i)]) =
+      expected(iu.link_dof[static_cast<std::size_t>(i)],
+               iu.link_dof[static_cast<std::size_t>(i)]) =
           tb.links[static_cast<std::size_t>(i)].armature;
-    ASSERT_EQ(ix.joint_dof, iu.joint_dof);
+    ASSERT_EQ(ix.link_dof, iu.link_dof);
     const Eigen::MatrixXd diff = fullM(mj_x.get(), dx.get()) - fullM(mj_u.get(), du.get());
     EXPECT_LT((diff - expected).cwiseAbs().maxCoeff(), kAgreeTol) << tb.name;
     EXPECT_GT(expected.maxCoeff(), 0.0) << "the random trees must have armature";

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/simulation/runner.hpp"
 #include "reactionless/maneuver_yaml.hpp"
 #include "support/mujoco_guard.hpp"
@@ -17,8 +18,10 @@ namespace {
 
 using test::withManeuver;
 
-// The `reactionless:` section is known to the loader in this test program.
-const bool kSectionRegistered = (registerSection(), true);
+// A scenario file read with every part's sections, then both of its runs.
+ManeuverScenario loadManeuverScenario(const std::filesystem::path& file) {
+  return maneuverScenario(loadScenario(file));
+}
 
 // Issue 9 acceptance figures.
 constexpr double kIdealBaseShift = 1e-4;     // [m]

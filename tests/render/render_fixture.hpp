@@ -21,7 +21,7 @@ inline const Testbed& nominalTestbed() {
 }
 
 inline TestModel nominalModel(BearingModel bearing = BearingModel::Ideal, int off = 320) {
-  MjcfOptions mo;
+  ModelOptions mo;
   mo.bearing = bearing;
   mo.offwidth = off;
   mo.offheight = off;

@@ -19,7 +19,7 @@ namespace fssim {
 namespace {
 
 TEST(PureDescription, LoadingAScenarioTouchesNoModel) {
-  const Scenario s = loadScenario(test::sourceDir() / "scenarios" / "default.yaml");
+  const Scenario s = loadScenario(test::sourceDir() / "scenarios" / "default.yaml", {});
   EXPECT_EQ(s.testbed.numJoints(), 4);
   EXPECT_EQ(s.steps, 20000);
   EXPECT_EQ(s.where.timestep.key, "timestep");

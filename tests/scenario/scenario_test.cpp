@@ -29,7 +29,7 @@ struct Loaded {
   Scenario load(const std::string& text) {
     file = dir / "s.yaml";
     test::writeText(file, text);
-    return loadScenario(file);
+    return loadScenario(file, {});
   }
 };
 

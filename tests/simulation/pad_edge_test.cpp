@@ -10,6 +10,7 @@
 #include <string>
 
 #include "fssim/scenario/scenario.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/simulation/runner.hpp"
 #include "support/mujoco_guard.hpp"
 #include "support/paths.hpp"

@@ -43,7 +43,7 @@ bool same(const mjtNum* a, const mjtNum* b, int n) {
 TEST_P(StepAfterForward, GivesMjStepsTrajectoryBitForBit) {
   test::MujocoWarningGuard guard;
   const Testbed tb = loadTestbed(test::modelPath("fss_marsman_nominal.yaml"));
-  MjcfOptions mo;
+  ModelOptions mo;
   mo.bearing = GetParam().bearing;
   mo.integrator = parseIntegrator(GetParam().integrator);
   const test::TestModel m = test::compile(tb, mo);
@@ -101,7 +101,7 @@ TEST_P(StepAfterForward, GivesMjStepsTrajectoryBitForBit) {
 TEST(StepAfterForwardLimits, TakesTheShortenedPassWhileAJointIsOnItsLimit) {
   test::MujocoWarningGuard guard;
   const Testbed tb = loadTestbed(test::modelPath("fss_marsman_nominal.yaml"));
-  const MjModelPtr m = buildMujocoModel(tb, MjcfOptions{});
+  const MjModelPtr m = buildMujocoModel(tb, ModelOptions{});
   MjDataPtr a(mj_makeData(m.get())), b(mj_makeData(m.get()));
   mj_forward(m.get(), a.get());
   mj_forward(m.get(), b.get());

@@ -1,6 +1,7 @@
 // Running scenarios: conservation laws on ideal bearings, the mirror-symmetric two-arm case,
 // the path-only property of single-joint maneuvers, every shipped scenario, reproducibility,
 // divergence handling (the `fssim run` command: tests/cli).
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/simulation/runner.hpp"
 
 #include <fmt/format.h>

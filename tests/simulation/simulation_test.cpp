@@ -2,6 +2,7 @@
 // reset and the seed make it repeatable; a velocity command is taken at the firmware's next
 // tick; a testbed opens without a scenario; what only the compiled model can check is refused at
 // the scenario's keys; one model compilation per simulation; no heap allocation per step.
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/simulation/simulation.hpp"
 
 #include <gmock/gmock.h>

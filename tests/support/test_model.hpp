@@ -14,14 +14,8 @@ struct TestModel {
 };
 
 /// `tb` compiled with the given options (mjcf.hpp's defaults otherwise).
-inline TestModel compile(const Testbed& tb, const MjcfOptions& opt = {}) {
-  ModelOptions mo;
-  mo.bearing = opt.bearing;
-  mo.integrator = opt.integrator;
-  mo.timestep = opt.timestep > 0 ? opt.timestep : tb.timestep;
-  mo.offwidth = opt.offwidth;
-  mo.offheight = opt.offheight;
-  return {CompiledModel::build(tb, mo)};
+inline TestModel compile(const Testbed& tb, const ModelOptions& opt = {}) {
+  return {CompiledModel::build(tb, opt)};
 }
 
 }  // namespace fssim::test

@@ -1,6 +1,7 @@
 // Derived metrics: the testbed ratios in closed form, the fixed-base end-effector figures
 // against the geometry and MuJoCo's own end-effector site, and the scaling symmetry of the
 // base's reaction (only mass and inertia ratios matter).
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/sweep/derived.hpp"
 
 #include <fmt/format.h>

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/simulation/outputs.hpp"
 #include "fssim/simulation/runner.hpp"
 #include "support/mujoco_guard.hpp"
@@ -26,7 +27,6 @@ struct Recordings {
 // Runs `name` through fssim run and through the twin commanded over UDP; writes both recordings
 // with the writers of `fssim run` and reads them back.
 Recordings runBoth(const std::string& name) {
-  registerBuiltinSections();
   const auto scenario =
       std::make_shared<const Scenario>(loadScenario(test::sourceDir() / "scenarios" / name));
   test::TempDir dir("twin_lockstep");

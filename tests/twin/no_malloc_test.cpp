@@ -6,13 +6,13 @@
 #include "support/mujoco_guard.hpp"
 #include "support/paths.hpp"
 #include "twin/twin_test_util.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 
 namespace fssim {
 namespace {
 
 TEST(TwinNoMalloc, StepsWithTrafficAndFaultsAllocateNothing) {
   test::MujocoWarningGuard guard;
-  registerBuiltinSections();
   const auto s = std::make_shared<const Scenario>(
       loadScenario(test::sourceDir() / "scenarios" / "default.yaml"));
   Simulation sim(s);  // with its plan: plan commands and UDP commands share the buffers

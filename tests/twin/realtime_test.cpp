@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "fssim/model/testbed_loader.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 #include "support/mujoco_guard.hpp"
 #include "support/paths.hpp"
 #include "twin/twin_test_util.hpp"
@@ -19,7 +20,6 @@ constexpr double kSpeed = 20.0;
 
 TEST(TwinRealtime, AShortFastRunDeliversEverythingWellFormed) {
   test::MujocoWarningGuard guard;
-  registerBuiltinSections();
   const Testbed tb = loadTestbed(test::modelPath("fss_marsman_nominal.yaml").string());
   const Scenario plan = loadScenario(test::sourceDir() / "scenarios" / "default.yaml");
   Simulation sim(tb, TestbedOptions{});

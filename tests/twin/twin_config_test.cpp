@@ -1,4 +1,5 @@
 // The `twin:` scenario section, the --fault flags, addresses, and the control-port messages.
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/twin/twin_config.hpp"
 
 #include <gmock/gmock.h>
@@ -14,7 +15,6 @@ namespace {
 using ::testing::HasSubstr;
 
 Scenario scenarioWith(const std::string& twin_section) {
-  registerBuiltinSections();
   const std::string text = "testbed: models/fss_marsman_nominal.yaml\nduration: 1\n" + twin_section;
   const std::filesystem::path file = test::sourceDir() / "scenarios" / "twin_section_test.yaml";
   return parseScenario(YAML::Load(text), file);

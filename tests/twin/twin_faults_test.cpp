@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "fssim/model/testbed_loader.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 #include "support/mujoco_guard.hpp"
 #include "support/paths.hpp"
 #include "twin/twin_test_util.hpp"
@@ -27,7 +28,6 @@ void expectBinomial(long count, long trials, double p, const char* what) {
 
 TEST(TwinFaults, TelemetryLossSeenByTheGroundStationIsWithinBinomialBounds) {
   test::MujocoWarningGuard guard;
-  registerBuiltinSections();
   const auto s = std::make_shared<const Scenario>(
       loadScenario(test::sourceDir() / "scenarios" / "default.yaml"));
   OpenOptions oo;

@@ -15,6 +15,7 @@
 #include "support/mujoco_guard.hpp"
 #include "support/paths.hpp"
 #include "twin/twin_test_util.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 
 namespace fssim {
 namespace {
@@ -86,7 +87,6 @@ struct WireRun {
 
 // The default scenario's plan run inside the twin (it moves every joint), stepped by hand.
 WireRun runWire() {
-  registerBuiltinSections();
   const auto s = std::make_shared<const Scenario>(
       loadScenario(test::sourceDir() / "scenarios" / "default.yaml"));
   Simulation sim(s);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "fssim/scenario/scenario.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/simulation/runner.hpp"
 #include "support/paths.hpp"
 

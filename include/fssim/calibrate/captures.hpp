@@ -14,30 +14,14 @@
 #include <vector>
 
 #include "fssim/model/testbed.hpp"
+#include "fssim/util/csv.hpp"
 
 namespace fssim::calib {
 
-/// A CSV file split into a header and rows of fields, with their 1-based line numbers.
-/// Blank lines and lines starting with '#' are skipped; every row must have as many fields
-/// as the header.
-struct CsvTable {
-  std::string file;
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::vector<int> lines;  ///< line of each row
-  int header_line = 0;
-
-  /// Column index of `name`, or -1.
-  int column(const std::string& name) const;
-  /// The field at (row, col) as a finite number; otherwise InputError on the row's line.
-  double number(std::size_t row, int col) const;
-};
-
-/// Parses CSV text (no quoting: fields are numbers or simple labels). `file` names it in
-/// messages.
-CsvTable parseCsv(const std::string& text, const std::string& file);
-/// Reads a CSV file; a missing file is an InputError.
-CsvTable readCsv(const std::string& path);
+/// Captures and maneuver tables are read by fssim's one CSV reader (fssim/util/csv.hpp).
+using fssim::CsvTable;
+using fssim::parseCsv;
+using fssim::readCsv;
 
 /// Bounds on the values read (SI): beyond them a value is refused on its line and column. Far
 /// outside any table (4 m) and any joint's travel, and small enough that the noise-normalized

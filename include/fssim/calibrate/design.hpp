@@ -21,6 +21,9 @@
 
 namespace fssim::calib {
 
+/// Random campaigns averaged for the "random poses" column (DesignResult::random_sigma).
+inline constexpr int kRandomDraws = 20;
+
 enum class DesignCriterion { D, AOffsets };
 
 /// Parses "d" or "a-offsets"; anything else is an InputError on `key`.

@@ -58,4 +58,9 @@ KinematicResult calibrateKinematic(const Testbed& tb, const CsvTable& captures,
 PlanarChain kinematicChain(const Testbed& tb, const KinematicOptions& opt, Eigen::VectorXd& x,
                            std::vector<Parameter>& params);
 
+/// The truth column of `params` (kinematicChain's layout for `opt`): each parameter's value in
+/// the `truth` testbed, when every link it groups has the same value there (else left NaN).
+void kinematicTruth(const Testbed& truth, const KinematicOptions& opt,
+                    std::vector<Parameter>& params);
+
 }  // namespace fssim::calib

@@ -51,7 +51,15 @@ struct SolveOutcome {
   /// Copies the solver's figures (residual count, identifiability at the estimate, iterations,
   /// termination, convergence, sigma0) into a report.
   void fillReport(CalibrationReport& rep) const;
+
+  /// Copies the estimates into the report's parameters (same order as x): estimate, sigma
+  /// (sqrt of the covariance's diagonal; NaN when refused), determined (sigma < 0.1 scale and
+  /// on no null direction of the identifiability analysis at the estimate).
+  void fillEstimates(CalibrationReport& rep) const;
 };
+
+/// The report's note naming the robust loss, when one is set (the last note of a calibration).
+void noteRobustLoss(const SolveSettings& settings, CalibrationReport& rep);
 
 /// One capture as the kinematic residual sees it: base pose, chain joint readings, EE pose.
 struct KinematicObservation {

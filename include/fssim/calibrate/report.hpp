@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "fssim/util/error.hpp"
+
 namespace fssim::calib {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -126,10 +128,10 @@ std::string formatReport(const CalibrationReport& r);
 std::string reportJson(const CalibrationReport& r);
 
 /// The data cannot determine some parameters: what() names them and says why.
-class UndeterminedError : public std::runtime_error {
+class UndeterminedError : public Error {
  public:
   UndeterminedError(const std::string& message, std::vector<std::string> params)
-      : std::runtime_error(message), params_(std::move(params)) {}
+      : Error(ErrorKind::Undetermined, "", 0, "", message), params_(std::move(params)) {}
   const std::vector<std::string>& params() const { return params_; }
 
  private:

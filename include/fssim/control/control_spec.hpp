@@ -47,6 +47,7 @@
 #include <vector>
 
 #include "fssim/scenario/scenario.hpp"
+#include "fssim/scenario/scenario_section.hpp"
 
 namespace fssim::control {
 
@@ -107,9 +108,8 @@ struct ControlSpec : ScenarioSectionData {
 /// commands). Throws InputError.
 ControlSpec parseControlSpec(const YAML::Node& n, const YamlCtx& ctx, const Scenario& draft);
 
-/// Registers the `control:` section with the scenario loader (scenario_section.hpp).
-/// Idempotent.
-void registerSection();
+/// The `control:` section of the scenario loader (scenario_section.hpp).
+SectionSpec section();
 
 /// The section's data of a loaded scenario, or nullptr when it has none.
 const ControlSpec* controlOf(const Scenario& s);

@@ -10,7 +10,7 @@
 /// Velocity map: u = A u_mj, with A = [[0, R_IB], [1, 0]] (free) or the planar selection
 /// (ideal) on the base block and 1 on the joints. In both cases dA/dt u_mj = 0 (R_IB omega_B
 /// differentiates to R_IB omegadot_B), so M_mj = A^T H A, qfrc_bias = A^T c and
-/// qfrc = A^T tau exactly. Link i's joint is found by its name (the link's name).
+/// qfrc = A^T tau exactly.
 
 #include <mujoco/mujoco.h>
 
@@ -18,60 +18,47 @@
 #include <vector>
 
 #include "fssim/dynamics/model.hpp"
+#include "fssim/model/compiled_model.hpp"
 
 namespace fssim::dyn {
 
-/// Where the model's coordinates sit in one compiled MuJoCo model.
-struct MujocoIndex {
-  bool free_base = false;  ///< free joint (contact, free) or slide-slide-hinge (ideal)
-  int base_body = -1;      ///< MuJoCo id of body "base"
-  int base_qpos = 0;       ///< first qpos entry of the base joint(s)
-  int base_dof = 0;        ///< first dof of the base joint(s)
-  Eigen::Vector3d base_pos0 = Eigen::Vector3d::Zero();  ///< base body position at qpos = 0
-  std::vector<int> joint_qpos, joint_dof, link_body;  ///< per link
-  int wheel_dof = -1;      ///< dof of the reaction wheel's hinge `base_wheel` (its column of the
-                           ///< velocity map is zero), or -1
-  int nv = 0;              ///< MuJoCo nv
-};
-
-/// Looks up the base joints and every link's joint and body by name, in a MuJoCo model fssim did
-/// not compile itself (e.g. one MuJoCo imported from the URDF export); fssim's own compiled
-/// models carry every id in CompiledModel::index(). Throws std::invalid_argument if the MuJoCo
-/// model does not match `model`.
-MujocoIndex mujocoIndex(const mjModel* mj, const Model& model);
+/// The index these maps read: ModelIndex (fssim/model/compiled_model.hpp), the compiled
+/// model's index() or, for a MuJoCo model fssim did not generate, jointIndex(). They use its
+/// joint part only (free_base, base_body, base_qpos, base_dof, base_pos0, link_qpos, link_dof,
+/// link_body, nv); the wheel's hinge, when fitted, has a zero column in the velocity map.
 
 /// Reads MuJoCo's qpos/qvel as our base pose, joint positions, base twist and joint rates.
-void stateFromMujoco(const MujocoIndex& ix, const mjData* d, BasePose& pose,
+void stateFromMujoco(const ModelIndex& ix, const mjData* d, BasePose& pose,
                      Eigen::Ref<Eigen::VectorXd> qm, Vec6& t0,
                      Eigen::Ref<Eigen::VectorXd> qmdot);
 
 /// Writes our state into MuJoCo's qpos/qvel. For ideal bearings the pose must be planar
 /// (R_IB a rotation about z, p_z at the base's height) and t0 planar (only omega_z, rdot_x,
 /// rdot_y); the yaw written is atan2 of R_IB, `yaw_hint` selects the branch (nearest).
-void stateToMujoco(const MujocoIndex& ix, const BasePose& pose,
+void stateToMujoco(const ModelIndex& ix, const BasePose& pose,
                    const Eigen::Ref<const Eigen::VectorXd>& qm, const Vec6& t0,
                    const Eigen::Ref<const Eigen::VectorXd>& qmdot, mjData* d,
                    double yaw_hint = 0.0);
 
 /// A (nv x mj nv) with u = A u_mj at base attitude R_IB.
-void velocityMap(const MujocoIndex& ix, const Model& model, const Eigen::Matrix3d& R_IB,
+void velocityMap(const ModelIndex& ix, const Model& model, const Eigen::Matrix3d& R_IB,
                  Eigen::Ref<Eigen::MatrixXd> A);
 
 /// MuJoCo's mass matrix from ours: M_mj = A^T H A (mj nv x mj nv).
-Eigen::MatrixXd massMatrixToMujoco(const MujocoIndex& ix, const Model& model,
+Eigen::MatrixXd massMatrixToMujoco(const ModelIndex& ix, const Model& model,
                                    const Eigen::Matrix3d& R_IB, const Eigen::MatrixXd& H);
 
 /// MuJoCo's generalized force (qfrc_bias, qfrc_applied, ...) from ours: A^T tau.
-Eigen::VectorXd forceToMujoco(const MujocoIndex& ix, const Model& model,
+Eigen::VectorXd forceToMujoco(const ModelIndex& ix, const Model& model,
                               const Eigen::Matrix3d& R_IB, const Eigen::VectorXd& tau);
 
 /// MuJoCo's qacc from our udot (u = A u_mj, dA/dt u_mj = 0, so udot = A qacc); for ideal
 /// bearings udot must be planar in its base part.
-Eigen::VectorXd accelerationToMujoco(const MujocoIndex& ix, const Model& model,
+Eigen::VectorXd accelerationToMujoco(const ModelIndex& ix, const Model& model,
                                      const Eigen::Matrix3d& R_IB, const Eigen::VectorXd& udot);
 
 /// Copies our external wrenches (columns [n; f] per body, moment about the body CoM, in I) into
 /// MuJoCo's xfrc_applied ([f; n] at the body CoM, in world).
-void wrenchesToMujoco(const MujocoIndex& ix, const Wrenches& w, mjData* d);
+void wrenchesToMujoco(const ModelIndex& ix, const Wrenches& w, mjData* d);
 
 }  // namespace fssim::dyn

@@ -53,22 +53,16 @@ struct ModelIndex {
   int wheel_body = -1, wheel_joint = -1;              ///< `base_wheel` (-1: no wheel)
   int wheel_qpos = -1, wheel_dof = -1, wheel_actuator = -1;
 
-  int nbodies() const { return 1 + static_cast<int>(link_body.size()); }  ///< base + links
-};
+  int nv = 0;  ///< MuJoCo nv
 
-/// Options resolved for one run (each has exactly one home: here).
-struct ModelOptions {
-  BearingModel bearing = BearingModel::Ideal;
-  Integrator integrator = Integrator::RK4;
-  double timestep = 0.001;  ///< [s], > 0
-  int offwidth = 1280;      ///< offscreen framebuffer for renders of this run [px]
-  int offheight = 720;
+  int nbodies() const { return 1 + static_cast<int>(link_body.size()); }  ///< base + links
 };
 
 class CompiledModel {
  public:
   /// Generates the MJCF of `tb` with `opt`, compiles it (once), builds the index. Throws
-  /// std::runtime_error (MuJoCo's message, or a missing name) or std::invalid_argument.
+  /// std::runtime_error (MuJoCo's message, or a missing name) or std::invalid_argument (a
+  /// negative or NaN timestep). options() are `opt` resolved: the timestep effectiveTimestep's.
   static std::shared_ptr<const CompiledModel> build(const Testbed& tb, const ModelOptions& opt);
 
   const mjModel* mj() const { return m_.get(); }
@@ -100,5 +94,11 @@ using CompiledModelPtr = std::shared_ptr<const CompiledModel>;
 /// The index of `m`, generated from `tb` (mjcf.hpp names). Throws std::runtime_error naming
 /// the first id that is missing.
 ModelIndex buildModelIndex(const Testbed& tb, const mjModel* m);
+
+/// The joint part of the index (base body and joints, every link's joint and body, the wheel's
+/// hinge, nv) of a MuJoCo model with fssim's joint and body names that fssim did not generate
+/// (e.g. MuJoCo's import of the URDF export); its sites, sensors and actuators stay -1/empty.
+/// fssim's own models: CompiledModel::index(). Throws std::runtime_error as buildModelIndex.
+ModelIndex jointIndex(const Testbed& tb, const mjModel* m);
 
 }  // namespace fssim

@@ -19,24 +19,16 @@
 #include <memory>
 #include <string>
 
+#include "fssim/model/model_options.hpp"
 #include "fssim/model/testbed.hpp"
 
 namespace fssim {
-
-/// Choices for one generated model.
-struct MjcfOptions {
-  BearingModel bearing = BearingModel::Ideal;
-  Integrator integrator = Integrator::RK4;
-  double timestep = 0.0;           ///< [s]; 0 = the testbed's default
-  int offwidth = 1280;             ///< offscreen framebuffer size for renders
-  int offheight = 720;
-};
 
 /// The MJCF text for `tb`. Deterministic: the same testbed and options give the same bytes.
 /// Every name and string is XML-escaped (fssim/model/names.hpp). Throws fssim::InputError
 /// (naming Testbed::source and the pad's key) if the contact bearing model is asked for with a
 /// pad off the table, std::invalid_argument for an unknown integrator.
-std::string generateMjcf(const Testbed& tb, const MjcfOptions& opt);
+std::string generateMjcf(const Testbed& tb, const ModelOptions& opt);
 
 struct MjModelDeleter {
   void operator()(mjModel* m) const { mj_deleteModel(m); }
@@ -55,6 +47,6 @@ MjModelPtr compileMjcf(const std::string& xml);
 long mjcfCompileCount();
 
 /// generateMjcf + compileMjcf.
-MjModelPtr buildMujocoModel(const Testbed& tb, const MjcfOptions& opt);
+MjModelPtr buildMujocoModel(const Testbed& tb, const ModelOptions& opt);
 
 }  // namespace fssim

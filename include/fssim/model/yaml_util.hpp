@@ -12,24 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "fssim/util/error.hpp"  // InputError, which most of this file's users throw
+
 namespace fssim {
-
-/// Bad user input. what() reads "FILE:LINE: key 'KEY': MESSAGE". CLI exit code 2.
-class InputError : public std::runtime_error {
- public:
-  InputError(std::string file, int line, std::string key, const std::string& message);
-  const std::string& file() const { return file_; }
-  int line() const { return line_; }
-  const std::string& key() const { return key_; }
-  /// The message without the file, line and key.
-  const std::string& message() const { return message_; }
-
- private:
-  std::string file_;
-  int line_;
-  std::string key_;
-  std::string message_;
-};
 
 /// Levenshtein distance, for "did you mean" suggestions.
 int editDistance(const std::string& a, const std::string& b);

@@ -24,6 +24,7 @@
 
 #include "fssim/reactionless/planner.hpp"
 #include "fssim/scenario/scenario.hpp"
+#include "fssim/scenario/scenario_section.hpp"
 #include "fssim/scenario/state_samples.hpp"
 
 namespace fssim::reactionless {
@@ -51,13 +52,13 @@ struct ManeuverData : ScenarioSectionData {
   Plan naive_plan;  ///< empty when !spec.naive
 };
 
-/// Registers the `reactionless:` section with the scenario loader (scenario_section.hpp):
-/// everything else of the file is read by the loader; the plan, made on the planar analytic
-/// model from the scenario's start state, becomes the ground station's commands (one segment
-/// per link and tick); a file without `duration` runs start + move + settle; outputs go to
+/// The `reactionless:` section of the scenario loader (scenario_section.hpp): everything else
+/// of the file is read by the loader; the plan, made on the planar analytic model from the
+/// scenario's start state, becomes the ground station's commands (one segment per link and
+/// tick); a file without `duration` runs start + move + settle; outputs go to
 /// <outputs.dir>/reactionless. An unreachable goal is an InputError at `reactionless.goal`
-/// with the planner's reason. Idempotent.
-void registerSection();
+/// with the planner's reason. Excludes `commands:`.
+SectionSpec section();
 
 /// The section's data of a loaded scenario, or nullptr when it has none.
 const ManeuverData* maneuverOf(const Scenario& s);
@@ -73,8 +74,6 @@ struct ManeuverScenario {
 
 /// Both runs of a loaded reactionless scenario (an InputError when it has no such section).
 ManeuverScenario maneuverScenario(const Scenario& s);
-/// loadScenario + maneuverScenario.
-ManeuverScenario loadManeuverScenario(const std::filesystem::path& path);
 
 /// What one run did.
 struct MoveMetrics {

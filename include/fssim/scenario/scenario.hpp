@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "fssim/devices/device_config.hpp"
+#include "fssim/model/model_options.hpp"
 #include "fssim/model/testbed.hpp"
 #include "fssim/scenario/command_plan.hpp"
 #include "fssim/scenario/render_request.hpp"
@@ -121,13 +122,25 @@ struct Scenario {
   }
 };
 
-/// Reads and validates a scenario file, with every registered section (scenario_section.hpp).
-/// A relative testbed path is looked up as fssim/util/data_paths.hpp says (beside the scenario
-/// file and above it, then the data folders).
-Scenario loadScenario(const std::filesystem::path& path);
+class ScenarioSections;
+
+/// Reads and validates a scenario file accepting the sections of `sections`
+/// (scenario_section.hpp) beside the core keys; any other top-level key is an InputError. A
+/// relative testbed path is looked up as fssim/util/data_paths.hpp says (beside the scenario
+/// file and above it, then the data folders). With every part's sections:
+/// fssim/sections/builtin_sections.hpp.
+Scenario loadScenario(const std::filesystem::path& path, const ScenarioSections& sections);
 
 /// Same, from a parsed document; `file` names it in messages and anchors relative paths.
-Scenario parseScenario(const YAML::Node& root, const std::filesystem::path& file);
+Scenario parseScenario(const YAML::Node& root, const std::filesystem::path& file,
+                       const ScenarioSections& sections);
+
+/// How the scenario's testbed becomes its model: its bearing model, integrator and timestep
+/// (the one Scenario -> ModelOptions; the offscreen framebuffer at its default size).
+ModelOptions modelOptions(const Scenario& s);
+
+/// Enlarges the offscreen framebuffer of `o` to hold every request of `renders`.
+void fitRenders(ModelOptions& o, const std::vector<RenderRequest>& renders);
 
 /// The default scenario (`fssim run` with no argument): scenarios/default.yaml of the data
 /// folders (data_paths.hpp).

@@ -4,9 +4,15 @@
 /// into the one scenario loader: no second parse, no editing of the YAML, no change to a
 /// Scenario after it is loaded.
 ///
+/// The sections a load accepts are an explicit set (ScenarioSections) passed to the loader: a
+/// file with a section outside the set is refused as having an unknown key, whatever else the
+/// program links. The set of every part's sections is built in one place,
+/// fssim/sections/builtin_sections.hpp.
+///
 /// The loader reads the core keys first (testbed with overrides, bearing, integrator,
 /// timestep, seed, devices, ground station, initial state, the `commands:` list), then calls
-/// the parser of every registered section present in the file with what it read so far, then
+/// the parser of every section of the set present in the file (in key order) with what it read
+/// so far, then
 /// settles the duration (the file's, else the longest a section asks for), finishes the
 /// command plan with the sections' segments, and reads captures, outputs and renders.
 
@@ -51,7 +57,7 @@ struct SectionOutput {
 using SectionParser =
     std::function<SectionOutput(const YAML::Node& n, const YamlCtx& ctx, const SectionInput& in)>;
 
-/// A registered section: its key, the top-level keys it may not appear with, its parser.
+/// A section: its key, the top-level keys it may not appear with, its parser.
 struct SectionSpec {
   std::string key;
   std::vector<std::string> excludes;  ///< e.g. {"commands"}
@@ -59,11 +65,24 @@ struct SectionSpec {
   SectionParser parse;
 };
 
-/// Registers (or replaces) the section `spec.key`. Thread-safe; normally done once at start-up
-/// (registerBuiltinSections() in fssim/simulation/simulation.hpp registers every part's).
-void registerScenarioSection(SectionSpec spec);
+/// The sections one load accepts, sorted by key (the order their parsers run in). Empty: the
+/// core keys only. A value, built by whoever loads; nothing process-wide.
+class ScenarioSections {
+ public:
+  ScenarioSections() = default;
+  /// Throws std::invalid_argument when two specs share a key.
+  ScenarioSections(std::vector<SectionSpec> specs);  // NOLINT(google-explicit-constructor)
+  ScenarioSections(std::initializer_list<SectionSpec> specs)
+      : ScenarioSections(std::vector<SectionSpec>(specs)) {}
 
-/// The registered sections, sorted by key.
-std::vector<SectionSpec> scenarioSections();
+  const std::vector<SectionSpec>& specs() const { return specs_; }
+  std::vector<SectionSpec>::const_iterator begin() const { return specs_.begin(); }
+  std::vector<SectionSpec>::const_iterator end() const { return specs_.end(); }
+  /// The section `key`, or nullptr.
+  const SectionSpec* find(const std::string& key) const;
+
+ private:
+  std::vector<SectionSpec> specs_;
+};
 
 }  // namespace fssim

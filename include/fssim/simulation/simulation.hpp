@@ -46,11 +46,6 @@
 
 namespace fssim {
 
-/// Registers the scenario sections of every part (`reactionless:`, `control:`, `twin:`).
-/// Idempotent; done before main() in any program that links the simulation library, and by
-/// open().
-void registerBuiltinSections();
-
 /// How a Simulation is opened from a scenario.
 struct OpenOptions {
   bool run_plan = true;  ///< the scenario's ground station sends its command plan
@@ -98,7 +93,7 @@ struct BaseState {
 
 class Simulation {
  public:
-  /// Opens `path` (any scenario file, registered sections included).
+  /// Opens `path` (any scenario file, with every part's sections: builtinSections()).
   static std::unique_ptr<Simulation> open(const std::filesystem::path& path,
                                           const OpenOptions& opt = {});
   /// Opens a loaded scenario: compiles its model once and checks the scenario against it (the
@@ -143,7 +138,7 @@ class Simulation {
   void sendVelocityCommand(int link, double rad_per_s);
 
   // ---- Stepping ------------------------------------------------------------------------------
-  /// updateDevices() then integrate(). Throws std::logic_error once diverged.
+  /// updateDevices() then integrate(). Throws fssim::Error (ErrorKind::Diverged) once diverged.
   void step();
   /// Steps until time() >= t (whole steps; never past a scenario's end). Returns the steps done.
   long advanceTo(double t);

@@ -43,6 +43,11 @@ namespace fssim::twin {
 
 class TwinSockets;
 
+/// The roles of the twin's own sockets besides the links' (SocketError::role() when one cannot
+/// be bound): its control port and the motion-capture sender.
+inline constexpr const char* kControlSocketRole = "twin control";
+inline constexpr const char* kViconSocketRole = "motion-capture sender";
+
 struct TwinOptions {
   TwinConfig config;
   int state_every = 0;       ///< one state row every N steps; 0: the scenario's outputs.state_every

@@ -37,6 +37,7 @@
 #include "fssim/model/testbed.hpp"
 #include "fssim/model/yaml_util.hpp"
 #include "fssim/scenario/scenario.hpp"
+#include "fssim/scenario/scenario_section.hpp"
 
 namespace fssim::twin {
 
@@ -152,8 +153,8 @@ struct TwinSection : ScenarioSectionData {
   TwinConfig config;
 };
 
-/// Registers the `twin:` section with the scenario loader (done by registerBuiltinSections()).
-void registerSection();
+/// The `twin:` section of the scenario loader (scenario_section.hpp).
+SectionSpec section();
 
 /// The scenario's `twin:` settings, or nullptr when it has none.
 const TwinConfig* twinConfigOf(const Scenario& s);

@@ -28,11 +28,15 @@ struct Endpoint {
 /// A socket call failed; `code` is errno (EADDRINUSE when binding a port already in use).
 class SocketError : public std::runtime_error {
  public:
-  SocketError(int code, const std::string& what) : std::runtime_error(what), code_(code) {}
+  SocketError(int code, const std::string& what, std::string role = "")
+      : std::runtime_error(what), code_(code), role_(std::move(role)) {}
   int code() const { return code_; }
+  /// The role the socket was bound for (UdpSocket::bound's `role`); "" for other failures.
+  const std::string& role() const { return role_; }
 
  private:
   int code_;
+  std::string role_;
 };
 
 /// One received datagram.

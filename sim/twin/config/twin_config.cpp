@@ -266,7 +266,7 @@ void applyFaultFlag(const std::string& kv, const Testbed& tb, TwinFaults& f) {
   }
 }
 
-void registerSection() { registerScenarioSection({"twin", {}, "", &parseSection}); }
+SectionSpec section() { return {"twin", {}, "", &parseSection}; }
 
 const TwinConfig* twinConfigOf(const Scenario& s) {
   const TwinSection* t = s.section<TwinSection>("twin");

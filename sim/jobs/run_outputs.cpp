@@ -1,10 +1,10 @@
-#include "cli/run_outputs.hpp"
+#include "fssim/jobs/run_outputs.hpp"
 
 #include "fssim/render/gl_context.hpp"
 #include "fssim/render/render_job.hpp"
 #include "fssim/simulation/outputs.hpp"
 
-namespace fssim::cli {
+namespace fssim {
 
 void writeRunAndRenders(const Simulation& sim, RunResult& r, const std::filesystem::path& dir,
                         const std::vector<RenderRequest>& reqs, bool progress) {
@@ -27,4 +27,4 @@ void writeRunAndRenders(const CompiledModel& cm, const Scenario& s, RunResult& r
   }
 }
 
-}  // namespace fssim::cli
+}  // namespace fssim

@@ -1,0 +1,50 @@
+#include "fssim/util/error.hpp"
+
+#include <fmt/format.h>
+
+namespace fssim {
+
+namespace {
+
+std::string located(const std::string& file, int line, const std::string& key,
+                    const std::string& message) {
+  return fmt::format("{}{}: {}{}", file, line > 0 ? fmt::format(":{}", line) : std::string(),
+                     key.empty() ? std::string() : fmt::format("key '{}': ", key), message);
+}
+
+}  // namespace
+
+const char* toString(ErrorKind k) {
+  switch (k) {
+    case ErrorKind::Input: return "input";
+    case ErrorKind::UnknownKey: return "unknown key";
+    case ErrorKind::Io: return "io";
+    case ErrorKind::Diverged: return "diverged";
+    case ErrorKind::Undetermined: return "undetermined";
+  }
+  return "?";
+}
+
+Error::Error(ErrorKind kind, std::string file, int line, std::string key,
+             const std::string& message)
+    : Error(kind, file, line, key, message,
+            file.empty() ? message : located(file, line, key, message)) {}
+
+Error::Error(ErrorKind kind, std::string file, int line, std::string key,
+             const std::string& message, const std::string& what)
+    : std::runtime_error(what),
+      kind_(kind),
+      file_(std::move(file)),
+      line_(line),
+      key_(std::move(key)),
+      message_(message) {}
+
+bool Error::isInput() const {
+  return kind_ == ErrorKind::Input || kind_ == ErrorKind::UnknownKey || kind_ == ErrorKind::Io;
+}
+
+InputError::InputError(std::string file, int line, std::string key, const std::string& message,
+                       ErrorKind kind)
+    : Error(kind, file, line, key, message, located(file, line, key, message)) {}
+
+}  // namespace fssim
