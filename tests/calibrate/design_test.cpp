@@ -14,6 +14,7 @@
 #include "calibrate/campaign.hpp"
 #include "fssim/model/testbed_loader.hpp"
 #include "fssim/scenario/scenario.hpp"
+#include "fssim/scenario/scenario_section.hpp"
 #include "support/paths.hpp"
 
 namespace fssim::calib {

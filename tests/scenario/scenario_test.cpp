@@ -1,6 +1,7 @@
 // Scenario loading: what a valid file turns into, and each kind of bad input with its own
 // message naming the file, the line and the key.
 #include "fssim/scenario/scenario.hpp"
+#include "fssim/scenario/scenario_section.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
