@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "fssim/model/testbed_loader.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 #include "py_common.hpp"
 #include "py_types.hpp"
 
@@ -211,8 +212,16 @@ void addStepping(pyb::class_<SimRef>& c) {
           "Back to the initial state, devices fresh and seeded as at the start.");
 }
 
-// Reading the state, the devices and the telemetry; running to the end.
-void addReads(pyb::class_<SimRef>& c) {
+// A value per link, read by `f(i)`, as an (n,) copy.
+template <typename F>
+pyb::array_t<double> perLink(const SimRef& s, F f) {
+  Eigen::VectorXd v(s.sim->numLinks());
+  for (int i = 0; i < s.sim->numLinks(); ++i) v[i] = f(i);
+  return copyVector(v);
+}
+
+// Reading the state and the motors.
+void addStateReads(pyb::class_<SimRef>& c) {
   using S = SimRef;
   c.def_property_readonly(
        "base",
@@ -429,6 +438,7 @@ void bindSimulation(pyb::module_& m) {
           "The ground station sends `rad_per_s` to `link` (name or index) now; the firmware\n"
           "takes it at its next 10 Hz tick (joint-limit rule, driver limits).");
   addStepping(c);
+  addStateReads(c);
   addReads(c);
 }
 

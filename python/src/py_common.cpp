@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "fssim/model/testbed_loader.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 #include "py_types.hpp"
 
 namespace fssim::py {
@@ -92,7 +93,6 @@ std::shared_ptr<const Scenario> scenarioArg(const pyb::handle& o, const char* ar
   const std::filesystem::path p =
       inputPath(castArg<std::filesystem::path>(o, arg, "an fssim.Scenario or a path"));
   pyb::gil_scoped_release release;
-  registerBuiltinSections();
   return std::make_shared<const Scenario>(loadScenario(p));
 }
 

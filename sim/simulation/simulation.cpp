@@ -7,10 +7,10 @@
 #include <limits>
 #include <stdexcept>
 
-#include "fssim/reactionless/maneuver.hpp"
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/simulation/physics_step.hpp"
 #include "fssim/simulation/state_sampler.hpp"
-#include "fssim/twin/twin_config.hpp"
+#include "fssim/util/error.hpp"
 #include "simulation/model_checks.hpp"
 
 namespace fssim {
@@ -19,9 +19,6 @@ namespace {
 
 // Slack when stepping to a time [s]: a time a whole number of steps away lands on its step.
 constexpr double kTimeEps = 1e-9;
-
-// Every part's sections, registered before main() in any program that links this file.
-const bool kSectionsRegistered = (registerBuiltinSections(), true);
 
 // "" when the state is finite and MuJoCo raised no warning, else what went wrong.
 std::string divergence(const mjModel* m, const mjData* d) {
@@ -45,7 +42,7 @@ std::shared_ptr<const Scenario> testbedScenario(const Testbed& tb, const Testbed
   s->testbed = tb;
   s->bearing = o.bearing.value_or(tb.bearing);
   s->integrator = o.integrator;
-  s->timestep = o.timestep > 0 ? o.timestep : tb.timestep;
+  s->timestep = effectiveTimestep(tb, o.timestep);
   s->seed = o.seed;
   s->devices = o.devices;
   s->ground_rate_hz = o.ground_rate_hz > 0 ? o.ground_rate_hz
@@ -71,15 +68,8 @@ std::shared_ptr<const Scenario> testbedScenario(const Testbed& tb, const Testbed
 
 }  // namespace
 
-void registerBuiltinSections() {
-  reactionless::registerSection();
-  control::registerSection();
-  twin::registerSection();
-}
-
 std::unique_ptr<Simulation> Simulation::open(const std::filesystem::path& path,
                                              const OpenOptions& opt) {
-  registerBuiltinSections();
   return std::make_unique<Simulation>(std::make_shared<const Scenario>(loadScenario(path)), opt);
 }
 
@@ -97,7 +87,6 @@ Simulation::Simulation(const Testbed& tb, const TestbedOptions& opt)
 Simulation::~Simulation() = default;
 
 void Simulation::init(const OpenOptions& opt) {
-  (void)kSectionsRegistered;
   const Scenario& s = *scenario_;
   cm_ = compileScenarioModel(s, opt.min_offwidth, opt.min_offheight);
   d_.reset(mj_makeData(cm_->mj()));
@@ -203,7 +192,7 @@ devices::Arrival Simulation::send(int link, double rad_per_s, double t, int64_t 
 }
 
 void Simulation::updateDevices() {
-  if (diverged()) throw std::logic_error("the simulation diverged: " + error_);
+  if (diverged()) throw Error(ErrorKind::Diverged, "", 0, "", "the simulation diverged: " + error_);
   const double t = time();
   d_->time = t;
   const bool last = total_steps_ >= 0 && k_ >= total_steps_;
@@ -239,7 +228,7 @@ void Simulation::collectTelemetry() {
 }
 
 void Simulation::integrate() {
-  if (diverged()) throw std::logic_error("the simulation diverged: " + error_);
+  if (diverged()) throw Error(ErrorKind::Diverged, "", 0, "", "the simulation diverged: " + error_);
   if (finished()) throw std::logic_error("the scenario has ended");
   const mjModel* m = cm_->mj();
   mjData* d = d_.get();
