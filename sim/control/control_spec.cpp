@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fssim/control/ee_plan.hpp"
 #include "fssim/model/yaml_util.hpp"
 #include "fssim/scenario/scenario_section.hpp"
 
@@ -21,10 +22,11 @@ const std::vector<std::string> kKeys = {"mocap", "station_keeping", "joint_track
 const std::vector<std::string> kSkKeys = {"rate_hz",       "bandwidth",    "damping",
                                           "yaw_bandwidth", "yaw_damping",  "estimator_bandwidth",
                                           "feedforward",   "wheel_unload", "hold",
-                                          "abort_error",   "abort_yaw_deg"};
+                                          "abort_error",   "abort_yaw_deg", "integral_bandwidth"};
 const std::vector<std::string> kJtKeys = {"links", "gain", "max_speed_deg_s", "abort_error_deg"};
-const std::vector<std::string> kEeKeys = {"link",   "sensor",          "line",       "gain",
-                                          "settle", "max_speed_deg_s", "abort_error"};
+const std::vector<std::string> kEeKeys = {
+    "link",        "sensor",      "line",     "gain",    "settle", "max_speed_deg_s",
+    "abort_error", "damping",     "null_space", "base_yaw", "feasibility"};
 
 std::vector<std::string> linkNames(const Testbed& tb) {
   std::vector<std::string> v;
@@ -124,6 +126,14 @@ StationKeepingSpec readStationKeeping(const YAML::Node& n, const YamlCtx& c, con
     k.feedforward =
         readChoice(m["feedforward"], c / "feedforward", {"telemetry", "none"}) == "telemetry";
   if (m["wheel_unload"]) k.wheel_unload = readNonNegative(m["wheel_unload"], c / "wheel_unload");
+  if (m["integral_bandwidth"])
+    k.integral_bandwidth = readNonNegative(m["integral_bandwidth"], c / "integral_bandwidth");
+  if (k.integral_bandwidth > 0.5 * std::min(k.bandwidth, k.yaw_bandwidth))
+    (c / "integral_bandwidth")
+        .fail(m["integral_bandwidth"] ? m["integral_bandwidth"] : n,
+              fmt::format("integral_bandwidth {} rad/s above half the loop's bandwidth ({} rad/s): "
+                          "the integral would destabilize the loop",
+                          k.integral_bandwidth, 0.5 * std::min(k.bandwidth, k.yaw_bandwidth)));
   if (const YAML::Node h = m["hold"]) {
     const YamlCtx hc = c / "hold";
     checkMap(h, hc, {"x", "y", "yaw_deg"}, {"x", "y"});
@@ -178,6 +188,60 @@ void readLine(const YAML::Node& n, const YamlCtx& c, EeTrackingSpec& e) {
   if (!(e.delta.norm() > 0.0)) (c / "to").fail(n, "the line must have a length");
 }
 
+// damping, null_space, base_yaw of the end-effector loop (resolved_rate.hpp).
+void readEeLaw(const YAML::Node& m, const YamlCtx& c, const Scenario& s, EeTrackingSpec& e) {
+  const Testbed& tb = s.testbed;
+  if (const YAML::Node d = m["damping"]) {
+    const YamlCtx dc = c / "damping";
+    checkMap(d, dc, {"max", "threshold"});
+    if (d["max"]) e.damping_max = readNonNegative(d["max"], dc / "max");
+    if (d["threshold"]) e.damping_threshold = readPositive(d["threshold"], dc / "threshold");
+  }
+  if (const YAML::Node ns = m["null_space"]) {
+    const YamlCtx nc = c / "null_space";
+    checkMap(ns, nc, {"gain", "posture_deg", "posture", "limits", "manipulability"});
+    if (ns["gain"]) e.null_gain = readNonNegative(ns["gain"], nc / "gain");
+    if (ns["posture"]) e.posture_weight = readNonNegative(ns["posture"], nc / "posture");
+    if (ns["limits"]) e.limit_weight = readNonNegative(ns["limits"], nc / "limits");
+    if (ns["manipulability"])
+      e.manipulability_weight = readNonNegative(ns["manipulability"], nc / "manipulability");
+    if (const YAML::Node pd = ns["posture_deg"]) {
+      const YamlCtx pc = nc / "posture_deg";
+      std::vector<std::string> names;
+      for (int l : e.links) names.push_back(tb.links[static_cast<std::size_t>(l)].name);
+      checkMap(pd, pc, names, names);
+      for (const std::string& nm : names) e.posture.push_back(readDouble(pd[nm], pc / nm) * kDeg);
+    }
+    if (e.null_gain >= s.ground_rate_hz)
+      (nc / "gain").fail(ns["gain"], "null-space gain x the ground station's period must be < 1");
+  }
+  if (const YAML::Node by = m["base_yaw"]) {
+    const YamlCtx bc = c / "base_yaw";
+    const YAML::Node bm = by.IsNull() ? YAML::Node(YAML::NodeType::Map) : by;
+    checkMap(bm, bc, {"gain", "yaw_deg"});
+    e.hold_base_yaw = true;
+    if (bm["gain"]) e.base_yaw_gain = readPositive(bm["gain"], bc / "gain");
+    if (bm["yaw_deg"]) e.base_yaw = readDouble(bm["yaw_deg"], bc / "yaw_deg") * kDeg;
+  }
+}
+
+void readEeFeasibility(const YAML::Node& m, const YamlCtx& c, EeTrackingSpec& e) {
+  const YAML::Node f = m["feasibility"];
+  if (!f) return;
+  const YamlCtx fc = c / "feasibility";
+  checkMap(f, fc,
+           {"check", "joint_margin_deg", "speed_margin", "singular_min", "reach_margin",
+            "tolerance"});
+  if (f["check"]) e.check = readBool(f["check"], fc / "check");
+  if (f["joint_margin_deg"])
+    e.joint_margin = readNonNegative(f["joint_margin_deg"], fc / "joint_margin_deg") * kDeg;
+  if (f["speed_margin"]) e.speed_margin = readPositive(f["speed_margin"], fc / "speed_margin");
+  if (e.speed_margin > 1.0) (fc / "speed_margin").fail(f["speed_margin"], "above 1");
+  if (f["singular_min"]) e.singular_min = readNonNegative(f["singular_min"], fc / "singular_min");
+  if (f["reach_margin"]) e.reach_margin = readNonNegative(f["reach_margin"], fc / "reach_margin");
+  if (f["tolerance"]) e.plan_tolerance = readPositive(f["tolerance"], fc / "tolerance");
+}
+
 EeTrackingSpec readEe(const YAML::Node& n, const YamlCtx& c, const Scenario& s,
                       const MocapStreamSpec& mocap) {
   const YAML::Node m = n.IsNull() ? YAML::Node(YAML::NodeType::Map) : n;
@@ -215,6 +279,13 @@ EeTrackingSpec readEe(const YAML::Node& n, const YamlCtx& c, const Scenario& s,
   if (m["max_speed_deg_s"])
     e.max_speed = readPositive(m["max_speed_deg_s"], c / "max_speed_deg_s") * kDeg;
   if (m["abort_error"]) e.abort_error = readPositive(m["abort_error"], c / "abort_error");
+  e.line_line = YamlCtx::line(m["line"]);
+  readEeLaw(m, c, s, e);
+  readEeFeasibility(m, c, e);
+  if (e.check) {
+    const EePlan p = planEeLine(e, s);
+    if (!p.feasible()) throw InputError(c.file, e.line_line, c.path + ".line", p.reason);
+  }
   return e;
 }
 

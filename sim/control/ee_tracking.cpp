@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/Cholesky>
 #include <cmath>
 
 #include "control/delayed_gain.hpp"
@@ -30,22 +29,14 @@ EeTracking::EeTracking(const EeTrackingSpec& spec, const Scenario& s, const Comp
   z_ = tb.base.com_height;
   model_ = std::make_unique<dyn::Model>(tb, dyn::gravityFor(tb, BearingModel::Ideal));
   ws_ = std::make_unique<dyn::Workspace>(*model_);
-  const int n = model_->n;
   q_ = s.q_initial;
-  Jstar_.setZero(3, n);
-  J2_.setZero(2, static_cast<Eigen::Index>(spec_.links.size()));
-  qd_.setZero(static_cast<Eigen::Index>(spec_.links.size()));
-  // Start of the line: the end effector at the scenario's initial state.
-  const Eigen::Vector3d& b = s.base_initial;
-  dyn::forwardKinematics(*model_, dyn::planarPose(b.x(), b.y(), b.z(), z_), q_, *ws_);
-  const double len = model_->links[static_cast<std::size_t>(spec_.link)].length;
-  x0_ = dyn::pointPosition(*ws_, spec_.link + 1, Eigen::Vector3d(len, 0, 0)).head<2>();
+  law_ = std::make_unique<ResolvedRate>(*model_, tb, spec_, s.q_initial);
+  // The line from the end effector at the scenario's initial state.
+  line_ = lineOf(spec_, s);
+  yaw_hold_ = spec_.base_yaw.value_or(s.base_initial.z());
 }
 
-Eigen::Vector2d EeTracking::reference(double t) const {
-  const double tau = std::clamp((t - spec_.start) / spec_.duration, 0.0, 1.0);
-  return x0_ + 0.5 * (1.0 - std::cos(M_PI * tau)) * spec_.delta;
-}
+EeTracking::~EeTracking() = default;
 
 bool EeTracking::inWindow(double t) const {
   return t >= spec_.start - kTimeEps && t <= spec_.start + spec_.duration + spec_.settle + kTimeEps;
@@ -75,11 +66,12 @@ void EeTracking::tick(const Sensors& s, Commands& out) {
     out.qdot_set[static_cast<std::size_t>(l)] = 1;
   }
   if (s.mocap == nullptr || t < spec_.start - kTimeEps) return;
-  // Configuration: joints from telemetry, base from the motion capture.
-  double t_tm = -1.0;
+  // Configuration: joints from telemetry, base from the motion capture. The telemetry is up to a tick old: carried forward to now with the rate the ground
+  // station itself sent since (its own knowledge, not a measurement).
   for (std::size_t i = 0; i < s.telemetry.size(); ++i) {
-    q_[static_cast<Eigen::Index>(i)] = s.telemetry[i].position;
-    t_tm = std::max(t_tm, s.telemetry[i].t_sent);
+    const HeardLink& hl = s.telemetry[i];
+    const double age = hl.t_sent >= 0.0 ? std::max(0.0, t - hl.t_sent) : 0.0;
+    q_[static_cast<Eigen::Index>(i)] = hl.position + age * s.sent[i];
   }
   dyn::forwardKinematics(*model_, basePose(*s.mocap), q_, *ws_);
   dyn::massMatrix(*model_, *ws_);
@@ -94,25 +86,18 @@ void EeTracking::tick(const Sensors& s, Commands& out) {
     t_m = s.mocap->t;
   } else {
     x_m = dyn::pointPosition(*ws_, spec_.link + 1, p_L).head<2>();
-    t_m = t_tm >= 0.0 ? t_tm : s.mocap->t;
+    t_m = t;  // the joints carried forward to now
   }
-  const Eigen::Vector2d v =
-      (reference(t + h_) - reference(t)) / h_ + spec_.gain * (reference(t_m) - x_m);
-  // Resolved rate through the planar generalized Jacobian (position rows, the arm's joints).
-  dyn::planarGeneralizedJacobian(*model_, *ws_, spec_.link + 1, p_L, Jstar_);
+  Eigen::Vector3d v;
+  v.head<2>() = (reference(t + h_) - reference(t)) / h_ + spec_.gain * (reference(t_m) - x_m);
+  v[2] = spec_.base_yaw_gain * wrap(yaw_hold_ - s.mocap->base.theta);
+  const RateStep& r = law_->step(*ws_, q_, v);
+  sigma_min_ = std::min(sigma_min_, r.sigma_min);
+  if (r.task_scaled) ++speed_limited_ticks_;
+  if (r.null_scale < 1.0) ++null_scaled_ticks_;
+  if (r.sigma_min < spec_.damping_threshold) ++damped_ticks_;
   for (std::size_t j = 0; j < spec_.links.size(); ++j)
-    J2_.col(static_cast<Eigen::Index>(j)) = Jstar_.block<2, 1>(0, spec_.links[j]);
-  Eigen::Matrix2d A = J2_ * J2_.transpose();
-  A.diagonal().array() += kLambda * kLambda;
-  const Eigen::Vector2d y = Eigen::LLT<Eigen::Matrix2d>(A).solve(v);
-  qd_.noalias() = J2_.transpose() * y;
-  const double peak = qd_.cwiseAbs().maxCoeff();
-  if (peak > spec_.max_speed) {
-    qd_ *= spec_.max_speed / peak;
-    ++speed_limited_ticks_;
-  }
-  for (std::size_t j = 0; j < spec_.links.size(); ++j)
-    out.qdot[static_cast<std::size_t>(spec_.links[j])] = qd_[static_cast<Eigen::Index>(j)];
+    out.qdot[static_cast<std::size_t>(spec_.links[j])] = law_->qdot()[static_cast<Eigen::Index>(j)];
 }
 
 void EeTracking::observeTruth(double t, const mjModel*, const mjData* d) {
@@ -150,7 +135,11 @@ ControllerReport EeTracking::report() const {
                {"error_mocap_rms_m", mocap_.rms()},
                {"base_shift_max_m", base_shift_max_},
                {"base_rotation_max_rad", base_yaw_max_},
-               {"speed_limited_ticks", static_cast<double>(speed_limited_ticks_)}};
+               {"speed_limited_ticks", static_cast<double>(speed_limited_ticks_)},
+               {"null_space_scaled_ticks", static_cast<double>(null_scaled_ticks_)},
+               {"damped_ticks", static_cast<double>(damped_ticks_)},
+               {"sigma_min", std::isfinite(sigma_min_) ? sigma_min_ : 0.0}};
+  if (spec_.hold_base_yaw) r.notes.push_back("base yaw held through the arm's redundancy");
   if (!spec_.mocap_sensor) r.notes.push_back("end effector measured through the model (telemetry)");
   return r;
 }

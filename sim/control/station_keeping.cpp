@@ -131,10 +131,12 @@ void StationKeeping::tick(const Sensors& s, Commands& out) {
   // Desired accelerations [x, y, yaw], then the wrench through the composite inertia.
   const double w2 = spec_.bandwidth * spec_.bandwidth,
                wy2 = spec_.yaw_bandwidth * spec_.yaw_bandwidth;
+  const double wi = spec_.integral_bandwidth;
   const Eigen::Vector3d a_d(
-      -w2 * err_.x() - 2.0 * spec_.damping * spec_.bandwidth * v.x(),
-      -w2 * err_.y() - 2.0 * spec_.damping * spec_.bandwidth * v.y(),
-      -wy2 * err_.z() - 2.0 * spec_.yaw_damping * spec_.yaw_bandwidth * v.z());
+      -w2 * (err_.x() + wi * err_int_.x()) - 2.0 * spec_.damping * spec_.bandwidth * v.x(),
+      -w2 * (err_.y() + wi * err_int_.y()) - 2.0 * spec_.damping * spec_.bandwidth * v.y(),
+      -wy2 * (err_.z() + wi * err_int_.z()) -
+          2.0 * spec_.yaw_damping * spec_.yaw_bandwidth * v.z());
   const dyn::BasePose pose = dyn::planarPose(p.x(), p.y(), p.z(), z_);
   const Eigen::Vector3d w_ff = feedforward(s, pose);
   const dyn::Mat63 S = dyn::planarSelection();
@@ -186,6 +188,7 @@ void StationKeeping::tick(const Sensors& s, Commands& out) {
   }
   out.wheel_torque = tau_m;
   saturated_ = sat;
+  if (!sat && !gated_ && wi > 0.0) err_int_ += T_ * err_;  // anti-windup
   ++ticks_;
   if (saturated_) ++saturated_ticks_;
   for (std::size_t k = 0; k < out.thrust.size(); ++k)

@@ -82,6 +82,13 @@ Eigen::Vector3d planarBaseRateFromMomentum(const Workspace& ws,
   return Eigen::LLT<Eigen::Matrix3d>(A).solve(b);
 }
 
+void planarBaseJacobian(const Workspace& ws, Eigen::Ref<Eigen::MatrixXd> Jb) {
+  const Mat63 S = planarSelection();
+  const Eigen::Matrix3d A = S.transpose() * H0(ws) * S;
+  Jb.noalias() = -S.transpose() * H0m(ws);
+  Eigen::LLT<Eigen::Matrix3d>(A).solveInPlace(Jb);
+}
+
 void generalizedJacobian(const Model& m, Workspace& ws, int body, const Eigen::Vector3d& p_L,
                          Eigen::Ref<Eigen::MatrixXd> Jstar) {
   pointJacobian(m, ws, body, p_L, ws.J);

@@ -67,6 +67,7 @@ struct StationKeepingSpec {
   double estimator_bandwidth = 3.0;               ///< [rad/s]
   bool feedforward = true;                        ///< the arm's reaction from telemetry
   double wheel_unload = 0.05;                     ///< [1/s]
+  double integral_bandwidth = 0.2;                ///< omega_i [rad/s] of the integral; 0: none
   std::optional<Eigen::Vector3d> hold;            ///< x, y [m], yaw [rad]; unset: start pose
   double abort_error = 0.5, abort_yaw = 90.0 * M_PI / 180.0;
   bool use_wheel = false;  ///< a wheel is fitted
@@ -91,6 +92,25 @@ struct EeTrackingSpec {
   double max_speed = 10.0 * M_PI / 180.0;             ///< [rad/s]
   double abort_error = 0.05;                          ///< [m]
   int line = 0;
+  int line_line = 0;  ///< line of the `line:` map (feasibility refusals point there)
+  // The law (resolved_rate.hpp).
+  double damping_max = 0.05;        ///< lambda_max [m/rad]
+  double damping_threshold = 0.05;  ///< eps: the damping acts below it [m/rad]
+  double null_gain = 0.5;           ///< g_n [1/s]
+  std::vector<double> posture;      ///< q_p per arm link [rad]; empty: the start pose
+  double posture_weight = 0.1;      ///< w_p [-]
+  double limit_weight = 0.01;       ///< w_l [-]
+  double manipulability_weight = 0.01;  ///< w_m [rad^2]
+  bool hold_base_yaw = false;          ///< the base-attitude task (base_yaw:)
+  double base_yaw_gain = 1.0;          ///< [1/s]
+  std::optional<double> base_yaw;      ///< held yaw [rad]; unset: the start yaw
+  // Feasibility before the run (ee_plan.hpp).
+  bool check = true;
+  double joint_margin = 2.0 * M_PI / 180.0;  ///< [rad] below the firmware limit
+  double speed_margin = 0.8;                 ///< of max_speed, for the law's own rate
+  double singular_min = 0.05;                ///< [m/rad] smallest singular value allowed
+  double reach_margin = 0.02;                ///< [m] inside the reachable annulus
+  double plan_tolerance = 1e-3;              ///< [m] planned end effector off the line
 };
 
 /// What the `control:` section keeps in Scenario::sections["control"].

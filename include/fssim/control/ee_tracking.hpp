@@ -12,12 +12,14 @@
 /// t_m (its mocap marker, or the model's kinematics of the same readings with sensor:
 /// telemetry):
 ///
-///     v = (x_d(t_k + h) - x_d(t_k)) / h + gain (x_d(t_m) - x_m),
-///     qmdot = J*^T (J* J*^T + lambda^2 1)^-1 v       (position rows of J*_p, the arm's joints)
+///     v = (x_d(t_k + h) - x_d(t_k)) / h + gain (x_d(t_m) - x_m)
+///     [with base_yaw: v_yaw = base_yaw_gain wrap(yaw_hold - yaw_m), yaw_m the base's capture]
 ///
-/// scaled down together so that no joint exceeds max_speed. The base moves as momentum
+/// and the joint rates from the law of resolved_rate.hpp (damped resolved rate on the planar
+/// generalized Jacobian, null-space task, speed scaling). The base moves as momentum
 /// conservation makes it; J* already accounts for that motion (zero momentum). The sampled
-/// loop with a one-tick-old measurement is stable for gain h < 1 (checked on load).
+/// loop with a one-tick-old measurement is stable for gain h < 1 (checked on load); the line
+/// was planned through the same law before the run (ee_plan.hpp).
 /// Figures, over the line and its settling: the error from the true state at every physics step
 /// and from the motion capture at every frame (max and RMS), and the base's motion.
 
@@ -26,6 +28,8 @@
 
 #include "fssim/control/control_spec.hpp"
 #include "fssim/control/controller.hpp"
+#include "fssim/control/ee_plan.hpp"
+#include "fssim/control/resolved_rate.hpp"
 #include "fssim/dynamics/model.hpp"
 #include "fssim/model/compiled_model.hpp"
 
@@ -33,10 +37,8 @@ namespace fssim::control {
 
 class EeTracking final : public Controller {
  public:
-  /// Damping of the least-squares inverse [m/s per rad/s, i.e. m].
-  static constexpr double kLambda = 1e-3;
-
   EeTracking(const EeTrackingSpec& spec, const Scenario& s, const CompiledModel& cm);
+  ~EeTracking() override;
   const char* name() const override { return "end_effector"; }
   double period() const override { return h_; }
   void sense(const Sensors& s) override;
@@ -48,8 +50,8 @@ class EeTracking final : public Controller {
   void sample(double* out) const override;
 
   /// Reference position at time t [m], in I.
-  Eigen::Vector2d reference(double t) const;
-  const Eigen::Vector2d& start() const { return x0_; }
+  Eigen::Vector2d reference(double t) const { return line_.reference(t); }
+  const Eigen::Vector2d& start() const { return line_.x0; }
 
  private:
   bool inWindow(double t) const;
@@ -60,14 +62,14 @@ class EeTracking final : public Controller {
   double h_ = 0.1;
   int leaf_ = 0;  // index of the end effector among the leaves (mocap frame order)
   int ee_site_ = -1, base_body_ = 1;
-  Eigen::Vector2d x0_ = Eigen::Vector2d::Zero();
+  EeLine line_;
+  double yaw_hold_ = 0.0;
   Eigen::Vector3d marker_ = Eigen::Vector3d::Zero();
   double z_ = 0.0;
   std::unique_ptr<dyn::Model> model_;
   std::unique_ptr<dyn::Workspace> ws_;
+  std::unique_ptr<ResolvedRate> law_;
   Eigen::VectorXd q_;
-  Eigen::MatrixXd Jstar_, J2_;
-  Eigen::VectorXd qd_;
   double t_frame_ = -1.0;
   // Figures.
   Eigen::Vector2d ref_ = Eigen::Vector2d::Zero();
@@ -76,7 +78,8 @@ class EeTracking final : public Controller {
   Eigen::Vector3d base0_ = Eigen::Vector3d::Zero();
   bool have_base0_ = false;
   double base_shift_max_ = 0.0, base_yaw_max_ = 0.0;
-  long speed_limited_ticks_ = 0;
+  long speed_limited_ticks_ = 0, null_scaled_ticks_ = 0, damped_ticks_ = 0;
+  double sigma_min_ = INFINITY;
   std::string why_;
 };
 

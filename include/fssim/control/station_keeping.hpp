@@ -13,7 +13,8 @@
 /// of the base with the arm held by its servos, M_c = S^T H0 S (analytic model at the heard
 /// joint positions), the demanded planar wrench in I is
 ///
-///     w = M_c a_d + w_ff,   a_d = -omega^2 e - 2 zeta omega edot   (per axis; yaw its own),
+///     w = M_c a_d + w_ff,   a_d = -omega^2 (e + omega_i int e dt) - 2 zeta omega edot
+///                                                              (per axis; yaw its own),
 ///     w_ff = (S^T H0m qmdot_k - S^T H0m qmdot_{k-1}) / T,
 ///
 /// w_ff the arm's reaction over the coming period: the change of the arm's momentum relative
@@ -31,6 +32,12 @@
 /// that axis is suspended: the base then moves about as it would free, less what the actuators
 /// absorb in phase, and is brought back once the reaction is within reach. A tick whose
 /// wrench the thrusters cannot give counts as saturated.
+///
+/// The integral term (integral_bandwidth omega_i, 0: none) estimates a constant disturbance
+/// force and torque (table tilt, air-tube drag): a constant force F leaves e = F / (M omega^2)
+/// under the PD alone and none with it (issue 27). It integrates only while the allocation is
+/// neither saturated nor gated (anti-windup) and needs omega_i <= omega / 2 (checked on load:
+/// the closed loop (s + omega_i)-like third pole stays real and slower than the PD's pair).
 ///
 /// Stability is checked on load: bandwidth x period at most kMaxBandwidthPeriod (the sampled
 /// PD with the one-period valve schedule keeps its damping). Divergence: the true base farther
@@ -109,6 +116,7 @@ class StationKeeping final : public Controller {
   double t_arm_ = -1.0;
   // Last tick, for the columns.
   Eigen::Vector3d err_ = Eigen::Vector3d::Zero(), w_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d err_int_ = Eigen::Vector3d::Zero();  // int e dt [m s, m s, rad s]
   bool saturated_ = false, gated_ = false;
   long ticks_ = 0, saturated_ticks_ = 0, gated_ticks_ = 0;
   double force_authority_ = 0.0, torque_authority_ = 0.0;  // [N], [N m]

@@ -38,6 +38,11 @@ Eigen::Vector3d planarBaseRateFromMomentum(const Workspace& ws,
                                            const Eigen::Ref<const Eigen::VectorXd>& qmdot,
                                            const Vec6& h0);
 
+/// Planar base Jacobian (3 x n) under zero momentum (ideal bearings): [xdot, ydot, yawdot] of
+/// the base CoM = J_b qmdot, J_b = -(S^T H0 S)^-1 S^T H0m (planarBaseRateFromMomentum for
+/// h0 = 0, column by column). Needs massMatrix. `Jb` must be 3 x n; no allocation.
+void planarBaseJacobian(const Workspace& ws, Eigen::Ref<Eigen::MatrixXd> Jb);
+
 /// Generalized Jacobian (6 x n) of the point `p_L` on body b under zero momentum:
 /// J* = J_m - J_0 H0^-1 H0m, so that [omega_b; v_point] = J* qmdot. Needs massMatrix.
 /// `Jstar` must be 6 x n; uses ws.J and ws.X as scratch.
