@@ -2,7 +2,7 @@
 # start poses (the issue's three first), each planned at load and tracked by the resolved-rate
 # loop with its null-space task, base free, motion capture with 0.5 mm / 0.05 deg noise. A line
 # the feasibility check refuses fails its case at load with the reason (the map leaves it
-# blank; the table names the reason). Figure: docs/ee_workspace_map.svg.
+# blank; the table names the reason). Figure: docs/ee_workspace_map.png.
 #
 #   build/fssim sweep studies/ee_workspace.yaml
 name: ee_workspace
@@ -25,7 +25,7 @@ parameters:
     values: [0.15]
   - name: duration
     path: scenario.control.end_effector.line.duration
-    values: [8]
+    values: [12]
   - name: start
     path: scenario.control.end_effector.line.start
     values: [0.5]
@@ -42,7 +42,7 @@ metrics:
 figures:
   - name: ee_workspace_map
     type: map
-    title: "max true end-effector error [m] over line direction x start pose (0.15 m in 8 s)"
+    title: "max true end-effector error [m] over line direction x start pose (0.15 m in 12 s)"
     x: direction_deg
     y: A_deg
     z: err_true_m
