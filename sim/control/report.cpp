@@ -96,10 +96,8 @@ void addToSummary(const RunControlReport& r, nlohmann::json& j) {
       json bounds = json::array();
       for (const ErrorFigure& e : l.errors)
         if (e.bound > 0.0)
-          bounds.push_back({{"figure", e.figure},
-                            {"bound", e.bound},
-                            {"key", e.bound_key},
-                            {"held", e.held()}});
+          bounds.push_back(
+              {{"figure", e.figure}, {"bound", e.bound}, {"key", e.bound_key}, {"held", e.held()}});
       if (!bounds.empty()) o["bounds"] = bounds;
       if (!l.notes.empty()) o["notes"] = l.notes;
       c[l.name] = o;

@@ -1,13 +1,13 @@
 #include "fssim/model/yaml_util.hpp"
 
 #include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <unordered_map>
-#include <yaml-cpp/eventhandler.h>
 
 #include "fssim/model/names.hpp"
 
@@ -22,11 +22,9 @@ std::string shownKey(const std::string& key) {
 
 // "FILE:LINE: key 'KEY': MESSAGE"; a message without a line (0) leaves it out, never "FILE:0:".
 InputError::InputError(std::string file, int line, std::string key, const std::string& message)
-    : std::runtime_error(fmt::format("{}{}: {}{}", file,
-                                     line > 0 ? fmt::format(":{}", line) : std::string(),
-                                     key.empty() ? std::string()
-                                                 : fmt::format("key '{}': ", shownKey(key)),
-                                     message)),
+    : std::runtime_error(fmt::format(
+          "{}{}: {}{}", file, line > 0 ? fmt::format(":{}", line) : std::string(),
+          key.empty() ? std::string() : fmt::format("key '{}': ", shownKey(key)), message)),
       file_(std::move(file)),
       line_(line),
       key_(std::move(key)),
@@ -115,10 +113,10 @@ class DuplicateKeyCheck : public YAML::EventHandler {
  private:
   struct Frame {
     bool map;
-    bool want_key;            // a map's next node is a key
-    std::string path;         // key path of this node, for messages
-    std::size_t index;        // a sequence's next element
-    std::string key;          // a map's last key
+    bool want_key;                               // a map's next node is a key
+    std::string path;                            // key path of this node, for messages
+    std::size_t index;                           // a sequence's next element
+    std::string key;                             // a map's last key
     std::unordered_map<std::string, int> lines;  // a map's keys -> 1-based line
   };
 

@@ -16,8 +16,8 @@ namespace {
 constexpr double kShortFraction = 0.1;
 
 // The keys that set a command's speed, most specific first.
-const char* const kSpeedKeys[] = {"speed",    "speed_deg_s", "duration",  "velocity",
-                                  "velocity_deg_s", "to_deg_s", "from_deg_s", "max_speed",
+const char* const kSpeedKeys[] = {"speed",           "speed_deg_s", "duration",   "velocity",
+                                  "velocity_deg_s",  "to_deg_s",    "from_deg_s", "max_speed",
                                   "max_speed_deg_s", "steps"};
 
 // Where command `c` set its speed: the key path and its line (the command's line and path when

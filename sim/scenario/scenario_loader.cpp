@@ -226,10 +226,10 @@ Scenario parseScenario(const YAML::Node& root, const std::filesystem::path& file
   s.outputs.dir = std::filesystem::path("out") / s.name;
   if (root["outputs"]) readOutputs(root["outputs"], top / "outputs", s);
   const YAML::Node outs = root["outputs"];
-  s.where.state_every = {"outputs.state_every",
-                         YamlCtx::line(outs && outs.IsMap() && outs["state_every"]
-                                           ? outs["state_every"]
-                                           : (outs ? outs : root))};
+  s.where.state_every = {
+      "outputs.state_every",
+      YamlCtx::line(outs && outs.IsMap() && outs["state_every"] ? outs["state_every"]
+                                                                : (outs ? outs : root))};
   if (s.steps / s.outputs.state_every + 1 > kMaxStateRows)
     (top / "outputs" / "state_every")
         .fail(root["outputs"] ? root["outputs"] : root,

@@ -116,8 +116,7 @@ void readCaptures(const YAML::Node& n, const YamlCtx& ctx, Scenario& s) {
 }
 
 void readOutputs(const YAML::Node& n, const YamlCtx& ctx, Scenario& s) {
-  checkMap(n, ctx,
-           {"dir", "telemetry", "state", "captures", "state_every", "allow_large_output"});
+  checkMap(n, ctx, {"dir", "telemetry", "state", "captures", "state_every", "allow_large_output"});
   if (n["allow_large_output"])
     s.outputs.allow_large = readBool(n["allow_large_output"], ctx / "allow_large_output");
   if (n["dir"]) s.outputs.dir = readString(n["dir"], ctx / "dir");

@@ -33,10 +33,11 @@ OutputEstimate estimateOutputs(const Simulation& sim, const RunOptions& opt) {
 }
 
 std::string describe(const OutputEstimate& e) {
-  return fmt::format("state.csv {} rows x {} columns (~{:.4g} MB), telemetry.csv {} rows "
-                     "(~{:.4g} MB); memory ~{:.4g} MB",
-                     e.state_rows, e.state_cols, e.state_bytes / kMB, e.telemetry_rows,
-                     e.telemetry_bytes / kMB, e.memory_bytes / kMB);
+  return fmt::format(
+      "state.csv {} rows x {} columns (~{:.4g} MB), telemetry.csv {} rows "
+      "(~{:.4g} MB); memory ~{:.4g} MB",
+      e.state_rows, e.state_cols, e.state_bytes / kMB, e.telemetry_rows, e.telemetry_bytes / kMB,
+      e.memory_bytes / kMB);
 }
 
 void checkOutputSize(const Scenario& s, const OutputEstimate& e, bool allowed) {
@@ -47,7 +48,8 @@ void checkOutputSize(const Scenario& s, const OutputEstimate& e, bool allowed) {
   const double rows_fit = (kLargeOutputBytes - other) / per_row;
   const long every = rows_fit > 1.0
                          ? static_cast<long>(static_cast<double>(s.outputs.state_every) *
-                                             static_cast<double>(e.state_rows) / rows_fit) + 1
+                                             static_cast<double>(e.state_rows) / rows_fit) +
+                               1
                          : 0;
   throw InputError(
       s.file, s.where.state_every.line, s.where.state_every.key,

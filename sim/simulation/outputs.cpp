@@ -44,10 +44,9 @@ nlohmann::json unitsJson() {
                       {"com_drift", "m"},
                       {"commands[].start", "s"},
                       {"commands[].end", "s"}};
-  u["suffixes"] = {{"_m", "m"},         {"_rad", "rad"},     {"_s", "s"},
-                   {"_hz", "Hz"},       {"_per_s", "1/s"},   {"_rad_s", "rad/s"},
-                   {"_N", "N"},         {"_Nm", "N m"},      {"_Ns", "N s"},
-                   {"_kg", "kg"},       {"_kg_m2", "kg m^2"}};
+  u["suffixes"] = {{"_m", "m"},       {"_rad", "rad"},     {"_s", "s"},         {"_hz", "Hz"},
+                   {"_per_s", "1/s"}, {"_rad_s", "rad/s"}, {"_N", "N"},         {"_Nm", "N m"},
+                   {"_Ns", "N s"},    {"_kg", "kg"},       {"_kg_m2", "kg m^2"}};
   return u;
 }
 

@@ -24,7 +24,6 @@ float readFloatLE(const uint8_t* b) {
   return f;
 }
 
-
 // The telemetry log: every emitted datagram, marked when it reaches the ground station.
 void logTelemetry(const Simulation& sim, std::vector<TelemetryRecord>& log) {
   for (const EmittedTelemetry& e : sim.emittedTelemetry()) {

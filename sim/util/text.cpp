@@ -39,9 +39,10 @@ bool isValidUtf8(std::string_view s) { return invalidUtf8At(s) == std::string_vi
 std::string utf8Problem(std::string_view line) {
   const std::size_t at = invalidUtf8At(line);
   if (at == std::string_view::npos) return "";
-  return fmt::format("byte 0x{:02X} at column {} is not UTF-8 text (the file was edited or is "
-                     "corrupt)",
-                     static_cast<unsigned>(static_cast<unsigned char>(line[at])), at + 1);
+  return fmt::format(
+      "byte 0x{:02X} at column {} is not UTF-8 text (the file was edited or is "
+      "corrupt)",
+      static_cast<unsigned>(static_cast<unsigned char>(line[at])), at + 1);
 }
 
 bool hasControlBytes(std::string_view s) {

@@ -29,8 +29,9 @@ std::string shipped(const std::string& rel) { return test::readText(test::source
 // 1-based line of the first occurrence of `what` in `text`.
 int lineOf(const std::string& text, const std::string& what) {
   const std::size_t at = text.find(what);
-  return at == std::string::npos ? -1 : 1 + static_cast<int>(std::count(text.begin(),
-                                                                          text.begin() + at, '\n'));
+  return at == std::string::npos
+             ? -1
+             : 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
 }
 
 std::string run(const fs::path& scenario, const fs::path& out, const std::string& extra = "") {
@@ -80,8 +81,8 @@ TEST(CliInputs, DuplicateKeyInATestbedAndASweepIsRefused) {
                   "  - name: tilt\n    path: scenario.devices.table_tilt.angle_urad\n"
                   "    values: [1, 2]\n    values: [3]\n"
                   "metrics:\n  - {name: d, summary: base.drift.x}\n");
-  r = test::runFssim("sweep '" + (dir / "sw.yaml").string() + "' -o '" +
-                     (dir / "sweep").string() + "'");
+  r = test::runFssim("sweep '" + (dir / "sw.yaml").string() + "' -o '" + (dir / "sweep").string() +
+                     "'");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("sw.yaml:7: key 'parameters[0].values': duplicate key: first "
                                   "on line 6, again on line 7"));
@@ -114,9 +115,9 @@ TEST(CliInputs, ImplausibleCommandsAreWarnedAndFlagged) {
   EXPECT_THAT(r.output, HasSubstr(fmt::format("** FLAGGED: {}:5:", file.string())));
   // Shipped scenarios warn about nothing (the calibration campaigns' 40-95 ms moves included).
   for (const char* name : {"joint_B", "calibration_campaign_designed"}) {
-    const test::CliResult ok = test::runFssim(
-        run(test::sourceDir() / "scenarios" / fmt::format("{}.yaml", name), dir / name,
-            "--max-duration 0.1"));
+    const test::CliResult ok =
+        test::runFssim(run(test::sourceDir() / "scenarios" / fmt::format("{}.yaml", name),
+                           dir / name, "--max-duration 0.1"));
     EXPECT_THAT(ok.output, Not(HasSubstr("warning"))) << name;
   }
 }
@@ -146,9 +147,9 @@ TEST(CliInputs, ALargeOutputIsEstimatedAndRefusedUnlessAsked) {
 TEST(CliInputs, ViewNamesTheFileAndLineOfANonUtf8Byte) {
   test::TempDir dir("in_utf8");
   const fs::path run_dir = dir / "run";
-  ASSERT_EQ(test::runFssim("run --max-duration 0.5 --no-render -o '" + run_dir.string() + "'")
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      test::runFssim("run --max-duration 0.5 --no-render -o '" + run_dir.string() + "'").exit_code,
+      0);
   for (const std::string name : {"telemetry.csv", "state.csv"}) {
     test::TempDir copy("in_utf8_copy");
     for (const auto& e : fs::directory_iterator(run_dir))
@@ -162,8 +163,8 @@ TEST(CliInputs, ViewNamesTheFileAndLineOfANonUtf8Byte) {
     const fs::path html = dir / fmt::format("{}.html", name);
     const test::CliResult r =
         test::runFssim("view '" + copy.path().string() + "' -o '" + html.string() + "'");
-    EXPECT_THAT(r.output,
-                HasSubstr(fmt::format("{}:{}: byte 0xFF at column 2 is not UTF-8 text", name, line)));
+    EXPECT_THAT(r.output, HasSubstr(fmt::format("{}:{}: byte 0xFF at column 2 is not UTF-8 text",
+                                                name, line)));
     EXPECT_THAT(r.output, Not(HasSubstr("json.exception")));
     if (name == "state.csv") {  // the scene cannot be shown: refused
       EXPECT_EQ(r.exit_code, 2) << r.output;
@@ -232,8 +233,8 @@ TEST(CliInputs, ALongKeyIsCutInMessages) {
   test::TempDir dir("in_long");
   const std::string key(3000, 'x');
   const auto file = dir / "k.yaml";
-  test::writeText(file, "testbed: models/fss_marsman_nominal.yaml\nduration: 1\n? " + key +
-                            "\n: 1\n");
+  test::writeText(file,
+                  "testbed: models/fss_marsman_nominal.yaml\nduration: 1\n? " + key + "\n: 1\n");
   const test::CliResult r = test::runFssim(run(file, dir / "out"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("... (3000 bytes)': unknown key"));
@@ -247,9 +248,9 @@ TEST(CliInputs, ALongKeyIsCutInMessages) {
 // Item 13: `--fault telemetry.los=0.1` got no did-you-mean.
 TEST(CliInputs, AMistypedFaultGetsADidYouMean) {
   test::TempDir dir("in_fault");
-  const test::CliResult r = test::runFssim(
-      "twin models/fss_marsman_nominal.yaml --fault telemetry.los=0.1 -o '" +
-      (dir / "t").string() + "'");
+  const test::CliResult r =
+      test::runFssim("twin models/fss_marsman_nominal.yaml --fault telemetry.los=0.1 -o '" +
+                     (dir / "t").string() + "'");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("(did you mean 'telemetry.loss'?)"));
   EXPECT_FALSE(fs::exists(dir / "t"));

@@ -34,9 +34,9 @@ constexpr double kIdealAngleTol = 1e-6;  // [rad] commanded joint's travel vs th
 // speeds and inertias), lagging the driver's ramp and catching up without overshoot.
 constexpr double kTorqueRampWindow = 0.02;  // [s]
 
-constexpr int kDraws = 6;           // random (joint, speed) cases per mode
-constexpr double kRun = 0.6;        // [s] simulated per case
-constexpr double kStopAt = 0.3;     // [s] when the stop is sent
+constexpr int kDraws = 6;        // random (joint, speed) cases per mode
+constexpr double kRun = 0.6;     // [s] simulated per case
+constexpr double kStopAt = 0.3;  // [s] when the stop is sent
 
 struct Mode {
   ServoMode servo;
@@ -79,16 +79,16 @@ TEST_P(ServoModes, CommandedJointFollowsTheProfileOthersStayAtRest) {
   for (int draw = 0; draw < kDraws; ++draw) {
     const int link = pick_link(rng);
     const double v = (rng() % 2 ? 1.0 : -1.0) * pick_speed(rng);
-    SCOPED_TRACE(mode.name() + " draw " + std::to_string(draw) + ": link " +
-                 tb.links[link].name + " at " + std::to_string(v) + " rad/s");
+    SCOPED_TRACE(mode.name() + " draw " + std::to_string(draw) + ": link " + tb.links[link].name +
+                 " at " + std::to_string(v) + " rad/s");
     MjDataPtr d(mj_makeData(m.get()));
     DeviceConfig cfg;
     cfg.servo = mode.servo;
     cfg.random_firmware_phase = mode.random_phase;
     DeviceSet dev(*m, cfg, 100 + static_cast<uint64_t>(draw));
     const double accel = servoSI(tb.links[link].servo).accel;
-    const double q0 = d->qpos[m->jnt_qposadr[mj_name2id(m.get(), mjOBJ_JOINT,
-                                                         tb.links[link].name.c_str())]];
+    const double q0 =
+        d->qpos[m->jnt_qposadr[mj_name2id(m.get(), mjOBJ_JOINT, tb.links[link].name.c_str())]];
     dev.setVelocityCommand(link, v, 0.0);
     bool stop_sent = false;
     double t_on = -1.0, t_off = -1.0, c = 0.0;
@@ -118,8 +118,8 @@ TEST_P(ServoModes, CommandedJointFollowsTheProfileOthersStayAtRest) {
       if (!in_ramp) worst_track = std::max(worst_track, err);
       // In a ramp: between rest and the command, never beyond (no overshoot).
       if (in_ramp)
-        worst_overshoot = std::max(worst_overshoot, std::max(std::abs(qd) - std::abs(c), 0.0) +
-                                                        std::max(-qd * c, 0.0));
+        worst_overshoot = std::max(
+            worst_overshoot, std::max(std::abs(qd) - std::abs(c), 0.0) + std::max(-qd * c, 0.0));
       for (int i = 0; i < n; ++i)
         if (i != link) worst_rest = std::max(worst_rest, std::abs(d->qvel[dof[i]]));
     }
@@ -130,8 +130,8 @@ TEST_P(ServoModes, CommandedJointFollowsTheProfileOthersStayAtRest) {
     EXPECT_LT(t_on, 0.1 + dt);
     // Equal ramps up and down: the travel is the command held from tick to tick.
     const double travel = c * (t_off - t_on);
-    const double q1 = d->qpos[m->jnt_qposadr[mj_name2id(m.get(), mjOBJ_JOINT,
-                                                         tb.links[link].name.c_str())]];
+    const double q1 =
+        d->qpos[m->jnt_qposadr[mj_name2id(m.get(), mjOBJ_JOINT, tb.links[link].name.c_str())]];
     EXPECT_LT(worst_track, kIdealTrackTol);
     EXPECT_LT(worst_overshoot, kIdealTrackTol);
     EXPECT_LT(worst_rest, kIdealRestTol);

@@ -4,10 +4,9 @@
 
 #include "fssim/model/yaml_util.hpp"
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
-#include <fmt/format.h>
 
 #include <algorithm>
 #include <string>
@@ -43,9 +42,9 @@ TEST(YamlDuplicateKeys, TopLevelNamesBothLines) {
 
 TEST(YamlDuplicateKeys, NestedBlockFlowAndSequenceElements) {
   // A map inside a map inside a sequence.
-  const InputError a =
-      loadError("commands:\n  - type: move\n    link: B\n  - type: step\n    opts:\n"
-                "      x: 1\n      y: 2\n      x: 3\n");
+  const InputError a = loadError(
+      "commands:\n  - type: move\n    link: B\n  - type: step\n    opts:\n"
+      "      x: 1\n      y: 2\n      x: 3\n");
   EXPECT_EQ(a.key(), "commands[1].opts.x");
   EXPECT_EQ(a.line(), 8);
   EXPECT_THAT(a.message(), HasSubstr("first on line 6"));

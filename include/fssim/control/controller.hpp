@@ -61,12 +61,12 @@ struct ErrorStat {
 /// An error a loop keeps, for the console and the summary's `bounds`: its max and rms [m or
 /// rad], and the configured bound it is held to (the abort key; bound <= 0: none).
 struct ErrorFigure {
-  std::string what;       ///< "position error (true)"
-  std::string figure;     ///< the figures key of its max ("position_error_true_max_m")
-  bool angle = false;     ///< rad (printed in deg) or m (printed in mm)
+  std::string what;              ///< "position error (true)"
+  std::string figure;            ///< the figures key of its max ("position_error_true_max_m")
+  bool angle = false;            ///< rad (printed in deg) or m (printed in mm)
   double max = 0.0, rms = -1.0;  ///< rms < 0: not kept
-  double bound = 0.0;     ///< [m or rad]
-  std::string bound_key;  ///< the control-section key that sets it ("abort_error")
+  double bound = 0.0;            ///< [m or rad]
+  std::string bound_key;         ///< the control-section key that sets it ("abort_error")
   bool held() const { return !(bound > 0.0) || max <= bound; }
 };
 

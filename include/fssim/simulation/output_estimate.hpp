@@ -32,7 +32,7 @@ inline constexpr double kLargeOutputBytes = 500e6;
 struct OutputEstimate {
   long state_rows = 0;
   int state_cols = 0;
-  double state_bytes = 0.0;      ///< state.csv (0 when not written)
+  double state_bytes = 0.0;  ///< state.csv (0 when not written)
   long telemetry_rows = 0;
   double telemetry_bytes = 0.0;  ///< telemetry.csv (0 when not written)
   double memory_bytes = 0.0;     ///< peak of the recording and the file texts
