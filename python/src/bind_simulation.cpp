@@ -212,14 +212,6 @@ void addStepping(pyb::class_<SimRef>& c) {
           "Back to the initial state, devices fresh and seeded as at the start.");
 }
 
-// A value per link, read by `f(i)`, as an (n,) copy.
-template <typename F>
-pyb::array_t<double> perLink(const SimRef& s, F f) {
-  Eigen::VectorXd v(s.sim->numLinks());
-  for (int i = 0; i < s.sim->numLinks(); ++i) v[i] = f(i);
-  return copyVector(v);
-}
-
 // Reading the state and the motors.
 void addStateReads(pyb::class_<SimRef>& c) {
   using S = SimRef;
@@ -277,8 +269,13 @@ void addStateReads(pyb::class_<SimRef>& c) {
             for (int i = 0; i < sim->numLinks(); ++i) t[i] = sim->torqueReading(i);
             return copyVector(t);
           },
-          "the torque sensors' last readings through the HX711 chain [N m] (n,)")
-      .def_property_readonly(
+          "the torque sensors' last readings through the HX711 chain [N m] (n,)");
+}
+
+// Reading the devices and the telemetry; running to the end.
+void addReads(pyb::class_<SimRef>& c) {
+  using S = SimRef;
+  c.def_property_readonly(
           "emitted_telemetry",
           [](const S& s) {
             const SimUse sim(s, "emitted_telemetry");
@@ -348,40 +345,10 @@ void addStateReads(pyb::class_<SimRef>& c) {
       });
 }
 
-}  // namespace
-
-void bindSimulation(pyb::module_& m) {
-  bindBaseState(m);
+// Time, the end and the commands.
+void addTimeAndCommands(pyb::class_<SimRef>& c) {
   using S = SimRef;
-  pyb::class_<S> c(m, "Simulation", kSimDoc);
-  c.def(pyb::init(&openScenario), pyb::arg("scenario"), pyb::kw_only(), pyb::arg("run_plan") = true,
-        pyb::arg("min_offwidth") = 0, pyb::arg("min_offheight") = 0,
-        "Opens a scenario (a path, looked up in the data folders when not found, or an\n"
-        "fssim.Scenario): compiles its model once and checks it (fssim.InputError at the\n"
-        "scenario key). min_offwidth/min_offheight: the largest render() size you will ask.")
-      .def_static("from_testbed", &openTestbed, pyb::arg("testbed"), pyb::kw_only(),
-                  pyb::arg("bearing") = pyb::none(), pyb::arg("integrator") = "RK4",
-                  pyb::arg("timestep") = 0.0, pyb::arg("seed") = 0,
-                  pyb::arg("q_initial") = pyb::none(), pyb::arg("base_initial") = pyb::none(),
-                  pyb::arg("ground_rate_hz") = 0.0,
-                  "A testbed (path or fssim.Testbed) without a scenario: no plan, no end time,\n"
-                  "default devices. bearing: default the file's; timestep [s] (0: the file's);\n"
-                  "q_initial (n,) [rad]; base_initial x, y [m], yaw [rad].")
-      .def_property_readonly("scenario",
-                             [](const S& s) { return ScenarioRef{s.sim->scenarioPtr()}; })
-      .def_property_readonly("testbed", [](const S& s) { return s.sim->model().testbed(); })
-      .def_property_readonly("bearing",
-                             [](const S& s) { return toString(s.sim->model().options().bearing); })
-      .def_property_readonly("num_links", [](const S& s) { return s.sim->numLinks(); })
-      .def_property_readonly("link_names",
-                             [](const S& s) {
-                               std::vector<std::string> n;
-                               for (const auto& L : s.sim->model().testbed().links)
-                                 n.push_back(L.name);
-                               return n;
-                             })
-      .def_property_readonly("runs_plan", [](const S& s) { return s.sim->runsPlan(); })
-      .def_property_readonly(
+  c.def_property_readonly(
           "time",
           [](const S& s) {
             const SimUse sim(s, "time");
@@ -437,6 +404,42 @@ void bindSimulation(pyb::module_& m) {
           pyb::arg("link"), pyb::arg("rad_per_s"),
           "The ground station sends `rad_per_s` to `link` (name or index) now; the firmware\n"
           "takes it at its next 10 Hz tick (joint-limit rule, driver limits).");
+}
+
+}  // namespace
+
+void bindSimulation(pyb::module_& m) {
+  bindBaseState(m);
+  using S = SimRef;
+  pyb::class_<S> c(m, "Simulation", kSimDoc);
+  c.def(pyb::init(&openScenario), pyb::arg("scenario"), pyb::kw_only(), pyb::arg("run_plan") = true,
+        pyb::arg("min_offwidth") = 0, pyb::arg("min_offheight") = 0,
+        "Opens a scenario (a path, looked up in the data folders when not found, or an\n"
+        "fssim.Scenario): compiles its model once and checks it (fssim.InputError at the\n"
+        "scenario key). min_offwidth/min_offheight: the largest render() size you will ask.")
+      .def_static("from_testbed", &openTestbed, pyb::arg("testbed"), pyb::kw_only(),
+                  pyb::arg("bearing") = pyb::none(), pyb::arg("integrator") = "RK4",
+                  pyb::arg("timestep") = 0.0, pyb::arg("seed") = 0,
+                  pyb::arg("q_initial") = pyb::none(), pyb::arg("base_initial") = pyb::none(),
+                  pyb::arg("ground_rate_hz") = 0.0,
+                  "A testbed (path or fssim.Testbed) without a scenario: no plan, no end time,\n"
+                  "default devices. bearing: default the file's; timestep [s] (0: the file's);\n"
+                  "q_initial (n,) [rad]; base_initial x, y [m], yaw [rad].")
+      .def_property_readonly("scenario",
+                             [](const S& s) { return ScenarioRef{s.sim->scenarioPtr()}; })
+      .def_property_readonly("testbed", [](const S& s) { return s.sim->model().testbed(); })
+      .def_property_readonly("bearing",
+                             [](const S& s) { return toString(s.sim->model().options().bearing); })
+      .def_property_readonly("num_links", [](const S& s) { return s.sim->numLinks(); })
+      .def_property_readonly("link_names",
+                             [](const S& s) {
+                               std::vector<std::string> n;
+                               for (const auto& L : s.sim->model().testbed().links)
+                                 n.push_back(L.name);
+                               return n;
+                             })
+      .def_property_readonly("runs_plan", [](const S& s) { return s.sim->runsPlan(); });
+  addTimeAndCommands(c);
   addStepping(c);
   addStateReads(c);
   addReads(c);

@@ -64,7 +64,7 @@ TEST_P(ServoModes, CommandedJointFollowsTheProfileOthersStayAtRest) {
   test::MujocoWarningGuard guard;
   const Mode mode = GetParam();
   const Testbed tb = loadTestbed(test::modelPath("fss_marsman_nominal.yaml"));
-  MjcfOptions mo;
+  ModelOptions mo;
   mo.bearing = BearingModel::Ideal;
   const test::TestModel m = test::compile(tb, mo);
   const int n = tb.numJoints();
@@ -146,7 +146,7 @@ TEST_P(ServoModes, CommandedJointFollowsTheProfileOthersStayAtRest) {
 TEST(IdealServo, ATorqueLimitedStepLeavesTheOtherJointsAtRest) {
   test::MujocoWarningGuard guard;
   const Testbed tb = loadTestbed(test::modelPath("fss_marsman_nominal.yaml"));
-  MjcfOptions mo;
+  ModelOptions mo;
   mo.bearing = BearingModel::Ideal;
   const test::TestModel m = test::compile(tb, mo);
   const ModelIndex& ix = (*m).index();

@@ -89,7 +89,7 @@ TEST(Events, PlumeIsDrawnExactlyWhileTheThrusterFires) {
   MujocoWarningGuard guard;
   const Testbed& tb = actuatedTestbed();
   ASSERT_GE(tb.base.actuators.thrusters.count(), 1);
-  const test::TestModel m = test::compile(tb, MjcfOptions{BearingModel::Ideal});
+  const test::TestModel m = test::compile(tb, ModelOptions{BearingModel::Ideal});
   const double force = tb.base.actuators.thrusters.force;
   const StateTable s = firingTable(tb, force);
   const std::vector<std::size_t> region = plumeRegion(*m, s);

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/render/render_job.hpp"
 #include "fssim/render/renderer.hpp"
 #include "fssim/render/still_times.hpp"

@@ -1,5 +1,6 @@
 // The output estimate `fssim run` prints and checks before a run (issue 26 item 14): against
 // the files every shipped scenario actually writes, and the refusal above the limit.
+#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/simulation/output_estimate.hpp"
 
 #include <gmock/gmock.h>
