@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -130,12 +131,17 @@ TEST(FssimSweep, OneAndTwoWorkersGiveTheSameTableAndRerunReproducesACase) {
   // Records and the manifest say which fssim made them; a record of another build with the same
   // numbers is still reproduced (provenance is not part of the comparison).
   EXPECT_THAT(test::readText(a / "sweep.json"), HasSubstr("\"git_revision\""));
+  // (Another build writes its own, valid checksum: FNV-1a 64 over the compact JSON of every
+  // other key, as docs/SWEEPS.md states; recomputed here from that statement.)
   const fs::path record = a / "cases/000/000004.json";
-  std::string other = test::readText(record);
-  const std::string key = "\"git_revision\": \"";
-  ASSERT_NE(other.find(key), std::string::npos);
-  other.insert(other.find(key) + key.size(), "another-build-");
-  fssim::test::writeText(record, other);
+  auto other = nlohmann::ordered_json::parse(test::readText(record));
+  ASSERT_TRUE(other.contains("provenance"));
+  other["provenance"]["git_revision"] = "another-build";
+  other.erase("checksum");
+  uint64_t h = 14695981039346656037ull;
+  for (const unsigned char ch : other.dump()) h = (h ^ ch) * 1099511628211ull;
+  other["checksum"] = fmt::format("fnv1a64:{:016x}", h);
+  fssim::test::writeText(record, other.dump(2) + "\n");
   const auto r4 = sweep({"rerun", f.file(), "--case", "4", "-d", a, "-o", f.dir() / "rerun2"});
   EXPECT_EQ(r4.exit_code, 0) << r4.output;
   EXPECT_THAT(r4.output, HasSubstr("identical to the record"));
