@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstdlib>
+#include <limits>
 #include <set>
 
 #include "fssim/util/atomic_file.hpp"
@@ -44,7 +46,59 @@ void checkHeader(const CsvTable& t) {
   }
 }
 
+bool contains(const std::vector<std::string>& v, const std::string& s) {
+  return std::find(v.begin(), v.end(), s) != v.end();
+}
+
+// What each column is: 0 number, 1 text, 2 number or empty.
+std::vector<int> columnKinds(const CsvTable& t, const CsvSpec& spec) {
+  for (const std::string& r : spec.required) t.require(r);
+  std::vector<int> kind(t.header.size(), 0);
+  for (std::size_t c = 0; c < t.header.size(); ++c) {
+    if (contains(spec.text, t.header[c])) kind[c] = 1;
+    if (contains(spec.may_be_empty, t.header[c])) kind[c] = 2;
+  }
+  return kind;
+}
+
+// Numbers of row r into t.values, strings of its text columns into t.texts.
+void typeRow(CsvTable& t, std::size_t r, const std::vector<int>& kind) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int c = 0; c < t.cols(); ++c) {
+    const std::string& cell = t.rows[r][static_cast<std::size_t>(c)];
+    const int k = kind[static_cast<std::size_t>(c)];
+    if (k == 1) t.texts[static_cast<std::size_t>(c)].push_back(cell);
+    t.values.push_back(k == 1 || (k == 2 && cell.empty()) ? nan : t.number(r, c));
+  }
+}
+
+// Converts t's cells to numbers (the spec's rules) and releases the cells.
+void typeColumns(CsvTable& t, const CsvSpec& spec) {
+  const std::vector<int> kind = columnKinds(t, spec);
+  t.texts.assign(t.header.size(), {});
+  t.values.reserve(t.rows.size() * t.header.size());
+  const int col_t = spec.time.empty() ? -1 : t.column(spec.time);
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    typeRow(t, r, kind);
+    const int row = static_cast<int>(r);
+    if (col_t >= 0 && row > 0 && t.at(row, col_t) < t.at(row - 1, col_t))
+      throw InputError(t.file, t.lines[r], spec.time,
+                       fmt::format("time goes backwards ({} after {})", t.at(row, col_t),
+                                   t.at(row - 1, col_t)));
+  }
+  if (t.rows.empty()) throw InputError(t.file, t.header_line, "", "no rows after the header row");
+  std::vector<std::vector<std::string>>().swap(t.rows);
+  t.typed = true;
+}
+
 }  // namespace
+
+const std::string& CsvTable::text(std::size_t row, int col) const {
+  static const std::string kNone;
+  if (!typed) return rows[row][static_cast<std::size_t>(col)];
+  const std::vector<std::string>& s = texts[static_cast<std::size_t>(col)];
+  return s.empty() ? kNone : s[row];
+}
 
 int CsvTable::column(const std::string& name) const {
   for (std::size_t i = 0; i < header.size(); ++i)
@@ -106,6 +160,12 @@ CsvTable parseCsv(const std::string& text, const std::string& file) {
     t.lines.push_back(lineno);
   }
   if (t.header_line == 0) throw InputError(file, lineno, "", "empty file (no header row)");
+  return t;
+}
+
+CsvTable parseCsv(const std::string& text, const std::string& file, const CsvSpec& spec) {
+  CsvTable t = parseCsv(text, file);
+  typeColumns(t, spec);
   return t;
 }
 

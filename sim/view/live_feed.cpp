@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "fssim/render/render_job.hpp"
-#include "fssim/view/csv_table.hpp"
+#include "fssim/util/csv.hpp"
 #include "fssim/view/plots.hpp"
 #include "view/data_json.hpp"
 
@@ -44,10 +44,11 @@ void checkColumns(const std::vector<std::string>& c, const Testbed& tb) {
 // The rows as the CSV reader gives a file's: every column a number.
 CsvTable tableOf(const std::vector<std::string>& columns, const double* rows, int n) {
   CsvTable t;
-  t.source = "live feed";
-  t.columns = columns;
+  t.file = "live feed";
+  t.header = columns;
   t.values.assign(rows, rows + static_cast<std::size_t>(n) * columns.size());
-  t.text.assign(columns.size(), {});
+  t.texts.assign(columns.size(), {});
+  t.typed = true;
   for (int r = 0; r < n; ++r) t.lines.push_back(r + 1);
   return t;
 }
@@ -55,16 +56,17 @@ CsvTable tableOf(const std::vector<std::string>& columns, const double* rows, in
 // The datagrams as telemetry.csv's accepted rows.
 CsvTable telemetryTable(const LiveDatagram* dg, int n, const std::vector<std::string>& links) {
   CsvTable t;
-  t.source = "live telemetry";
-  t.columns = {"t", "link", "position", "velocity", "torque", "accepted"};
-  t.text.assign(t.columns.size(), {});
+  t.file = "live telemetry";
+  t.header = {"t", "link", "position", "velocity", "torque", "accepted"};
+  t.texts.assign(t.header.size(), {});
+  t.typed = true;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (int i = 0; i < n; ++i) {
     const LiveDatagram& d = dg[i];
     for (double v : {d.t_sent, nan, static_cast<double>(d.position),
                      static_cast<double>(d.velocity), static_cast<double>(d.torque), 1.0})
       t.values.push_back(v);
-    t.text[1].push_back(links.at(static_cast<std::size_t>(d.link)));
+    t.texts[1].push_back(links.at(static_cast<std::size_t>(d.link)));
     t.lines.push_back(i + 1);
   }
   return t;

@@ -40,16 +40,16 @@ PlotRule affix(std::string id, std::string title, std::string unit, std::string 
 
 Plot fromColumns(const CsvTable& t, const std::vector<int>& cols, int col_t) {
   Plot p;
-  p.source = t.source;
-  p.source_rows = t.rows();
-  p.t.resize(static_cast<std::size_t>(t.rows()));
-  p.y.assign(cols.size(), std::vector<double>(static_cast<std::size_t>(t.rows())));
-  for (int r = 0; r < t.rows(); ++r) {
+  p.source = t.file;
+  p.source_rows = t.numRows();
+  p.t.resize(static_cast<std::size_t>(t.numRows()));
+  p.y.assign(cols.size(), std::vector<double>(static_cast<std::size_t>(t.numRows())));
+  for (int r = 0; r < t.numRows(); ++r) {
     p.t[static_cast<std::size_t>(r)] = t.at(r, col_t);
     for (std::size_t k = 0; k < cols.size(); ++k)
       p.y[k][static_cast<std::size_t>(r)] = t.at(r, cols[k]);
   }
-  for (int c : cols) p.labels.push_back(t.columns[static_cast<std::size_t>(c)]);
+  for (int c : cols) p.labels.push_back(t.header[static_cast<std::size_t>(c)]);
   return p;
 }
 
@@ -94,12 +94,12 @@ const std::vector<PlotRule>& comparePlotRules() {
 
 std::vector<Plot> groupColumns(const CsvTable& table, const std::vector<PlotRule>& rules,
                                const std::string& id_prefix) {
-  const int col_t = table.find("t");
+  const int col_t = table.column("t");
   std::vector<std::vector<int>> cols(rules.size() + 1);
   for (int c = 0; c < table.cols(); ++c) {
-    if (c == col_t || !table.text[static_cast<std::size_t>(c)].empty()) continue;
+    if (c == col_t || table.isText(c)) continue;
     std::size_t k = 0;
-    while (k < rules.size() && !rules[k].matches(table.columns[static_cast<std::size_t>(c)])) ++k;
+    while (k < rules.size() && !rules[k].matches(table.header[static_cast<std::size_t>(c)])) ++k;
     cols[k].push_back(c);
   }
   std::vector<Plot> plots;
@@ -113,7 +113,7 @@ std::vector<Plot> groupColumns(const CsvTable& table, const std::vector<PlotRule
       p.shown = rules[k].shown;
     } else {
       p.id = id_prefix + "other";
-      p.title = "Other columns of " + table.source;
+      p.title = "Other columns of " + table.file;
       p.shown = false;
     }
     plots.push_back(std::move(p));
@@ -122,15 +122,15 @@ std::vector<Plot> groupColumns(const CsvTable& table, const std::vector<PlotRule
 }
 
 std::vector<Plot> telemetryPlots(const CsvTable& tm, const std::vector<std::string>& named) {
-  const int ct = tm.find("t"), cl = tm.find("link"), ca = tm.find("accepted");
-  const auto& link = tm.text[static_cast<std::size_t>(cl)];
+  const int ct = tm.column("t"), cl = tm.column("link"), ca = tm.column("accepted");
+  const auto& link = tm.texts[static_cast<std::size_t>(cl)];
   std::vector<std::string> links = named;  // else in order of first appearance
   if (links.empty())
     for (const std::string& l : link)
       if (std::find(links.begin(), links.end(), l) == links.end()) links.push_back(l);
   // One merged time axis (the firmware ticks of all links), a series per link.
   std::map<double, std::size_t> at;
-  for (int r = 0; r < tm.rows(); ++r)
+  for (int r = 0; r < tm.numRows(); ++r)
     if (tm.at(r, ca) == 1.0) at.emplace(tm.at(r, ct), 0);
   std::size_t i = 0;
   for (auto& [t, idx] : at) idx = i++;
@@ -147,14 +147,14 @@ std::vector<Plot> telemetryPlots(const CsvTable& tm, const std::vector<std::stri
     p.id = std::string("telemetry_") + q.column;
     p.title = q.title;
     p.unit = q.unit;
-    p.source = tm.source;
+    p.source = tm.file;
     p.shown = std::string(q.column) == "torque";
-    p.source_rows = tm.rows();
+    p.source_rows = tm.numRows();
     for (const auto& [t, idx] : at) p.t.push_back(t);
     p.y.assign(links.size(), std::vector<double>(at.size(), std::nan("")));
     for (const std::string& l : links) p.labels.push_back(l);
-    const int cq = tm.find(q.column);
-    for (int r = 0; r < tm.rows(); ++r) {
+    const int cq = tm.column(q.column);
+    for (int r = 0; r < tm.numRows(); ++r) {
       if (tm.at(r, ca) != 1.0) continue;
       const auto k = static_cast<std::size_t>(
           std::find(links.begin(), links.end(), link[static_cast<std::size_t>(r)]) - links.begin());

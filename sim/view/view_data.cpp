@@ -33,14 +33,14 @@ std::string where(const std::filesystem::path& dir, const char* name) {
 // simulated base height. Empty (with a notice) when the output is not this run's.
 std::optional<StateTable> ghostTable(const CsvTable& c, const StateTable& s,
                                      const std::string& track, ViewStats* st) {
-  const int ct = c.find("t"), cx = c.find(track + "_x"), cy = c.find(track + "_y"),
-            cw = c.find(track + "_yaw"), sx = c.find("sim_x"), sy = c.find("sim_y");
+  const int ct = c.column("t"), cx = c.column(track + "_x"), cy = c.column(track + "_y"),
+            cw = c.column(track + "_yaw"), sx = c.column("sim_x"), sy = c.column("sim_y");
   if (cx < 0 || cy < 0 || cw < 0) {
     st->notices.push_back(fmt::format("{}: no prediction '{}' (columns {}_x, _y, _yaw): no ghost",
-                                      c.source, track, track));
+                                      c.file, track, track));
     return std::nullopt;
   }
-  const int last = c.rows() - 1;
+  const int last = c.numRows() - 1;
   double off = 0.0;
   for (int r : {0, last}) {
     const BasePose p = interpolateBasePose(s, c.at(r, ct));
@@ -50,12 +50,12 @@ std::optional<StateTable> ghostTable(const CsvTable& c, const StateTable& s,
     st->notices.push_back(fmt::format(
         "{}: not this run's comparison (ends at t = {} s, the run at {} s; base {} m apart): "
         "no ghost",
-        c.source, c.at(last, ct), s.tEnd(), off));
+        c.file, c.at(last, ct), s.tEnd(), off));
     return std::nullopt;
   }
   StateTable g;
-  g.source = c.source;
-  for (int r = 0; r < c.rows(); ++r) {
+  g.source = c.file;
+  for (int r = 0; r < c.numRows(); ++r) {
     const double z = interpolateBasePose(s, c.at(r, ct)).p_I_B.z(), yaw = c.at(r, cw);
     g.t.push_back(c.at(r, ct));
     g.base.push_back(
@@ -78,7 +78,7 @@ void telemetryPart(const RunFolder& run, const ViewOptions& opt, ViewStats* st, 
     spec.required = {"t", "link", "position", "velocity", "torque", "accepted"};
     spec.text = {"link"};
     spec.may_be_empty = {"t_received"};
-    const CsvTable tm = parseCsvTable(*run.telemetry_csv, where(run.dir, "telemetry.csv"), spec);
+    const CsvTable tm = parseCsv(*run.telemetry_csv, where(run.dir, "telemetry.csv"), spec);
     addPlots(telemetryPlots(tm), opt.max_plot_rows, plots);
   } catch (const InputError& e) {
     st->notices.push_back(std::string(e.what()) + " (telemetry plots left out)");
@@ -90,7 +90,7 @@ std::optional<CsvTable> compareTable(const RunFolder& run, ViewStats* st) {
   try {
     CsvSpec spec;
     spec.required = {"t", "sim_x", "sim_y", "sim_yaw"};
-    return parseCsvTable(*run.compare_csv, run.compare_file.string(), spec);
+    return parseCsv(*run.compare_csv, run.compare_file.string(), spec);
   } catch (const InputError& e) {
     st->notices.push_back(std::string(e.what()) + " (no ghost, no comparison plots)");
     return std::nullopt;
@@ -104,7 +104,7 @@ void statePart(const RunFolder& run, const ViewOptions& opt, ViewStats* st, ojso
   const std::string file = where(run.dir, "state.csv");
   CsvSpec spec;
   spec.required = {"t"};
-  const CsvTable table = parseCsvTable(run.state_csv, file, spec);
+  const CsvTable table = parseCsv(run.state_csv, file, spec);
   const StateTable states = parseStateCsv(run.state_csv, file);
   const CompiledModelPtr cm = compileRunModel(run);
   const std::optional<CsvTable> cmp = compareTable(run, st);

@@ -69,6 +69,51 @@ TEST(ServoDrive, StepSettlesWithoutSustainedOscillation) {
   EXPECT_LT(overshoot, 0.05 * cmd);
 }
 
+// The emulated velocity loop against its closed form (issue 26 item 9): with the limits out of
+// the way (setpoint ramp, current and torque clamps, encoder resolution), the PI loop on a rigid
+// inertia J is the continuous system J v' = Kt (Kp e + Ki x), x' = e, e = c - v for a step c,
+// i.e. x'' + 2 zeta w x' + w^2 x = 0 with 2 zeta w = Kt Kp / J, w^2 = Kt Ki / J, x(0) = 0,
+// x'(0) = c. Its roots s1, s2 give e(t) = c (s1 e^(s1 t) - s2 e^(s2 t)) / (s1 - s2) (real roots:
+// the nominal gains are overdamped, zeta ~ 3). The discrete loop (3 kHz, encoder difference over
+// a period, torque held) departs from it by the phase it adds, below |s1| T (2.6 % of c at the
+// nominal gains; measured 1.0 %): kLoopTol. After the fast root has died out the slow tail is
+// matched within 5 % of itself (measured 0.1 %): a loop with the integral gain doubled (0.7 %
+// of c late) or the proportional gain 10 % high (0.3 %) misses that bound.
+TEST(ServoDrive, EmulatedLoopFollowsTheContinuousPIClosedForm) {
+  ServoSI si = nominalSI();
+  si.accel = si.decel = 1e12;  // the setpoint steps
+  si.counts_per_rad = 1e12;    // no quantization
+  si.I_peak = si.I_cont = 1e9;
+  si.tau_peak = 1e9;
+  si.i2t_budget = 1e9;
+  const double J = kJLink + si.J_reflected;
+  const double b = si.Kt * si.Kp / J, k = si.Kt * si.Ki / J;  // 2 zeta w, w^2 [1/s], [1/s^2]
+  ASSERT_GT(b * b, 4.0 * k) << "the nominal loop is expected overdamped";
+  const double root = std::sqrt(b * b - 4.0 * k);
+  const double s1 = 0.5 * (-b - root), s2 = 0.5 * (-b + root);
+  const double c = 0.2;  // [rad/s]
+  const auto e_cf = [&](double t) {
+    return c * (s1 * std::exp(s1 * t) - s2 * std::exp(s2 * t)) / (s1 - s2);
+  };
+  const double kLoopTol = std::abs(s1) * si.T;  // relative to c
+  ServoDrive s(si);
+  Plant p{J};
+  s.reset(p.q);
+  s.setCommand(c);
+  double worst = 0.0, worst_late = 0.0;
+  const int steps = static_cast<int>(2.0 / si.T);
+  for (int n = 0; n < steps; ++n) {
+    p.advance(s.update(p.q, si.T), si.T);
+    const double t = (n + 1) * si.T, dev = std::abs((c - p.v) - e_cf(t));
+    worst = std::max(worst, dev);
+    if (t > 0.2) worst_late = std::max(worst_late, dev);  // the integral's slow root alone
+  }
+  EXPECT_LT(worst, kLoopTol * c) << "s1 " << s1 << " /s, s2 " << s2 << " /s";
+  // After the fast root has died out (|s1| 0.2 s > 15) the error is the slow root's tail,
+  // c s2 e^(s2 t) / (s2 - s1), at most ~3 % of c.
+  EXPECT_LT(worst_late, 0.05 * std::abs(c * s2 / (s2 - s1))) << "s2 " << s2 << " /s";
+}
+
 TEST(ServoDrive, AccelerationLimitBoundsTheSlope) {
   // The driver file's own limit (500 -> 0.8 rad/s^2), slow enough for the loop to follow.
   const ServoSI si = nominalSI(false);

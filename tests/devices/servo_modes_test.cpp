@@ -187,8 +187,9 @@ TEST(IdealServo, ATorqueLimitedStepLeavesTheOtherJointsAtRest) {
   EXPECT_GE(limited, 2) << "too few torque-limited steps to test the case";
 }
 
-// The emulated servo has no closed form here (its PI transient, integral corner 2 /s): it is
-// tested by device_set_test.cpp's EmulatedServoTracksACommandAndReportsIt.
+// The emulated servo's PI loop is checked against its continuous closed form on a rigid inertia
+// (servo_drive_test.cpp, EmulatedLoopFollowsTheContinuousPIClosedForm) and, on the coupled arm,
+// by device_set_test.cpp's EmulatedServoTracksACommandAndReportsIt (others within 1e-3 rad/s).
 INSTANTIATE_TEST_SUITE_P(IdealDriveModes, ServoModes,
                          ::testing::Values(Mode{ServoMode::Ideal, false},
                                            Mode{ServoMode::Ideal, true}),

@@ -14,7 +14,7 @@ namespace {
 
 CsvTable table(const std::string& text) {
   CsvSpec spec;
-  return parseCsvTable(text, "state.csv", spec);
+  return parseCsv(text, "state.csv", spec);
 }
 
 TEST(Plots, EveryColumnInExactlyOnePlotNewOnesIncluded) {
@@ -26,7 +26,7 @@ TEST(Plots, EveryColumnInExactlyOnePlotNewOnesIncluded) {
   for (const Plot& p : plots)
     for (const std::string& l : p.labels) seen.insert(l);
   EXPECT_EQ(seen.size(), static_cast<std::size_t>(t.cols() - 1));  // all but t, once each
-  for (int c = 1; c < t.cols(); ++c) EXPECT_EQ(seen.count(t.columns[c]), 1u) << t.columns[c];
+  for (int c = 1; c < t.cols(); ++c) EXPECT_EQ(seen.count(t.header[c]), 1u) << t.header[c];
   const auto plot = [&](const std::string& id) {
     return *std::find_if(plots.begin(), plots.end(), [&](const Plot& p) { return p.id == id; });
   };
@@ -41,7 +41,7 @@ TEST(Plots, TelemetryKeepsAcceptedDatagramsPerLink) {
   CsvSpec spec;
   spec.text = {"link"};
   spec.may_be_empty = {"t_received"};
-  const CsvTable tm = parseCsvTable(
+  const CsvTable tm = parseCsv(
       "t,link,position,velocity,torque,checksum,accepted,t_received\n"
       "0.1,A,1,2,3,6,1,0.11\n0.1,B,4,5,6,15,0,\n0.15,B,7,8,9,24,1,0.16\n",
       "telemetry.csv", spec);

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "fssim/view/csv_table.hpp"
+#include "fssim/util/csv.hpp"
 
 namespace fssim::view {
 
