@@ -49,6 +49,20 @@ calib::SolveSettings solveSettings(const std::string& robust, double sigma_pos,
   return s;
 }
 
+// A calibration job of `kind` on its testbed, truth and table (arguments of the Python call;
+// `table_arg` names the table's argument in errors).
+jobs::CalibrationJob calibrationJob(jobs::CalibrationKind kind, const pyb::object& testbed,
+                                    const pyb::object& truth, const pyb::object& table,
+                                    const char* table_arg) {
+  jobs::CalibrationJob job;
+  job.kind = kind;
+  job.testbed = testbedArg(testbed, "testbed");
+  job.truth = optionalTestbed(truth);
+  job.truth_file = job.truth ? job.truth->source : "";
+  job.table = tableArg(table, table_arg);
+  return job;
+}
+
 // Runs the job (GIL released); the report dict; the report JSON and the calibrated testbed
 // written when asked for.
 pyb::object finishCalibration(const jobs::CalibrationJob& job, const OptPath& output,
@@ -78,12 +92,8 @@ pyb::object calibrateKinematic(const pyb::object& captures, const pyb::object& t
                                const std::string& base_pose, std::optional<double> sigma_base_pos,
                                std::optional<double> sigma_base_angle_deg, const OptPath& output,
                                const OptPath& json) {
-  jobs::CalibrationJob job;
-  job.kind = jobs::CalibrationKind::Kinematic;
-  job.testbed = testbedArg(testbed, "testbed");
-  job.truth = optionalTestbed(truth);
-  job.truth_file = job.truth ? job.truth->source : "";
-  job.table = tableArg(captures, "captures");
+  jobs::CalibrationJob job =
+      calibrationJob(jobs::CalibrationKind::Kinematic, testbed, truth, captures, "captures");
   calib::KinematicOptions& opt = job.kinematic;
   opt.arm = arm;
   opt.ee = ee;
@@ -102,12 +112,8 @@ pyb::object calibrateDynamic(const pyb::object& maneuvers, const pyb::object& te
                              const std::string& robust, const std::string& arm, bool masses,
                              double step, double sigma_pos, double sigma_angle_deg,
                              const OptPath& output, const OptPath& json) {
-  jobs::CalibrationJob job;
-  job.kind = jobs::CalibrationKind::Dynamic;
-  job.testbed = testbedArg(testbed, "testbed");
-  job.truth = optionalTestbed(truth);
-  job.truth_file = job.truth ? job.truth->source : "";
-  job.table = tableArg(maneuvers, "maneuvers");
+  jobs::CalibrationJob job =
+      calibrationJob(jobs::CalibrationKind::Dynamic, testbed, truth, maneuvers, "maneuvers");
   calib::DynamicOptions& opt = job.dynamic;
   opt.arm = arm;
   opt.group = calib::parseGroup(group);

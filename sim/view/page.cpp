@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "fssim/model/names.hpp"
 #include "fssim/model/yaml_util.hpp"
 #include "fssim/util/atomic_file.hpp"
 #include "fssim/util/data_paths.hpp"
@@ -59,28 +60,15 @@ void fill(std::string* s, const std::string& marker, const std::string& text) {
   s->replace(at, marker.size(), text);
 }
 
+// XML's escapes (fssim/model/names.hpp), and '@' as &#64;: no page marker can come from the
+// run's text.
 std::string htmlEscape(const std::string& s) {
   std::string out;
-  for (char ch : s) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '@':
-        out += "&#64;";
-        break;  // no page marker can come from the run's text
-      default:
-        out += ch;
-    }
+  for (const char ch : xmlEscape(s)) {
+    if (ch == '@')
+      out += "&#64;";
+    else
+      out += ch;
   }
   return out;
 }
