@@ -48,6 +48,7 @@ from ._fssim import (  # noqa: F401  (the public API)
     provenance,
     reactionless,
 )
+from . import _fssim
 
 __all__ = [
     "AnalyticState", "BaseState", "Comparison", "InputError", "Link", "RunResult", "Scenario",
@@ -98,6 +99,8 @@ def run(scenario=None, *, output=None, render=True, max_duration=0.0, state_ever
     max_duration > 0 shortens the run [s]; state_every > 0 overrides the scenario's row stride.
     A diverging run is returned with ``complete == False`` and ``error`` set (files kept).
     """
+    if output is not None:
+        _fssim._check_output_folder(output, "output")  # before the run, as `fssim run -o`
     sim = Simulation(default_scenario() if scenario is None else scenario)
     result = sim.run(max_duration=max_duration, state_every=state_every, progress=progress)
     if output is not None:

@@ -8,6 +8,8 @@
 #include "cli/run_outputs.hpp"
 #include "fssim/model/mujoco_messages.hpp"
 #include "fssim/simulation/outputs.hpp"
+#include "fssim/util/atomic_file.hpp"
+#include "fssim/util/error.hpp"
 #include "py_common.hpp"
 #include "py_types.hpp"
 
@@ -88,7 +90,15 @@ pyb::dict capturesDict(const RunRef& run) {
   return d;
 }
 
+// fssim.InputError naming `arg` when `dir` cannot become an output folder (`fssim run -o`'s
+// check, made before a run).
+void checkOutputArg(const fs::path& dir, const std::string& arg) {
+  if (const std::string why = outputFolderProblem(dir); !why.empty())
+    throw InputError("<python>", 0, arg, why);
+}
+
 std::vector<std::string> writeFiles(RunRef& run, const fs::path& dir, bool render, bool progress) {
+  checkOutputArg(dir, "dir");
   {
     pyb::gil_scoped_release release;
     // The run's own compiled model renders its stills (a Simulation is not needed again).
@@ -129,6 +139,8 @@ std::shared_ptr<RunRef> runToEnd(Simulation& sim, double max_duration, int state
 }
 
 void bindRun(pyb::module_& m) {
+  m.def("_check_output_folder", &checkOutputArg, pyb::arg("dir"), pyb::arg("arg"),
+        "fssim.InputError naming `arg` when `dir` cannot become an output folder.");
   pyb::class_<RunRef, std::shared_ptr<RunRef>>(m, "RunResult", kRunDoc)
       .def_property_readonly("scenario", [](const RunRef& r) { return ScenarioRef{r.scenario}; })
       .def_property_readonly(

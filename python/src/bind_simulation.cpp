@@ -146,7 +146,9 @@ void bindBaseState(pyb::module_& m) {
 const char* kSimDoc =
     "One compiled simulation of the testbed, stepped from Python (the step API of `fssim run`).\n\n"
     "Open a scenario: Simulation('scenarios/default.yaml') runs its command plan (run_plan=False:\n"
-    "only the velocity commands you send); Simulation.from_testbed(...) has no plan and no end.\n"
+    "the plan is not sent, only the velocity commands you send; the scenario's closed loops\n"
+    "(control:) still run and own their links); Simulation.from_testbed(...) has no plan and no\n"
+    "end.\n"
     "One step() = update_devices() (ground-station tick, firmware, servo loops, telemetry at t)\n"
     "+ integrate() (physics from t to t + dt). Reads (q, base, momentum, ...) are copies of the\n"
     "state at time; a later step does not change them. Deterministic: same scenario, seed and\n"
@@ -399,11 +401,18 @@ void addTimeAndCommands(pyb::class_<SimRef>& c) {
           "send_velocity_command",
           [](S& s, const pyb::object& link, double w) {
             const SimUse sim(s, "send_velocity_command");
-            sim->sendVelocityCommand(linkArg(sim->model().testbed(), link, "link"), w);
+            const int i = linkArg(sim->model().testbed(), link, "link");
+            if (sim->loopCommands(i))
+              throw pyb::value_error(fmt::format(
+                  "send_velocity_command: link '{}' is commanded by the scenario's closed loop "
+                  "(control:); it takes no other command",
+                  sim->model().testbed().links[static_cast<std::size_t>(i)].name));
+            sim->sendVelocityCommand(i, w);
           },
           pyb::arg("link"), pyb::arg("rad_per_s"),
           "The ground station sends `rad_per_s` to `link` (name or index) now; the firmware\n"
-          "takes it at its next 10 Hz tick (joint-limit rule, driver limits).");
+          "takes it at its next 10 Hz tick (joint-limit rule, driver limits). ValueError for a\n"
+          "link one of the scenario's closed loops commands.");
 }
 
 }  // namespace

@@ -127,3 +127,15 @@ def test_bad_state_names_the_key(cli):
     assert e.value.key == "base" and "quaternion" in str(e.value)
     with pytest.raises(fssim.InputError):
         fssim.dynamics(path, base_twist=[0, 0, 1])
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_a_value_that_is_not_finite_names_its_key(bad):
+    # Testbed.dynamics returned NaN matrices for q = [nan, ...] where `fssim dynamics --q nan`
+    # exits 2: every state argument now refuses NaN and inf, naming its keyword.
+    tb = fssim.load_testbed(model("fss_marsman_nominal.yaml"))
+    for key, value in (("q", [bad, 0, 0, 0]), ("qdot", [0, 0, bad, 0]), ("base", [0, bad, 0]),
+                       ("base_twist", [0, 0, 0, 0, 0, bad])):
+        with pytest.raises(fssim.InputError) as e:
+            tb.dynamics(**{key: value})
+        assert e.value.key == key and "not a finite number" in str(e.value), key

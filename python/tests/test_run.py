@@ -5,6 +5,7 @@ read-only views."""
 import csv
 import io
 import json
+import time
 
 import numpy as np
 import pytest
@@ -149,3 +150,21 @@ def test_views_keep_the_run_alive():
 def test_simulation_run_is_fssim_run(py_run):
     sim = fssim.Simulation(SCENARIO)
     assert np.array_equal(bits(sim.run().state), bits(py_run.state))
+
+
+def test_an_output_that_is_a_file_is_refused_before_the_run(tmp_path):
+    # `fssim run -o FILE` exits 2 up front; fssim.run(output=FILE) raised a raw RuntimeError
+    # from create_directories after the whole run. Now an InputError naming `output`, before.
+    f = tmp_path / "a_file"
+    f.write_text("keep me\n")
+    for out in (f, f / "inside"):
+        t0 = time.monotonic()
+        with pytest.raises(fssim.InputError) as e:
+            fssim.run(scenario("default.yaml"), output=out)
+        assert e.value.key == "output" and "existing file" in str(e.value)
+        assert time.monotonic() - t0 < 5.0  # refused, not run (the run takes longer)
+    assert f.read_text() == "keep me\n"
+    res = fssim.run(scenario("default.yaml"), max_duration=0.01)
+    with pytest.raises(fssim.InputError) as e:
+        res.write(f)
+    assert e.value.key == "dir"

@@ -164,3 +164,39 @@ def test_help_reads_well():
     doc = fssim.Simulation.__doc__
     assert "update_devices" in doc and "copies" in doc
     assert "firmware" in fssim.Simulation.send_velocity_command.__doc__
+
+
+def _control_section(path):
+    """The scenario's control: section as YAML data ({} without one)."""
+    import yaml
+    return yaml.safe_load(open(path)).get("control") or {}
+
+
+def test_a_command_to_a_loop_owned_link_is_refused_in_every_shipped_closed_loop():
+    # Every shipped scenario with closed loops, opened without its plan: the loops still run, a
+    # command to a link one of them commands raises ValueError naming the link, any other link
+    # takes it. Which links a loop owns is read back from the refusal (the scenario file does
+    # not list the end-effector loop's links), and an end-effector or joint loop owns some.
+    import glob, os
+    paths = sorted(glob.glob(os.path.join(os.path.dirname(scenario("default.yaml")), "*.yaml")))
+    checked = 0
+    for path in paths:
+        if "control:" not in open(path).read():
+            continue
+        sim = fssim.Simulation(path, run_plan=False)
+        ctl = _control_section(path)
+        owned = []
+        for i, name in enumerate(sim.link_names):
+            try:
+                sim.send_velocity_command(name, 0.01)
+            except ValueError as e:
+                assert name in str(e) and "closed loop" in str(e), str(e)
+                owned.append(name)
+        jt = (ctl.get("joint_tracking") or {}).get("links") or []
+        assert set(jt) <= set(owned), (path, jt, owned)
+        if "end_effector" in ctl or "joint_tracking" in ctl:
+            assert owned, path
+        else:
+            assert not owned, path  # station keeping commands thrusters only
+        checked += 1
+    assert checked >= 3

@@ -3,10 +3,12 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <vector>
 
 #include "cli/command.hpp"
+#include "fssim/util/atomic_file.hpp"
 #include "fssim/model/yaml_util.hpp"
 
 namespace fssim::cli {
@@ -38,15 +40,31 @@ Eigen::VectorXd parseNumberList(const std::string& text, const std::string& flag
   return Eigen::Map<Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
+namespace {
+
+// A CLI11 check: "" when `text` is a finite number v with v > 0 (or v >= 0 when `zero_ok`).
+std::string numberProblem(const std::string& text, bool zero_ok) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(v))
+    return fmt::format("'{}' is not a number", text);
+  if (zero_ok ? v < 0.0 : v <= 0.0)
+    return fmt::format("{} must be {}", text, zero_ok ? "0 or more" : "greater than 0");
+  return "";
+}
+
+}  // namespace
+
+CLI::Validator positiveNumber() {
+  return CLI::Validator([](std::string& s) { return numberProblem(s, false); }, "NUMBER > 0");
+}
+
+CLI::Validator nonNegativeNumber() {
+  return CLI::Validator([](std::string& s) { return numberProblem(s, true); }, "NUMBER >= 0");
+}
+
 void checkOutputFolder(const std::filesystem::path& dir, const std::string& flag) {
-  std::error_code ec;
-  if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
-    flagError(flag, fmt::format("'{}' is an existing file, not a folder", dir.string()));
-  // A parent that is a file: create_directories would fail after the run.
-  for (auto p = dir.parent_path(); !p.empty() && p != p.parent_path(); p = p.parent_path())
-    if (std::filesystem::exists(p, ec) && !std::filesystem::is_directory(p, ec))
-      flagError(flag,
-                fmt::format("'{}' is inside '{}', an existing file", dir.string(), p.string()));
+  if (const std::string why = outputFolderProblem(dir); !why.empty()) flagError(flag, why);
 }
 
 void checkOutputFile(const std::filesystem::path& file, const std::string& flag) {

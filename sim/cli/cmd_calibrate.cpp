@@ -49,10 +49,10 @@ void addCommon(CLI::App& sub, CalibrateArgs& a, const std::string& what) {
   sub.add_option("--robust", a.robust, "robust loss huber:SCALE or cauchy:SCALE (noise sigmas)");
   sub.add_option("--arm", a.arm, "arm to calibrate (default: the only arm)");
   sub.add_option("--sigma-pos", a.sigma_position, "motion-capture position noise, 1 sigma [m]")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   sub.add_option("--sigma-angle-deg", a.sigma_angle_deg,
                  "motion-capture angle noise, 1 sigma [deg]")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
 }
 
 calib::SolveSettings settingsOf(const CalibrateArgs& a) {
@@ -231,16 +231,16 @@ std::function<int()> setupCalibrate(CLI::App& app) {
       ->check(CLI::IsMember({"estimated", "measured"}));
   kin->add_option("--sigma-base-pos", k->sigma_base_position,
                   "base marker position noise, 1 sigma [m] (default: --sigma-pos)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   kin->add_option("--sigma-base-angle-deg", k->sigma_base_angle_deg,
                   "base marker angle noise, 1 sigma [deg] (default: --sigma-angle-deg)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   CLI::App* dyn = app.add_subcommand(
       "dynamic", "link Izz and CoM b (optionally masses) from single-joint maneuvers");
   addCommon(*dyn, *d, "maneuvers");
   dyn->add_flag("--masses", d->masses, "also estimate the link masses");
   dyn->add_option("--step", d->step, "central-difference step, relative to each parameter")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   auto g = std::make_shared<DesignArgs>();
   CLI::App* des = app.add_subcommand(
       "design", "choose the poses of a kinematic campaign; write it as a runnable scenario");
@@ -256,9 +256,9 @@ std::function<int()> setupCalibrate(CLI::App& app) {
                   "d: D-optimal (log det of the information); a-offsets: smallest summed "
                   "joint-offset variances");
   des->add_option("--margin-deg", g->margin_deg, "kept from each end of the joints' reach [deg]")
-      ->check(CLI::NonNegativeNumber);
+      ->check(nonNegativeNumber());
   des->add_option("--speed-deg-s", g->speed_deg_s, "peak joint speed of the moves [deg/s]")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   des->add_option("--arm", g->arm, "arm to calibrate (default: the only arm)");
   des->add_option("--ee", g->ee, "end-effector link (default: the arm's only leaf)");
   des->add_option("--group", g->group, "parameter grouping")
@@ -266,10 +266,10 @@ std::function<int()> setupCalibrate(CLI::App& app) {
   des->add_option("--base-pose", g->base_pose, "estimated (default) or measured, as calibrated")
       ->check(CLI::IsMember({"estimated", "measured"}));
   des->add_option("--sigma-pos", g->sigma_position, "motion-capture position noise, 1 sigma [m]")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   des->add_option("--sigma-angle-deg", g->sigma_angle_deg,
                   "motion-capture angle noise, 1 sigma [deg]")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   return [k, d, g, kin, des]() -> int {
     try {
       const auto check = [](const std::string& output, const std::string& json) {

@@ -113,7 +113,7 @@ std::function<int()> setupCompare(CLI::App& app) {
   app.add_option("--write-baseline", a->write_baseline, "write the baseline of this run to FILE");
   app.add_option("--max-duration", a->max_duration,
                  "stop the run after this much simulated time [s] (shortened runs)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   app.add_flag("--no-plots", a->no_plots, "do not run gnuplot");
   app.add_flag("--video", a->video,
                "also render compare_ghost.mp4: the run with the predicted base as a ghost");

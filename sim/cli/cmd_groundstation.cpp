@@ -92,9 +92,9 @@ std::function<int()> setupGround(CLI::App& app) {
                                  "capture (default 127.0.0.1)");
   app.add_flag("--lockstep", a->lockstep, "drive a twin run with --lockstep, tick by tick");
   o["--speed"] = app.add_option("--speed", a->speed, "real time: K times the ground-station rate")
-                     ->check(CLI::PositiveNumber);
+                     ->check(positiveNumber());
   app.add_option("--duration", a->duration, "plan time to replay [s] (default: the scenario's)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   app.add_flag("--repeat", a->repeat, "replay the plan from its start every scenario duration");
   app.add_flag("--stop-twin", a->stop_twin, "real time: stop the twin at the end");
   o["--control-port"] =
@@ -108,7 +108,7 @@ std::function<int()> setupGround(CLI::App& app) {
       app.add_option("--control-token", a->control_token,
                      "the twin's control token (default: the scenario's twin.control_token)");
   app.add_option("--timeout", a->timeout, "seconds to wait for the twin's replies")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   app.add_option("-o,--output", a->out_dir,
                  "folder for what was received (default: <scenario outputs>/groundstation)");
   return [a] { return runGround(*a); };

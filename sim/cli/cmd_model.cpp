@@ -88,11 +88,11 @@ std::function<int()> setupModel(CLI::App& app) {
       app.add_option("--integrator", a->integrator, "MJCF: MuJoCo integrator")
           ->check(CLI::IsMember({"Euler", "RK4", "implicit"})),
       app.add_option("--timestep", a->timestep, "MJCF: physics step [s] (default: the file's)")
-          ->check(CLI::PositiveNumber),
+          ->check(positiveNumber()),
       app.add_option("--offwidth", a->offwidth, "MJCF: offscreen render width")
-          ->check(CLI::PositiveNumber),
+          ->check(positiveNumber()),
       app.add_option("--offheight", a->offheight, "MJCF: offscreen render height")
-          ->check(CLI::PositiveNumber)};
+          ->check(positiveNumber())};
   a->urdf_only = {app.add_option("--base", a->base,
                                  "URDF base: root (the default: SPART, Pinocchio with a root "
                                  "joint, ROS), fixed, floating or planar (docs/URDF.md)")

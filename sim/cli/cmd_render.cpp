@@ -137,7 +137,7 @@ std::function<int()> setupRender(CLI::App& app) {
   app.add_option("--span", a->span, "video time span T0 T1 [s] (default: whole run)")->expected(2);
   app.add_option("--camera", a->camera, "camera: top | oblique | track | any model camera");
   app.add_option("--size", a->size, "image size WIDTHxHEIGHT");
-  app.add_option("--fps", a->fps, "video frame rate")->check(CLI::PositiveNumber);
+  app.add_option("--fps", a->fps, "video frame rate")->check(positiveNumber());
   app.add_option("--bearing", a->bearing, "bearing model (default: the testbed file's)")
       ->check(CLI::IsMember({"ideal", "contact", "free"}));
   app.add_option("--ghost", a->ghost, "states CSV whose base is drawn as a ghost (analytic run)");

@@ -27,7 +27,7 @@ std::function<int()> setupRun(CLI::App& app) {
   app.add_option("-o,--output", a->out_dir, "output folder (default: out/<scenario name>)");
   app.add_option("--max-duration", a->max_duration,
                  "stop after this much simulated time [s] (shortened runs)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   app.add_flag("--no-render", a->no_render, "skip the scenario's render requests");
   app.add_flag("--allow-large-output", a->allow_large,
                "run even when the expected output files exceed 500 MB");

@@ -258,10 +258,10 @@ std::function<int()> setupSweep(CLI::App& app) {
   app.add_option("--workers", a->workers,
                  "local: worker processes (default: one per CPU); slurm: at most N array tasks "
                  "at once (default: no limit)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   app.add_option("--cases-per-task", a->cases_per_task,
                  "slurm: cases per array task (default: automatic, docs/SWEEPS.md)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   app.add_flag("--no-wait", a->no_wait,
                "slurm: submit, print the job id and return; `fssim sweep collect` gathers later");
   app.add_flag("--no-figures", a->no_figures, "do not run gnuplot");

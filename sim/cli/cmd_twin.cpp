@@ -190,7 +190,7 @@ std::function<int()> setupTwin(CLI::App& app) {
   app.add_option("input", a->input, "scenario (scenarios/*.yaml) or testbed (models/*.yaml)")
       ->required();
   o["--speed"] = app.add_option("--speed", a->speed, "K times real time (default 1)")
-                     ->check(CLI::PositiveNumber);
+                     ->check(positiveNumber());
   app.add_flag("--lockstep", a->lockstep,
                "one ground-station tick per 'tick' datagram on the control port (docs/TWIN.md)");
   app.add_flag("--no-plan", a->no_plan, "a scenario's own command plan does not run");
@@ -208,7 +208,7 @@ std::function<int()> setupTwin(CLI::App& app) {
                           ->check(CLI::Range(1, 65535));
   o["--vicon-rate"] = app.add_option("--vicon-rate", a->vicon_rate,
                                      "motion-capture frames per simulated second (default 100)")
-                          ->check(CLI::PositiveNumber);
+                          ->check(positiveNumber());
   app.add_flag("--no-vicon", a->no_vicon, "no motion-capture stream");
   o["--control-port"] = app.add_option("--control-port", a->control_port,
                                        "control port (lockstep ticks, hello, stop; default 4096)")
@@ -220,11 +220,11 @@ std::function<int()> setupTwin(CLI::App& app) {
   o["--duration"] = app.add_option("--duration", a->duration,
                                    "stop after this much simulated time [s] (default: the "
                                    "scenario's; a testbed: until stopped)")
-                        ->check(CLI::PositiveNumber);
+                        ->check(positiveNumber());
   o["--seed"] = app.add_option("--seed", a->seed, "device seed when opened from a testbed");
   app.add_option("--state-every", a->state_every,
                  "one state row every N steps (default: the scenario's; a testbed: 10)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   app.add_option("--fault", a->faults,
                  "emulated network fault KEY=VALUE (repeatable): commands.|telemetry.loss, "
                  "duplicate, reorder, delay, jitter; telemetry.swap, telemetry.swap_kind="

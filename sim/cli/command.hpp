@@ -41,6 +41,11 @@ double parseNumber(const std::string& text, const std::string& flag);
 /// "a,b,c" -> finite numbers (parseNumber each).
 Eigen::VectorXd parseNumberList(const std::string& text, const std::string& flag);
 
+/// CLI11 checks with messages a user can read (CLI11's own print the range up to 1.8e308):
+/// "'abc' is not a number", "0 must be greater than 0" / "-1 must be 0 or more".
+CLI::Validator positiveNumber();
+CLI::Validator nonNegativeNumber();
+
 /// An output folder given with `flag`: refused (flagError) when it names an existing file.
 void checkOutputFolder(const std::filesystem::path& dir, const std::string& flag);
 /// An output file given with `flag`: refused when it names an existing folder.

@@ -20,7 +20,7 @@ inline void requireStableDelayedGain(const Scenario& s, int line, const std::str
   throw InputError(s.file, line, key,
                    fmt::format("gain {} /s at the ground station's {} Hz makes the loop "
                                "unstable: with the {} one tick old it needs gain x "
-                               "period < 1 (is {})",
+                               "period < 1 (is {:.4g})",
                                gain, s.ground_rate_hz, measured, gain * h));
 }
 

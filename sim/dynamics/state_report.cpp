@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 
 #include "fssim/dynamics/inverse_dynamics.hpp"
 #include "fssim/dynamics/kinematics.hpp"
@@ -32,9 +33,19 @@ json list(const Eigen::VectorXd& v) {
   return a;
 }
 
+// An InputError naming `key` when a value of `v` is NaN or infinite (the command line's
+// "'nan' is not a finite number", for callers that pass numbers: Python).
+void requireFinite(const Eigen::VectorXd& v, const StateQuery& q, const std::string& key) {
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      throw InputError(q.source, 0, key,
+                       fmt::format("value {} is {}: not a finite number", i + 1, v[i]));
+}
+
 // `v`, or zeros when empty; an InputError naming `key` when it has not n values.
 Eigen::VectorXd jointValues(const Eigen::VectorXd& v, int n, const StateQuery& q,
                             const std::string& key, const char* what) {
+  requireFinite(v, q, key);
   if (v.size() == 0) return Eigen::VectorXd::Zero(n);
   if (v.size() != n)
     throw InputError(q.source, 0, key,
@@ -46,6 +57,7 @@ Eigen::VectorXd jointValues(const Eigen::VectorXd& v, int n, const StateQuery& q
 BasePose basePose(const Testbed& tb, const StateQuery& q, bool& planar) {
   planar = true;
   const Eigen::VectorXd& b = q.base;
+  requireFinite(b, q, q.base_key);
   if (b.size() == 0) return planarPose(0, 0, 0, tb.base.com_height);
   if (b.size() == 3) return planarPose(b[0], b[1], b[2], tb.base.com_height);
   if (b.size() != 7)
@@ -81,6 +93,7 @@ StateReport evaluateState(const Testbed& tb, const StateQuery& query) {
   r.t0 = baseTwistFromMomentum(ws, r.qdot, Vec6::Zero());
   r.planar_rate = planarBaseRateFromMomentum(ws, r.qdot, Vec6::Zero());
   const bool use_planar = r.bearing == BearingModel::Ideal;
+  if (query.base_twist) requireFinite(*query.base_twist, query, "base_twist");
   r.t0_used = query.base_twist ? *query.base_twist
               : use_planar     ? Vec6(planarSelection() * r.planar_rate)
                                : r.t0;

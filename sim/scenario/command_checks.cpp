@@ -53,10 +53,36 @@ std::string speedText(double v) {
   return fmt::format("{} rad/s ({} deg/s)", shortNumber(v, 4), shortNumber(v / kDeg, 4));
 }
 
+// A start beyond the firmware's joint-limit rule: "initial.q_deg.A" and its line (the file's
+// initial section, else the scenario's line 0).
+void initialLimitWarnings(const YAML::Node& root, const Scenario& s, std::vector<std::string>& out) {
+  const YAML::Node init = root["initial"];
+  for (std::size_t i = 0; i < s.testbed.links.size(); ++i) {
+    const Link& L = s.testbed.links[i];
+    const double q = s.q_initial[static_cast<int>(i)], limit = L.servo.joint_limit;
+    if (std::abs(q) <= limit * (1.0 + 1e-12)) continue;
+    std::string key = "initial";
+    int line = 0;
+    for (const char* k : {"q", "q_deg"})
+      if (init && init.IsMap() && init[k] && init[k].IsMap() && init[k][L.name]) {
+        key = fmt::format("initial.{}.{}", k, L.name);
+        line = YamlCtx::line(init[k][L.name]);
+      }
+    out.push_back(InputError(s.file, line, key,
+                             fmt::format("link {} starts at {}, beyond the firmware's joint-limit "
+                                         "rule (|q| < {}): the firmware refuses every command "
+                                         "that does not point back toward zero, a hold at zero "
+                                         "speed included",
+                                         L.name, fmtDeg(q), fmtDeg(limit)))
+                      .what());
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> commandWarnings(const YAML::Node& root, const Scenario& s) {
   std::vector<std::string> out;
+  initialLimitWarnings(root, s, out);
   const auto warn = [&](int c, const std::string& message) {
     const KeyLocation at = speedKey(root, s, c);
     out.push_back(InputError(s.file, at.line, at.key, message).what());

@@ -166,6 +166,8 @@ void Simulation::endAfter(long steps) {
   total_steps_ = total_steps_ < 0 ? steps : std::min(total_steps_, steps);
 }
 
+bool Simulation::loopCommands(int link) const { return ctl_ && ctl_->ownsLink(link); }
+
 devices::Arrival Simulation::sendVelocityCommand(int link, double rad_per_s, int64_t tag) {
   if (link < 0 || link >= numLinks())
     throw std::out_of_range(fmt::format("link {} of a testbed with {} links", link, numLinks()));

@@ -1,6 +1,7 @@
 #include "fssim/util/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -129,6 +130,17 @@ std::vector<fs::path> writeFileSetAtomic(const fs::path& dir, const std::vector<
     throw;
   }
   return paths;
+}
+
+std::string outputFolderProblem(const fs::path& dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    return fmt::format("'{}' is an existing file, not a folder", dir.string());
+  // A parent that is a file: create_directories would fail after the run.
+  for (auto p = dir.parent_path(); !p.empty() && p != p.parent_path(); p = p.parent_path())
+    if (fs::exists(p, ec) && !fs::is_directory(p, ec))
+      return fmt::format("'{}' is inside '{}', an existing file", dir.string(), p.string());
+  return "";
 }
 
 std::string readFile(const fs::path& path) {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -119,6 +120,54 @@ TEST(CliInputs, ImplausibleCommandsAreWarnedAndFlagged) {
         test::runFssim(run(test::sourceDir() / "scenarios" / fmt::format("{}.yaml", name),
                            dir / name, "--max-duration 0.1"));
     EXPECT_THAT(ok.output, Not(HasSubstr("warning"))) << name;
+  }
+}
+
+// A start beyond the firmware's 85 deg joint-limit rule ran without a word while the firmware
+// refused every hold (a new user's q_deg A 88): warned, naming initial.q_deg.A and its line; a
+// start inside the rule (84.9 deg) is not.
+TEST(CliInputs, AStartBeyondTheFirmwareJointLimitIsWarned) {
+  test::TempDir dir("in_start");
+  for (const double a : {88.0, -86.0, 84.9}) {
+    const auto file = dir / fmt::format("start{}.yaml", a);
+    test::writeText(file, fmt::format("testbed: models/fss_marsman_nominal.yaml\nduration: 1\n"
+                                      "initial:\n  q_deg: {{B: 10, A: {}}}\n",
+                                      a));
+    const test::CliResult r = test::runFssim(run(file, dir / fmt::format("out{}", a)));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const auto j =
+        nlohmann::json::parse(test::readText(dir / fmt::format("out{}", a) / "summary.json"));
+    if (std::abs(a) < 85.0) {
+      EXPECT_FALSE(j["flagged"].get<bool>()) << r.output;
+      continue;
+    }
+    EXPECT_THAT(r.output, HasSubstr(fmt::format("{}:4: key 'initial.q_deg.A': link A starts at "
+                                                "{} deg, beyond the firmware's joint-limit rule",
+                                                file.string(), a)));
+    EXPECT_TRUE(j["flagged"].get<bool>());
+    ASSERT_EQ(j["input_warnings"].size(), 1u);
+  }
+}
+
+// Flag checks printed CLI11's range, up to a 300-digit 1.8e308 ("Value 0 not in range 0.000000
+// to 1797693..."): now a short message naming the flag and what it must be.
+TEST(CliInputs, AFlagOutOfRangeSaysWhatItMustBe) {
+  struct Case {
+    const char* args;
+    const char* says;
+  };
+  const fs::path sweep = test::sourceDir() / "studies" / "bench_sweep.yaml";
+  const fs::path scn = test::sourceDir() / "scenarios" / "default.yaml";
+  for (const Case& c : {Case{"sweep {} --workers 0", "--workers: 0 must be greater than 0"},
+                        Case{"run {} --max-duration abc", "--max-duration: 'abc' is not a number"},
+                        Case{"run {} --max-duration -1", "--max-duration: -1 must be greater than 0"},
+                        Case{"run {} --max-duration inf", "--max-duration: 'inf' is not a number"}}) {
+    const std::string target = std::string(c.args).rfind("sweep", 0) == 0 ? sweep.string()
+                                                                            : scn.string();
+    const test::CliResult r = test::runFssim(fmt::format(fmt::runtime(c.args), target));
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_THAT(r.output, HasSubstr(c.says));
+    EXPECT_THAT(r.output, Not(HasSubstr("179769")));
   }
 }
 

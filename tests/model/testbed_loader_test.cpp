@@ -222,6 +222,10 @@ TEST(YamlUtil, ClosestMatchOnlyForTypos) {
   EXPECT_EQ(closestMatch("masss", {"mass", "inertia"}), "mass");
   EXPECT_EQ(closestMatch("colour", {"mass", "inertia"}), "");
   EXPECT_EQ(closestMatch("table", {"telemetry", "table_tilt"}), "table_tilt");  // a prefix
+  // The key without its unit: the one candidate that extends it, before a closer typo (a new
+  // user's `direction:` was offered 'duration').
+  EXPECT_EQ(closestMatch("direction", {"duration", "direction_deg", "length"}), "direction_deg");
+  EXPECT_EQ(closestMatch("speed", {"speed_deg_s", "speed_rad_s"}), "");  // two: ambiguous
   EXPECT_EQ(closestMatch("tab", {"table_a", "table_b"}), "");                  // of two: none
   EXPECT_EQ(editDistance("kitten", "sitting"), 3);
 }

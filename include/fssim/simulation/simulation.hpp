@@ -117,6 +117,9 @@ class Simulation {
   const mjData* data() const { return d_.get(); }
   int numLinks() const { return cm_->numLinks(); }
   bool runsPlan() const { return run_plan_; }
+  /// True when one of the scenario's closed loops (control:) commands link i; they run whether
+  /// or not the plan does.
+  bool loopCommands(int link) const;
 
   // ---- Time -----------------------------------------------------------------------------------
   long stepIndex() const { return k_; }                          ///< steps done

@@ -44,6 +44,11 @@ std::vector<std::filesystem::path> writeFileSetAtomic(const std::filesystem::pat
                                                       const std::vector<NamedText>& files,
                                                       const std::vector<std::string>& stale = {});
 
+/// Why `dir` cannot become an output folder ("'x' is an existing file, not a folder", "'x' is
+/// inside 'p', an existing file"), "" when it can: checked before a run, so that a run is never
+/// lost to a folder its writer cannot create.
+std::string outputFolderProblem(const std::filesystem::path& dir);
+
 /// fsync calls the writers above have made in this process (files and folders; for tests).
 std::uint64_t atomicFileSyncs();
 
