@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 
 #include "fssim/control/resolved_rate.hpp"
+#include "fssim/devices/servo_drive.hpp"
 #include "fssim/dynamics/kinematics.hpp"
 #include "fssim/dynamics/mass_matrix.hpp"
 
@@ -15,6 +17,7 @@ namespace {
 constexpr double kTimeEps = 1e-9;
 constexpr int kSubsteps = 5;       // midpoint steps of the base per ground-station tick
 constexpr int kReachSamples = 400;  // points of the line checked against the reach
+constexpr int kLagSubsteps = 5;     // backward-Euler steps of the drivers' lag per tick
 constexpr double kDeg = 180.0 / M_PI;
 
 double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
@@ -142,6 +145,71 @@ bool checkStep(const RateStep& r, const EeTrackingSpec& e, double s, EePlan& p) 
   return true;
 }
 
+
+// The drivers' lag seen at the end effector, and what the loop leaves of it (ee_plan.hpp, 3.).
+// With dq = q_set - q the arm's lag behind its drivers' integrated setpoints, their PI
+// velocity loops (B = Kt Kp, K = Kt Ki per joint, servo_drive.hpp) on the planar free-floating
+// inertia H*_p = Hm + H0m^T S J_b of the arm's joints give  H*_p dq'' + B dq' + K dq = 0
+// between ticks, and each tick's step of the held rates steps dq' by it. Integrated by backward
+// Euler (kLagSubsteps per tick); d = J*_e dq its end-effector image; the loop's residual
+// e_{k+1} = (1 - g h) e_k + (d_{k+1} - d_k).
+class ServoLag {
+ public:
+  ServoLag(const dyn::Model& m, const Testbed& tb, const EeTrackingSpec& e, double h)
+      : e_(e), h_(h), na_(static_cast<Eigen::Index>(e.links.size())), Jb_(3, m.n), Js_(3, m.n),
+        p_L_(m.links[static_cast<std::size_t>(e.link)].length, 0, 0) {
+    B_.setZero(na_);
+    K_.setZero(na_);
+    dq_.setZero(na_);
+    v_.setZero(na_);
+    qd_prev_.setZero(na_);
+    for (Eigen::Index j = 0; j < na_; ++j) {
+      const auto& L = tb.links[static_cast<std::size_t>(e.links[static_cast<std::size_t>(j)])];
+      const devices::ServoSI si = devices::servoSI(L.servo);
+      B_[j] = si.Kt * si.Kp;
+      K_[j] = si.Kt * si.Ki;
+    }
+  }
+  // At a tick: ws at the tick's state (massMatrix), qd the arm's rates held over the tick
+  // (spec.links order). Advances the lag over the tick; returns the loop's residual |e| [m].
+  double update(const dyn::Model& m, dyn::Workspace& ws, const Eigen::VectorXd& qd) {
+    dyn::planarBaseJacobian(ws, Jb_);
+    const Eigen::MatrixXd Hs =
+        dyn::Hm(ws) + dyn::H0m(ws).transpose() * dyn::planarSelection() * Jb_;
+    Eigen::MatrixXd H(na_, na_);
+    for (Eigen::Index i = 0; i < na_; ++i)
+      for (Eigen::Index j = 0; j < na_; ++j)
+        H(i, j) = Hs(e_.links[static_cast<std::size_t>(i)], e_.links[static_cast<std::size_t>(j)]);
+    v_ += qd - qd_prev_;
+    qd_prev_ = qd;
+    const double dt = h_ / kLagSubsteps;
+    Eigen::MatrixXd A = H;
+    A.diagonal() += dt * B_ + dt * dt * K_;
+    const Eigen::LLT<Eigen::MatrixXd> llt(A);
+    for (int k = 0; k < kLagSubsteps; ++k) {
+      const Eigen::VectorXd a = llt.solve(-(B_.cwiseProduct(v_) + K_.cwiseProduct(dq_ + dt * v_)));
+      v_ += dt * a;
+      dq_ += dt * v_;
+    }
+    dyn::planarGeneralizedJacobian(m, ws, e_.link + 1, p_L_, Js_);
+    Eigen::Vector2d d = Eigen::Vector2d::Zero();
+    for (Eigen::Index j = 0; j < na_; ++j)
+      d += Js_.block<2, 1>(0, e_.links[static_cast<std::size_t>(j)]) * dq_[j];
+    e_res_ = (1.0 - e_.gain * h_) * e_res_ + (d - d_prev_);
+    d_prev_ = d;
+    return e_res_.norm();
+  }
+
+ private:
+  const EeTrackingSpec& e_;
+  double h_;
+  Eigen::Index na_;
+  Eigen::VectorXd B_, K_, dq_, v_, qd_prev_;
+  Eigen::MatrixXd Jb_, Js_;
+  Eigen::Vector3d p_L_;
+  Eigen::Vector2d d_prev_ = Eigen::Vector2d::Zero(), e_res_ = Eigen::Vector2d::Zero();
+};
+
 }  // namespace
 
 double EeLine::progress(double t) const {
@@ -179,6 +247,9 @@ EePlan planEeLine(const EeTrackingSpec& e, const Scenario& s) {
   ResolvedRate rr(m, tb, e, s.q_initial);
   const double h = 1.0 / s.ground_rate_hz, yaw_hold = e.base_yaw.value_or(s.base_initial.z());
   const double t_end = e.start + e.duration + e.settle;
+  ServoLag lag(m, tb, e, h);
+  double lag_err = 0.0;  // the drivers' lag the loop leaves [m]
+  const bool lagging = s.devices.servo != devices::ServoMode::Ideal;  // ideal: no driver
   for (long k = 0;; ++k) {
     const double t = e.start + static_cast<double>(k) * h;
     if (t > t_end + kTimeEps) break;
@@ -189,12 +260,16 @@ EePlan planEeLine(const EeTrackingSpec& e, const Scenario& s) {
     const Eigen::Vector2d x = eePosition(m, ws, e.link);
     const double err = (x - line.reference(t)).norm();
     p.error_max = std::max(p.error_max, err);
+    p.servo_error_max = std::max(p.servo_error_max, lag_err);
+    p.predicted_error_max = std::max(p.predicted_error_max, err + lag_err);
     p.yaw_max = std::max(p.yaw_max, std::abs(wrap(st.b.z() - s.base_initial.z())));
-    if (err > e.plan_tolerance) {
+    if (err + lag_err > e.plan_tolerance) {
       fail(p, sp,
-           fmt::format("the planned end effector falls {:.3g} mm off the line at s = {:.2f} "
-                       "(feasibility tolerance {:.3g} mm)",
-                       err * 1e3, sp, e.plan_tolerance * 1e3));
+           fmt::format("the end effector is predicted to fall {:.3g} mm off the line at s = "
+                       "{:.2f} ({:.3g} mm in the plan, {:.3g} mm of the drivers' lag the loop "
+                       "leaves; feasibility tolerance {:.3g} mm)",
+                       (err + lag_err) * 1e3, sp, err * 1e3, lag_err * 1e3,
+                       e.plan_tolerance * 1e3));
       return p;
     }
     Eigen::Vector3d v;
@@ -204,6 +279,7 @@ EePlan planEeLine(const EeTrackingSpec& e, const Scenario& s) {
     if (!checkStep(rr.step(ws, st.q, v), e, sp, p)) return p;
     for (std::size_t j = 0; j < e.links.size(); ++j)
       st.qd_full[e.links[j]] = rr.qdot()[static_cast<Eigen::Index>(j)];
+    if (lagging) lag_err = lag.update(m, ws, rr.qdot());
     if (!advance(m, ws, e, tb, h, sp, st, p)) return p;
   }
   return p;

@@ -134,6 +134,33 @@ TEST(EeFeasibility, LinesThatCannotBeTrackedAreRefusedAtLoadWithTheirReason) {
             "");
 }
 
+// A short fast line that main's check accepted and the loop then tracked at 3.19 mm (line 123
+// of the property test's draw): the plan alone is within 0.07 mm of it, the drivers' lag is
+// what the loop misses. It is refused for the predicted error, naming s; the same line with
+// the servo ideal (no driver lag) is accepted. The singular_min refusal stays well below the
+// damping's onset.
+TEST(EeFeasibility, TheDriversLagIsPredictedAndALineTheLoopWouldMissIsRefused) {
+  auto edit = [](const char* servo) {
+    return [servo](YAML::Node& n) {
+      n["initial"]["q_deg"] = YAML::Load("{A: -35.7, B: -23.0, C: -42.7, D: -36.5}");
+      n["control"]["end_effector"]["line"] =
+          YAML::Load("{start: 0.5, duration: 2.5, length: 0.038, direction_deg: 157.5}");
+      n["control"]["end_effector"]["settle"] = 0.5;
+      n["devices"]["servo"] = servo;
+    };
+  };
+  const std::string why = refusal(edit("emulated"));
+  EXPECT_NE(why.find("predicted to fall"), std::string::npos) << why;
+  EXPECT_NE(why.find("at s = "), std::string::npos) << why;
+  EXPECT_NE(why.find("drivers' lag"), std::string::npos) << why;
+  // Without the drivers' lag in the scenario the prediction has nothing to add.
+  const Scenario ideal = editedScenario("ee_tracking", edit("ideal"));
+  const EePlan p = planEeLine(eeOf(ideal), ideal);
+  EXPECT_TRUE(p.feasible()) << p.reason;
+  const EeTrackingSpec& e = eeOf(editedScenario("ee_tracking"));
+  EXPECT_LE(e.singular_min, 0.5 * e.damping_threshold);
+}
+
 // Issue 27's table: 0.15 m lines from three start poses that ran into the 5 cm abort on main
 // (start pose, direction). Each is now refused at load or tracked within 2 mm.
 TEST(EeFeasibility, TheIssuesDivergingLinesAreRefusedOrTracked) {

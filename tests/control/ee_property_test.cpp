@@ -5,6 +5,9 @@
 // 2 mm (true state) and 3 mm (motion capture); every line it refuses is refused at load, an
 // InputError at control.end_effector.line naming the line's progress s, before anything runs.
 //
+// Measured (2026-12-22, Release): 155 of the 300 lines accepted (52 %), worst 1.11 mm true and
+// 2.40 mm motion capture; FSSIM_EE_PROPERTY_VERBOSE=1 prints each line and its prediction.
+//
 // Cost: each line runs for the shortest time that covers it (0.5 s before, its duration from
 // its length at a 2.5 cm/s peak speed, 0.5 s after). The lines are split into kShards tests so
 // that ctest runs them in parallel. FSSIM_EE_PROPERTY_LINES sets how many lines are drawn
@@ -125,12 +128,6 @@ TEST(EeLineProperty, TheFeasibilityCheckAcceptsAMeaningfulShare) {
 class EeLineShard : public ::testing::TestWithParam<int> {};
 
 TEST_P(EeLineShard, EveryAcceptedLineIsTrackedWithin2mm) {
-  // NOT YET MET (issue 27, measured 2026-12-22): 6 of the 171 accepted lines of the 300 exceed
-  // 2 mm (worst 3.19 mm true, 4.24 mm mocap; median 0.46 mm): the plan does not predict the
-  // servo and telemetry lag that sets those errors. Opt-in until the check is made to predict
-  // them: FSSIM_EE_PROPERTY_RUN=1.
-  if (std::getenv("FSSIM_EE_PROPERTY_RUN") == nullptr)
-    GTEST_SKIP() << "opt-in (FSSIM_EE_PROPERTY_RUN=1): 6 of 171 accepted lines exceed 2 mm";
   test::MujocoWarningGuard guard;
   const int n = lineCount();
   double worst_true = 0.0, worst_mocap = 0.0;
@@ -151,9 +148,11 @@ TEST_P(EeLineShard, EveryAcceptedLineIsTrackedWithin2mm) {
     EXPECT_LT(em, kMocapMax) << "line " << i;
     if (std::getenv("FSSIM_EE_PROPERTY_VERBOSE") != nullptr) {
       const EePlan p = planEeLine(*controlOf(s)->end_effector, s);
-      std::printf("%d: true %.3g mm mocap %.3g mm; plan error %.3g mm sigma %.3g speed %.3g deg/s "
-                  "joint %.3g deg; base yaw %.3g deg; speed-limited %g null-scaled %g\n",
-                  i, et * 1e3, em * 1e3, p.error_max * 1e3, p.sigma_min, p.speed_peak * 180 / M_PI,
+      std::printf("%d: true %.3g mm mocap %.3g mm; predicted %.3g mm (drivers' lag %.3g mm, "
+                  "plan %.3g mm); sigma %.3g speed %.3g deg/s joint %.3g deg; base yaw %.3g deg; "
+                  "speed-limited %g null-scaled %g\n",
+                  i, et * 1e3, em * 1e3, p.predicted_error_max * 1e3, p.servo_error_max * 1e3,
+                  p.error_max * 1e3, p.sigma_min, p.speed_peak * 180 / M_PI,
                   p.joint_peak * 180 / M_PI, figure(ee, "base_rotation_max_rad") * 180 / M_PI,
                   figure(ee, "speed_limited_ticks"), figure(ee, "null_space_scaled_ticks"));
     }

@@ -109,7 +109,7 @@ struct EeTrackingSpec {
   bool check = true;
   double joint_margin = 2.0 * M_PI / 180.0;  ///< [rad] below the firmware limit
   double speed_margin = 0.8;                 ///< of max_speed, for the law's own rate
-  double singular_min = 0.05;                ///< [m/rad] smallest singular value allowed
+  double singular_min = 0.02;                ///< [m/rad] smallest singular value allowed
   double reach_margin = 0.02;                ///< [m] inside the reachable annulus
   double plan_tolerance = 1e-3;              ///< [m] planned end effector off the line
 };

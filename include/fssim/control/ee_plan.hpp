@@ -23,10 +23,24 @@
 ///     station's period h with a perfect measurement, joints held over each tick and the base
 ///     integrated from momentum conservation (midpoint, `kSubsteps` per tick) over the line and
 ///     its settling. Refused where a joint passes its firmware limit less joint_margin, where
-///     the law's own rate exceeds speed_margin x max_speed (the timing could not be kept),
+///     the law's own rate exceeds speed_margin x max_speed (the timing could not be kept), or
 ///     where the generalized Jacobian's smallest singular value falls below singular_min (a
-///     dynamic singularity, path-dependent: Papadopoulos & Dubowsky), or where the planned end
-///     effector falls more than `tolerance` off the line.
+///     dynamic singularity, path-dependent: Papadopoulos & Dubowsky). singular_min (0.02 m/rad)
+///     sits well below the damping's onset damping.threshold (0.05 m/rad): between the two the
+///     damped law still runs and check 3 judges what the damping costs.
+///  3. the predicted tracking error: the plan's own error (the damping's, the law's) plus what
+///     the loop leaves of the drivers' lag. With dq = q_set - q the arm's lag behind its
+///     drivers' integrated velocity setpoints, their PI velocity loops (B = Kt Kp, K = Kt Ki per
+///     joint: devices/servo_drive.hpp) on the arm's planar free-floating inertia
+///     H*_p = Hm + H0m^T S J_b obey  H*_p dq'' + B dq' + K dq = 0  between ticks, and each
+///     tick's step of the commanded rates steps dq' by it (backward Euler, 5 steps a tick);
+///     its end-effector image d = J*_e dq is what the loop sees, and the loop, closing at gain
+///     g every h, leaves e_{k+1} = (1 - g h) e_k + (d_{k+1} - d_k) (none with `devices: {servo:
+///     ideal}`). Refused where
+///     |plan error| + |e| exceeds `tolerance` (1 mm, so that with the motion capture's 0.5 mm
+///     noise on top the tracked error stays within 2 mm true and 3 mm measured; the property
+///     test tests/control/ee_property_test.cpp holds it to that): "the end effector is
+///     predicted to fall ... mm off the line at s = ...".
 
 #include <Eigen/Core>
 #include <string>
@@ -53,6 +67,8 @@ struct EePlan {
   double s_fail = -1.0;    ///< progress where it failed
   double reach_min = 0.0, reach_max = 0.0;  ///< R_min, R_max [m]
   double error_max = 0.0;  ///< planned end effector off the line [m]
+  double servo_error_max = 0.0;      ///< largest |e|: the drivers' lag left [m]
+  double predicted_error_max = 0.0;  ///< largest |plan error| + |e| (check 3) [m]
   double sigma_min = 0.0;  ///< smallest singular value along the plan
   double speed_peak = 0.0; ///< largest |qdot_t| along the plan [rad/s]
   double joint_peak = 0.0; ///< largest |q| of the arm's links along the plan [rad]
