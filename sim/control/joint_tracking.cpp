@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "control/delayed_gain.hpp"
+#include "control/driver_feedforward.hpp"
 
 namespace fssim::control {
 
@@ -20,19 +21,31 @@ JointTracking::JointTracking(const JointTrackingSpec& spec, const Scenario& s,
     : spec_(spec), plan_(s.plan), q0_(s.q_initial), qpos_(qpos), h_(1.0 / s.ground_rate_hz) {
   for (const auto& L : s.testbed.links) names_.push_back(L.name);
   err_meas_.assign(spec_.links.size(), 0.0);
+  lead_before_.assign(s.testbed.links.size(), 0.0);
   requireStableDelayedGain(s, spec_.line, "control.joint_tracking.gain", spec_.gain, h_,
                            "telemetry");
+  lead_ = std::make_unique<DriverFeedforward>(s, [this](double t, Eigen::VectorXd& q) {
+    for (Eigen::Index i = 0; i < q.size(); ++i) q[i] = desired(static_cast<int>(i), t);
+  });
 }
+
+JointTracking::~JointTracking() = default;
 
 double JointTracking::desired(int i, double t) const { return q0_[i] + plan_.displacement(i, t); }
 
 void JointTracking::tick(const Sensors& s, Commands& out) {
   const double t = s.t;
   t_tick_ = t;
+  // The drivers' lead over the coming tick (driver_feedforward.hpp): from delta(t) to
+  // delta(t + h), on top of the plan's own motion.
+  for (int i : spec_.links) lead_before_[static_cast<std::size_t>(i)] = lead_->lead(i);
+  lead_->advance(t, h_);
   for (std::size_t j = 0; j < spec_.links.size(); ++j) {
     const int i = spec_.links[j];
     const HeardLink& hl = s.telemetry[static_cast<std::size_t>(i)];
-    const double ff = (desired(i, t + h_) - desired(i, t)) / h_;
+    const double ff = (desired(i, t + h_) - desired(i, t) + lead_->lead(i) -
+                       lead_before_[static_cast<std::size_t>(i)]) /
+                      h_;
     double e = 0.0;
     if (hl.t_sent >= 0.0) e = desired(i, hl.t_sent) - hl.position;
     err_meas_[j] = e;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <functional>
 #include <string>
 
@@ -52,6 +53,23 @@ inline double figure(const control::ControllerReport& rep, const std::string& na
     if (k == name) return v;
   ADD_FAILURE() << "no figure " << name << " in " << rep.name;
   return std::nan("");
+}
+
+// Max |q_i(t) - q_ref,i(t)| over the state rows, q_ref the plan's; `moved` the plan's largest
+// displacement over the same rows.
+inline double jointErrorMax(const Scenario& s, const StateSamples& st, double* moved = nullptr) {
+  double e = 0.0, d = 0.0;
+  const auto t = st.series("t");
+  for (int i = 0; i < s.testbed.numJoints(); ++i) {
+    const auto q = st.series("q_" + s.testbed.links[i].name);
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      const double ref = s.plan.displacement(i, t[k]);
+      e = std::max(e, std::abs(q[k] - s.q_initial[i] - ref));
+      d = std::max(d, std::abs(ref));
+    }
+  }
+  if (moved != nullptr) *moved = d;
+  return e;
 }
 
 }  // namespace fssim::test

@@ -54,23 +54,11 @@ TEST(EndEffectorTracking, FollowsTheLineWithTheBaseFree) {
   EXPECT_NEAR(std::hypot(ex.back() - ex.front(), ey.back() - ey.front()), 0.2, 1e-9);
 }
 
-// Max |q_i(t) - q_ref,i(t)| over the state rows of the tracked links, q_ref the plan's.
-double jointErrorMax(const Scenario& s, const StateSamples& st) {
-  double e = 0.0;
-  const auto t = st.series("t");
-  for (int i = 0; i < s.testbed.numJoints(); ++i) {
-    const auto q = st.series("q_" + s.testbed.links[i].name);
-    for (std::size_t k = 0; k < t.size(); ++k)
-      e = std::max(e, std::abs(q[k] - s.q_initial[i] - s.plan.displacement(i, t[k])));
-  }
-  return e;
-}
-
-// Joint tracking bounds (measured 0.75 deg max, 0.67 deg for the open-loop plan: the Copley
-// velocity loop already integrates the commanded rates closely, and a correction on 10 Hz
-// telemetry one tick old cannot remove the servo's own lag during the 30 deg/s moves).
-constexpr double kJointErrorMax = 1.0 * M_PI / 180.0;   // [rad], during the moves
-constexpr double kJointErrorVsOpenLoop = 1.25;          // at most this x open loop
+// Joint tracking bounds (measured 0.070 deg max over the state rows, 0.668 deg for the
+// open-loop plan: the drivers' lead, driver_feedforward.hpp, removes the Copley velocity
+// loop's lag during the 30 deg/s moves; before it, 0.751 deg closed loop).
+constexpr double kJointErrorMax = 0.15 * M_PI / 180.0;  // [rad], during the moves
+constexpr double kJointErrorVsOpenLoop = 0.2;           // at most this x open loop
 constexpr double kJointErrorEnd = 0.02 * M_PI / 180.0;  // [rad], at the end
 
 TEST(JointTracking, ClosedOnTelemetryItTracksTheTrajectoryAsTightlyAsTheVelocityLoopAllows) {
@@ -82,7 +70,8 @@ TEST(JointTracking, ClosedOnTelemetryItTracksTheTrajectoryAsTightlyAsTheVelocity
       editedScenario("joint_tracking", [](YAML::Node& n) { n.remove("control"); });
   const RunResult ro = runInMemory(open);
   ASSERT_TRUE(ro.complete) << ro.error;
-  const double closed_err = jointErrorMax(s, r.state), open_err = jointErrorMax(open, ro.state);
+  const double closed_err = test::jointErrorMax(s, r.state),
+               open_err = test::jointErrorMax(open, ro.state);
   const ControllerReport& jt = loopReport(r, "joint_tracking");
   std::printf(
       "joint tracking: max error %.3g deg closed (loop's own figure %.3g deg), %.3g deg "
@@ -92,9 +81,10 @@ TEST(JointTracking, ClosedOnTelemetryItTracksTheTrajectoryAsTightlyAsTheVelocity
   EXPECT_LT(closed_err, kJointErrorMax);
   EXPECT_LT(closed_err, kJointErrorVsOpenLoop * open_err);
   EXPECT_LE(figure(jt, "error_true_max_rad"), closed_err + 1e-12);  // ticks are among the rows
-  // What the loop saw on telemetry is what happened (a tick old, float32, encoder counts).
+  // What the loop saw on telemetry is what happened (a tick old, float32, encoder counts: the
+  // telemetry is compared with the trajectory at its own, older time stamp).
   EXPECT_NEAR(figure(jt, "error_telemetry_max_rad"), figure(jt, "error_true_max_rad"),
-              0.1 * figure(jt, "error_true_max_rad"));
+              0.5 * figure(jt, "error_true_max_rad"));
   // At the end the trajectory is held.
   for (int i = 0; i < s.testbed.numJoints(); ++i) {
     const auto q = r.state.series("q_" + s.testbed.links[i].name);

@@ -7,14 +7,19 @@
 /// planned displacement (command_plan.hpp). At every ground-station tick t_k (period h) the
 /// link is sent
 ///
-///     v_k = (q_d(t_k + h) - q_d(t_k)) / h + gain (q_d(t_m) - q_m),
+///     v_k = (q_d(t_k + h) + delta(t_k + h) - q_d(t_k) - delta(t_k)) / h + gain (q_d(t_m) - q_m),
 ///
 /// clamped to +-max_speed: the plan's mean velocity over the coming tick (what the open-loop
-/// ground station sends) plus a proportional correction on the newest accepted telemetry
-/// position q_m, compared with the trajectory at its own time stamp t_m. With the measurement
-/// one tick old the loop's error obeys e_{k+1} = e_k - gain h e_{k-1}, stable for gain h < 1
-/// (checked on load). Figures: the error against the telemetry at each tick, and the true
-/// error |q(t_k) - q_d(t_k)| at each tick, over the planned motion and after it.
+/// ground station sends), the change of the drivers' lead delta over it (the setpoint must run
+/// ahead of the link by what the driver's PI velocity loop needs to give the motion's joint
+/// torques on the free-floating base: B delta' + K delta = tau_d, sim/control/
+/// driver_feedforward.hpp; none with `devices: {servo: ideal}`), plus a proportional correction on
+/// the newest accepted telemetry position q_m, compared with the trajectory at its own time stamp
+/// t_m. With the measurement one tick old the loop's error obeys e_{k+1} = e_k - gain h e_{k-1},
+/// stable for gain h < 1 (checked on load). Figures: the error against the telemetry at each tick,
+/// and the true error |q(t_k) - q_d(t_k)| at each tick, over the planned motion and after it.
+
+#include <memory>
 
 #include "fssim/control/control_spec.hpp"
 #include "fssim/control/controller.hpp"
@@ -22,11 +27,14 @@
 
 namespace fssim::control {
 
+class DriverFeedforward;
+
 class JointTracking final : public Controller {
  public:
   /// Tracks `spec.links` of `s`'s plan at the ground-station period; throws InputError when
   /// the gain makes the sampled loop unstable.
   JointTracking(const JointTrackingSpec& spec, const Scenario& s, const std::vector<int>& qpos);
+  ~JointTracking() override;
   const char* name() const override { return "joint_tracking"; }
   double period() const override { return h_; }
   void tick(const Sensors& s, Commands& out) override;
@@ -50,6 +58,8 @@ class JointTracking final : public Controller {
   std::vector<double> err_meas_;  // per tracked link, last tick's telemetry error
   ErrorStat meas_, truth_;
   std::string why_;
+  std::unique_ptr<DriverFeedforward> lead_;  // the drivers' lead (sim/control)
+  std::vector<double> lead_before_;          // per link, the lead at the tick's start [rad]
 };
 
 }  // namespace fssim::control

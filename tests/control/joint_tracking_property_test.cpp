@@ -1,0 +1,106 @@
+// Joint tracking beats open loop on every shipped joint maneuver (issue 27, item 3): each
+// shipped scenario whose command plan moves a joint (scenarios/*.yaml) runs once with the plan
+// sent open loop and once closed on telemetry (control.joint_tracking over every link: the
+// plan's rate, the drivers' lead of driver_feedforward.hpp, the correction). Over the state
+// rows the closed loop's largest joint error must be at least kRatio times smaller than the
+// open loop's. Scenarios with ideal servos have no driver lag to remove (the open loop is exact
+// to the wire's float32), those whose end-effector loop owns the arm have no joint plan, and
+// under station keeping the thrusters' and wheel's wrenches load the joints beyond the lead's
+// free-floating model (NOT MET there, docs/CONTROL.md): all skipped by name in the output. Each run
+// is cut at kSpan (the plans' first moves).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "control/control_test_util.hpp"
+#include "support/mujoco_guard.hpp"
+
+namespace fssim::control {
+namespace {
+
+using test::editedScenario;
+using test::runInMemory;
+
+constexpr double kRatio = 5.0;
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kSpan = 2.0;  // [s]
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr double kSpan = 2.0;
+#else
+constexpr double kSpan = 6.0;
+#endif
+#else
+constexpr double kSpan = 6.0;
+#endif
+constexpr double kMovedMin = 1e-3;  // [rad] a joint the plan moves by less is not a maneuver
+// A plan that steps a joint's velocity (constant or ramp segments starting or ending at speed)
+// asks for an infinite acceleration: the driver's P loop then leaves the link behind by about
+// H*_ii dv / B_i within H*_ii / B_i (~40 ms) whatever the ground station sends at 10 Hz
+// (docs/CONTROL.md, "Joint tracking"): there the loop must only be no worse than open loop.
+constexpr double kNoWorse = 1.1;
+
+bool stepsVelocity(const CommandPlan& p) {
+  for (const VelocitySegment& g : p.segments()) {
+    const bool steps = g.profile == VelocityProfile::Constant
+                           ? g.v != 0.0
+                           : g.profile == VelocityProfile::Ramp && (g.v != 0.0 || g.v_end != 0.0);
+    if (steps) return true;
+  }
+  return false;
+}
+
+TEST(JointTrackingProperty, OnEveryShippedJointManeuverTheLoopBeatsOpenLoop5x) {
+  test::MujocoWarningGuard guard;
+  int compared = 0;
+  for (const auto& f : std::filesystem::directory_iterator(test::sourceDir() / "scenarios")) {
+    if (f.path().extension() != ".yaml") continue;
+    const std::string name = f.path().stem().string();
+    const Scenario probe = editedScenario(name);
+    const ControlSpec* c = controlOf(probe);
+    const char* skip = probe.devices.servo == devices::ServoMode::Ideal ? "ideal servos"
+                       : c && c->end_effector                           ? "end-effector loop"
+                       : c && c->station_keeping
+                           ? "station keeping: thrusters and wheel load the joints"
+                           : nullptr;
+    if (skip != nullptr) {
+      std::printf("%s: skipped (%s)\n", name.c_str(), skip);
+      continue;
+    }
+    const Scenario open = editedScenario(name, [](YAML::Node& n) {
+      if (n["control"]) n["control"].remove("joint_tracking");
+      if (n["control"] && n["control"].size() == 0) n.remove("control");
+    });
+    const RunResult ro = runInMemory(open, kSpan);
+    ASSERT_TRUE(ro.complete) << name << ": " << ro.error;
+    double moved = 0.0;
+    const double open_err = test::jointErrorMax(open, ro.state, &moved);
+    if (moved < kMovedMin) {
+      std::printf("%s: skipped (no joint maneuver in the first %g s)\n", name.c_str(), kSpan);
+      continue;
+    }
+    const Scenario closed = editedScenario(name, [](YAML::Node& n) {
+      if (!n["control"]["joint_tracking"])
+        n["control"]["joint_tracking"] = YAML::Load("{gain: 2.0, max_speed_deg_s: 60}");
+    });
+    const RunResult rc = runInMemory(closed, kSpan);
+    ASSERT_TRUE(rc.complete) << name << ": " << rc.error;
+    const double closed_err = test::jointErrorMax(closed, rc.state);
+    const bool steps = stepsVelocity(open.plan);
+    std::printf("%s: max joint error %.3g deg closed, %.3g deg open loop (%.1fx)%s\n", name.c_str(),
+                closed_err * 180 / M_PI, open_err * 180 / M_PI, open_err / closed_err,
+                steps ? "; the plan steps a joint's velocity" : "");
+    if (steps) {
+      EXPECT_LT(closed_err, kNoWorse * open_err) << name;
+    } else {
+      EXPECT_LT(kRatio * closed_err, open_err) << name;
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 3);
+}
+
+}  // namespace
+}  // namespace fssim::control
