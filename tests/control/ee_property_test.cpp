@@ -23,6 +23,7 @@
 #include "control/control_test_util.hpp"
 #include "fssim/control/ee_plan.hpp"
 #include "support/mujoco_guard.hpp"
+#include "support/sanitizer.hpp"
 
 namespace fssim::control {
 namespace {
@@ -46,17 +47,7 @@ constexpr double kLead = 0.5, kSettle = 0.5;  // [s]
 // Share of the drawn lines the check must accept to be a meaningful check.
 constexpr double kMinAcceptedShare = 0.5;
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr int kDefaultLines = 30;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr int kDefaultLines = 30;
-#else
-constexpr int kDefaultLines = 300;
-#endif
-#else
-constexpr int kDefaultLines = 300;
-#endif
+constexpr int kDefaultLines = test::kAddressSanitizer ? 30 : 300;
 
 int lineCount() {
   const char* e = std::getenv("FSSIM_EE_PROPERTY_LINES");

@@ -16,6 +16,7 @@
 
 #include "control/control_test_util.hpp"
 #include "support/mujoco_guard.hpp"
+#include "support/sanitizer.hpp"
 
 namespace fssim::control {
 namespace {
@@ -24,17 +25,7 @@ using test::editedScenario;
 using test::runInMemory;
 
 constexpr double kRatio = 5.0;
-#if defined(__SANITIZE_ADDRESS__)
-constexpr double kSpan = 2.0;  // [s]
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr double kSpan = 2.0;
-#else
-constexpr double kSpan = 6.0;
-#endif
-#else
-constexpr double kSpan = 6.0;
-#endif
+constexpr double kSpan = test::kAddressSanitizer ? 2.0 : 6.0;  // [s]
 constexpr double kMovedMin = 1e-3;  // [rad] a joint the plan moves by less is not a maneuver
 // A plan that steps a joint's velocity (constant or ramp segments starting or ending at speed)
 // asks for an infinite acceleration: the driver's P loop then leaves the link behind by about
