@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "control/driver_feedforward.hpp"
 #include "fssim/control/resolved_rate.hpp"
-#include "fssim/devices/servo_drive.hpp"
 #include "fssim/dynamics/kinematics.hpp"
 #include "fssim/dynamics/mass_matrix.hpp"
 
@@ -148,7 +148,7 @@ bool checkStep(const RateStep& r, const EeTrackingSpec& e, double s, EePlan& p) 
 
 // The drivers' lag seen at the end effector, and what the loop leaves of it (ee_plan.hpp, 3.).
 // With dq = q_set - q the arm's lag behind its drivers' integrated setpoints, their PI
-// velocity loops (B = Kt Kp, K = Kt Ki per joint, servo_drive.hpp) on the planar free-floating
+// velocity loops (B = Kt Kp, K = Kt Ki per joint, driverGains) on the planar free-floating
 // inertia H*_p = Hm + H0m^T S J_b of the arm's joints give  H*_p dq'' + B dq' + K dq = 0
 // between ticks, and each tick's step of the held rates steps dq' by it. Integrated by backward
 // Euler (kLagSubsteps per tick); d = J*_e dq its end-effector image; the loop's residual
@@ -164,10 +164,9 @@ class ServoLag {
     v_.setZero(na_);
     qd_prev_.setZero(na_);
     for (Eigen::Index j = 0; j < na_; ++j) {
-      const auto& L = tb.links[static_cast<std::size_t>(e.links[static_cast<std::size_t>(j)])];
-      const devices::ServoSI si = devices::servoSI(L.servo);
-      B_[j] = si.Kt * si.Kp;
-      K_[j] = si.Kt * si.Ki;
+      const DriverGains g = driverGains(tb, e.links[static_cast<std::size_t>(j)]);
+      B_[j] = g.B;
+      K_[j] = g.K;
     }
   }
   // At a tick: ws at the tick's state (massMatrix), qd the arm's rates held over the tick
