@@ -1,9 +1,12 @@
-// Frames per second of a 10-s, 30-fps video of the nominal testbed, encoded to H.264 MP4
-// (fssim's renderer with overlays + the ffmpeg pipe), beside a reference written the way MuJoCo's
-// `record` sample does it with OSMesa (per frame: mjv_updateScene, mjr_render, the time overlay,
-// mjr_readPixels of colour and depth, the depth inset, raw RGB appended to a file), on the same
-// model and the same recorded states in the same run. Reports the ratio (target >= 0.80). At
-// 1920x1080 fssim's video also carries a picture-in-picture of the tracking camera.
+// Frames per second of a 10-s (4 s at 1920x1080), 30-fps video of the nominal testbed, encoded to
+// H.264 MP4 (fssim's renderer with overlays + the ffmpeg pipe), beside a reference written the way
+// MuJoCo's `record` sample does it with OSMesa (per frame: mjv_updateScene, mjr_render, the time
+// overlay, mjr_readPixels of colour and depth, the depth inset, raw RGB appended to a file), on the
+// same model and the same recorded states in the same run. Reports the ratio (target >= 0.80). At
+// 1920x1080 fssim's video also carries a picture-in-picture of the tracking camera. Both draw
+// with the multisamples of fssim's renders (kRenderSamples): the sample's offscreen buffer is
+// made from the model with `offsamples` set to that count, as the record sample would on a
+// model that asks for it.
 //
 //   bench_render [--benchmark_repetitions=3] [--benchmark_filter=/640/]
 #include <benchmark/benchmark.h>
@@ -27,6 +30,9 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr double kDuration = 10.0;  // [s] simulated
+// [s] of it rendered at 1920x1080 and above (121 frames: minutes, not ten, on the software
+// rasteriser of a shared machine).
+constexpr double kShortDuration = 4.0;
 constexpr double kFps = 30.0;
 constexpr double kStateRate = 100.0;  // [Hz] recorded samples
 
@@ -78,7 +84,10 @@ fs::path scratch() {
   return p;
 }
 
-int frameCount() { return static_cast<int>(std::floor(kDuration * kFps + 1e-9)) + 1; }
+double durationFor(int width) { return width >= 1920 ? kShortDuration : kDuration; }
+int frameCount(int width) {
+  return static_cast<int>(std::floor(durationFor(width) * kFps + 1e-9)) + 1;
+}
 
 // The reference: MuJoCo's record sample loop (OSMesa build) on the same context type.
 void BM_RecordReference(benchmark::State& st) {
@@ -90,7 +99,7 @@ void BM_RecordReference(benchmark::State& st) {
   std::vector<unsigned char> rgb(static_cast<std::size_t>(W) * H * 3);
   std::vector<float> depth(static_cast<std::size_t>(W) * H);
   const fs::path raw = scratch() / "reference.raw";
-  const int n = frameCount();
+  const int n = frameCount(W);
   for (auto _ : st) {
     mjvScene scn;
     mjvCamera cam;
@@ -101,7 +110,10 @@ void BM_RecordReference(benchmark::State& st) {
     mjv_defaultOption(&opt);
     mjr_defaultContext(&con);
     mjv_makeScene(m, &scn, 2000);
-    mjr_makeContext(m, &con, 200);
+    mjModel* aa = mj_copyModel(nullptr, m);  // the same model, anti-aliased as fssim's frames
+    aa->vis.quality.offsamples = kRenderSamples;
+    mjr_makeContext(aa, &con, 200);
+    mj_deleteModel(aa);
     mjr_setBuffer(mjFB_OFFSCREEN, &con);
     cam.type = mjCAMERA_FIXED;
     cam.fixedcamid = compiled().cameraId("oblique");
@@ -143,7 +155,7 @@ void BM_FssimVideo(benchmark::State& st) {
   req.height = H;
   req.fps = kFps;
   req.t_begin = 0.0;
-  req.t_end = kDuration;
+  req.t_end = durationFor(W);
   req.camera = CameraSpec::named("oblique");
   if (st.range(2)) req.pip = "track";  // picture-in-picture of the tracking camera
   RenderJobOptions opt;

@@ -4,8 +4,6 @@
 'use strict';
 
 var FssimScene = (function () {
-  var TRAIL_BASE = 0xf9c72e, TRAIL_EE = 0x33eb66;  // the render part's trail colours
-
   function colour(rgb) { return new THREE.Color(rgb[0], rgb[1], rgb[2]); }
 
   // Lambert (lit per vertex): software renderers draw it several times faster than Phong, and
@@ -86,9 +84,9 @@ var FssimScene = (function () {
   }
 
   // A line that grows along precomputed points (a trail); its points can be replaced (live).
-  function trail(colourHex) {
+  function trail(rgba) {
     var g = new THREE.BufferGeometry();
-    var line = new THREE.Line(g, new THREE.LineBasicMaterial({ color: colourHex }));
+    var line = new THREE.Line(g, new THREE.LineBasicMaterial({ color: colour(rgba) }));
     line.frustumCulled = false;
     return line;
   }
@@ -130,8 +128,9 @@ var FssimScene = (function () {
       return grp;
     });
     this.ghost = null;
-    var ghostMat = new THREE.MeshBasicMaterial({ color: colour(s.ghost_rgba),
-        transparent: true, opacity: s.ghost_rgba[3], depthWrite: false, depthTest: false });  // seen through the run
+    var pal = s.palette;  // the offscreen renders' colour table (fssim/render/palette.hpp)
+    var ghostMat = new THREE.MeshBasicMaterial({ color: colour(pal.ghost),
+        transparent: true, opacity: pal.ghost[3], depthWrite: false, depthTest: false });  // seen through the run
     if (frames.ghost) { this.ghost = new THREE.Group(); this.scene.add(this.ghost); }
     this.planes = [];
     s.geoms.forEach(function (g) {
@@ -147,11 +146,11 @@ var FssimScene = (function () {
     this.trailSources = [];  // per trail: [array name, stride, offset] in the frames
     var ib = frames.bodies.indexOf(s.base);
     if (ib >= 0) {
-      this.trails.push(trail(TRAIL_BASE));
+      this.trails.push(trail(pal.base_trail));
       this.trailSources.push(['pose', 7 * frames.bodies.length, 7 * ib]);
     }
     for (var j = 0; j < frames.sites.length; ++j) {
-      this.trails.push(trail(TRAIL_EE));
+      this.trails.push(trail(pal.ee_trail));
       this.trailSources.push(['site_pos', 3 * frames.sites.length, 3 * j]);
     }
     this.trails.forEach(function (t) { self.scene.add(t); });

@@ -20,6 +20,7 @@ void writeRunAndRenders(const CompiledModel& cm, const Scenario& s, RunResult& r
   RenderJobOptions ro;
   ro.out_dir = dir;
   ro.progress = progress;
+  ro.rule_events = r.rule_events;
   ro.gl = OffscreenGl::shared();  // one context for every request of this run
   for (const RenderResult& rr : renderRecorded(cm, r.state, r.t_end, reqs, ro)) {
     for (const auto& f : rr.files) r.files.push_back(f);

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <limits>
 
 #include "fssim/model/mjcf.hpp"
 #include "fssim/model/yaml_util.hpp"
@@ -16,8 +17,6 @@ namespace {
 
 // A requested time may exceed the recorded span by this much (CSV rounding) [s].
 constexpr double kSpanTol = 1e-9;
-// Stills are anti-aliased (a few frames: the cost is small); videos use the model's setting.
-constexpr int kStillSamples = 4;
 
 // Feeds recorded samples into the renderer's trails in time order, up to a given time.
 class TrailFeeder {
@@ -129,6 +128,8 @@ class FrameMaker {
                                 : static_cast<int>(it - states.thrusters.begin()));
     }
     thrust_.assign(thrust_col_.size(), 0.0);
+    rule_last_.assign(cm.testbed().links.size(), -std::numeric_limits<double>::infinity());
+    marks_.assign(opt.rule_events.empty() ? 0 : rule_last_.size(), 0);
     if (!req.pip.empty()) {
       RenderOptions po = renderOptions(req);
       po.camera = CameraSpec::named(req.pip);
@@ -157,6 +158,8 @@ class FrameMaker {
       thrust_[k] = thrust_col_[k] < 0 ? 0.0 : s.thrustAt(row, thrust_col_[k]);
     ov.thrust = thrust_;
     if (!s.wheel_speed.empty()) ov.wheel_speed = s.wheel_speed[static_cast<std::size_t>(row)];
+    markRule(t);
+    ov.rule_marks = marks_;
     renderer_.renderFrame(d_.get(), ov, frame_);
     if (pip_) {
       pip_->renderFrame(d_.get(), ov, pip_frame_);
@@ -173,8 +176,26 @@ class FrameMaker {
     ro.height = sheet ? req.tileHeight() : req.height;
     ro.camera = req.camera;
     ro.overlays = req.overlays;
-    if (req.kind != RenderKind::Video) ro.samples = kStillSamples;
+    ro.samples = kRenderSamples;  // one look for stills, sheets and videos
     return ro;
+  }
+
+  // marks_: the links whose last rule event at or before t is less than kRuleMarkSeconds old.
+  // Frames come in time order; an earlier time starts the scan over.
+  void markRule(double t) {
+    const auto ev = opt_.rule_events;
+    if (ev.empty()) return;
+    if (t < last_t_) {
+      next_event_ = 0;
+      std::fill(rule_last_.begin(), rule_last_.end(), -std::numeric_limits<double>::infinity());
+    }
+    last_t_ = t;
+    for (; next_event_ < ev.size() && ev[next_event_].t <= t + kSpanTol; ++next_event_) {
+      const auto link = static_cast<std::size_t>(ev[next_event_].link);
+      if (link < rule_last_.size()) rule_last_[link] = ev[next_event_].t;
+    }
+    for (std::size_t k = 0; k < marks_.size(); ++k)
+      marks_[k] = t - rule_last_[k] < kRuleMarkSeconds ? 1 : 0;
   }
 
   const RenderRequest& req_;
@@ -184,8 +205,12 @@ class FrameMaker {
   TrailFeeder trails_;
   MjDataPtr d_;
   Image frame_;
-  std::vector<int> thrust_col_;  // per testbed thruster: its column in the table, or -1
-  std::vector<double> thrust_;   // per testbed thruster [N], this frame's
+  std::vector<int> thrust_col_;      // per testbed thruster: its column in the table, or -1
+  std::vector<double> thrust_;       // per testbed thruster [N], this frame's
+  std::vector<double> rule_last_;    // per link: time of its last rule event so far [s]
+  std::vector<std::uint8_t> marks_;  // per link: marked this frame (empty: no events)
+  std::size_t next_event_ = 0;       // first rule event not yet seen
+  double last_t_ = -std::numeric_limits<double>::infinity();  // the previous frame's time [s]
   std::unique_ptr<Renderer> pip_;  // the picture-in-picture camera, or none
   Image pip_frame_;
 };

@@ -168,13 +168,15 @@ struct Renderer::Impl {
       render_detail::drawFigures(&con, viewport, f);
     }
     if (!o.guides) return;
-    render_detail::LegendEntry e[4];
+    render_detail::LegendEntry e[5];
     int n = 0;
     if (o.base_trail && decor.base_body >= 0) e[n++] = {kBaseTrailRgba, "base CoM path"};
     if (o.ee_trail && !ee_sites.empty()) e[n++] = {kEeTrailRgba, "end-effector path"};
     if (o.ghost) e[n++] = {render_detail::kGhostRgba, "analytic model (ghost)"};
     if (o.events && !decor.thruster_sites.empty())
       e[n++] = {render_detail::kPlumeSheathRgba, "thruster plume"};
+    if (o.events && !ov.rule_marks.empty())
+      e[n++] = {render_detail::kRuleRgba, "joint-limit rule acted"};
     render_detail::drawLegend(&con, viewport, e, n);
   }
 
@@ -342,7 +344,8 @@ Renderer::Renderer(const CompiledModel& cm, RenderOptions opt, std::shared_ptr<O
   const int max_geom = m_->ngeom + m_->nsite + m_->njnt + m_->nbody + m_->ncam + m_->nlight +
                        static_cast<int>(I.decor.base_geoms.size()) +
                        2 * static_cast<int>(I.decor.thruster_sites.size()) +
-                       static_cast<int>(I.decor.pad_sites.size()) + kSceneMargin;
+                       static_cast<int>(I.decor.pad_sites.size()) +
+                       static_cast<int>(I.decor.link_joints.size()) + kSceneMargin;
   mjv_defaultScene(&I.scn);
   mjv_makeScene(m_, &I.scn, max_geom);
   I.scene_made = true;
@@ -376,6 +379,7 @@ void Renderer::renderFrame(const mjData* d, const FrameOverlay& overlay, Image& 
   if (opt_.overlays.events) {
     render_detail::addPlumes(I.decor, d, overlay.thrust, I.scn);
     pads_off = render_detail::addPadsOffTable(I.decor, d, I.scn);
+    render_detail::addRuleMarks(I.decor, d, overlay.rule_marks, I.scn);
   }
   if (opt_.overlays.guides && !opt_.segmentation) render_detail::addGuides(I.decor, I.scn);
   if (opt_.segmentation) {

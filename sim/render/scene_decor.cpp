@@ -8,7 +8,6 @@ namespace fssim::render_detail {
 
 namespace {
 
-constexpr float kPlumeCoreRgba[4] = {0.95f, 0.98f, 1.0f, 0.85f};
 constexpr float kScaleRgba[4] = {0.95f, 0.95f, 0.92f, 1.0f};
 constexpr float kAxisRgba[3][4] = {
     {0.90f, 0.15f, 0.15f, 1.0f}, {0.15f, 0.80f, 0.20f, 1.0f}, {0.20f, 0.40f, 0.95f, 1.0f}};
@@ -27,6 +26,9 @@ constexpr double kPlumeSpread = 0.18;
 // Marker ring of a pad off the table: radius and half height [m].
 constexpr double kPadMarkRadius = 0.06;
 constexpr double kPadMarkHalfHeight = 0.004;
+// Ball over a joint where the limit rule acted: radius, height above the joint anchor [m].
+constexpr double kRuleMarkRadius = 0.045;
+constexpr double kRuleMarkLift = 0.09;
 
 using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
 
@@ -83,6 +85,7 @@ DecorTargets::DecorTargets(const CompiledModel& cm) {
     thrust_dir.push_back(th.direction.normalized());
   pad_sites = cm.index().base_pad_site;
   for (int s : cm.index().link_pad_site) pad_sites.push_back(s);
+  link_joints = cm.index().link_joint;
   if (mj_name2id(m, mjOBJ_GEOM, "table") >= 0) table_half = cm.testbed().table_size / 2;
 }
 
@@ -116,6 +119,18 @@ int addPadsOffTable(const DecorTargets& t, const mjData* d, mjvScene& scn) {
     push(scn, mjGEOM_CYLINDER, size, p, RowMat3::Identity(), kPadOffRgba, 0.8f);
   }
   return off;
+}
+
+void addRuleMarks(const DecorTargets& t, const mjData* d, std::span<const std::uint8_t> marks,
+                  mjvScene& scn) {
+  const std::size_t n = std::min(marks.size(), t.link_joints.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!marks[k] || t.link_joints[k] < 0) continue;
+    const Eigen::Vector3d p(d->xanchor + 3 * t.link_joints[k]);
+    const double size[3] = {kRuleMarkRadius, kRuleMarkRadius, kRuleMarkRadius};
+    push(scn, mjGEOM_SPHERE, size, p + Eigen::Vector3d(0, 0, kRuleMarkLift), RowMat3::Identity(),
+         kRuleRgba, 0.9f);
+  }
 }
 
 void addGuides(const DecorTargets& t, mjvScene& scn) {

@@ -5,21 +5,25 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <span>
 #include <vector>
 
 #include "fssim/model/compiled_model.hpp"
+#include "fssim/render/palette.hpp"
 
 namespace fssim::render_detail {
 
 // Plume length per newton of thrust [m/N]: the standard 0.15 N valve gives a 0.24 m plume.
 inline constexpr double kPlumeMetersPerNewton = 1.6;
-// Colours shared by the drawing and the legend (RGBA).
-inline constexpr float kBaseTrailRgba[4] = {0.98f, 0.78f, 0.18f, 1.0f};
-inline constexpr float kEeTrailRgba[4] = {0.20f, 0.92f, 0.40f, 1.0f};
-inline constexpr float kGhostRgba[4] = {0.35f, 0.75f, 1.0f, 0.35f};
-inline constexpr float kPlumeSheathRgba[4] = {0.55f, 0.80f, 1.0f, 0.35f};
-inline constexpr float kPadOffRgba[4] = {0.95f, 0.10f, 0.10f, 0.9f};
+// Colours shared by the drawing and the legend (fssim/render/palette.hpp: the one table).
+inline constexpr const float* kBaseTrailRgba = palette::kBaseTrail.data();
+inline constexpr const float* kEeTrailRgba = palette::kEeTrail.data();
+inline constexpr const float* kGhostRgba = palette::kGhost.data();
+inline constexpr const float* kPlumeSheathRgba = palette::kPlumeSheath.data();
+inline constexpr const float* kPlumeCoreRgba = palette::kPlumeCore.data();
+inline constexpr const float* kPadOffRgba = palette::kPadOff.data();
+inline constexpr const float* kRuleRgba = palette::kRule.data();
 // Thrust below this is not drawn [N].
 inline constexpr double kPlumeMinThrust = 1e-6;
 
@@ -30,6 +34,7 @@ struct DecorTargets {
   std::vector<int> thruster_sites;          // testbed order
   std::vector<Eigen::Vector3d> thrust_dir;  // unit force direction on the base, in B
   std::vector<int> pad_sites;               // base and link pads
+  std::vector<int> link_joints;             // testbed link order
   Eigen::Vector2d table_half = Eigen::Vector2d::Zero();  // [m]; zero: no table (free space)
 
   explicit DecorTargets(const CompiledModel& cm);
@@ -49,6 +54,11 @@ void addPlumes(const DecorTargets& t, const mjData* d, std::span<const double> t
 // A red ring at every pad whose centre is off the table (|x| or |y| beyond the half size);
 // returns how many are off.
 int addPadsOffTable(const DecorTargets& t, const mjData* d, mjvScene& scn);
+
+// A bright ball kRuleMarkLift above the joint of every link whose `marks` entry is nonzero
+// (the firmware's joint-limit rule just refused a command or stopped the link there).
+void addRuleMarks(const DecorTargets& t, const mjData* d, std::span<const std::uint8_t> marks,
+                  mjvScene& scn);
 
 // Guides on the table (none in free space), along its far (+y) edge: an axes glyph of I (x red,
 // y green, z blue arrows, labelled) 0.72 m from the -x corner, and beside it a 1 m scale bar

@@ -61,12 +61,16 @@ RunRecorder::RunRecorder(const Simulation& sim, const RecorderOptions& o)
   for (const auto& L : s_.testbed.links) max_rate = std::max(max_rate, L.servo.firmware_rate_hz);
   r_.telemetry.reserve(static_cast<std::size_t>(
       (static_cast<double>(steps) * sim.timestep() * max_rate + 2) * s_.testbed.numJoints()));
+  r_.rule_events.reserve(r_.telemetry.capacity());  // at most one per link and tick
   r_.captures.reserve(s_.captures.size());
   taken_.assign(s_.captures.size(), 0);
 }
 
 void RunRecorder::afterUpdate(Simulation& sim, bool final) {
   logTelemetry(sim);
+  using Kind = devices::CommandEvent::Kind;
+  for (const devices::CommandEvent& e : sim.commandEvents())
+    if (e.kind == Kind::Refused || e.kind == Kind::LimitStop) r_.rule_events.push_back(e);
   if (sim.stepIndex() % o_.state_every == 0 || final) {
     sampler_.sample(sim.mj(), sim.data(), sim.time(), sim.outputTorques().data(), row_.data());
     double* out = row_.data() + sampler_.cols();

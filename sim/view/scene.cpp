@@ -4,6 +4,7 @@
 #include <string>
 
 #include "fssim/model/mjcf.hpp"
+#include "fssim/render/palette.hpp"
 
 namespace fssim::view {
 
@@ -167,7 +168,9 @@ ojson sceneJson(const CompiledModel& cm) {
   for (int s : cm.index().ee_site) sites.push_back(name(m, mjOBJ_SITE, s));
   scene["trail_sites"] = sites;
   scene["base"] = cm.index().base_body;
-  scene["ghost_rgba"] = vecf(kGhostRgba, 4);
+  ojson colours = ojson::object();  // the renders' own colour table (render/palette.hpp)
+  for (const palette::Named& c : palette::kAll) colours[c.name] = vecf(c.rgba->data(), 4);
+  scene["palette"] = colours;
   scene["extent"] = static_cast<double>(static_cast<float>(m->stat.extent));
   scene["center"] = vec(m->stat.center, 3);
   scene["znear"] = static_cast<double>(m->vis.map.znear * m->stat.extent);

@@ -1,9 +1,11 @@
 // Events drawn from the recorded rows: plumes exactly while a thruster fires (pixels in the
 // plume's region differ from the frame without firing, and do not otherwise), sized by
-// thrust; a pad off the table marked. Informative still times and contact sheets.
+// thrust; a pad off the table marked; the joint-limit rule marked on its joint for a while.
+// Informative still times and contact sheets.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <initializer_list>
 
 #include "fssim/render/image.hpp"
 #include "fssim/render/render_job.hpp"
@@ -135,6 +137,64 @@ TEST(Events, PadOffTheTableIsMarked) {
   const double half_x = 0.5 * test::nominalTestbed().table_size.x();
   EXPECT_EQ(markedAt(0.0), 0);
   EXPECT_GT(markedAt(half_x), 0);  // base CoM on the edge: its outer pads are past it
+}
+
+// Pixels whose segmentation changes when a link's joint is marked (the rule's ball), for each
+// of `links` (one renderer for all).
+std::vector<std::vector<std::size_t>> ruleRegions(const CompiledModel& cm, const StateTable& s,
+                                                  std::initializer_list<int> links) {
+  RenderOptions ro;
+  ro.width = kW;
+  ro.height = kH;
+  ro.camera = CameraSpec::named("oblique");
+  ro.segmentation = true;
+  Renderer r(cm, ro);
+  const StatePoser poser(cm, s);
+  MjDataPtr d(mj_makeData(cm.mj()));
+  poser.poseAt(0.0, d.get());
+  const Image plain = r.renderFrame(d.get(), FrameOverlay{});
+  std::vector<std::vector<std::size_t>> out;
+  for (int link : links) {
+    std::vector<std::uint8_t> on(s.links.size(), 0);
+    on[static_cast<std::size_t>(link)] = 1;
+    FrameOverlay a;
+    a.rule_marks = on;
+    const Image ia = r.renderFrame(d.get(), a);
+    std::vector<std::size_t>& px = out.emplace_back();
+    for (std::size_t i = 0; i < ia.rgb.size() / 3; ++i)
+      if (!std::equal(ia.rgb.begin() + 3 * i, ia.rgb.begin() + 3 * i + 3,
+                      plain.rgb.begin() + 3 * i))
+        px.push_back(i);
+  }
+  return out;
+}
+
+// The firmware's 85 deg rule refuses link C's command at t = 1 s: a ball over joint C from
+// then until kRuleMarkSeconds later, nowhere else and at no other time.
+TEST(Events, TheJointLimitRuleIsMarkedOnItsJointForAShortTime) {
+  MujocoWarningGuard guard;
+  const test::TestModel m = test::nominalModel();
+  const StateTable s = firingTable(test::nominalTestbed(), 0.0);
+  constexpr int kLink = 2;
+  const auto regions = ruleRegions(*m, s, {kLink, 0});
+  const std::vector<std::size_t>& region = regions[0];
+  ASSERT_GT(region.size(), 20u) << "the rule's ball covers too few pixels";
+  EXPECT_NE(regions[1], region);  // drawn on the joint it names
+  const devices::CommandEvent refused{kLink, devices::CommandEvent::Kind::Refused, -1, 1.0, 0.2f};
+  test::ScratchDir dir("rule");
+  RenderJobOptions jo;
+  jo.out_dir = dir.path();
+  jo.progress = false;
+  jo.rule_events = std::span<const devices::CommandEvent>(&refused, 1);
+  RenderRequest req = stillRequest();
+  const double t[3] = {0.9, 1.0 + 0.8 * kRuleMarkSeconds, 1.0 + 1.2 * kRuleMarkSeconds};
+  req.times.assign(t, t + 3);
+  ASSERT_EQ(runRenderRequest(*m, s, req, jo).files.size(), 3u);  // one renderer, three stills
+  auto still = [&](double ti) { return readPng(dir.path() / stillFileName(req.name, ti)); };
+  const Image before = still(t[0]), marked = still(t[1]), after = still(t[2]);
+  EXPECT_GT(meanDiff(marked, before, region), kMinPlumeContrast);
+  EXPECT_GT(meanDiff(marked, after, region), kMinPlumeContrast);
+  EXPECT_EQ(meanDiff(before, after, region), 0.0);
 }
 
 // Joint A out 0 -> 0.5 rad over [1, 2] s, held, back over [3, 4] s; run ends at 5 s.

@@ -139,6 +139,34 @@ TEST(RunScenario, SingleJointManeuverEndsWhereverItsSpeedWas) {
   EXPECT_GT(std::abs(slow.base_end.z()), 1e-2);  // the maneuver turned the base noticeably
 }
 
+// A joint driven past the firmware's 85 deg limit: the run keeps every rule event (the limit
+// stop, then each refused command), in time order, as many as the summary counts.
+TEST(RunScenario, TheJointLimitRulesEventsAreKeptForTheRenders) {
+  test::MujocoWarningGuard guard;
+  const Scenario s = parseScenario(
+      YAML::Load("name: limit\ntestbed: models/fss_marsman_nominal.yaml\nbearing: ideal\n"
+                 "duration: 2.5\ndevices: {servo: ideal}\ncommands:\n"
+                 "  - {type: step, link: B, start: 0.2, end: 2.3, velocity_deg_s: 60}\n"),
+      scenarioPath("limit"));
+  const RunResult r = runInMemory(s);
+  ASSERT_TRUE(r.complete) << r.error;
+  ASSERT_EQ(r.links.size(), 4u);
+  EXPECT_GE(r.links[1].limit_stops, 1);
+  EXPECT_GE(r.links[1].commands_refused, 1);
+  long counted = 0;
+  for (const LinkSummary& L : r.links) counted += L.commands_refused + L.limit_stops;
+  EXPECT_EQ(static_cast<long>(r.rule_events.size()), counted);
+  using Kind = devices::CommandEvent::Kind;
+  for (std::size_t i = 0; i < r.rule_events.size(); ++i) {
+    const devices::CommandEvent& e = r.rule_events[i];
+    EXPECT_EQ(e.link, 1);
+    EXPECT_TRUE(e.kind == Kind::Refused || e.kind == Kind::LimitStop);
+    if (i > 0) {
+      EXPECT_GE(e.t, r.rule_events[i - 1].t);
+    }
+  }
+}
+
 TEST(RunScenario, EveryShippedScenarioRunsAndItsOutputsParse) {
   test::MujocoWarningGuard guard;
   int count = 0;

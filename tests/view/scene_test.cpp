@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "fssim/model/testbed_loader.hpp"
+#include "fssim/render/palette.hpp"
 #include "support/mujoco_guard.hpp"
 #include "support/test_model.hpp"
 #include "view/view_fixture.hpp"
@@ -77,6 +78,21 @@ TEST_F(SceneTest, GeomsAreTheModelsWithMujocosColourRule) {
   const double n = std::sqrt(0.3 * 0.3 + 0.4 * 0.4 + 1.0);
   EXPECT_NEAR(sun["dir"][0].get<double>(), -0.3 / n, kF32Tol);
   EXPECT_NEAR(sun["dir"][2].get<double>(), -1.0 / n, kF32Tol);
+}
+
+// The page draws trails, ghost and events in the offscreen renders' colours: the scene carries
+// their one table (render/palette.hpp), every entry, exactly (float32 values).
+TEST(ScenePalette, IsTheRendersColourTable) {
+  test::MujocoWarningGuard guard;
+  const nlohmann::ordered_json s = sceneJson(*nominalModel());
+  ASSERT_TRUE(s.contains("palette"));
+  EXPECT_EQ(s["palette"].size(), palette::kAll.size());
+  for (const palette::Named& c : palette::kAll) {
+    ASSERT_TRUE(s["palette"].contains(c.name)) << c.name;
+    for (std::size_t k = 0; k < 4; ++k)
+      EXPECT_EQ(s["palette"][c.name][k].get<double>(), static_cast<double>((*c.rgba)[k]))
+          << c.name << " " << k;
+  }
 }
 
 TEST_F(SceneTest, FramesGiveBackTheRecordedBaseAndTheRunnersEndEffector) {

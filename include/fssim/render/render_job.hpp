@@ -8,9 +8,11 @@
 
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "fssim/devices/firmware.hpp"
 #include "fssim/model/compiled_model.hpp"
 #include "fssim/render/gl_context.hpp"
 #include "fssim/scenario/render_request.hpp"
@@ -20,11 +22,23 @@
 
 namespace fssim {
 
+/// Multisamples (anti-aliasing) of every frame a request draws: stills, contact sheets and
+/// video frames have one look. (The generated models say `offsamples="0"`, so a bare
+/// Renderer stays cheap for tests; render requests ask for these.)
+inline constexpr int kRenderSamples = 4;
+/// How long a joint-limit rule event stays marked on its joint [s]: half a second, five ticks
+/// of the 10 Hz firmware (a link held at its limit stays marked).
+inline constexpr double kRuleMarkSeconds = 0.5;
+
 struct RenderJobOptions {
   std::filesystem::path out_dir = ".";
   /// Base poses drawn as the ghost (the analytic model's run); required by overlays.ghost.
   const StateTable* ghost = nullptr;
   VideoOptions video;
+  /// The run's joint-limit rule events (RunResult::rule_events: Refused, LimitStop; in time
+  /// order), each drawn over its joint for kRuleMarkSeconds after it. Empty: none (a states
+  /// CSV does not carry them). Not owned.
+  std::span<const devices::CommandEvent> rule_events;
   bool progress = true;             ///< progress bar on stderr when it is a terminal
   std::shared_ptr<OffscreenGl> gl;  ///< default: OffscreenGl::shared()
 };

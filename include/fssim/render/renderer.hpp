@@ -3,7 +3,8 @@
 /// @brief Offscreen frames of a MuJoCo model with overlays that make the physics visible: the
 /// simulated time, the paths of the base and of the end effectors as trails on the table, and
 /// a translucent ghost of a second base pose (the analytic model's, for the compare tool);
-/// events (plumes of firing thrusters, pads off the table, the wheel's speed) and guides (scale
+/// events (plumes of firing thrusters, pads off the table, the wheel's speed, the joint-limit
+/// rule refusing a command) and guides (scale
 /// bar, axes glyph, legend).
 ///
 /// Uses MuJoCo's renderer (mjv_updateScene, mjr_render, mjr_readPixels) on the shared OSMesa
@@ -17,6 +18,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <memory>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <span>
@@ -62,6 +64,10 @@ struct FrameOverlay {
   /// Reaction wheel speed relative to the base [rad/s], shown when OverlayOptions::events and
   /// finite.
   double wheel_speed = std::numeric_limits<double>::quiet_NaN();
+  /// Per link of the testbed (its order): nonzero where the firmware's joint-limit rule (85 deg)
+  /// has just refused a command or stopped the link, drawn as a ball over that joint when
+  /// OverlayOptions::events. Non-empty also puts the rule in the legend. Not owned.
+  std::span<const std::uint8_t> rule_marks;
 };
 
 /// Renders frames of one model with one camera at one size. Construction makes the MuJoCo

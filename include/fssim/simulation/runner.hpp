@@ -79,6 +79,9 @@ struct RunResult {
   StateSamples state;
   std::vector<TelemetryRecord> telemetry;
   std::vector<CaptureRecord> captures;
+  /// The firmware's joint-limit rule at work (firmware.hpp, CommandEvent): every Refused and
+  /// LimitStop event, in time order. Drawn on the renders (render_job.hpp); never in a file.
+  std::vector<devices::CommandEvent> rule_events;
 
   Eigen::Vector3d base_start = Eigen::Vector3d::Zero();  ///< x, y, yaw at t = 0
   Eigen::Vector3d base_end = Eigen::Vector3d::Zero();    ///< x, y, yaw at t_end

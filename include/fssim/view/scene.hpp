@@ -21,13 +21,11 @@
 
 namespace fssim::view {
 
-/// The ghost's colour: the render part's (translucent blue), so stills, videos and the page agree.
-inline constexpr float kGhostRgba[4] = {0.35f, 0.75f, 1.0f, 0.35f};
-
 /// Static description: `bodies` (name, parent, moving, and for static bodies the pose),
 /// `geoms` (body, name, type, size, pos, quat, rgba, specular, shininess, group), `cameras`
 /// (name, fovy [deg]), `lights`, `headlight`, `trail_sites` (site names: the end effectors),
-/// `base` (index of the base body), `extent` and `center` (MuJoCo's model statistics).
+/// `base` (index of the base body), `palette` (the renders' colour table by name,
+/// fssim/render/palette.hpp), `extent` and `center` (MuJoCo's model statistics).
 /// Static poses are MuJoCo's at qpos0 (mj_kinematics, mj_comPos, mj_camlight). Geoms of a type
 /// the page cannot draw (meshes, height fields) are listed in `skipped`.
 nlohmann::ordered_json sceneJson(const CompiledModel& cm);
