@@ -3,10 +3,10 @@
 // MuJoCo's `record` sample does it with OSMesa (per frame: mjv_updateScene, mjr_render, the time
 // overlay, mjr_readPixels of colour and depth, the depth inset, raw RGB appended to a file), on the
 // same model and the same recorded states in the same run. Reports the ratio (target >= 0.80). At
-// 1920x1080 fssim's video also carries a picture-in-picture of the tracking camera. Both draw
-// with the multisamples of fssim's renders (kRenderSamples): the sample's offscreen buffer is
+// 1920x1080 fssim's video also carries a picture-in-picture of the tracking camera and both are
+// anti-aliased as the stills (RenderJobOptions::video_samples = kRenderSamples): the sample's offscreen buffer is
 // made from the model with `offsamples` set to that count, as the record sample would on a
-// model that asks for it.
+// model that asks for it. Smaller sizes draw the videos' default (no multisampling) on both.
 //
 //   bench_render [--benchmark_repetitions=3] [--benchmark_filter=/640/]
 #include <benchmark/benchmark.h>
@@ -92,6 +92,7 @@ int frameCount(int width) {
 // The reference: MuJoCo's record sample loop (OSMesa build) on the same context type.
 void BM_RecordReference(benchmark::State& st) {
   const int W = static_cast<int>(st.range(0)), H = static_cast<int>(st.range(1));
+  const int samples = static_cast<int>(st.range(2));
   const mjModel* m = model();
   auto gl = OffscreenGl::shared();
   const StatePoser poser(compiled(), states());
@@ -111,7 +112,7 @@ void BM_RecordReference(benchmark::State& st) {
     mjr_defaultContext(&con);
     mjv_makeScene(m, &scn, 2000);
     mjModel* aa = mj_copyModel(nullptr, m);  // the same model, anti-aliased as fssim's frames
-    aa->vis.quality.offsamples = kRenderSamples;
+    aa->vis.quality.offsamples = samples;
     mjr_makeContext(aa, &con, 200);
     mj_deleteModel(aa);
     mjr_setBuffer(mjFB_OFFSCREEN, &con);
@@ -158,10 +159,12 @@ void BM_FssimVideo(benchmark::State& st) {
   req.t_end = durationFor(W);
   req.camera = CameraSpec::named("oblique");
   if (st.range(2)) req.pip = "track";  // picture-in-picture of the tracking camera
+  const int samples = static_cast<int>(st.range(3));
   RenderJobOptions opt;
   opt.out_dir = scratch();
   opt.progress = false;
   opt.gl = OffscreenGl::shared();
+  opt.video_samples = samples;
   int frames = 0;
   for (auto _ : st) {
     const RenderResult r = runRenderRequest(compiled(), states(), req, opt);
@@ -172,32 +175,33 @@ void BM_FssimVideo(benchmark::State& st) {
 }
 
 BENCHMARK(BM_RecordReference)
-    ->Args({640, 480})
-    ->Args({1280, 720})
-    ->Args({1920, 1080})
+    ->Args({640, 480, 0})
+    ->Args({1280, 720, 0})
+    ->Args({1920, 1080, kRenderSamples})
     ->Iterations(1)
     ->UseRealTime()
     ->Unit(benchmark::kSecond);
 BENCHMARK(BM_FssimVideo)
-    ->Args({640, 480, 0})
-    ->Args({1280, 720, 0})
-    ->Args({1920, 1080, 1})
+    ->Args({640, 480, 0, 0})
+    ->Args({1280, 720, 0, 0})
+    ->Args({1920, 1080, 1, kRenderSamples})
     ->Iterations(1)
     ->UseRealTime()
     ->Unit(benchmark::kSecond);
 
 // The ratio of fssim's frame rate to the reference's at each size.
 void printRatios(const bench::RateReporter& rep) {
-  for (const auto& [size, ours] : {std::pair<const char*, const char*>{"640/480", "640/480/0"},
-                                   {"1280/720", "1280/720/0"},
-                                   {"1920/1080", "1920/1080/1"}}) {
+  for (const auto& [size, ours] : {std::pair<const char*, const char*>{"640/480/0", "640/480/0/0"},
+                                   {"1280/720/0", "1280/720/0/0"},
+                                   {"1920/1080/4", "1920/1080/1/4"}}) {
     const auto ref = rep.rate(fmt::format("BM_RecordReference/{}/iterations:1/real_time", size));
     const auto our = rep.rate(fmt::format("BM_FssimVideo/{}/iterations:1/real_time", ours));
     if (!ref || !our) continue;
     fmt::print(
-        "{:9s} record-style raw {:6.1f} frames/s  fssim MP4{} {:6.1f} frames/s  ratio {:.3f} "
+        "{:11s} record-style raw {:6.1f} frames/s  fssim MP4{} {:6.1f} frames/s  ratio {:.3f} "
         "(target >= 0.80)\n",
-        size, *ref, std::string(ours).back() == '1' ? " + inset" : "", *our, *our / *ref);
+        size, *ref, std::string(ours).find("/1/") != std::string::npos ? " + inset" : "", *our,
+        *our / *ref);
   }
 }
 

@@ -34,6 +34,7 @@ struct RenderArgs {
   std::string camera = "oblique";
   std::string size = "640x480";
   double fps = 30.0;
+  int video_samples = 0;  // multisamples of video frames (RenderJobOptions::video_samples)
   std::string bearing;
   std::string name;
   std::string out_dir = ".";
@@ -114,6 +115,7 @@ int renderStates(const std::string& states_file, const Testbed& tb,
   RenderJobOptions jo;
   jo.out_dir = a.out_dir;
   jo.ghost = a.ghost.empty() ? nullptr : &ghost;
+  jo.video_samples = a.video_samples;
   jo.gl = OffscreenGl::shared();  // one context for every request of this run
   for (const RenderRequest& r : reqs) checkRenderRequest(*cm, states, r, jo);
   for (const RenderRequest& r : reqs) {
@@ -138,6 +140,10 @@ std::function<int()> setupRender(CLI::App& app) {
   app.add_option("--camera", a->camera, "camera: top | oblique | track | any model camera");
   app.add_option("--size", a->size, "image size WIDTHxHEIGHT");
   app.add_option("--fps", a->fps, "video frame rate")->check(CLI::PositiveNumber);
+  app.add_option("--video-samples", a->video_samples,
+                 "multisampling of video frames, 0..16 (default 0; 4: the stills' anti-aliased "
+                 "look, about twice the frame time; with --states)")
+      ->check(CLI::Range(0, 16));
   app.add_option("--bearing", a->bearing, "bearing model (default: the testbed file's)")
       ->check(CLI::IsMember({"ideal", "contact", "free"}));
   app.add_option("--ghost", a->ghost, "states CSV whose base is drawn as a ghost (analytic run)");

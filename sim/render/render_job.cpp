@@ -115,7 +115,7 @@ class FrameMaker {
              const RenderJobOptions& opt)
       : req_(req),
         opt_(opt),
-        renderer_(cm, renderOptions(req), opt.gl),
+        renderer_(cm, renderOptions(req, opt), opt.gl),
         poser_(cm, states),
         trails_(cm.mj(), poser_, renderer_),
         d_(mj_makeData(cm.mj())),
@@ -131,7 +131,7 @@ class FrameMaker {
     rule_last_.assign(cm.testbed().links.size(), -std::numeric_limits<double>::infinity());
     marks_.assign(opt.rule_events.empty() ? 0 : rule_last_.size(), 0);
     if (!req.pip.empty()) {
-      RenderOptions po = renderOptions(req);
+      RenderOptions po = renderOptions(req, opt);
       po.camera = CameraSpec::named(req.pip);
       po.width = std::max(kMinRenderSize, (po.width / kPipFraction) & ~1);
       po.height = std::max(kMinRenderSize, (po.height / kPipFraction) & ~1);
@@ -169,14 +169,14 @@ class FrameMaker {
   }
 
  private:
-  static RenderOptions renderOptions(const RenderRequest& req) {
+  static RenderOptions renderOptions(const RenderRequest& req, const RenderJobOptions& opt) {
     RenderOptions ro;
     const bool sheet = req.kind == RenderKind::Sheet;
     ro.width = sheet ? req.tileWidth() : req.width;
     ro.height = sheet ? req.tileHeight() : req.height;
     ro.camera = req.camera;
     ro.overlays = req.overlays;
-    ro.samples = kRenderSamples;  // one look for stills, sheets and videos
+    ro.samples = req.kind == RenderKind::Video ? opt.video_samples : kRenderSamples;
     return ro;
   }
 

@@ -56,28 +56,44 @@ RenderRequest stillRequest() {
   return req;
 }
 
+// A segmentation renderer of the oblique camera at the tests' size, and a state posed at t.
+struct Segmented {
+  Renderer r;
+  MjDataPtr d;
+  Segmented(const CompiledModel& cm, const StateTable& s, double t)
+      : r(cm, options()), d(mj_makeData(cm.mj())) {
+    StatePoser(cm, s).poseAt(t, d.get());
+  }
+  static RenderOptions options() {
+    RenderOptions ro;
+    ro.width = kW;
+    ro.height = kH;
+    ro.camera = CameraSpec::named("oblique");
+    ro.segmentation = true;
+    return ro;
+  }
+};
+
+// Indices of the pixels that differ between a and b.
+std::vector<std::size_t> changedPixels(const Image& a, const Image& b) {
+  std::vector<std::size_t> px;
+  for (std::size_t i = 0; i < a.rgb.size() / 3; ++i)
+    if (!std::equal(a.rgb.begin() + 3 * i, a.rgb.begin() + 3 * i + 3, b.rgb.begin() + 3 * i))
+      px.push_back(i);
+  return px;
+}
+
 // Pixels whose segmentation differs with and without firing: where the plume is in front.
 std::vector<std::size_t> plumeRegion(const CompiledModel& cm, const StateTable& s) {
-  RenderOptions ro;
-  ro.width = kW;
-  ro.height = kH;
-  ro.camera = CameraSpec::named("oblique");
-  ro.segmentation = true;
-  Renderer r(cm, ro);
-  const StatePoser poser(cm, s);
-  MjDataPtr d(mj_makeData(cm.mj()));
-  poser.poseAt(1.5, d.get());
+  Segmented seg(cm, s, 1.5);
+  Renderer& r = seg.r;
+  const MjDataPtr& d = seg.d;
   std::vector<double> on(s.thrusters.size(), 0.0), off = on;
   on[0] = s.thrustAt(15, 0);
   FrameOverlay a, b;
   a.thrust = on;
   b.thrust = off;
-  const Image ia = r.renderFrame(d.get(), a), ib = r.renderFrame(d.get(), b);
-  std::vector<std::size_t> px;
-  for (std::size_t i = 0; i < ia.rgb.size() / 3; ++i)
-    if (!std::equal(ia.rgb.begin() + 3 * i, ia.rgb.begin() + 3 * i + 3, ib.rgb.begin() + 3 * i))
-      px.push_back(i);
-  return px;
+  return changedPixels(r.renderFrame(d.get(), a), r.renderFrame(d.get(), b));
 }
 
 double meanDiff(const Image& a, const Image& b, const std::vector<std::size_t>& px) {
@@ -143,15 +159,9 @@ TEST(Events, PadOffTheTableIsMarked) {
 // of `links` (one renderer for all).
 std::vector<std::vector<std::size_t>> ruleRegions(const CompiledModel& cm, const StateTable& s,
                                                   std::initializer_list<int> links) {
-  RenderOptions ro;
-  ro.width = kW;
-  ro.height = kH;
-  ro.camera = CameraSpec::named("oblique");
-  ro.segmentation = true;
-  Renderer r(cm, ro);
-  const StatePoser poser(cm, s);
-  MjDataPtr d(mj_makeData(cm.mj()));
-  poser.poseAt(0.0, d.get());
+  Segmented seg(cm, s, 0.0);
+  Renderer& r = seg.r;
+  const MjDataPtr& d = seg.d;
   const Image plain = r.renderFrame(d.get(), FrameOverlay{});
   std::vector<std::vector<std::size_t>> out;
   for (int link : links) {
@@ -159,12 +169,7 @@ std::vector<std::vector<std::size_t>> ruleRegions(const CompiledModel& cm, const
     on[static_cast<std::size_t>(link)] = 1;
     FrameOverlay a;
     a.rule_marks = on;
-    const Image ia = r.renderFrame(d.get(), a);
-    std::vector<std::size_t>& px = out.emplace_back();
-    for (std::size_t i = 0; i < ia.rgb.size() / 3; ++i)
-      if (!std::equal(ia.rgb.begin() + 3 * i, ia.rgb.begin() + 3 * i + 3,
-                      plain.rgb.begin() + 3 * i))
-        px.push_back(i);
+    out.push_back(changedPixels(r.renderFrame(d.get(), a), plain));
   }
   return out;
 }
@@ -182,9 +187,7 @@ TEST(Events, TheJointLimitRuleIsMarkedOnItsJointForAShortTime) {
   EXPECT_NE(regions[1], region);  // drawn on the joint it names
   const devices::CommandEvent refused{kLink, devices::CommandEvent::Kind::Refused, -1, 1.0, 0.2f};
   test::ScratchDir dir("rule");
-  RenderJobOptions jo;
-  jo.out_dir = dir.path();
-  jo.progress = false;
+  RenderJobOptions jo = test::quietJob(dir);
   jo.rule_events = std::span<const devices::CommandEvent>(&refused, 1);
   RenderRequest req = stillRequest();
   const double t[3] = {0.9, 1.0 + 0.8 * kRuleMarkSeconds, 1.0 + 1.2 * kRuleMarkSeconds};

@@ -10,6 +10,7 @@
 
 #include "fssim/model/mjcf.hpp"
 #include "fssim/model/testbed_loader.hpp"
+#include "fssim/render/render_job.hpp"
 #include "fssim/render/state_csv.hpp"
 #include "support/test_model.hpp"
 
@@ -67,5 +68,13 @@ class ScratchDir {
  private:
   std::filesystem::path path_;
 };
+
+/// Render-job options writing into `dir`, without a progress bar.
+inline RenderJobOptions quietJob(const ScratchDir& dir) {
+  RenderJobOptions opt;
+  opt.out_dir = dir.path();
+  opt.progress = false;
+  return opt;
+}
 
 }  // namespace fssim::test

@@ -18,9 +18,7 @@ TEST(RenderJob, StillsAndVideoFromRecordedStates) {
   const test::TestModel m = test::nominalModel();
   const StateTable s = parseStateCsv(test::syntheticStatesCsv(21, 0.05), "s.csv");  // 0..1 s
   test::ScratchDir dir("job");
-  RenderJobOptions opt;
-  opt.out_dir = dir.path();
-  opt.progress = false;
+  RenderJobOptions opt = test::quietJob(dir);
   opt.ghost = &s;
 
   RenderRequest still;
@@ -55,6 +53,36 @@ TEST(RenderJob, StillsAndVideoFromRecordedStates) {
   EXPECT_THAT(rv.notice, ::testing::HasSubstr("ffmpeg not found"));
   ASSERT_EQ(rv.files.size(), 1u);
   EXPECT_EQ(std::distance(fs::directory_iterator(rv.files[0]), fs::directory_iterator()), 9);
+}
+
+// A video that asks for the stills' look (video_samples = kRenderSamples: anti-aliased edges)
+// has it: a frame is, byte for byte, the still at its time. (Videos could not multisample.)
+TEST(RenderJob, VideoFramesAreDrawnLikeStills) {
+  test::MujocoWarningGuard guard;
+  const test::TestModel m = test::nominalModel();
+  const StateTable s = parseStateCsv(test::syntheticStatesCsv(7, 0.05), "s.csv");  // 0..0.3 s
+  test::ScratchDir dir("job_aa");
+  RenderJobOptions opt = test::quietJob(dir);
+  opt.video.ffmpeg = "/nonexistent/ffmpeg";  // the PNG sequence: exact frames
+  opt.video_samples = kRenderSamples;
+  RenderRequest video;
+  video.kind = RenderKind::Video;
+  video.name = "clip";
+  video.t_begin = 0.2;
+  video.t_end = 0.3;
+  video.fps = 10.0;
+  video.width = 96;
+  video.height = 64;
+  video.camera = CameraSpec::named("oblique");
+  video.overlays.base_trail = video.overlays.ee_trail = false;
+  ASSERT_EQ(runRenderRequest(*m, s, video, opt).frames, 2);  // 0.2, 0.3
+  RenderRequest still = video;
+  still.kind = RenderKind::Still;
+  still.name = "snap";
+  still.times = {0.3};
+  runRenderRequest(*m, s, still, opt);
+  const Image frame = readPng(dir.path() / "clip_frames" / "frame_00001.png");
+  EXPECT_TRUE(frame == readPng(dir.path() / stillFileName("snap", 0.3)));
 }
 
 TEST(RenderJob, RejectsTimesOutsideTheRecordingAndMissingGhost) {

@@ -22,9 +22,9 @@
 
 namespace fssim {
 
-/// Multisamples (anti-aliasing) of every frame a request draws: stills, contact sheets and
-/// video frames have one look. (The generated models say `offsamples="0"`, so a bare
-/// Renderer stays cheap for tests; render requests ask for these.)
+/// Multisamples (anti-aliasing) of stills and contact sheets, and of videos that ask for the
+/// stills' look (RenderJobOptions::video_samples). (The generated models say `offsamples="0"`,
+/// so a bare Renderer stays cheap for tests.)
 inline constexpr int kRenderSamples = 4;
 /// How long a joint-limit rule event stays marked on its joint [s]: half a second, five ticks
 /// of the 10 Hz firmware (a link held at its limit stays marked).
@@ -39,6 +39,9 @@ struct RenderJobOptions {
   /// order), each drawn over its joint for kRuleMarkSeconds after it. Empty: none (a states
   /// CSV does not carry them). Not owned.
   std::span<const devices::CommandEvent> rule_events;
+  /// Multisamples of video frames: 0 (none, the default: 4 samples about double a frame's
+  /// time in software rendering) .. 16; kRenderSamples gives the stills' look, frame for frame.
+  int video_samples = 0;
   bool progress = true;             ///< progress bar on stderr when it is a terminal
   std::shared_ptr<OffscreenGl> gl;  ///< default: OffscreenGl::shared()
 };
