@@ -58,14 +58,35 @@ void indexLinkJoints(const Testbed& tb, const mjModel* m, ModelIndex& ix) {
     ix.wheel_dof = m->jnt_dofadr[ix.wheel_joint];
   }
   ix.nv = m->nv;
-  const int expected_nv = (ix.free_base ? 6 : 3) + tb.numJoints() + (ix.wheel_joint >= 0 ? 1 : 0);
+  const int expected_nv = (ix.free_base ? 6 : 3) * (1 + static_cast<int>(ix.vehicle_body.size())) +
+                          tb.numJoints() + (ix.wheel_joint >= 0 ? 1 : 0);
   if (m->nv != expected_nv)
     throw std::runtime_error(fmt::format("model has {} dofs, the testbed {}", m->nv, expected_nv));
+}
+
+// Every vehicle's body and joints, when the model has them (all or none); each on the base's
+// joint structure.
+void indexVehicles(const Testbed& tb, const mjModel* m, ModelIndex& ix) {
+  for (const Vehicle& v : tb.vehicles) {
+    const int b = mj_name2id(m, mjOBJ_BODY, v.name.c_str());
+    if (b < 0 && ix.vehicle_body.empty()) return;  // a model without the vehicles
+    ix.vehicle_body.push_back(requireId(m, mjOBJ_BODY, v.name, "body"));
+    const int j = ix.free_base ? requireId(m, mjOBJ_JOINT, v.name + "_free", "joint")
+                               : requireId(m, mjOBJ_JOINT, v.name + "_x", "joint");
+    if (m->jnt_bodyid[j] != b)
+      throw std::runtime_error(fmt::format("joint of vehicle '{}' is not on its body", v.name));
+    ix.vehicle_qpos.push_back(m->jnt_qposadr[j]);
+    ix.vehicle_dof.push_back(m->jnt_dofadr[j]);
+  }
 }
 
 // The sites, sensors and actuators of fssim's own MJCF (mjcf.hpp's names).
 void indexDevices(const Testbed& tb, const mjModel* m, ModelIndex& ix) {
   ix.base_marker_site = requireId(m, mjOBJ_SITE, "base_marker", "site");
+  if (ix.vehicle_body.size() != tb.vehicles.size())
+    throw std::runtime_error("model has none of the testbed's vehicles");
+  for (const Vehicle& v : tb.vehicles)
+    ix.vehicle_marker_site.push_back(requireId(m, mjOBJ_SITE, v.name + "_marker", "site"));
   for (std::size_t k = 0; k < tb.base.pads.size(); ++k)
     ix.base_pad_site.push_back(requireId(m, mjOBJ_SITE, fmt::format("base_pad{}", k), "site"));
   for (int i = 0; i < tb.numJoints(); ++i) {
@@ -101,6 +122,7 @@ void indexBaseActuators(const Testbed& tb, const mjModel* m, ModelIndex& ix) {
 ModelIndex jointIndex(const Testbed& tb, const mjModel* m) {
   ModelIndex ix;
   indexBaseJoints(m, ix);
+  indexVehicles(tb, m, ix);
   indexLinkJoints(tb, m, ix);
   return ix;
 }

@@ -97,6 +97,7 @@ class Writer {
          "<camera name=\"oblique\" pos=\"2.2 -2.6 2.0\" "
          "xyaxes=\"0.7634 0.6459 0 -0.3163 0.3738 0.8719\"/>");
     writeBase(contact, free_space);
+    for (const Vehicle& v : tb_.vehicles) writeVehicle(v, contact || free_space, contact);
     line(1, "</worldbody>");
     writeActuators();
     writeSensors();
@@ -218,6 +219,42 @@ class Writer {
       line(3, w.body);
       for (const std::string& s : w.inner) line(4, s);
       line(3, w.end);
+    }
+    line(2, "</body>");
+  }
+
+  // A vehicle: a floating body placed at its t = 0 pose (so qpos0 is that pose), on the base's
+  // joint structure: a free joint, or slides along I x, I y (their axes written in the body's
+  // frame) and a hinge about z.
+  void writeVehicle(const Vehicle& v, bool free_joint, bool contact) {
+    const std::string name = xmlEscape(v.name);
+    const Base& B = v.body;
+    const Eigen::Matrix3d R =
+        Eigen::AngleAxisd(v.pose0.z(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    line(2, fmt::format("<body name=\"{}\" pos=\"{} {} {}\" quat=\"{}\">", name, num(v.pose0.x()),
+                        num(v.pose0.y()), num(B.com_height), quat(R)));
+    if (free_joint) {
+      line(3, fmt::format("<freejoint name=\"{}_free\"/>", name));
+    } else {
+      line(3, fmt::format("<joint name=\"{}_x\" type=\"slide\" axis=\"{}\"/>", name,
+                          vec(R.transpose() * Eigen::Vector3d::UnitX())));
+      line(3, fmt::format("<joint name=\"{}_y\" type=\"slide\" axis=\"{}\"/>", name,
+                          vec(R.transpose() * Eigen::Vector3d::UnitY())));
+      line(3, fmt::format("<joint name=\"{}_yaw\" type=\"hinge\" axis=\"0 0 1\"/>", name));
+    }
+    line(3, fmt::format("<inertial pos=\"0 0 0\" mass=\"{}\" {}/>", num(B.mass),
+                        fullinertia(B.inertia)));
+    line(3, fmt::format("<geom name=\"{}_box\" type=\"box\" size=\"{}\" rgba=\"{}\" "
+                        "contype=\"0\" conaffinity=\"0\"/>",
+                        name, vec(detail::baseBox(B).half), rgba(B.rgba)));
+    line(3, fmt::format("<site name=\"{}_marker\" pos=\"{}\" size=\"0.02\" "
+                        "rgba=\"0.9 0.1 0.1 1\"/>",
+                        name, vec(B.marker)));
+    for (std::size_t k = 0; k < B.pads.size(); ++k) {
+      if (contact)
+        checkPadOnTable(fmt::format("pad {} of vehicle {}", k, v.name), B.pads[k],
+                        B.pads[k].position.z() + B.com_height);
+      writePad(3, fmt::format("{}_pad{}", v.name, k), B.pads[k], contact);
     }
     line(2, "</body>");
   }

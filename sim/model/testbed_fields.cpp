@@ -9,8 +9,9 @@
 namespace fssim::detail {
 
 const std::vector<std::string>& topKeys() {
-  static const std::vector<std::string> k = {"name",     "bearing", "gravity",    "table_size",
-                                             "timestep", "base",    "link_types", "arms"};
+  static const std::vector<std::string> k = {"name",       "bearing",  "gravity",
+                                             "table_size", "timestep", "base",
+                                             "link_types", "arms",     "vehicles"};
   return k;
 }
 const std::vector<std::string>& baseKeys() {
@@ -56,6 +57,44 @@ const std::vector<std::string>& jointKeys() {
 const std::vector<std::string>& attachKeys() {
   static const std::vector<std::string> k = {"xyz", "rpy_deg"};
   return k;
+}
+
+const std::vector<std::string>& vehicleKeys() {
+  static const std::vector<std::string> k = {"name",      "vicon",      "mass", "inertia",
+                                             "footprint", "com_height", "pads", "marker",
+                                             "rgba",      "pose",       "twist"};
+  return k;
+}
+const std::vector<std::string>& vehiclePoseKeys() {
+  static const std::vector<std::string> k = {"x", "y", "yaw_deg"};
+  return k;
+}
+const std::vector<std::string>& vehicleTwistKeys() {
+  static const std::vector<std::string> k = {"vx", "vy", "yaw_rate_deg_s"};
+  return k;
+}
+
+void readBodyFields(const YAML::Node& bn, const YamlCtx& bc, Base& B) {
+  B.mass = readPositive(bn["mass"], bc / "mass");
+  B.inertia = readInertia(bn["inertia"], bc / "inertia");
+  B.footprint = readVector3(bn["footprint"], bc / "footprint");
+  if (!(B.footprint.minCoeff() > 0))
+    (bc / "footprint").fail(bn["footprint"], "footprint sizes must be positive");
+  B.com_height = readPositive(bn["com_height"], bc / "com_height");
+  AirPad fallback;
+  fallback.position = Eigen::Vector3d(0, 0, -B.com_height);
+  if (bn["pads"]) {
+    const YamlCtx pc = bc / "pads";
+    if (!bn["pads"].IsSequence()) pc.fail(bn["pads"], "expected a list of pads");
+    for (std::size_t i = 0; i < bn["pads"].size(); ++i)
+      B.pads.push_back(readPad(bn["pads"][i], pc[i], fallback));
+  } else {
+    fallback.radius = std::min(B.footprint.x(), B.footprint.y()) / 4;
+    fallback.source = sourceOf(bn, bc);
+    B.pads.push_back(fallback);
+  }
+  if (bn["marker"]) B.marker = readVector3(bn["marker"], bc / "marker");
+  if (bn["rgba"]) B.rgba = readRgba(bn["rgba"], bc / "rgba");
 }
 
 SourceRef sourceOf(const YAML::Node& n, const YamlCtx& ctx) { return {YamlCtx::line(n), ctx.path}; }

@@ -6,6 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -40,6 +41,9 @@ const std::vector<std::string>& linkFieldKeys();  ///< a link type's keys; a lin
 const std::vector<std::string>& linkEntryKeys();  ///< linkFieldKeys + name, type, parent
 const std::vector<std::string>& jointKeys();
 const std::vector<std::string>& attachKeys();
+const std::vector<std::string>& vehicleKeys();
+const std::vector<std::string>& vehiclePoseKeys();
+const std::vector<std::string>& vehicleTwistKeys();
 
 // Where a node is, for objects that keep their source for later messages.
 SourceRef sourceOf(const YAML::Node& n, const YamlCtx& ctx);
@@ -49,6 +53,16 @@ SourceRef sourceOf(const YAML::Node& n, const YamlCtx& ctx);
 Eigen::Matrix3d readInertia(const YAML::Node& n, const YamlCtx& ctx);
 std::array<double, 4> readRgba(const YAML::Node& n, const YamlCtx& ctx);
 AirPad readPad(const YAML::Node& n, const YamlCtx& ctx, const AirPad& fallback);
+
+// The fields a floating body shares with the base: mass, inertia, footprint, com_height, pads
+// (default: one under the CoM, radius min(footprint x, y) / 4), marker, rgba.
+void readBodyFields(const YAML::Node& bn, const YamlCtx& bc, Base& B);
+
+// `vehicles:` (vehicle_loader.cpp): each vehicle's fields, its name taken in `names` with the
+// joint names its body gets; off-table and overlapping vehicles at the testbed's zero
+// configuration refused (vehicle_layout.hpp).
+void readVehicles(const YAML::Node& n, const YamlCtx& ctx, std::set<std::string>& names,
+                  Testbed& tb);
 
 // A link's fields come from its own entry first, then from its catalogue type.
 struct Layered {

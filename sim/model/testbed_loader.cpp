@@ -44,11 +44,7 @@ void readBase(const YAML::Node& bn, const YamlCtx& bc, Base& B) {
   std::vector<std::string> base_keys = detail::baseKeys();
   for (const auto& k : baseActuatorKeys()) base_keys.push_back(k);
   checkMap(bn, bc, base_keys, {"mass", "inertia", "footprint", "com_height"});
-  B.mass = readPositive(bn["mass"], bc / "mass");
-  B.inertia = detail::readInertia(bn["inertia"], bc / "inertia");
-  B.footprint = readVector3(bn["footprint"], bc / "footprint");
-  if (!(B.footprint.minCoeff() > 0)) bc.fail(bn["footprint"], "footprint sizes must be positive");
-  B.com_height = readPositive(bn["com_height"], bc / "com_height");
+  detail::readBodyFields(bn, bc, B);
   for (int i = 0; i < 4; ++i) {
     Face& F = B.faces[i];
     F.name = kFaceNames[i];
@@ -69,20 +65,6 @@ void readBase(const YAML::Node& bn, const YamlCtx& bc, Base& B) {
         B.faces[i].mount_theta = readDouble(fn["theta_deg"], c / "theta_deg") * kDeg;
     }
   }
-  AirPad fallback;
-  fallback.position = Eigen::Vector3d(0, 0, -B.com_height);
-  if (bn["pads"]) {
-    const YamlCtx pc = bc / "pads";
-    if (!bn["pads"].IsSequence()) pc.fail(bn["pads"], "expected a list of pads");
-    for (std::size_t i = 0; i < bn["pads"].size(); ++i)
-      B.pads.push_back(detail::readPad(bn["pads"][i], pc[i], fallback));
-  } else {
-    fallback.radius = std::min(B.footprint.x(), B.footprint.y()) / 4;
-    fallback.source = detail::sourceOf(bn, bc);
-    B.pads.push_back(fallback);
-  }
-  if (bn["marker"]) B.marker = readVector3(bn["marker"], bc / "marker");
-  if (bn["rgba"]) B.rgba = detail::readRgba(bn["rgba"], bc / "rgba");
   B.actuators = readBaseActuators(bn, bc, B.footprint, B.mass, B.inertia);
 }
 
@@ -241,7 +223,9 @@ void readArmLinks(const YAML::Node& ln, const YamlCtx& lc, Arm& arm, ArmLinkCont
   visit(root_idx, -1);
 }
 
-void readArms(const YAML::Node& root, const YamlCtx& top, const TypeTable& types, Testbed& tb) {
+// Returns every name taken (reserved, arms, links).
+std::set<std::string> readArms(const YAML::Node& root, const YamlCtx& top, const TypeTable& types,
+                               Testbed& tb) {
   const YamlCtx ac = top / "arms";
   const YAML::Node arms = root["arms"];
   if (!arms.IsSequence() || arms.size() == 0) ac.fail(arms, "expected a non-empty list of arms");
@@ -269,6 +253,7 @@ void readArms(const YAML::Node& root, const YamlCtx& top, const TypeTable& types
     readArmLinks(an["links"], c / "links", arm, ctx, tb);
     tb.arms.push_back(arm);
   }
+  return names;
 }
 
 }  // namespace
@@ -291,7 +276,8 @@ Testbed parseTestbed(const YAML::Node& root, const std::string& file) {
   if (root["timestep"]) tb.timestep = readPositive(root["timestep"], top / "timestep");
   readBase(root["base"], top / "base", tb.base);
   const TypeTable types = readLinkTypes(root["link_types"], top / "link_types");
-  readArms(root, top, types, tb);
+  std::set<std::string> names = readArms(root, top, types, tb);
+  if (root["vehicles"]) detail::readVehicles(root["vehicles"], top / "vehicles", names, tb);
   validateTestbed(tb);
   return tb;
 }
@@ -310,6 +296,8 @@ void validateTestbed(const Testbed& tb) {
       throw std::invalid_argument(who + ": inertia violates the triangle inequality");
   };
   checkInertia("base", tb.base.mass, tb.base.inertia);
+  for (const Vehicle& v : tb.vehicles)
+    checkInertia("vehicle " + v.name, v.body.mass, v.body.inertia);
   auto checkName = [](const std::string& what, const std::string& n) {
     const std::string problem = nameProblem(n);
     if (!problem.empty()) throw std::invalid_argument(what + ": " + problem);

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "fssim/model/vehicle_layout.hpp"
+
 namespace fssim::scenario_detail {
 
 // A quantity given either in SI under `key` or in degrees under `key + deg_suffix`; exactly one
@@ -75,6 +77,9 @@ void readInitial(const YAML::Node& n, const YamlCtx& ctx, const Testbed& tb, Sce
       bc.fail(b, fmt::format("the base starts off the {} m x {} m table", tb.table_size.x(),
                              tb.table_size.y()));
   }
+  // The testbed's vehicles against the base and arms where this scenario starts them.
+  if (const VehicleLayoutProblem p = vehicleLayoutProblem(tb, s.base_initial, s.q_initial))
+    ctx.fail(n, p.what);
 }
 
 void readCaptures(const YAML::Node& n, const YamlCtx& ctx, Scenario& s) {

@@ -7,6 +7,7 @@
 #include "fssim/model/yaml_util.hpp"
 #include "fssim/simulation/run_recorder.hpp"
 #include "fssim/simulation/state_sampler.hpp"
+#include "fssim/simulation/vehicles.hpp"
 
 namespace fssim {
 
@@ -20,8 +21,11 @@ OutputEstimate estimateOutputs(const Simulation& sim, const RunOptions& opt) {
   const int every = opt.state_every > 0 ? opt.state_every : s.outputs.state_every;
   OutputEstimate e;
   e.state_rows = steps / every + 2;
-  // The recorder's columns (run_recorder.hpp): sampler, end effectors, actuators and loops.
-  e.state_cols = StateSampler(sim.model()).cols() + static_cast<int>(eeColumns(sim.model()).size()) +
+  // The recorder's columns (run_recorder.hpp): sampler, end effectors, vehicles, actuators and
+  // loops.
+  e.state_cols = StateSampler(sim.model()).cols() +
+                 static_cast<int>(eeColumns(sim.model()).size()) +
+                 static_cast<int>(vehicleColumns(sim.model()).size()) +
                  static_cast<int>(sim.extraColumns().size());
   const double cells = static_cast<double>(e.state_rows) * e.state_cols;
   double datagrams = 0.0;

@@ -21,7 +21,7 @@ nlohmann::json pose(double x, double y, double yaw) { return {{"x", x}, {"y", y}
 // "links[].peak_torque": that key of every element). Keys not listed are counts, flags or
 // names; the `base_actuators` and `control` objects name their units in each key's suffix
 // (`suffixes`; the longest suffix that matches applies: "_rad_s" before "_s").
-nlohmann::json unitsJson() {
+nlohmann::json unitsJson(bool vehicles) {
   nlohmann::json u = {{"timestep", "s"},
                       {"duration", "s"},
                       {"t_end", "s"},
@@ -44,10 +44,27 @@ nlohmann::json unitsJson() {
                       {"com_drift", "m"},
                       {"commands[].start", "s"},
                       {"commands[].end", "s"}};
+  if (vehicles)
+    for (const char* k : {"x", "y"}) u[std::string("vehicles[].*.") + k] = "m";
+  if (vehicles) u["vehicles[].*.yaw"] = "rad";
   u["suffixes"] = {{"_m", "m"},       {"_rad", "rad"},     {"_s", "s"},         {"_hz", "Hz"},
                    {"_per_s", "1/s"}, {"_rad_s", "rad/s"}, {"_N", "N"},         {"_Nm", "N m"},
                    {"_Ns", "N s"},    {"_kg", "kg"},       {"_kg_m2", "kg m^2"}};
   return u;
+}
+
+// Per vehicle: names and start, end and drift poses (only written when the testbed has any).
+nlohmann::json vehiclesJson(const std::vector<VehicleSummary>& vehicles) {
+  nlohmann::json veh = nlohmann::json::array();
+  for (const VehicleSummary& v : vehicles) {
+    const Eigen::Vector3d dv = v.end - v.start;
+    veh.push_back({{"vehicle", v.name},
+                   {"vicon", v.vicon},
+                   {"start", pose(v.start.x(), v.start.y(), v.start.z())},
+                   {"end", pose(v.end.x(), v.end.y(), v.end.z())},
+                   {"drift", pose(dv.x(), dv.y(), dv.z())}});
+  }
+  return veh;
 }
 
 }  // namespace
@@ -164,6 +181,7 @@ std::string summaryJson(const Scenario& s, const RunResult& r) {
                      {"commands_refused", L.commands_refused},
                      {"limit_stops", L.limit_stops}});
   j["links"] = links;
+  if (!r.vehicles.empty()) j["vehicles"] = vehiclesJson(r.vehicles);
   const auto& p = r.momentum_max_abs;
   j["momentum_max_abs"] = {{"P_x", p[0]}, {"P_y", p[1]}, {"P_z", p[2]},
                            {"L_x", p[3]}, {"L_y", p[4]}, {"L_z", p[5]}};
@@ -185,7 +203,7 @@ std::string summaryJson(const Scenario& s, const RunResult& r) {
   j["physics_flags"] = r.physics_flags;
   j["input_warnings"] = s.warnings;
   j["flagged"] = !r.physics_flags.empty() || r.mujoco_warnings > 0 || !s.warnings.empty();
-  j["units"] = unitsJson();
+  j["units"] = unitsJson(!r.vehicles.empty());
   j["provenance"] = provenanceJson();
   // Text that is not UTF-8 (a file name) is replaced, not an exception after the run.
   return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";

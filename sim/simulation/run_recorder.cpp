@@ -45,11 +45,15 @@ RunRecorder::RunRecorder(const Simulation& sim, const RecorderOptions& o)
       o_(o),
       sampler_(sim.model()),
       truth_(sim.model(), devices::MocapConfig{}, 0),
+      vehicles_(sim.model()),
       pads_(sim) {
   o_.state_every = std::max(1, o_.state_every);
   r_.state.columns = sampler_.columns();
   const std::vector<std::string> ee = eeColumns(sim.model());
   r_.state.columns.insert(r_.state.columns.end(), ee.begin(), ee.end());
+  vehicle_col_ = r_.state.cols();
+  const std::vector<std::string> vc = vehicleColumns(sim.model());
+  r_.state.columns.insert(r_.state.columns.end(), vc.begin(), vc.end());
   truth_.capture(sim.mj(), sim.data(), pose_);  // sized once
   const std::vector<std::string>& extra = sim.extraColumns();  // actuators, loops
   r_.state.columns.insert(r_.state.columns.end(), extra.begin(), extra.end());
@@ -76,6 +80,8 @@ void RunRecorder::afterUpdate(Simulation& sim, bool final) {
       *out++ = p.y;
       *out++ = p.theta;
     }
+    vehicles_.sample(sim.mj(), sim.data(), out);
+    out += vehicles_.cols();
     sim.sampleExtra(out);
     r_.state.values.insert(r_.state.values.end(), row_.begin(), row_.end());
     pads_.check(sim);
@@ -157,6 +163,7 @@ void RunRecorder::finish(const Simulation& sim, const std::string& error,
   r_.steps = sim.stepIndex();
   r_.t_end = static_cast<double>(r_.steps) * s_.timestep;
   fillRunFigures(sim, sampler_, pads_, r_);
+  r_.vehicles = vehicleSummaries(s_.testbed, r_.state, vehicle_col_);
   r_.mujoco_warnings = warnings.count();
   r_.first_mujoco_warning = warnings.first();
   r_.control = control::makeReport(sim.baseActuators(), sim.control(), sim.data());

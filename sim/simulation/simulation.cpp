@@ -10,6 +10,7 @@
 #include "fssim/sections/builtin_sections.hpp"
 #include "fssim/simulation/physics_step.hpp"
 #include "fssim/simulation/state_sampler.hpp"
+#include "fssim/simulation/vehicles.hpp"
 #include "fssim/util/error.hpp"
 #include "simulation/model_checks.hpp"
 
@@ -122,7 +123,7 @@ void Simulation::makeDevices() {
     extra_columns_.insert(extra_columns_.end(), ctl_->columns().begin(), ctl_->columns().end());
 }
 
-// Initial state: base pose and joint positions, at rest.
+// Initial state: base pose and joint positions, at rest; the vehicles at their pose and twist.
 void Simulation::setInitialState() {
   const Scenario& s = *scenario_;
   const mjModel* m = cm_->mj();
@@ -143,6 +144,7 @@ void Simulation::setInitialState() {
     for (int k = 0; k < 3; ++k) d->qpos[m->jnt_qposadr[ix.base_planar_joint[k]]] = b[k];
   }
   for (int i = 0; i < cm_->numLinks(); ++i) d->qpos[ix.link_qpos[i]] = s.q_initial[i];
+  setVehicleInitialTwist(*cm_, d);  // their poses: the model's qpos0
   mj_forward(m, d);
 }
 

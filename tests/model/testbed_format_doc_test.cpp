@@ -78,6 +78,9 @@ TEST(TestbedFormatDoc, EverySectionListsExactlyTheLoadersKeys) {
       {"## arms[i]", detail::armKeys()},
       {"### base_to_joint1", detail::baseToJoint1Keys()},
       {"### Link entries", entry_only},
+      {"## vehicles[i]", detail::vehicleKeys()},
+      {"### vehicles[i].pose", detail::vehiclePoseKeys()},
+      {"### vehicles[i].twist", detail::vehicleTwistKeys()},
   };
   for (const auto& [heading, keys] : sections) {
     SCOPED_TRACE(heading);

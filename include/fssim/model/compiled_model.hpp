@@ -53,6 +53,11 @@ struct ModelIndex {
   int wheel_body = -1, wheel_joint = -1;              ///< `base_wheel` (-1: no wheel)
   int wheel_qpos = -1, wheel_dof = -1, wheel_actuator = -1;
 
+  // Per vehicle (testbed order; empty for a model without the vehicles' bodies, e.g. the URDF
+  // export's import): body `<vehicle>`, first qpos entry and dof of its joint(s) (free joint:
+  // 7 and 6 of them; ideal: x, y, yaw), VICON site `<vehicle>_marker` (-1 in jointIndex).
+  std::vector<int> vehicle_body, vehicle_qpos, vehicle_dof, vehicle_marker_site;
+
   int nv = 0;  ///< MuJoCo nv
 
   int nbodies() const { return 1 + static_cast<int>(link_body.size()); }  ///< base + links

@@ -107,6 +107,22 @@ struct Link {
   bool isLeaf() const { return children.empty(); }
 };
 
+/// Another floating vehicle on the table (a target, passive: no actuators). Vehicle frame V:
+/// origin at the vehicle's CoM, axes along its footprint box. It floats on its own air pads
+/// under the testbed's bearing model, as the base does (docs/TESTBED_FORMAT.md, "vehicles").
+/// `body` holds its mass, inertia (about its CoM, in V), footprint, CoM height, pads (in V),
+/// VICON marker site and colour; its faces and actuators are unused (none fitted).
+struct Vehicle {
+  std::string name;   ///< MuJoCo body name (joints `<name>_x/_y/_yaw` or `<name>_free`)
+  std::string vicon;  ///< its Vicon object name (default: `name`)
+  Base body;
+  /// Pose of V in I at t = 0: x, y [m] of the CoM, yaw [rad] about I z.
+  Eigen::Vector3d pose0 = Eigen::Vector3d::Zero();
+  /// Twist at t = 0: vx, vy [m/s] of the CoM in I, yaw rate [rad/s] about I z.
+  Eigen::Vector3d twist0 = Eigen::Vector3d::Zero();
+  SourceRef source;  ///< the vehicle's entry in the file
+};
+
 /// An arm: a tree of links whose root is mounted on one face of the base.
 struct Arm {
   std::string name;
@@ -128,11 +144,13 @@ struct Testbed {
   Base base;
   std::vector<Link> links;
   std::vector<Arm> arms;
+  /// Other floating vehicles (targets), in file order; MuJoCo bodies after the base's subtree.
+  std::vector<Vehicle> vehicles;
 
   int numJoints() const { return static_cast<int>(links.size()); }
   /// Index of the link called `name`, or -1.
   int linkIndex(const std::string& name) const;
-  /// Total mass of base and links [kg].
+  /// Total mass of base and links [kg] (the servicer: vehicles not counted).
   double totalMass() const;
 };
 

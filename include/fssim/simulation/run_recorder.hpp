@@ -10,13 +10,15 @@
 ///   (or, with accept_on_arrival false, when the owner says so: markAccepted);
 /// - a state row every state_every steps and at the final step: StateSampler's columns
 ///   (state_sampler.hpp) with the torques acting over [t, t + dt), then the true end-effector
-///   pose of every leaf link (eeColumns: after com_z), then Simulation::extraColumns (base
+///   pose of every leaf link (eeColumns: after com_z), then the vehicles' pose and twist
+///   (vehicleColumns, vehicles.hpp: none without vehicles), then Simulation::extraColumns (base
 ///   actuators, closed loops); the pad-edge watch looks at each row;
 /// - the scenario's captures when due (rest requests wait for the rest criteria; at the final
 ///   step a waiting one is taken as timed out).
-/// finish() adds the run's figures (run_figures.hpp), the base actuators' and loops' report
-/// (control::makeReport) and the MuJoCo warnings raised while the run stepped.
-/// Storage is reserved for the expected run: afterUpdate allocates nothing until it is full.
+/// finish() adds the run's figures (run_figures.hpp), the vehicles' (RunResult::vehicles), the base
+/// actuators' and loops' report (control::makeReport) and the MuJoCo warnings raised while the run
+/// stepped. Storage is reserved for the expected run: afterUpdate allocates nothing until it is
+/// full.
 
 #include <cstdint>
 #include <functional>
@@ -29,6 +31,7 @@
 #include "fssim/simulation/runner.hpp"
 #include "fssim/simulation/simulation.hpp"
 #include "fssim/simulation/state_sampler.hpp"
+#include "fssim/simulation/vehicles.hpp"
 
 namespace fssim {
 
@@ -81,6 +84,8 @@ class RunRecorder {
   StateSampler sampler_;
   devices::Mocap truth_;         ///< noise-free: the end-effector columns
   devices::MocapSample pose_;
+  VehicleSampler vehicles_;
+  int vehicle_col_ = 0;  ///< first vehicle column of a row
   PadEdgeWatch pads_;
   RunResult r_;
   std::vector<double> row_;

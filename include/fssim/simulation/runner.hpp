@@ -25,6 +25,7 @@
 #include "fssim/scenario/scenario.hpp"
 #include "fssim/simulation/simulation.hpp"
 #include "fssim/simulation/state_sampler.hpp"
+#include "fssim/simulation/vehicles.hpp"
 
 namespace fssim {
 
@@ -85,6 +86,7 @@ struct RunResult {
   std::vector<devices::Pose2> ee_end;                    ///< true end-effector poses at t_end
   std::vector<std::string> ee_names;
   std::vector<LinkSummary> links;
+  std::vector<VehicleSummary> vehicles;  ///< per testbed vehicle (none without vehicles)
   Eigen::Matrix<double, 6, 1> momentum_max_abs = Eigen::Matrix<double, 6, 1>::Zero();  ///< P, L
   double com_drift = 0.0;  ///< max |c(t) - c(0)| over the rows [m]
   /// MuJoCo warnings raised while this run stepped (mujoco_messages.hpp), and the first one.
