@@ -13,6 +13,18 @@ std::vector<std::string> generatedNames(const std::string& v) {
   return {v, v + "_x", v + "_y", v + "_yaw", v + "_free"};
 }
 
+// A planar triple {x, y, angle}: keys[0], keys[1] as written, keys[2] in degrees (to radians);
+// absent keys 0, an absent map all 0.
+Eigen::Vector3d readPlanar(const YAML::Node& n, const YamlCtx& c,
+                           const std::vector<std::string>& keys) {
+  Eigen::Vector3d out = Eigen::Vector3d::Zero();
+  if (!n) return out;
+  checkMap(n, c, keys);
+  for (int k = 0; k < 3; ++k)
+    out[k] = readDoubleOr(n, keys[static_cast<std::size_t>(k)], c, 0.0) * (k == 2 ? kDeg : 1.0);
+  return out;
+}
+
 Vehicle readVehicle(const YAML::Node& e, const YamlCtx& c, std::set<std::string>& names,
                     std::set<std::string>& vicon_names) {
   checkMap(e, c, vehicleKeys(), {"name", "mass", "inertia", "footprint", "com_height"});
@@ -36,20 +48,8 @@ Vehicle readVehicle(const YAML::Node& e, const YamlCtx& c, std::set<std::string>
         .fail(e["vicon"] ? e["vicon"] : e,
               fmt::format("Vicon object name '{}' is already another vehicle's", v.vicon));
   readBodyFields(e, c, v.body);
-  if (const YAML::Node p = e["pose"]) {
-    const YamlCtx pc = c / "pose";
-    checkMap(p, pc, vehiclePoseKeys());
-    v.pose0.x() = readDoubleOr(p, "x", pc, 0.0);
-    v.pose0.y() = readDoubleOr(p, "y", pc, 0.0);
-    v.pose0.z() = readDoubleOr(p, "yaw_deg", pc, 0.0) * kDeg;
-  }
-  if (const YAML::Node t = e["twist"]) {
-    const YamlCtx tc = c / "twist";
-    checkMap(t, tc, vehicleTwistKeys());
-    v.twist0.x() = readDoubleOr(t, "vx", tc, 0.0);
-    v.twist0.y() = readDoubleOr(t, "vy", tc, 0.0);
-    v.twist0.z() = readDoubleOr(t, "yaw_rate_deg_s", tc, 0.0) * kDeg;
-  }
+  v.pose0 = readPlanar(e["pose"], c / "pose", vehiclePoseKeys());
+  v.twist0 = readPlanar(e["twist"], c / "twist", vehicleTwistKeys());
   v.source = sourceOf(e, c);
   return v;
 }
