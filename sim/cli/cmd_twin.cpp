@@ -1,7 +1,8 @@
 // `fssim twin SCENARIO_OR_TESTBED [...]`: the live digital twin (docs/TWIN.md). Each link a UDP
 // host on its own loopback address, telemetry to the ground station's ports, the Vicon Tracker
 // UDP Object Stream, emulated network faults; paced to the wall clock or in lockstep. Stops at
-// the end, on SIGINT/SIGTERM or a `stop` on the control port, and writes its recording.
+// the end, on SIGINT/SIGTERM/SIGHUP or a `stop` on the control port; its recording is streamed
+// into -o as it runs and completed at the stop.
 #include <fmt/format.h>
 
 #include <unistd.h>
@@ -151,6 +152,7 @@ int runTwin(const TwinArgs& a) {
   if (a.state_every > 0) opt.state_every = a.state_every;
   opt.rt_priority = a.rt_priority;
   opt.status_line = stderrIsTerminal();
+  opt.record_dir = out;  // streamed as the run goes (docs/TWIN.md, "The recording")
   // The live server outlives the twin whose hooks point at it.
   std::unique_ptr<view::LiveServer> live;
   std::unique_ptr<twin::Twin> t;
@@ -168,10 +170,10 @@ int runTwin(const TwinArgs& a) {
     std::printf("fssim twin: live view on %s\n", live->url().c_str());
     std::fflush(stdout);
   }
-  {
-    const twin::StopSignals signals(t->stopEvent());
-    t->run();
-  }
+  // The handlers stay through the final write: a second Ctrl-C (or SIGTERM, SIGHUP) then
+  // does nothing, and no temporary file is left behind.
+  const twin::StopSignals signals(t->stopEvent());
+  t->run();
   if (live) live->stop();  // the browsers get the last rows and `end`
   const auto files = t->write(out);
   std::fputs(t->summary().c_str(), stdout);

@@ -52,33 +52,46 @@ nlohmann::json unitsJson() {
 
 }  // namespace
 
+void appendCsvHeader(std::string& out, const std::vector<std::string>& columns) {
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    if (c) out += ',';
+    out += columns[c];
+  }
+  out += '\n';
+}
+
+void appendStateRow(std::string& out, std::span<const double> row) {
+  for (std::size_t c = 0; c < row.size(); ++c) {
+    if (c) out += ',';
+    fmt::format_to(std::back_inserter(out), "{}", row[c]);
+  }
+  out += '\n';
+}
+
 std::string stateCsv(const StateSamples& s) {
   std::string out;
   out.reserve(static_cast<std::size_t>(s.rows() + 1) * s.cols() * 12);
-  for (int c = 0; c < s.cols(); ++c) {
-    if (c) out += ',';
-    out += s.columns[c];
-  }
-  out += '\n';
-  for (int r = 0; r < s.rows(); ++r) {
-    for (int c = 0; c < s.cols(); ++c) {
-      if (c) out += ',';
-      fmt::format_to(std::back_inserter(out), "{}", s.at(r, c));
-    }
-    out += '\n';
-  }
+  appendCsvHeader(out, s.columns);
+  const auto cols = static_cast<std::size_t>(s.cols());
+  for (int r = 0; r < s.rows(); ++r)
+    appendStateRow(out, std::span<const double>(s.values).subspan(r * cols, cols));
   return out;
 }
 
+const char* const kTelemetryHeader =
+    "t,link,position,velocity,torque,checksum,accepted,t_received\n";
+
+void appendTelemetryRow(std::string& out, const Testbed& tb, const TelemetryRecord& p) {
+  fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{},", p.t,
+                 tb.links[static_cast<std::size_t>(p.link)].name, p.position, p.velocity,
+                 p.torque, p.checksum, p.accepted ? 1 : 0);
+  if (p.t_received >= 0) fmt::format_to(std::back_inserter(out), "{}", p.t_received);
+  out += '\n';
+}
+
 std::string telemetryCsv(const Scenario& s, const RunResult& r) {
-  std::string out = "t,link,position,velocity,torque,checksum,accepted,t_received\n";
-  for (const auto& p : r.telemetry) {
-    fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{},", p.t,
-                   s.testbed.links[p.link].name, p.position, p.velocity, p.torque, p.checksum,
-                   p.accepted ? 1 : 0);
-    if (p.t_received >= 0) fmt::format_to(std::back_inserter(out), "{}", p.t_received);
-    out += '\n';
-  }
+  std::string out = kTelemetryHeader;
+  for (const auto& p : r.telemetry) appendTelemetryRow(out, s.testbed, p);
   return out;
 }
 
@@ -99,17 +112,24 @@ void captureValues(const CaptureRecord& c, std::vector<double>& out) {
   out.insert(out.end(), c.q_true.begin(), c.q_true.end());
 }
 
-std::string capturesCsv(const Scenario& s, const RunResult& r) {
+std::string capturesHeader(const Testbed& tb) {
   std::string out = "t,label,at_rest";
-  for (const std::string& c : captureValueColumns(s.testbed)) out += ',' + c;
+  for (const std::string& c : captureValueColumns(tb)) out += ',' + c;
   out += '\n';
+  return out;
+}
+
+void appendCaptureRow(std::string& out, const CaptureRecord& c, std::vector<double>& scratch) {
+  fmt::format_to(std::back_inserter(out), "{},{},{}", c.t, c.label, c.at_rest ? 1 : 0);
+  captureValues(c, scratch);
+  for (double x : scratch) fmt::format_to(std::back_inserter(out), ",{}", x);
+  out += '\n';
+}
+
+std::string capturesCsv(const Scenario& s, const RunResult& r) {
+  std::string out = capturesHeader(s.testbed);
   std::vector<double> v;
-  for (const auto& c : r.captures) {
-    fmt::format_to(std::back_inserter(out), "{},{},{}", c.t, c.label, c.at_rest ? 1 : 0);
-    captureValues(c, v);
-    for (double x : v) fmt::format_to(std::back_inserter(out), ",{}", x);
-    out += '\n';
-  }
+  for (const auto& c : r.captures) appendCaptureRow(out, c, v);
   return out;
 }
 
@@ -176,8 +196,8 @@ std::string summaryJson(const Scenario& s, const RunResult& r) {
   }
   j["commands"] = cmds;
   j["captures"] = r.captures.size();
-  j["state_rows"] = r.state.rows();
-  j["telemetry_rows"] = r.telemetry.size();
+  j["state_rows"] = r.state.rows() + r.streamed_state_rows;
+  j["telemetry_rows"] = static_cast<int64_t>(r.telemetry.size()) + r.streamed_telemetry_rows;
   control::addToSummary(r.control, j);  // base actuators and closed loops, when present
   j["mujoco_warnings"] = {
       {"count", r.mujoco_warnings},

@@ -6,80 +6,87 @@
 #include <algorithm>
 #include <cmath>
 
-
 namespace fssim {
 
-namespace {
-
-void baseAndLinks(const Testbed& tb, const StateSampler& cols, RunResult& r) {
-  const int rows = r.state.rows();
-  const int n = tb.numJoints();
-  const int last = rows - 1;
-  for (int k = 0; k < 3; ++k) {
-    const int col = k < 2 ? StateSampler::kBaseX + k : StateSampler::kBaseYaw;
-    r.base_start[k] = r.state.at(0, col);
-    r.base_end[k] = r.state.at(last, col);
+RowFigures::RowFigures(const Testbed& tb, const StateSampler& cols)
+    : cols_(cols), links_(static_cast<std::size_t>(tb.numJoints())) {
+  for (const Link& L : tb.links) {
+    lower_.push_back(L.lower);
+    upper_.push_back(L.upper);
   }
-  r.links.resize(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    LinkSummary& L = r.links[static_cast<std::size_t>(i)];
-    L.name = tb.links[static_cast<std::size_t>(i)].name;
-    L.q_end = r.state.at(last, cols.colQ(i));
-    for (int row = 0; row < rows; ++row) {
-      L.peak_torque = std::max(L.peak_torque, std::abs(r.state.at(row, cols.colTau(i))));
-      L.peak_speed = std::max(L.peak_speed, std::abs(r.state.at(row, cols.colQdot(i))));
-    }
-  }
+  first_.assign(static_cast<std::size_t>(cols.cols()), 0.0);
+  last_ = first_;
 }
 
-void momentumAndCom(const StateSampler& cols, RunResult& r) {
-  for (int row = 0; row < r.state.rows(); ++row) {
-    for (int c = 0; c < 6; ++c)
-      r.momentum_max_abs[c] =
-          std::max(r.momentum_max_abs[c], std::abs(r.state.at(row, cols.colP() + c)));
-    double d2 = 0.0;
-    for (int c = 0; c < 3; ++c) {
-      const double e = r.state.at(row, cols.colCom() + c) - r.state.at(0, cols.colCom() + c);
-      d2 += e * e;
-    }
-    r.com_drift = std::max(r.com_drift, std::sqrt(d2));
+void RowFigures::add(std::span<const double> row) {
+  const std::size_t nc = first_.size();
+  if (rows_ == 0) std::copy_n(row.begin(), nc, first_.begin());
+  std::copy_n(row.begin(), nc, last_.begin());
+  ++rows_;
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    PerLink& L = links_[i];
+    const int k = static_cast<int>(i);
+    L.peak_torque = std::max(L.peak_torque, std::abs(row[cols_.colTau(k)]));
+    L.peak_speed = std::max(L.peak_speed, std::abs(row[cols_.colQdot(k)]));
+    const double q = row[cols_.colQ(k)];
+    if (L.t_past >= 0 || !(upper_[i] > lower_[i])) continue;
+    const bool over = q > upper_[i] + kLimitFlagTol, under = q < lower_[i] - kLimitFlagTol;
+    if (!over && !under) continue;
+    L.q_past = q;
+    L.t_past = row[StateSampler::kT];
+    L.over = over;
   }
+  for (int c = 0; c < 6; ++c)
+    momentum_[c] = std::max(momentum_[c], std::abs(row[cols_.colP() + c]));
+  double d2 = 0.0;
+  for (int c = 0; c < 3; ++c) {
+    const double e = row[cols_.colCom() + c] - first_[cols_.colCom() + c];
+    d2 += e * e;
+  }
+  com_drift_ = std::max(com_drift_, std::sqrt(d2));
+}
+
+void RowFigures::fill(const Testbed& tb, RunResult& r) const {
+  r.links.resize(links_.size());
+  if (rows_ == 0) return;
+  for (int k = 0; k < 3; ++k) {
+    const int col = k < 2 ? StateSampler::kBaseX + k : StateSampler::kBaseYaw;
+    r.base_start[k] = first_[col];
+    r.base_end[k] = last_[col];
+  }
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    LinkSummary& L = r.links[i];
+    L.name = tb.links[i].name;
+    L.q_end = last_[cols_.colQ(static_cast<int>(i))];
+    L.peak_torque = links_[i].peak_torque;
+    L.peak_speed = links_[i].peak_speed;
+  }
+  r.momentum_max_abs = momentum_;
+  r.com_drift = com_drift_;
 }
 
 // A joint past its travel while its firmware never stopped it (links[i].limit_stops 0).
-void jointsPastLimits(const Testbed& tb, const StateSampler& cols, const RunResult& r,
-                      std::vector<std::string>& flags) {
-  for (int i = 0; i < tb.numJoints(); ++i) {
-    const Link& L = tb.links[static_cast<std::size_t>(i)];
-    if (r.links[static_cast<std::size_t>(i)].limit_stops > 0 || !(L.upper > L.lower)) continue;
+void RowFigures::flagJointsPastLimits(const Testbed& tb, RunResult& r) const {
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    const PerLink& P = links_[i];
+    if (r.links[i].limit_stops > 0 || P.t_past < 0) continue;
+    const Link& L = tb.links[i];
     const bool rotary = L.joint == JointType::Revolute;
     const double unit = rotary ? M_PI / 180.0 : 1.0;
     const char* u = rotary ? "deg" : "m";
-    for (int row = 0; row < r.state.rows(); ++row) {
-      const double q = r.state.at(row, cols.colQ(i));
-      const bool over = q > L.upper + kLimitFlagTol, under = q < L.lower - kLimitFlagTol;
-      if (!over && !under) continue;
-      flags.push_back(fmt::format(
-          "link '{}' at q = {:.6g} {} (t = {:.6g} s), past its {} travel {:.6g} {}, with "
-          "links[{}].limit_stops 0 (the firmware never stopped it)",
-          L.name, q / unit, u, r.state.at(row, StateSampler::kT), over ? "upper" : "lower",
-          (over ? L.upper : L.lower) / unit, u, i));
-      break;
-    }
+    r.physics_flags.push_back(fmt::format(
+        "link '{}' at q = {:.6g} {} (t = {:.6g} s), past its {} travel {:.6g} {}, with "
+        "links[{}].limit_stops 0 (the firmware never stopped it)",
+        L.name, P.q_past / unit, u, P.t_past, P.over ? "upper" : "lower",
+        (P.over ? L.upper : L.lower) / unit, u, i));
   }
 }
 
-}  // namespace
-
-void fillRunFigures(const Simulation& sim, const StateSampler& cols, const PadEdgeWatch& pads,
-                    RunResult& r) {
+void fillRunFigures(const Simulation& sim, const RowFigures& rows, const PadEdgeWatch& pads,
+                    const std::vector<int64_t>& accepted, RunResult& r) {
   const Testbed& tb = sim.model().testbed();
   const int n = tb.numJoints();
-  if (r.state.rows() > 0) {
-    baseAndLinks(tb, cols, r);
-    momentumAndCom(cols, r);
-  }
-  r.links.resize(static_cast<std::size_t>(n));
+  rows.fill(tb, r);
   const devices::DeviceSet& dev = sim.devices();
   for (int i = 0; i < n; ++i) {
     LinkSummary& L = r.links[static_cast<std::size_t>(i)];
@@ -88,11 +95,10 @@ void fillRunFigures(const Simulation& sim, const StateSampler& cols, const PadEd
     L.packets_rejected = dev.rejectedPackets(i);
     L.commands_refused = dev.firmwareState(i).commands_refused;
     L.limit_stops = dev.firmwareState(i).limit_stops;
+    L.packets_accepted = accepted[static_cast<std::size_t>(i)];
   }
   pads.flag(tb, r.physics_flags);
-  jointsPastLimits(tb, cols, r, r.physics_flags);
-  for (const auto& tr : r.telemetry)
-    if (tr.accepted) ++r.links[static_cast<std::size_t>(tr.link)].packets_accepted;
+  rows.flagJointsPastLimits(tb, r);
   // True end-effector poses (noise-free) at the end. After a divergence MuJoCo may have reset
   // the data: only the recorded rows are used then.
   if (r.complete) {

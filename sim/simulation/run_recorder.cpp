@@ -1,6 +1,7 @@
 #include "fssim/simulation/run_recorder.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "simulation/run_figures.hpp"
@@ -40,12 +41,25 @@ std::vector<std::string> eeColumns(const CompiledModel& cm) {
   return cols;
 }
 
+namespace {
+// Telemetry records in `horizon` [s] at most (one datagram per link and firmware tick), and a
+// margin: the open window's capacity.
+std::size_t openWindow(const Scenario& s, double horizon) {
+  double rate = 0.0;
+  for (const auto& L : s.testbed.links) rate += L.servo.firmware_rate_hz;
+  return static_cast<std::size_t>(std::ceil(rate * (horizon + 0.1))) + 64;
+}
+}  // namespace
+
 RunRecorder::RunRecorder(const Simulation& sim, const RecorderOptions& o)
     : s_(sim.scenario()),
       o_(o),
       sampler_(sim.model()),
       truth_(sim.model(), devices::MocapConfig{}, 0),
-      pads_(sim) {
+      pads_(sim),
+      figures_(std::make_unique<RowFigures>(s_.testbed, sampler_)),
+      open_(openWindow(s_, o.accept_horizon)),
+      accepted_(static_cast<std::size_t>(s_.testbed.numJoints()), 0) {
   o_.state_every = std::max(1, o_.state_every);
   r_.state.columns = sampler_.columns();
   const std::vector<std::string> ee = eeColumns(sim.model());
@@ -54,6 +68,9 @@ RunRecorder::RunRecorder(const Simulation& sim, const RecorderOptions& o)
   const std::vector<std::string>& extra = sim.extraColumns();  // actuators, loops
   r_.state.columns.insert(r_.state.columns.end(), extra.begin(), extra.end());
   row_.assign(static_cast<std::size_t>(r_.state.cols()), 0.0);
+  r_.captures.reserve(s_.captures.size());
+  taken_.assign(s_.captures.size(), 0);
+  if (o_.sink) return;  // rows leave as they come: nothing grows with the run
   const auto steps = static_cast<std::size_t>(std::max(o_.expected_steps, 1L));
   r_.state.values.reserve((steps / static_cast<std::size_t>(o_.state_every) + 2) * row_.size());
   // At most one datagram per link and firmware tick.
@@ -61,9 +78,9 @@ RunRecorder::RunRecorder(const Simulation& sim, const RecorderOptions& o)
   for (const auto& L : s_.testbed.links) max_rate = std::max(max_rate, L.servo.firmware_rate_hz);
   r_.telemetry.reserve(static_cast<std::size_t>(
       (static_cast<double>(steps) * sim.timestep() * max_rate + 2) * s_.testbed.numJoints()));
-  r_.captures.reserve(s_.captures.size());
-  taken_.assign(s_.captures.size(), 0);
 }
+
+RunRecorder::~RunRecorder() = default;
 
 void RunRecorder::afterUpdate(Simulation& sim, bool final) {
   logTelemetry(sim);
@@ -77,14 +94,21 @@ void RunRecorder::afterUpdate(Simulation& sim, bool final) {
       *out++ = p.theta;
     }
     sim.sampleExtra(out);
-    r_.state.values.insert(r_.state.values.end(), row_.begin(), row_.end());
+    figures_->add(row_);
+    if (o_.sink) {
+      o_.sink->stateRow(row_);
+      ++r_.streamed_state_rows;
+    } else {
+      r_.state.values.insert(r_.state.values.end(), row_.begin(), row_.end());
+    }
     pads_.check(sim);
     if (hook_) hook_(row_);
   }
   checkCaptures(sim, final);
 }
 
-// Every emitted datagram, marked when it reaches the ground station.
+// Every emitted datagram, marked when it reaches the ground station; the records that became
+// final leave the open window.
 void RunRecorder::logTelemetry(const Simulation& sim) {
   for (const EmittedTelemetry& e : sim.emittedTelemetry()) {
     TelemetryRecord tr;
@@ -94,30 +118,51 @@ void RunRecorder::logTelemetry(const Simulation& sim) {
     tr.velocity = readFloatLE(e.bytes.data() + 4);
     tr.torque = readFloatLE(e.bytes.data() + 8);
     tr.checksum = readFloatLE(e.bytes.data() + 12);
-    r_.telemetry.push_back(tr);
+    if (open_.full()) closeTelemetry(sim.time());
+    if (open_.full()) closeOldest();  // it leaves as it is
+    open_.push(tr);
   }
-  if (!o_.accept_on_arrival) return;
-  for (const ReceivedTelemetry& rx : sim.receivedTelemetry()) {
-    const int64_t i = telemetryRecord(rx.link, rx.t_sent);
-    if (i >= 0) markAccepted(i, rx.t_received);
+  if (o_.accept_on_arrival)
+    for (const ReceivedTelemetry& rx : sim.receivedTelemetry()) {
+      const int64_t i = telemetryRecord(rx.link, rx.t_sent);
+      if (i >= 0) markAccepted(i, rx.t_received);
+    }
+  closeTelemetry(sim.time());
+}
+
+// The oldest open records final at time t leave the window, in emission order.
+void RunRecorder::closeTelemetry(double t) {
+  while (!open_.empty() && (open_.front().accepted || open_.front().t < t - o_.accept_horizon))
+    closeOldest();
+}
+
+void RunRecorder::closeOldest() {
+  const TelemetryRecord& rec = open_.front();
+  if (rec.accepted) ++accepted_[static_cast<std::size_t>(rec.link)];
+  if (o_.sink) {
+    o_.sink->telemetryRow(rec);
+    ++r_.streamed_telemetry_rows;
+  } else {
+    r_.telemetry.push_back(rec);
   }
+  open_.popFront();
 }
 
 int64_t RunRecorder::telemetryRecord(int link, double t_sent) const {
   // Records are in time order and a datagram arrives at most a few ticks late.
-  for (std::size_t j = r_.telemetry.size(); j-- > 0;) {
-    const TelemetryRecord& rec = r_.telemetry[j];
+  for (int64_t j = open_.endSeq(); j-- > open_.firstSeq();) {
+    const TelemetryRecord& rec = *open_.find(j);
     if (rec.t < t_sent) break;
-    if (rec.link == link && rec.t == t_sent && !rec.accepted) return static_cast<int64_t>(j);
+    if (rec.link == link && rec.t == t_sent && !rec.accepted) return j;
   }
   return -1;
 }
 
 void RunRecorder::markAccepted(int64_t i, double t) {
-  TelemetryRecord& rec = r_.telemetry[static_cast<std::size_t>(i)];
-  if (rec.accepted) return;
-  rec.accepted = true;
-  rec.t_received = t;
+  TelemetryRecord* rec = open_.find(i);
+  if (rec == nullptr || rec->accepted) return;
+  rec->accepted = true;
+  rec->t_received = t;
 }
 
 // Captures: requests in time order; rest requests wait for the rest criteria.
@@ -144,6 +189,7 @@ void RunRecorder::checkCaptures(Simulation& sim, bool final) {
     }
     if (take) {
       r_.captures.push_back(capture(sim, req, rest_ok));
+      if (o_.sink) o_.sink->captureRow(r_.captures.back());
       taken_[c] = 1;
     }
   }
@@ -156,7 +202,8 @@ void RunRecorder::finish(const Simulation& sim, const std::string& error,
   r_.complete = error.empty();
   r_.steps = sim.stepIndex();
   r_.t_end = static_cast<double>(r_.steps) * s_.timestep;
-  fillRunFigures(sim, sampler_, pads_, r_);
+  while (!open_.empty()) closeOldest();
+  fillRunFigures(sim, *figures_, pads_, accepted_, r_);
   r_.mujoco_warnings = warnings.count();
   r_.first_mujoco_warning = warnings.first();
   r_.control = control::makeReport(sim.baseActuators(), sim.control(), sim.data());

@@ -51,7 +51,9 @@ Twin::Twin(Simulation& sim, const TwinOptions& opt)
       opt_(opt),
       net_(std::make_unique<TwinSockets>(opt.config, sim.model().testbed())),
       rec_(sim, opt.state_every > 0 ? opt.state_every : sim.scenario().outputs.state_every,
-           prepareRun(sim, opt)),
+           prepareRun(sim, opt), opt.record_dir,
+           // A telemetry record is final this long after it was sent (run_recorder.hpp).
+           1.0 + opt.config.faults.telemetry.delay + opt.config.faults.telemetry.jitter),
       vicon_(sim),
       pacer_(opt.config.speed),
       lag_(10.0, 256) {
@@ -71,6 +73,7 @@ Twin::Twin(Simulation& sim, const TwinOptions& opt)
   const long ticks = prepareRun(sim, opt) / std::max(1L, sim.scenario().steps_per_tick) + 2;
   lateness_.reserve(static_cast<std::size_t>(ticks) * n * 2);
   send_jitter_.reserve(lateness_.capacity());
+  latency_.reserve(lateness_.capacity());
   last_send_.assign(n, Clock::time_point{});
   for (const Link& L : tb.links) {
     fw_period_.push_back(1.0 / L.servo.firmware_rate_hz);
@@ -106,6 +109,7 @@ void Twin::run() {
     const std::string why = realtimeScheduling(opt_.rt_priority);
     scheduling_ = why.empty() ? fmt::format("SCHED_FIFO {}", opt_.rt_priority) : why;
   }
+  rec_.open();                        // streaming: the folder ready before the first tick
   const MujocoWarningScope warnings;  // what this thread's stepping raises
   const double cpu0 = threadCpu();
   wall0_ = Clock::now();
@@ -152,6 +156,7 @@ void Twin::runLockstep() {
   while (!ended_) {
     waitAndService(Clock::now() + kLockstepIdle, true);
     if (stopping_ && !ended_) step();
+    afterStep();  // idle: the streamed rows still reach the disk
   }
 }
 

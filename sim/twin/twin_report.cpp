@@ -44,9 +44,7 @@ TwinFigures Twin::figures() const {
   f.telemetry_lateness = summarize(late);
   std::vector<double> jit = send_jitter_;
   f.telemetry_send_jitter = summarize(jit);
-  std::vector<double> lat;
-  for (const CommandRecord& c : rec_.commands())
-    if (!c.duplicate && c.wall_taken >= 0) lat.push_back(c.wall_taken - c.wall_arrival);
+  std::vector<double> lat = latency_;
   f.command_latency = summarize(lat);
   f.lag = lag_.windows();
   f.lag_max = lag_.max();
@@ -63,6 +61,7 @@ std::vector<std::filesystem::path> Twin::write(const std::filesystem::path& dir)
   Scenario s = sim_.scenario();
   if (!(s.duration > 0)) s.duration = f.t_end;
   std::vector<std::filesystem::path> files = rec_.write(s, dir);
+  if (!rec_.streamError().empty()) return files;  // the streamed prefix and its marker stay
   using nlohmann::json;
   json lag = json::array();
   for (const LagWindow& w : f.lag)
@@ -108,6 +107,7 @@ std::vector<std::filesystem::path> Twin::write(const std::filesystem::path& dir)
   const std::filesystem::path p = dir / "twin.json";
   writeFileAtomic(p, j.dump(2) + "\n");
   files.push_back(p);
+  rec_.complete();
   return files;
 }
 

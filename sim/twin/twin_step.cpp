@@ -108,6 +108,8 @@ void Twin::noteTaken() {
     c.t_taken = e.t;
     c.wall_taken = wallNow();
     c.status = e.kind == Kind::Refused ? CommandStatus::Refused : CommandStatus::Taken;
+    if (!c.duplicate && latency_.size() < latency_.capacity())
+      latency_.push_back(c.wall_taken - c.wall_arrival);
   }
 }
 
@@ -185,6 +187,16 @@ void Twin::step() {
     }
   }
   if (observer_) observer_(sim_);
+  afterStep();
+}
+
+// Streaming: final commands written, buffers flushed when due; a write error ends the run.
+void Twin::afterStep() {
+  if (!rec_.streaming()) return;
+  rec_.afterStep(Clock::now());
+  if (rec_.streamError().empty() || !error_.empty()) return;
+  error_ = rec_.streamError();
+  ended_ = true;
 }
 
 }  // namespace fssim::twin

@@ -48,7 +48,7 @@ Clock::time_point steadyOf(const timespec& rt) {
 std::atomic<int> g_stop_fd{-1};
 std::atomic<int> g_signal{0};
 struct sigaction g_old_int {
-}, g_old_term{};
+}, g_old_term{}, g_old_hup{};
 
 void onStopSignal(int sig) {
   g_signal.store(sig);
@@ -211,11 +211,13 @@ StopSignals::StopSignals(const WakeEvent& ev) {
   sa.sa_flags = 0;  // no SA_RESTART: a waiting poll returns
   sigaction(SIGINT, &sa, &g_old_int);
   sigaction(SIGTERM, &sa, &g_old_term);
+  sigaction(SIGHUP, &sa, &g_old_hup);
 }
 
 StopSignals::~StopSignals() {
   sigaction(SIGINT, &g_old_int, nullptr);
   sigaction(SIGTERM, &g_old_term, nullptr);
+  sigaction(SIGHUP, &g_old_hup, nullptr);
   g_stop_fd.store(-1);
 }
 

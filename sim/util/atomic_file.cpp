@@ -131,6 +131,66 @@ std::vector<fs::path> writeFileSetAtomic(const fs::path& dir, const std::vector<
   return paths;
 }
 
+StreamFile::StreamFile(const fs::path& path) : path_(path) {
+  errno = 0;
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw ioError("cannot write", path);
+  buf_.reserve(kBufferBytes);
+}
+
+StreamFile::~StreamFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+StreamFile::StreamFile(StreamFile&& o) noexcept
+    : path_(std::move(o.path_)), fd_(o.fd_), buf_(std::move(o.buf_)), offset_(o.offset_) {
+  o.fd_ = -1;
+}
+
+StreamFile& StreamFile::operator=(StreamFile&& o) noexcept {
+  if (this != &o) {
+    if (fd_ >= 0) ::close(fd_);
+    path_ = std::move(o.path_);
+    fd_ = o.fd_;
+    buf_ = std::move(o.buf_);
+    offset_ = o.offset_;
+    o.fd_ = -1;
+  }
+  return *this;
+}
+
+void StreamFile::flush() {
+  std::size_t done = 0;
+  while (done < buf_.size()) {
+    errno = 0;
+    const ssize_t n = ::write(fd_, buf_.data() + done, buf_.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const std::runtime_error e = ioError("error while writing", path_);
+      const std::size_t nl = buf_.rfind('\n', done == 0 ? 0 : done - 1);
+      const std::size_t keep = done == 0 || nl == std::string::npos ? 0 : nl + 1;
+      if (::ftruncate(fd_, static_cast<off_t>(offset_ + keep)) == 0) offset_ += keep;
+      throw e;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  offset_ += done;
+  buf_.clear();  // keeps its capacity
+}
+
+void StreamFile::finish() {
+  if (fd_ < 0) return;
+  flush();
+  errno = 0;
+  if (::fsync(fd_) != 0) throw ioError("cannot sync to disk", path_);
+  g_syncs.fetch_add(1, std::memory_order_relaxed);
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) throw ioError("error while writing", path_);
+}
+
+void syncFolder(const fs::path& dir) { syncPath(dir, true); }
+
 std::string readFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read " + path.string());

@@ -123,14 +123,21 @@ void findCompare(RunFolder* run) {
 RunFolder loadRunFolder(const fs::path& dir, const RunFolderOptions& opt) {
   if (!fs::is_directory(dir))
     throw InputError(dir.string(), 0, "", fmt::format("not a folder ({})", kRunShape));
-  for (const char* f : {"summary.json", "state.csv"})
-    if (!fs::is_regular_file(dir / f))
+  // A recording still being written, or whose writer was killed (docs/TWIN.md, "The
+  // recording"), has its INCOMPLETE marker (the summary's run-independent keys) instead.
+  const fs::path summary = fs::is_regular_file(dir / "summary.json") || !fs::is_regular_file(
+                               dir / "INCOMPLETE")
+                               ? dir / "summary.json"
+                               : dir / "INCOMPLETE";
+  for (const fs::path& f : {summary, dir / "state.csv"})
+    if (!fs::is_regular_file(f))
       throw InputError(dir.string(), 0, "",
-                       fmt::format("not a run folder: no {} ({})", f, kRunShape));
+                       fmt::format("not a run folder: no {} ({})", f.filename().string(),
+                                   kRunShape));
   RunFolder run;
   run.dir = dir;
-  run.summary = readSummary(dir / "summary.json");
-  findScenario(dir / "summary.json", opt, &run);
+  run.summary = readSummary(summary);
+  findScenario(summary, opt, &run);
   run.state_csv = readFile(dir / "state.csv");
   if (fs::is_regular_file(dir / "telemetry.csv"))
     run.telemetry_csv = readFile(dir / "telemetry.csv");

@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "cli/twin_process.hpp"
 #include "support/paths.hpp"
 #include "twin/twin_test_util.hpp"
 #include "view/event_reader.hpp"
@@ -22,63 +23,10 @@ namespace fssim {
 namespace {
 
 using ::testing::HasSubstr;
+using test::Background;
+using test::twinArgs;
+using test::waitForTwin;
 namespace fs = std::filesystem;
-
-// The fssim binary started in the background from the source folder, output into a file.
-class Background {
- public:
-  Background(const std::vector<std::string>& args, const fs::path& log) {
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      if (::chdir(test::sourceDir().c_str()) != 0) ::_exit(127);
-      FILE* f = std::freopen(log.c_str(), "w", stdout);
-      if (!f || ::dup2(::fileno(stdout), 2) < 0) ::_exit(127);
-      std::vector<char*> argv{const_cast<char*>(FSSIM_BINARY)};
-      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      ::execv(FSSIM_BINARY, argv.data());
-      ::_exit(127);
-    }
-  }
-  ~Background() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
-  void signal(int sig) const { ::kill(pid_, sig); }
-  /// Exit code, or -1 when it did not exit within `timeout_s` (then it is killed).
-  int wait(double timeout_s) {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    int status = 0;
-    while (std::chrono::steady_clock::now() < until) {
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return -1;
-  }
-
- private:
-  pid_t pid_ = -1;
-};
-
-std::vector<std::string> twinArgs(const std::string& input, const test::LoopbackBlock& b,
-                                  const fs::path& out, std::vector<std::string> extra) {
-  std::vector<std::string> a = {"twin",     input,          "--links-base", b.links_base.str(),
-                                "--ground", b.ground.str(), "-o",           out.string()};
-  a.insert(a.end(), extra.begin(), extra.end());
-  return a;
-}
-
-// Waits until the twin answers hello on its control port.
-bool waitForTwin(const test::LoopbackBlock& b, const twin::UdpSocket& s) {
-  for (int i = 0; i < 200; ++i)
-    if (!test::request(s, {b.links_base, 4096}, "hello", 0.05).empty()) return true;
-  return false;
-}
 
 TEST(FssimTwin, APortInUseExitsWithTwoNamingItAndWritesNothing) {
   test::TempDir dir("cli_twin_port");
@@ -125,8 +73,10 @@ TEST(FssimTwin, BadFlagsExitWithTwo) {
   EXPECT_THAT(g.output, HasSubstr("add --repeat"));
 }
 
-TEST(FssimTwin, SigintAndSigtermStopCleanlyAndWriteTheRecordingAtomically) {
-  for (const int sig : {SIGINT, SIGTERM}) {
+// Issue 26 item 3: SIGHUP (the terminal closed) killed the twin and its recording with it; it
+// stops cleanly like Ctrl-C, and the complete recording has no INCOMPLETE marker.
+TEST(FssimTwin, SigintSigtermAndSighupStopCleanlyAndWriteTheRecordingAtomically) {
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) {
     test::TempDir dir("cli_twin_signal");
     const test::LoopbackBlock b = test::LoopbackBlock::random();
     const twin::UdpSocket client = twin::UdpSocket::bound({b.ground, 0}, "test client");
@@ -143,6 +93,7 @@ TEST(FssimTwin, SigintAndSigtermStopCleanlyAndWriteTheRecordingAtomically) {
       EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
     for (const auto& e : fs::directory_iterator(dir / "out"))
       EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+    EXPECT_FALSE(fs::exists(dir / "out" / "INCOMPLETE")) << sig;
     // Three ticks then the final sample: rows every 10 steps, 0 .. 0.3 s.
     const std::string state = test::readText(dir / "out" / "state.csv");
     EXPECT_EQ(std::count(state.begin(), state.end(), '\n'), 1 + 31);

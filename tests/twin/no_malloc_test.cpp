@@ -1,6 +1,9 @@
 // The twin's step does no heap allocation: commands in through the emulated network, devices,
 // recording, telemetry and motion capture out.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <filesystem>
 
 #include "support/malloc_counter.hpp"
 #include "support/mujoco_guard.hpp"
@@ -52,6 +55,98 @@ TEST(TwinNoMalloc, StepsWithTrafficAndFaultsAllocateNothing) {
   EXPECT_GT(tw->counters().telemetry_out, 100);
   EXPECT_GT(tw->counters().vicon_out, 300);
   EXPECT_GT(tw->counters().commands_bad, 30);
+}
+
+}  // namespace
+}  // namespace fssim
+
+namespace fssim {
+namespace {
+
+// Issue 26 item 3: the twin kept every row and every received datagram's record in memory
+// for the whole run. Streaming (TwinOptions::record_dir), it keeps only the open ends of its
+// logs: over 11 s of steps with command traffic, a flood of bad datagrams and telemetry faults
+// it allocates nothing (the rows go to the files through fixed buffers), the open windows stay
+// within their capacities and far below the records written, and the files grow as it goes.
+TEST(TwinNoMalloc, AStreamingTwinRecordsInBoundedMemory) {
+  test::MujocoWarningGuard guard;
+  test::TempDir dir("twin_stream_bound");
+  const auto s = std::make_shared<const Scenario>(
+      loadScenario(test::sourceDir() / "scenarios" / "default.yaml"));
+  Simulation sim(s);
+  twin::TwinOptions to;
+  to.config.lockstep = true;
+  to.config.faults.commands.delay = 0.05;
+  to.config.faults.telemetry.loss = 0.1;
+  to.config.faults.telemetry.duplicate = 0.1;
+  to.config.faults.telemetry.jitter = 0.02;
+  to.state_every = 1;  // a row per step: 1 kHz of rows
+  to.record_dir = dir / "rec";
+  test::LoopbackBlock block;
+  auto tw = test::makeTwin(sim, to, block);
+  const twin::UdpSocket client = twin::UdpSocket::bound({block.ground, 0}, "test client");
+  const twin::TwinRecorder& rec = tw->recorder();
+  std::size_t max_tel = 0, max_cmd = 0;
+  const auto run = [&](int steps) {
+    for (int k = 0; k < steps; ++k) {
+      if (k % 100 == 50)
+        for (int i = 0; i < 4; ++i) test::sendCommand(client, tw->linkEndpoint(i), 0.01f * i);
+      if (k % 100 == 60) client.sendTo(tw->linkEndpoint(1), std::array<uint8_t, 3>{1, 2, 3});
+      tw->serviceNetwork();
+      tw->step();
+      max_tel = std::max(max_tel, rec.runRecorder().openTelemetry());
+      max_cmd = std::max(max_cmd, rec.openCommands());
+    }
+  };
+  tw->startRecording();
+  run(1000);  // warm-up
+  const auto size = [&](const char* f) { return std::filesystem::file_size(dir / "rec" / f); };
+  const auto state0 = size("state.csv");
+  test::startCountingAllocations();
+  run(11000);  // to t = 12 s (default.yaml's later seconds allocate in memory mode as well)
+  const long allocations = test::stopCountingAllocations();
+  EXPECT_EQ(allocations, 0);
+  EXPECT_TRUE(rec.streamError().empty()) << rec.streamError();
+  EXPECT_LE(max_tel, rec.runRecorder().telemetryWindow());
+  EXPECT_LT(max_tel, 200u);  // 4 links at 10 Hz over the 1.02 s horizon, and the margin
+  // Commands in flight (50 ms) or waiting in the firmware's buffer, and those after them.
+  EXPECT_LE(max_cmd, 200u);
+  EXPECT_GT(tw->counters().commands_in, 500);
+  EXPECT_GT(size("state.csv"), state0 + (std::uintmax_t{5} << 20));  // > 5 MB streamed
+  EXPECT_TRUE(rec.commands().empty());             // nothing kept per datagram
+  EXPECT_TRUE(rec.result().state.values.empty());  // nor per row
+  EXPECT_TRUE(rec.result().telemetry.empty());
+}
+
+// The streamed files of a twin are the bytes the in-memory twin writes at its stop (the same
+// recorder, the same rows), with telemetry faults making records wait for their acceptance.
+TEST(TwinStreaming, TheStreamedRecordingIsTheInMemoryOne) {
+  test::MujocoWarningGuard guard;
+  test::TempDir dir("twin_stream_same");
+  const auto s = std::make_shared<const Scenario>(
+      loadScenario(test::sourceDir() / "scenarios" / "default.yaml"));
+  std::vector<std::string> texts[2];
+  for (int streaming = 0; streaming < 2; ++streaming) {
+    Simulation sim(s);
+    twin::TwinOptions to;
+    to.config.speed = 50.0;  // real time x50: 3 s in 60 ms
+    to.config.duration = 3.0;
+    to.config.faults.telemetry.loss = 0.2;
+    to.config.faults.telemetry.delay = 0.03;
+    to.config.faults.telemetry.jitter = 0.2;
+    const std::filesystem::path out = dir / (streaming ? "stream" : "memory");
+    if (streaming) to.record_dir = out;
+    test::LoopbackBlock block;
+    auto tw = test::makeTwin(sim, to, block);
+    tw->run();
+    tw->write(out);
+    EXPECT_FALSE(std::filesystem::exists(out / "INCOMPLETE"));
+    for (const char* f : {"state.csv", "telemetry.csv", "captures.csv", "summary.json"})
+      texts[streaming].push_back(test::readText(out / f));
+  }
+  for (std::size_t i = 0; i < texts[0].size(); ++i)
+    EXPECT_TRUE(texts[0][i] == texts[1][i]) << i;
+  EXPECT_THAT(texts[1][1], ::testing::HasSubstr(",0,\n"));  // records never accepted
 }
 
 }  // namespace

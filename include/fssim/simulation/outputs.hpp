@@ -18,7 +18,9 @@
 /// of an older run survives beside the new ones, and summary.json appears last.
 
 #include <filesystem>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "fssim/scenario/scenario.hpp"
 #include "fssim/simulation/runner.hpp"
@@ -26,6 +28,16 @@
 namespace fssim {
 
 std::string stateCsv(const StateSamples& s);
+/// The rows of the files above one at a time (the twin streams them: record_stream.hpp):
+/// a header line of `columns`, one state row, telemetry.csv's header and one of its rows,
+/// captures.csv's header and one of its rows (`scratch`: the values, reused). stateCsv,
+/// telemetryCsv and capturesCsv are these, row after row.
+void appendCsvHeader(std::string& out, const std::vector<std::string>& columns);
+void appendStateRow(std::string& out, std::span<const double> row);
+extern const char* const kTelemetryHeader;
+void appendTelemetryRow(std::string& out, const Testbed& tb, const TelemetryRecord& p);
+std::string capturesHeader(const Testbed& tb);
+void appendCaptureRow(std::string& out, const CaptureRecord& c, std::vector<double>& scratch);
 std::string telemetryCsv(const Scenario& s, const RunResult& r);
 std::string capturesCsv(const Scenario& s, const RunResult& r);
 /// captures.csv's numeric columns after t, label and at_rest (base_x ... qtrue_<link>), and

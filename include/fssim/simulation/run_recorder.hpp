@@ -16,10 +16,19 @@
 ///   step a waiting one is taken as timed out).
 /// finish() adds the run's figures (run_figures.hpp), the base actuators' and loops' report
 /// (control::makeReport) and the MuJoCo warnings raised while the run stepped.
-/// Storage is reserved for the expected run: afterUpdate allocates nothing until it is full.
+///
+/// Where the rows go: without a RecordSink they are kept in the RunResult (fssim run, sweeps,
+/// Python: storage reserved for the expected run, afterUpdate allocates nothing until it is
+/// full); with one (the live twin's streamed recording, record_stream.hpp) each row goes to the
+/// sink as soon as it is final and only a bounded window is kept. A telemetry record is final
+/// once accepted, once it is older than RecorderOptions::accept_horizon (a datagram accepted
+/// later is recorded as not accepted), or when the window of the newest records is full; the
+/// same rule with or without a sink, so every path records the same bytes. The run's figures
+/// (run_figures.hpp: RowFigures) are gathered row by row either way.
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -29,6 +38,7 @@
 #include "fssim/simulation/runner.hpp"
 #include "fssim/simulation/simulation.hpp"
 #include "fssim/simulation/state_sampler.hpp"
+#include "fssim/util/record_window.hpp"
 
 namespace fssim {
 
@@ -38,12 +48,28 @@ namespace fssim {
 /// atan2(R(1,0), R(0,0)) in (-pi, pi] (not unwrapped): the noise-free motion capture (mocap.hpp).
 std::vector<std::string> eeColumns(const CompiledModel& cm);
 
+class RowFigures;
+
+/// Where a recorder's final rows go instead of its RunResult (the live twin's files).
+class RecordSink {
+ public:
+  virtual ~RecordSink() = default;
+  virtual void stateRow(std::span<const double> row) = 0;
+  virtual void telemetryRow(const TelemetryRecord& r) = 0;
+  virtual void captureRow(const CaptureRecord& c) = 0;
+};
+
 struct RecorderOptions {
   int state_every = 1;      ///< one state row every this many steps (and at the final step)
   long expected_steps = 0;  ///< storage reserved for this many steps (it grows beyond)
   /// true: a telemetry record is accepted when the simulation's ground station receives it
   /// (fssim run); false: only by markAccepted (the twin: when it leaves for the ground station).
   bool accept_on_arrival = true;
+  /// [s] simulated: a telemetry record not accepted this long after it was sent is final
+  /// (the twin adds its own network's delay and jitter).
+  double accept_horizon = 1.0;
+  /// Rows go here instead of the RunResult (nullptr: kept); must outlive the recorder.
+  RecordSink* sink = nullptr;
 };
 
 class RunRecorder {
@@ -51,13 +77,18 @@ class RunRecorder {
   using RowHook = std::function<void(std::span<const double> row)>;
 
   RunRecorder(const Simulation& sim, const RecorderOptions& o);
+  ~RunRecorder();
 
   /// After Simulation::updateDevices; `final`: the run's last step (a row, due captures).
   void afterUpdate(Simulation& sim, bool final);
-  /// Index of the telemetry record of `link` emitted at t_sent, not yet accepted (-1: none).
+  /// Sequence number of the telemetry record of `link` emitted at t_sent (0, 1, ... in
+  /// emission order), not yet accepted and not yet final (-1: none).
   int64_t telemetryRecord(int link, double t_sent) const;
-  /// Record i was accepted at time t [s] (no effect when it already was).
+  /// Record i was accepted at time t [s] (no effect when it already was, or is final).
   void markAccepted(int64_t i, double t);
+  /// Telemetry records still open (not yet final), and the most there can be.
+  std::size_t openTelemetry() const { return open_.size(); }
+  std::size_t telemetryWindow() const { return open_.capacity(); }
 
   /// Called with every state row as it is recorded (a live viewer).
   void setRowHook(RowHook hook) { hook_ = std::move(hook); }
@@ -75,6 +106,8 @@ class RunRecorder {
  private:
   void logTelemetry(const Simulation& sim);
   void checkCaptures(Simulation& sim, bool final);
+  void closeTelemetry(double t);
+  void closeOldest();
 
   const Scenario& s_;
   RecorderOptions o_;
@@ -82,6 +115,9 @@ class RunRecorder {
   devices::Mocap truth_;         ///< noise-free: the end-effector columns
   devices::MocapSample pose_;
   PadEdgeWatch pads_;
+  std::unique_ptr<RowFigures> figures_;
+  RecordWindow<TelemetryRecord> open_;  ///< telemetry records not yet final
+  std::vector<int64_t> accepted_;       ///< per link, final records accepted
   RunResult r_;
   std::vector<double> row_;
   std::vector<char> taken_;  ///< per capture request

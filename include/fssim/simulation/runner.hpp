@@ -79,6 +79,9 @@ struct RunResult {
   StateSamples state;
   std::vector<TelemetryRecord> telemetry;
   std::vector<CaptureRecord> captures;
+  /// Rows a RecordSink took instead of `state` and `telemetry` (the twin's streamed recording,
+  /// run_recorder.hpp): summary.json counts them with the rows kept.
+  int64_t streamed_state_rows = 0, streamed_telemetry_rows = 0;
 
   Eigen::Vector3d base_start = Eigen::Vector3d::Zero();  ///< x, y, yaw at t = 0
   Eigen::Vector3d base_end = Eigen::Vector3d::Zero();    ///< x, y, yaw at t_end

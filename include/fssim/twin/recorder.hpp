@@ -9,15 +9,23 @@
 ///   simulated time it was sent on the wire (later than t by the injector's delay);
 /// - `commands.csv`: every datagram received on a link's command port (commandsCsv below);
 /// - `captures.csv` and `summary.json` as fssim run writes them.
-/// Storage is reserved for the expected run; a row callback lets a live viewer publish rows.
+/// In memory (storage reserved for the expected run, written by write() at the end), or
+/// streamed into the recording's folder as the run goes (record_stream.hpp: a killed twin
+/// leaves whole rows and the INCOMPLETE marker): then only the open ends of the logs are kept,
+/// the telemetry records not yet final (RunRecorder) and the commands whose status may still
+/// change (in_transit, queued) with every one received after the oldest of them, at most
+/// kCommandWindow (a record still open when the window is full is written as it stands).
+/// A row callback lets a live viewer publish rows.
 
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "fssim/simulation/record_stream.hpp"
 #include "fssim/simulation/run_recorder.hpp"
 #include "fssim/simulation/runner.hpp"
 #include "fssim/simulation/simulation.hpp"
@@ -61,18 +69,36 @@ struct CommandRecord {
 /// commands.csv: `link,size,value,status,duplicate,t_arrival,t_applied,t_taken,wall_arrival,
 /// wall_taken` (times empty when they never happened).
 std::string commandsCsv(const Testbed& tb, const std::vector<CommandRecord>& c);
+extern const char* const kCommandsHeader;
+/// One row of commands.csv (commandsCsv is these after kCommandsHeader).
+void appendCommandRow(std::string& out, const Testbed& tb, const CommandRecord& r);
 
 /// The run's recording (run_recorder.hpp: the recorder of every path) with the twin's own
 /// additions: telemetry accepted when it leaves the twin (markSent), and the command log.
 class TwinRecorder {
  public:
   using RowHook = RunRecorder::RowHook;
+  /// Commands held at most while streaming (about 64 B each).
+  static constexpr std::size_t kCommandWindow = std::size_t{1} << 16;
 
-  /// Storage for `expected_steps` physics steps (grown beyond if the run is longer).
-  TwinRecorder(const Simulation& sim, int state_every, long expected_steps);
+  /// Storage for `expected_steps` physics steps (grown beyond if the run is longer), or, with
+  /// `stream_dir`, streamed there (open() before the first step). `accept_horizon` [s]:
+  /// RecorderOptions::accept_horizon.
+  TwinRecorder(const Simulation& sim, int state_every, long expected_steps,
+               const std::filesystem::path& stream_dir = {}, double accept_horizon = 1.0);
+
+  bool streaming() const { return stream_ != nullptr; }
+  /// Streaming: prepares the folder and creates the files (record_stream.hpp); throws naming
+  /// a file that cannot be written. No effect when already open or not streaming.
+  void open();
 
   /// After Simulation::updateDevices (RunRecorder::afterUpdate).
   void afterUpdate(Simulation& sim, bool final) { run_.afterUpdate(sim, final); }
+  /// At the end of each step and while idle: commands that became final are written,
+  /// buffers flushed when due (record_stream.hpp).
+  void afterStep(RecordStream::Clock::time_point now);
+  /// Streaming: why the recording stopped being written ("": it did not).
+  const std::string& streamError() const;
   /// Index of the telemetry record of `link` emitted at t_sent, not yet marked sent (-1: none).
   int64_t telemetryRecord(int link, double t_sent) const {
     return run_.telemetryRecord(link, t_sent);
@@ -81,8 +107,13 @@ class TwinRecorder {
   void markSent(int64_t i, double t) { run_.markAccepted(i, t); }
 
   int64_t addCommand(const CommandRecord& c);
-  CommandRecord& command(int64_t i) { return commands_[static_cast<std::size_t>(i)]; }
+  /// Record i (while streaming, a record already written is a scratch copy: changes are lost).
+  CommandRecord& command(int64_t i);
+  /// Every command record in memory (streaming: empty; they are in commands.csv).
   const std::vector<CommandRecord>& commands() const { return commands_; }
+  /// Command records held while streaming (the window's use).
+  std::size_t openCommands() const { return open_.size(); }
+  const RunRecorder& runRecorder() const { return run_; }
 
   /// Called with every state row as it is recorded (for a live viewer).
   void setRowHook(RowHook hook) { run_.setRowHook(std::move(hook)); }
@@ -91,17 +122,26 @@ class TwinRecorder {
 
   /// The run's figures (as fssim run's), once it stopped; `error` empty when complete.
   void finish(const Simulation& sim, const std::string& error,
-              const MujocoWarningScope& warnings) {
-    run_.finish(sim, error, warnings);
-  }
+              const MujocoWarningScope& warnings);
   /// Writes state.csv, telemetry.csv, captures.csv and summary.json (fssim run's writer) and
-  /// commands.csv into `dir`, each atomically; returns the paths.
+  /// commands.csv into `dir`, each atomically; returns the paths. Streaming: the streamed
+  /// files finished (fsync'ed; `dir` is the stream's) and summary.json written, unless the
+  /// stream failed (then nothing more is written and the marker stays).
   std::vector<std::filesystem::path> write(const Scenario& s,
                                            const std::filesystem::path& dir) const;
+  /// Streaming, after write() and the owner's last file: the INCOMPLETE marker removed.
+  void complete() const;
 
  private:
+  void closeCommands(bool oldest_only);
+
+  std::unique_ptr<RecordStream> stream_;  ///< before run_: the recorder's sink
   RunRecorder run_;
+  const Testbed& tb_;
+  std::filesystem::path stream_dir_;
   std::vector<CommandRecord> commands_;
+  RecordWindow<CommandRecord> open_{1};  ///< streaming: the commands not yet written
+  CommandRecord scratch_;
 };
 
 }  // namespace fssim::twin

@@ -57,6 +57,10 @@ struct TwinOptions {
   long reserve_steps = 0;
   /// > 0: run() runs under SCHED_FIFO at this priority (realtimeScheduling, udp_socket.hpp).
   int rt_priority = 0;
+  /// The recording streamed into this folder as the run goes (recorder.hpp, record_stream.hpp:
+  /// opened when run() starts; a killed twin leaves whole rows and an INCOMPLETE marker);
+  /// empty: kept in memory until write().
+  std::filesystem::path record_dir;
 };
 
 /// Datagram counts.
@@ -105,8 +109,12 @@ class Twin {
   Twin(const Twin&) = delete;
   Twin& operator=(const Twin&) = delete;
 
-  /// Runs, paced or in lockstep as configured, until the end, a stop request or a divergence.
+  /// Runs, paced or in lockstep as configured, until the end, a stop request or a divergence
+  /// (or, streaming, a write error: error() names the file and the reason).
   void run();
+  /// Streaming (TwinOptions::record_dir): prepares the folder and creates the files; run()
+  /// does it first, a caller stepping the twin itself calls it before the first step.
+  void startRecording() { rec_.open(); }
   /// Asks run() to stop after a final sample (any thread; async-signal-safe).
   void requestStop() const;
   const WakeEvent& stopEvent() const;
@@ -136,7 +144,9 @@ class Twin {
   void setStepObserver(StepObserver f) { observer_ = std::move(f); }
   TwinFigures figures() const;
 
-  /// After run(): the recording (recorder.hpp) and twin.json into `dir`, each atomically.
+  /// After run(): the recording (recorder.hpp) and twin.json into `dir`, each atomically
+  /// (streaming: the streamed files finished, then summary.json and twin.json, then the
+  /// INCOMPLETE marker removed; after a write error while streaming nothing more is written).
   std::vector<std::filesystem::path> write(const std::filesystem::path& dir) const;
   /// The short stdout summary.
   std::string summary() const;
@@ -154,6 +164,7 @@ class Twin {
   long remaining() const;
   double nextFirmwareTick() const;
   void sendTelemetry(double t);
+  void afterStep();
   void sendVicon(double t);
   void recordSendTiming(int link, double t);
   void drawStatus(Clock::time_point now);
@@ -172,6 +183,7 @@ class Twin {
   uint64_t vicon_frame_ = 0;
   std::vector<double> lateness_;              ///< telemetry send lateness samples [s]
   std::vector<double> send_jitter_;           ///< telemetry send period jitter samples [s]
+  std::vector<double> latency_;               ///< command arrival -> taken samples [s]
   std::vector<Clock::time_point> last_send_;  ///< per link, wall time of its last telemetry
   std::vector<double> send_period_;           ///< per link, firmware period / speed [s]
   std::vector<double> fw_period_;             ///< per link, firmware period [s]

@@ -125,7 +125,7 @@ class PollSet {
   std::size_t n_ = 0;
 };
 
-/// SIGINT and SIGTERM notify `ev` while the object lives (previous handlers restored after).
+/// SIGINT, SIGTERM and SIGHUP (the terminal closed) notify `ev` while the object lives (previous handlers restored after).
 class StopSignals {
  public:
   explicit StopSignals(const WakeEvent& ev);

@@ -44,6 +44,48 @@ std::vector<std::filesystem::path> writeFileSetAtomic(const std::filesystem::pat
                                                       const std::vector<NamedText>& files,
                                                       const std::vector<std::string>& stale = {});
 
+/// A file written as it goes (the live twin's recording, record_stream.hpp): opened (created or
+/// truncated) at once, rows appended to buffer(), written out by flush() (write(2): once in
+/// the kernel, a killed process loses nothing of it), fsync'ed and closed by finish(). The
+/// buffer's capacity is reserved up front (kBufferBytes) and the owner flushes when it holds
+/// kFlushBytes (flushIfFull), so appending rows allocates nothing. Errors are
+/// std::runtime_error "error while writing FILE: REASON" (the errno text, e.g. "No space left
+/// on device").
+class StreamFile {
+ public:
+  static constexpr std::size_t kFlushBytes = std::size_t{64} << 10;
+  static constexpr std::size_t kBufferBytes = std::size_t{1} << 20;
+
+  StreamFile() = default;
+  /// Creates or truncates `path` (its folder must exist); throws naming it when it cannot.
+  explicit StreamFile(const std::filesystem::path& path);
+  ~StreamFile();
+  StreamFile(StreamFile&& o) noexcept;
+  StreamFile& operator=(StreamFile&& o) noexcept;
+  StreamFile(const StreamFile&) = delete;
+  StreamFile& operator=(const StreamFile&) = delete;
+
+  std::string& buffer() { return buf_; }
+  const std::filesystem::path& path() const { return path_; }
+  void flushIfFull() {
+    if (buf_.size() >= kFlushBytes) flush();
+  }
+  /// Writes the buffer out (all of it, or throws; then the file is cut back to its last whole
+  /// line, so it never ends inside a row).
+  void flush();
+  /// flush, fsync, close.
+  void finish();
+
+ private:
+  std::filesystem::path path_;
+  int fd_ = -1;
+  std::string buf_;
+  std::uint64_t offset_ = 0;  ///< bytes written so far
+};
+
+/// fsync of the folder `dir` (its entries: a file created, renamed or removed); throws naming it.
+void syncFolder(const std::filesystem::path& dir);
+
 /// fsync calls the writers above have made in this process (files and folders; for tests).
 std::uint64_t atomicFileSyncs();
 
