@@ -83,8 +83,8 @@ const char* const kTelemetryHeader =
 
 void appendTelemetryRow(std::string& out, const Testbed& tb, const TelemetryRecord& p) {
   fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{},", p.t,
-                 tb.links[static_cast<std::size_t>(p.link)].name, p.position, p.velocity,
-                 p.torque, p.checksum, p.accepted ? 1 : 0);
+                 tb.links[static_cast<std::size_t>(p.link)].name, p.position, p.velocity, p.torque,
+                 p.checksum, p.accepted ? 1 : 0);
   if (p.t_received >= 0) fmt::format_to(std::back_inserter(out), "{}", p.t_received);
   out += '\n';
 }

@@ -74,11 +74,11 @@ void RowFigures::flagJointsPastLimits(const Testbed& tb, RunResult& r) const {
     const bool rotary = L.joint == JointType::Revolute;
     const double unit = rotary ? M_PI / 180.0 : 1.0;
     const char* u = rotary ? "deg" : "m";
-    r.physics_flags.push_back(fmt::format(
-        "link '{}' at q = {:.6g} {} (t = {:.6g} s), past its {} travel {:.6g} {}, with "
-        "links[{}].limit_stops 0 (the firmware never stopped it)",
-        L.name, P.q_past / unit, u, P.t_past, P.over ? "upper" : "lower",
-        (P.over ? L.upper : L.lower) / unit, u, i));
+    r.physics_flags.push_back(
+        fmt::format("link '{}' at q = {:.6g} {} (t = {:.6g} s), past its {} travel {:.6g} {}, with "
+                    "links[{}].limit_stops 0 (the firmware never stopped it)",
+                    L.name, P.q_past / unit, u, P.t_past, P.over ? "upper" : "lower",
+                    (P.over ? L.upper : L.lower) / unit, u, i));
   }
 }
 

@@ -53,8 +53,8 @@ const char* const kCommandsHeader =
     "link,size,value,status,duplicate,t_arrival,t_applied,t_taken,wall_arrival,wall_taken\n";
 
 void appendCommandRow(std::string& out, const Testbed& tb, const CommandRecord& r) {
-  fmt::format_to(std::back_inserter(out), "{},{},",
-                 tb.links[static_cast<std::size_t>(r.link)].name, r.size);
+  fmt::format_to(std::back_inserter(out), "{},{},", tb.links[static_cast<std::size_t>(r.link)].name,
+                 r.size);
   if (r.size == 4) fmt::format_to(std::back_inserter(out), "{}", r.value);
   fmt::format_to(std::back_inserter(out), ",{},{}", toString(r.status), r.duplicate ? 1 : 0);
   putTime(out, r.t_arrival);

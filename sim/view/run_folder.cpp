@@ -125,15 +125,15 @@ RunFolder loadRunFolder(const fs::path& dir, const RunFolderOptions& opt) {
     throw InputError(dir.string(), 0, "", fmt::format("not a folder ({})", kRunShape));
   // A recording still being written, or whose writer was killed (docs/TWIN.md, "The
   // recording"), has its INCOMPLETE marker (the summary's run-independent keys) instead.
-  const fs::path summary = fs::is_regular_file(dir / "summary.json") || !fs::is_regular_file(
-                               dir / "INCOMPLETE")
-                               ? dir / "summary.json"
-                               : dir / "INCOMPLETE";
+  const fs::path summary =
+      fs::is_regular_file(dir / "summary.json") || !fs::is_regular_file(dir / "INCOMPLETE")
+          ? dir / "summary.json"
+          : dir / "INCOMPLETE";
   for (const fs::path& f : {summary, dir / "state.csv"})
     if (!fs::is_regular_file(f))
-      throw InputError(dir.string(), 0, "",
-                       fmt::format("not a run folder: no {} ({})", f.filename().string(),
-                                   kRunShape));
+      throw InputError(
+          dir.string(), 0, "",
+          fmt::format("not a run folder: no {} ({})", f.filename().string(), kRunShape));
   RunFolder run;
   run.dir = dir;
   run.summary = readSummary(summary);

@@ -16,10 +16,10 @@
 namespace fssim {
 namespace {
 
-using ::testing::HasSubstr;
 using test::Background;
 using test::twinArgs;
 using test::waitForTwin;
+using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 std::vector<std::string> lines(const std::string& text) {
@@ -63,14 +63,15 @@ TEST(FssimTwinRecording, AKilledTwinLeavesWholeRowsOfItsRunAndTheIncompleteMarke
   EXPECT_TRUE(fs::exists(out / "INCOMPLETE"));
   EXPECT_FALSE(fs::exists(out / "summary.json"));
   EXPECT_THAT(test::readText(out / "INCOMPLETE"), HasSubstr("\"complete\": false"));
-  const test::CliResult r = test::runFssim("run scenarios/default.yaml --no-render --max-duration 2 -o '" +
-                                           (dir / "run").string() + "'");
+  const test::CliResult r =
+      test::runFssim("run scenarios/default.yaml --no-render --max-duration 2 -o '" +
+                     (dir / "run").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* f : {"state.csv", "telemetry.csv", "commands.csv"}) {
     const std::string text = test::readText(out / f);
     ASSERT_FALSE(text.empty()) << f;
     EXPECT_EQ(text.back(), '\n') << f << ": ends inside a row";
-    EXPECT_NO_THROW(readCsv(out / f)) << f;  // fssim's reader: whole rows, every cell there
+    EXPECT_NO_THROW(readCsv(out / f)) << f;          // fssim's reader: whole rows, every cell there
     if (std::string(f) == "commands.csv") continue;  // `fssim run` has none
     const std::vector<std::string> got = lines(text), ref = lines(test::readText(dir / "run" / f));
     ASSERT_LE(got.size(), ref.size()) << f;

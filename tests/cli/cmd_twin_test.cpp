@@ -22,10 +22,10 @@
 namespace fssim {
 namespace {
 
-using ::testing::HasSubstr;
 using test::Background;
 using test::twinArgs;
 using test::waitForTwin;
+using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 TEST(FssimTwin, APortInUseExitsWithTwoNamingItAndWritesNothing) {

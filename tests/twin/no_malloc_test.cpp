@@ -5,11 +5,11 @@
 
 #include <filesystem>
 
+#include "fssim/sections/builtin_sections.hpp"
 #include "support/malloc_counter.hpp"
 #include "support/mujoco_guard.hpp"
 #include "support/paths.hpp"
 #include "twin/twin_test_util.hpp"
-#include "fssim/sections/builtin_sections.hpp"
 
 namespace fssim {
 namespace {
@@ -63,11 +63,19 @@ TEST(TwinNoMalloc, StepsWithTrafficAndFaultsAllocateNothing) {
 namespace fssim {
 namespace {
 
+// Steps counted in the streaming test: to t = 12 s (default.yaml's later seconds allocate in
+// memory mode as well), fewer under ASan (about 8x slower).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kStreamSteps = 3000;
+#else
+constexpr int kStreamSteps = 11000;
+#endif
+
 // Issue 26 item 3: the twin kept every row and every received datagram's record in memory
 // for the whole run. Streaming (TwinOptions::record_dir), it keeps only the open ends of its
-// logs: over 11 s of steps with command traffic, a flood of bad datagrams and telemetry faults
-// it allocates nothing (the rows go to the files through fixed buffers), the open windows stay
-// within their capacities and far below the records written, and the files grow as it goes.
+// logs: over 11 s of steps (a row per step) with command traffic, bad datagrams and telemetry
+// faults it allocates nothing (the rows go to the files through fixed buffers), the open windows
+// stay within their capacities and far below the records written, and the files grow as it goes.
 TEST(TwinNoMalloc, AStreamingTwinRecordsInBoundedMemory) {
   test::MujocoWarningGuard guard;
   test::TempDir dir("twin_stream_bound");
@@ -103,7 +111,7 @@ TEST(TwinNoMalloc, AStreamingTwinRecordsInBoundedMemory) {
   const auto size = [&](const char* f) { return std::filesystem::file_size(dir / "rec" / f); };
   const auto state0 = size("state.csv");
   test::startCountingAllocations();
-  run(11000);  // to t = 12 s (default.yaml's later seconds allocate in memory mode as well)
+  run(kStreamSteps);
   const long allocations = test::stopCountingAllocations();
   EXPECT_EQ(allocations, 0);
   EXPECT_TRUE(rec.streamError().empty()) << rec.streamError();
@@ -111,8 +119,8 @@ TEST(TwinNoMalloc, AStreamingTwinRecordsInBoundedMemory) {
   EXPECT_LT(max_tel, 200u);  // 4 links at 10 Hz over the 1.02 s horizon, and the margin
   // Commands in flight (50 ms) or waiting in the firmware's buffer, and those after them.
   EXPECT_LE(max_cmd, 200u);
-  EXPECT_GT(tw->counters().commands_in, 500);
-  EXPECT_GT(size("state.csv"), state0 + (std::uintmax_t{5} << 20));  // > 5 MB streamed
+  EXPECT_GT(tw->counters().commands_in, kStreamSteps / 25);
+  EXPECT_GT(size("state.csv"), state0 + kStreamSteps * std::uintmax_t{400});  // rows streamed
   EXPECT_TRUE(rec.commands().empty());             // nothing kept per datagram
   EXPECT_TRUE(rec.result().state.values.empty());  // nor per row
   EXPECT_TRUE(rec.result().telemetry.empty());
@@ -144,8 +152,7 @@ TEST(TwinStreaming, TheStreamedRecordingIsTheInMemoryOne) {
     for (const char* f : {"state.csv", "telemetry.csv", "captures.csv", "summary.json"})
       texts[streaming].push_back(test::readText(out / f));
   }
-  for (std::size_t i = 0; i < texts[0].size(); ++i)
-    EXPECT_TRUE(texts[0][i] == texts[1][i]) << i;
+  for (std::size_t i = 0; i < texts[0].size(); ++i) EXPECT_TRUE(texts[0][i] == texts[1][i]) << i;
   EXPECT_THAT(texts[1][1], ::testing::HasSubstr(",0,\n"));  // records never accepted
 }
 

@@ -121,8 +121,7 @@ class TwinRecorder {
   const RunResult& result() const { return run_.result(); }
 
   /// The run's figures (as fssim run's), once it stopped; `error` empty when complete.
-  void finish(const Simulation& sim, const std::string& error,
-              const MujocoWarningScope& warnings);
+  void finish(const Simulation& sim, const std::string& error, const MujocoWarningScope& warnings);
   /// Writes state.csv, telemetry.csv, captures.csv and summary.json (fssim run's writer) and
   /// commands.csv into `dir`, each atomically; returns the paths. Streaming: the streamed
   /// files finished (fsync'ed; `dir` is the stream's) and summary.json written, unless the

@@ -125,7 +125,8 @@ class PollSet {
   std::size_t n_ = 0;
 };
 
-/// SIGINT, SIGTERM and SIGHUP (the terminal closed) notify `ev` while the object lives (previous handlers restored after).
+/// SIGINT, SIGTERM and SIGHUP (the terminal closed) notify `ev` while the object lives (previous
+/// handlers restored after).
 class StopSignals {
  public:
   explicit StopSignals(const WakeEvent& ev);

@@ -44,9 +44,7 @@ class RecordWindow {
   }
 
  private:
-  std::size_t slot(int64_t seq) const {
-    return static_cast<std::size_t>(seq) % slots_.size();
-  }
+  std::size_t slot(int64_t seq) const { return static_cast<std::size_t>(seq) % slots_.size(); }
   std::vector<T> slots_;
   int64_t first_ = 0;
   std::size_t size_ = 0;
