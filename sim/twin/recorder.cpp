@@ -138,8 +138,10 @@ CommandRecord& TwinRecorder::command(int64_t i) {
 // final or not).
 void TwinRecorder::closeCommands(bool oldest_only) {
   while (!open_.empty() && (oldest_only || !isOpen(open_.front().status))) {
-    appendCommandRow(stream_->ownBuffer(kCommandsFile), tb_, open_.front());
-    stream_->rowDone(kCommandsFile);
+    if (!stream_->failed()) {  // after a write error rows are dropped (record_stream.hpp)
+      appendCommandRow(stream_->ownBuffer(kCommandsFile), tb_, open_.front());
+      stream_->rowDone(kCommandsFile);
+    }
     open_.popFront();
     if (oldest_only) return;
   }

@@ -99,7 +99,10 @@ TEST(FssimTwinRecording, ASecondCtrlCAtTheStopLeavesACompleteRecording) {
     twin.signal(SIGINT);
     std::this_thread::sleep_for(std::chrono::milliseconds(gap_ms));
     twin.signal(SIGINT);
-    EXPECT_EQ(twin.wait(20.0), 0) << gap_ms << " ms\n" << test::readText(dir / "log.txt");
+    // 0, or -1 when the second signal came after everything was written, as the process ended
+    // (its default handler back): the files below are what matters.
+    const int rc = twin.wait(20.0);
+    EXPECT_TRUE(rc == 0 || rc == -1) << gap_ms << " ms\n" << test::readText(dir / "log.txt");
     for (const auto& e : fs::directory_iterator(dir / "out"))
       EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
     EXPECT_TRUE(fs::exists(dir / "out" / "summary.json")) << gap_ms;
