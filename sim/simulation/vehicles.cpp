@@ -50,18 +50,18 @@ void VehicleSampler::sample(const mjModel* m, const mjData* d, double* out) {
   have_prev_ = true;
 }
 
-std::vector<VehicleSummary> vehicleSummaries(const Testbed& tb, const StateSamples& rows,
-                                             int first_col) {
+std::vector<VehicleSummary> vehicleSummaries(const Testbed& tb, const std::vector<double>& first,
+                                             const std::vector<double>& last, int first_col) {
   std::vector<VehicleSummary> out;
-  if (rows.rows() == 0) return out;
+  if (first.empty() || last.empty()) return out;
   for (std::size_t k = 0; k < tb.vehicles.size(); ++k) {
     VehicleSummary s;
     s.name = tb.vehicles[k].name;
     s.vicon = tb.vehicles[k].vicon;
-    const int c = first_col + 6 * static_cast<int>(k);
-    for (int i = 0; i < 3; ++i) {
-      s.start[i] = rows.at(0, c + i);
-      s.end[i] = rows.at(rows.rows() - 1, c + i);
+    const auto c = static_cast<std::size_t>(first_col + 6 * static_cast<int>(k));
+    for (std::size_t i = 0; i < 3; ++i) {
+      s.start[static_cast<Eigen::Index>(i)] = first[c + i];
+      s.end[static_cast<Eigen::Index>(i)] = last[c + i];
     }
     out.push_back(s);
   }

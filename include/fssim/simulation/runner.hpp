@@ -81,8 +81,12 @@ struct RunResult {
   std::vector<TelemetryRecord> telemetry;
   std::vector<CaptureRecord> captures;
   /// The firmware's joint-limit rule at work (firmware.hpp, CommandEvent): every Refused and
-  /// LimitStop event, in time order. Drawn on the renders (render_job.hpp); never in a file.
+  /// LimitStop event, in time order. Drawn on the renders (render_job.hpp); never in a file;
+  /// empty for a streamed recording (RecordSink: the twin renders nothing from it).
   std::vector<devices::CommandEvent> rule_events;
+  /// Rows a RecordSink took instead of `state` and `telemetry` (the twin's streamed recording,
+  /// run_recorder.hpp): summary.json counts them with the rows kept.
+  int64_t streamed_state_rows = 0, streamed_telemetry_rows = 0;
 
   Eigen::Vector3d base_start = Eigen::Vector3d::Zero();  ///< x, y, yaw at t = 0
   Eigen::Vector3d base_end = Eigen::Vector3d::Zero();    ///< x, y, yaw at t_end

@@ -46,8 +46,10 @@ struct VehicleSummary {
   Eigen::Vector3d start = Eigen::Vector3d::Zero(), end = Eigen::Vector3d::Zero();
 };
 
-/// The vehicles' figures from the recorded rows, whose vehicle columns start at `first_col`.
-std::vector<VehicleSummary> vehicleSummaries(const Testbed& tb, const StateSamples& rows,
-                                             int first_col);
+/// The vehicles' figures from the run's first and last state rows (whose vehicle columns start
+/// at `first_col`); none when no row was recorded (empty rows). The rows need not be kept: a
+/// streamed recording keeps only these two.
+std::vector<VehicleSummary> vehicleSummaries(const Testbed& tb, const std::vector<double>& first,
+                                             const std::vector<double>& last, int first_col);
 
 }  // namespace fssim
