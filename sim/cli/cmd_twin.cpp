@@ -178,9 +178,11 @@ int runTwin(const TwinArgs& a) {
   const auto files = t->write(out);
   std::fputs(t->summary().c_str(), stdout);
   std::printf("  wrote %zu files to %s\n", files.size(), out.string().c_str());
-  if (!t->error().empty()) {
+  // A stop on error, or a write error (the final write's included): exit 1, marker kept.
+  const std::string& why = t->error().empty() ? t->recordingError() : t->error();
+  if (!why.empty()) {
     std::fprintf(stderr, "fssim twin: error: %s (recording kept, marked incomplete)\n",
-                 t->error().c_str());
+                 why.c_str());
     return kFailure;
   }
   return kOk;

@@ -73,9 +73,17 @@ const Eigen::VectorXd& DriverFeedforward::torques(double t) {
 void DriverFeedforward::advance(double t, double h) {
   if (!active_) return;
   const Eigen::VectorXd& tau = torques(t + 0.5 * h);
+  // B delta' + K delta = tau over h, tau held: the exact step for K > 0, its K -> 0 limit
+  // (delta += tau h / B) for a drive without integral gain, no lead without a loop (B = 0).
   for (int i = 0; i < m_->n; ++i) {
-    const double ss = tau[i] / K_[i];
-    delta_[i] = ss + (delta_[i] - ss) * std::exp(-K_[i] * h / B_[i]);
+    if (!(B_[i] > 0.0)) {
+      delta_[i] = 0.0;
+    } else if (K_[i] > 0.0) {
+      const double ss = tau[i] / K_[i];
+      delta_[i] = ss + (delta_[i] - ss) * std::exp(-K_[i] * h / B_[i]);
+    } else {
+      delta_[i] += tau[i] * h / B_[i];
+    }
   }
 }
 

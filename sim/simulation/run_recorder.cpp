@@ -83,7 +83,8 @@ RunRecorder::RunRecorder(const Simulation& sim, const RecorderOptions& o)
   for (const auto& L : s_.testbed.links) max_rate = std::max(max_rate, L.servo.firmware_rate_hz);
   r_.telemetry.reserve(static_cast<std::size_t>(
       (static_cast<double>(steps) * sim.timestep() * max_rate + 2) * s_.testbed.numJoints()));
-  r_.rule_events.reserve(r_.telemetry.capacity());  // at most one per link and tick
+  // At most a refusal and a stop per link and tick.
+  r_.rule_events.reserve(2 * r_.telemetry.capacity());
 }
 
 RunRecorder::~RunRecorder() = default;

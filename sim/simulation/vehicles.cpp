@@ -1,5 +1,7 @@
 #include "fssim/simulation/vehicles.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 
 namespace fssim {
@@ -54,7 +56,12 @@ std::vector<VehicleSummary> vehicleSummaries(const Testbed& tb, const std::vecto
                                              const std::vector<double>& last, int first_col) {
   std::vector<VehicleSummary> out;
   if (first.empty() || last.empty()) return out;
-  for (std::size_t k = 0; k < tb.vehicles.size(); ++k) {
+  // A model without the vehicles' bodies (an import) records no vehicle columns.
+  const std::size_t cols = std::min(first.size(), last.size());
+  const std::size_t n = cols > static_cast<std::size_t>(first_col)
+                            ? std::min(tb.vehicles.size(), (cols - static_cast<std::size_t>(first_col)) / 6)
+                            : 0;
+  for (std::size_t k = 0; k < n; ++k) {
     VehicleSummary s;
     s.name = tb.vehicles[k].name;
     s.vicon = tb.vehicles[k].vicon;

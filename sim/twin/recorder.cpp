@@ -134,6 +134,8 @@ CommandRecord& TwinRecorder::command(int64_t i) {
   return c != nullptr ? *c : scratch_;
 }
 
+bool TwinRecorder::holds(int64_t i) { return !stream_ || open_.find(i) != nullptr; }
+
 // The oldest commands that are final go to commands.csv (oldest_only: just the oldest one,
 // final or not).
 void TwinRecorder::closeCommands(bool oldest_only) {

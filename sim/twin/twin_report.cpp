@@ -55,6 +55,8 @@ TwinFigures Twin::figures() const {
   return f;
 }
 
+const std::string& Twin::recordingError() const { return rec_.streamError(); }
+
 std::vector<std::filesystem::path> Twin::write(const std::filesystem::path& dir) const {
   const TwinFigures f = figures();
   // A twin opened from a testbed has no planned duration: its summary gives the span it ran.

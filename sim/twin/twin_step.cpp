@@ -104,6 +104,7 @@ void Twin::noteTaken() {
   for (const devices::CommandEvent& e : sim_.commandEvents()) {
     if (e.kind == Kind::Dropped) notePortFull(e.tag);  // lost to a plan's or a loop's command
     if (e.tag < 0 || (e.kind != Kind::Taken && e.kind != Kind::Refused)) continue;
+    if (!rec_.holds(e.tag)) continue;  // already written out as it stood (a full window)
     CommandRecord& c = rec_.command(e.tag);
     c.t_taken = e.t;
     c.wall_taken = wallNow();
@@ -169,6 +170,7 @@ void Twin::sendVicon(double t) {
 
 void Twin::step() {
   if (ended_) return;
+  rec_.open();  // streaming: the files exist before the first row (a no-op once open)
   const double t = sim_.time();
   const bool final = stopping_ || sim_.finished();
   deliverCommands(t);  // the plan's commands (inside updateDevices) queue behind them

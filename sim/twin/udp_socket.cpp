@@ -211,7 +211,10 @@ StopSignals::StopSignals(const WakeEvent& ev) {
   sa.sa_flags = 0;  // no SA_RESTART: a waiting poll returns
   sigaction(SIGINT, &sa, &g_old_int);
   sigaction(SIGTERM, &sa, &g_old_term);
-  sigaction(SIGHUP, &sa, &g_old_hup);
+  // SIGHUP stays ignored when the twin was started with it ignored (nohup, `trap '' HUP`): a
+  // long run meant to survive its terminal does.
+  sigaction(SIGHUP, nullptr, &g_old_hup);
+  if (g_old_hup.sa_handler != SIG_IGN) sigaction(SIGHUP, &sa, &g_old_hup);
 }
 
 StopSignals::~StopSignals() {

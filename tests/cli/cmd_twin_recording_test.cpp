@@ -8,7 +8,10 @@
 #include <signal.h>
 #include <sys/resource.h>
 
+#include <algorithm>
+#include <chrono>
 #include <sstream>
+#include <thread>
 
 #include "cli/twin_process.hpp"
 #include "fssim/util/csv.hpp"
@@ -36,10 +39,15 @@ void tick(const test::LoopbackBlock& b, const twin::UdpSocket& client, int from,
                 HasSubstr("done"));
 }
 
-// Waits until `file` holds `rows` lines after its header (the idle twin's periodic flush).
+// Waits until `file` holds `rows` whole lines ('\n'-terminated) after its header (the idle
+// twin's periodic flush writes the files one after the other).
 bool waitForRows(const fs::path& file, std::size_t rows) {
-  for (int i = 0; i < 500; ++i) {
-    if (fs::exists(file) && lines(test::readText(file)).size() >= rows + 1) return true;
+  for (int i = 0; i < 1000; ++i) {
+    if (fs::exists(file)) {
+      const std::string text = test::readText(file);
+      if (static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) >= rows + 1)
+        return true;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return false;
@@ -57,6 +65,7 @@ TEST(FssimTwinRecording, AKilledTwinLeavesWholeRowsOfItsRunAndTheIncompleteMarke
   tick(b, client, 0, kTicks);
   ASSERT_TRUE(waitForRows(dir / "twin" / "state.csv", 10 * kTicks))
       << test::readText(dir / "twin.log");
+  ASSERT_TRUE(waitForRows(dir / "twin" / "telemetry.csv", 11)) << test::readText(dir / "twin.log");
   twin.killHard();
 
   const fs::path out = dir / "twin";

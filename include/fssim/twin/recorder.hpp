@@ -109,6 +109,8 @@ class TwinRecorder {
   int64_t addCommand(const CommandRecord& c);
   /// Record i (while streaming, a record already written is a scratch copy: changes are lost).
   CommandRecord& command(int64_t i);
+  /// Whether record i is still held (always without streaming): command(i) is the record.
+  bool holds(int64_t i);
   /// Every command record in memory (streaming: empty; they are in commands.csv).
   const std::vector<CommandRecord>& commands() const { return commands_; }
   /// Command records held while streaming (the window's use).

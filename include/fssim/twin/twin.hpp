@@ -127,6 +127,9 @@ class Twin {
   bool ended() const { return ended_; }
   /// Why the run stopped early ("" when complete or stopped on request).
   const std::string& error() const { return error_; }
+  /// The streamed recording's write error, one at the final write (write()) included; "" if
+  /// none (then the recording is complete on disk).
+  const std::string& recordingError() const;
 
   // ---- Reading -----------------------------------------------------------------------------
   Endpoint linkEndpoint(int k) const;
