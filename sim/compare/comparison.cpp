@@ -208,6 +208,12 @@ std::vector<Maneuver> maneuverWindows(const Scenario& s, double t_end) {
   return out;
 }
 
+std::string unmodelledBy(const Scenario& s) {
+  if (!s.testbed.base.actuators.any()) return "";
+  return "the base's thrusters and reaction wheel act in the simulation; no prediction includes "
+         "their wrenches or the gas they spend, so the errors below include their effect";
+}
+
 RunResult runForComparison(Simulation& sim, double max_duration, bool progress) {
   RunOptions ro;
   ro.write_files = false;
@@ -310,6 +316,7 @@ Comparison compareRun(const Scenario& s, const RunResult& r, const CompareOption
   out.sim = rec.sim;
   out.sim_drift = rec.sim.back() - rec.sim.front();
   out.maneuvers = maneuverWindows(s, out.t_end);
+  out.unmodelled = unmodelledBy(s);
 
   // The disturbances the simulation applied, for the informed prediction.
   std::unique_ptr<devices::DisturbanceModel> dist;
