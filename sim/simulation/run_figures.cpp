@@ -8,13 +8,13 @@
 
 namespace fssim {
 
-RowFigures::RowFigures(const Testbed& tb, const StateSampler& cols)
+RowFigures::RowFigures(const Testbed& tb, const StateSampler& cols, int row_cols)
     : cols_(cols), links_(static_cast<std::size_t>(tb.numJoints())) {
   for (const Link& L : tb.links) {
     lower_.push_back(L.lower);
     upper_.push_back(L.upper);
   }
-  first_.assign(static_cast<std::size_t>(cols.cols()), 0.0);
+  first_.assign(static_cast<std::size_t>(std::max(row_cols, cols.cols())), 0.0);
   last_ = first_;
 }
 

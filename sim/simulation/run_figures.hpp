@@ -21,9 +21,14 @@ inline constexpr double kLimitFlagTol = 1e-3;
 /// whose q is past the travel by more than kLimitFlagTol. add() allocates nothing.
 class RowFigures {
  public:
-  RowFigures(const Testbed& tb, const StateSampler& cols);
+  /// `row_cols`: the width of the rows add() takes (the sampler's columns first; default: only
+  /// those).
+  RowFigures(const Testbed& tb, const StateSampler& cols, int row_cols = 0);
   void add(std::span<const double> row);
   long rows() const { return rows_; }
+  /// The first and the last row added, whole (zeros before the first).
+  const std::vector<double>& first() const { return first_; }
+  const std::vector<double>& last() const { return last_; }
   /// base_start, base_end, links (name, q_end, peaks), momentum_max_abs and com_drift of `r`.
   void fill(const Testbed& tb, RunResult& r) const;
   /// The physics flags of the joints past their travel whose firmware made no limit stop

@@ -58,7 +58,6 @@ RunRecorder::RunRecorder(const Simulation& sim, const RecorderOptions& o)
       truth_(sim.model(), devices::MocapConfig{}, 0),
       vehicles_(sim.model()),
       pads_(sim),
-      figures_(std::make_unique<RowFigures>(s_.testbed, sampler_)),
       open_(openWindow(s_, o.accept_horizon)),
       accepted_(static_cast<std::size_t>(s_.testbed.numJoints()), 0) {
   o_.state_every = std::max(1, o_.state_every);
@@ -72,7 +71,7 @@ RunRecorder::RunRecorder(const Simulation& sim, const RecorderOptions& o)
   const std::vector<std::string>& extra = sim.extraColumns();  // actuators, loops
   r_.state.columns.insert(r_.state.columns.end(), extra.begin(), extra.end());
   row_.assign(static_cast<std::size_t>(r_.state.cols()), 0.0);
-  first_row_.reserve(row_.size());
+  figures_ = std::make_unique<RowFigures>(s_.testbed, sampler_, r_.state.cols());
   r_.captures.reserve(s_.captures.size());
   taken_.assign(s_.captures.size(), 0);
   if (o_.sink) return;  // rows leave as they come: nothing grows with the run
@@ -109,7 +108,6 @@ void RunRecorder::afterUpdate(Simulation& sim, bool final) {
     vehicles_.sample(sim.mj(), sim.data(), out);
     out += vehicles_.cols();
     sim.sampleExtra(out);
-    if (first_row_.empty()) first_row_.assign(row_.begin(), row_.end());  // capacity reserved
     figures_->add(row_);
     if (o_.sink) {
       o_.sink->stateRow(row_);
@@ -220,7 +218,8 @@ void RunRecorder::finish(const Simulation& sim, const std::string& error,
   r_.t_end = static_cast<double>(r_.steps) * s_.timestep;
   while (!open_.empty()) closeOldest();
   fillRunFigures(sim, *figures_, pads_, accepted_, r_);
-  r_.vehicles = vehicleSummaries(s_.testbed, first_row_, row_, vehicle_col_);
+  if (figures_->rows() > 0)
+    r_.vehicles = vehicleSummaries(s_.testbed, figures_->first(), figures_->last(), vehicle_col_);
   r_.mujoco_warnings = warnings.count();
   r_.first_mujoco_warning = warnings.first();
   r_.control = control::makeReport(sim.baseActuators(), sim.control(), sim.data());

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <filesystem>
 
 #include "fssim/sections/builtin_sections.hpp"
@@ -13,6 +15,21 @@
 
 namespace fssim {
 namespace {
+
+// `steps` twin steps with traffic: every link a command at k % 100 == 50, a 3-byte datagram to
+// link 1 at 60; `after` runs after each step. A template, not a std::function: nothing is
+// allocated while allocations are counted.
+template <class After>
+void drive(twin::Twin& tw, const twin::UdpSocket& client, int steps, After after) {
+  for (int k = 0; k < steps; ++k) {
+    if (k % 100 == 50)
+      for (int i = 0; i < 4; ++i) test::sendCommand(client, tw.linkEndpoint(i), 0.01f * i);
+    if (k % 100 == 60) client.sendTo(tw.linkEndpoint(1), std::array<uint8_t, 3>{1, 2, 3});
+    tw.serviceNetwork();
+    tw.step();
+    after();
+  }
+}
 
 TEST(TwinNoMalloc, StepsWithTrafficAndFaultsAllocateNothing) {
   test::MujocoWarningGuard guard;
@@ -35,15 +52,7 @@ TEST(TwinNoMalloc, StepsWithTrafficAndFaultsAllocateNothing) {
     t_seen = s_.time();
   });
   const twin::UdpSocket client = twin::UdpSocket::bound({block.ground, 0}, "test client");
-  const auto run = [&](int steps) {
-    for (int k = 0; k < steps; ++k) {
-      if (k % 100 == 50)
-        for (int i = 0; i < 4; ++i) test::sendCommand(client, tw->linkEndpoint(i), 0.01f * i);
-      if (k % 100 == 60) client.sendTo(tw->linkEndpoint(1), std::array<uint8_t, 3>{1, 2, 3});
-      tw->serviceNetwork();
-      tw->step();
-    }
-  };
+  const auto run = [&](int steps) { drive(*tw, client, steps, [] {}); };
   run(500);  // warm-up
   test::startCountingAllocations();
   run(3000);
@@ -96,15 +105,10 @@ TEST(TwinNoMalloc, AStreamingTwinRecordsInBoundedMemory) {
   const twin::TwinRecorder& rec = tw->recorder();
   std::size_t max_tel = 0, max_cmd = 0;
   const auto run = [&](int steps) {
-    for (int k = 0; k < steps; ++k) {
-      if (k % 100 == 50)
-        for (int i = 0; i < 4; ++i) test::sendCommand(client, tw->linkEndpoint(i), 0.01f * i);
-      if (k % 100 == 60) client.sendTo(tw->linkEndpoint(1), std::array<uint8_t, 3>{1, 2, 3});
-      tw->serviceNetwork();
-      tw->step();
+    drive(*tw, client, steps, [&] {
       max_tel = std::max(max_tel, rec.runRecorder().openTelemetry());
       max_cmd = std::max(max_cmd, rec.openCommands());
-    }
+    });
   };
   tw->startRecording();
   run(1000);  // warm-up

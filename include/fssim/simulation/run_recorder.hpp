@@ -125,7 +125,6 @@ class RunRecorder {
   std::vector<int64_t> accepted_;       ///< per link, final records accepted
   RunResult r_;
   std::vector<double> row_;
-  std::vector<double> first_row_;  ///< the run's first state row (the vehicles' start)
   std::vector<char> taken_;  ///< per capture request
   std::size_t next_capture_ = 0;
   double rest_since_ = -1.0;
