@@ -9,10 +9,12 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "fssim/compare/actuator_inputs.hpp"
 #include "fssim/compare/disturbance_wrenches.hpp"
 #include "fssim/devices/disturbances.hpp"
 #include "fssim/dynamics/drift.hpp"
 #include "fssim/dynamics/model.hpp"
+#include "fssim/dynamics/thruster_wrenches.hpp"
 
 namespace fssim::compare {
 
@@ -127,18 +129,35 @@ std::string commandLabel(const Scenario& s, const ScenarioCommand& c) {
   return fmt::format("{} {}", c.type, links);
 }
 
-// Everything that predicts base poses from a start state over a run of sample times.
+// Everything that predicts base poses from a start state over a run of sample times. With
+// the recorded actuators (`act`) it owns its model (spinModel()) and advances one physics step
+// at a time, each step's thrusts and wheel torque held as the simulation held them
+// (actuator_inputs.hpp).
 class Predictor {
  public:
-  Predictor(std::string name, const dyn::Model& m, const dyn::JointTrajectory& traj,
-            dyn::BaseDof dof, const CompareOptions& opt, dyn::AttitudeMode mode,
-            const devices::DisturbanceModel* dist)
-      : name_(std::move(name)), frozen_(mode == dyn::AttitudeMode::Frozen) {
+  Predictor(std::string name, const Scenario& s, const dyn::Model& shared,
+            const dyn::JointTrajectory& traj, dyn::BaseDof dof, const CompareOptions& opt,
+            dyn::AttitudeMode mode, const devices::DisturbanceModel* dist,
+            const RecordedActuators* act)
+      : name_(std::move(name)), frozen_(mode == dyn::AttitudeMode::Frozen), act_(act) {
     dyn::DriftOptions o;
     o.dof = dof;
     o.attitude = mode;
     o.ode = opt.ode;
     dyn::DriftTerms terms;
+    if (act_ != nullptr) {
+      own_ = std::make_unique<dyn::Model>(spinModel(s.testbed, shared.gravity_I));
+      const BaseActuators& a = s.testbed.base.actuators;
+      if (act_->thrusters()) {
+        thr_ = std::make_unique<dyn::ThrusterWrenches>(a.thrusters);
+        terms.wrenches.push_back(thr_.get());
+      }
+      if (act_->wheel()) {
+        spin_ = std::make_unique<RotorSpin>(a.wheel.inertia);
+        terms.internal = spin_.get();
+      }
+    }
+    const dyn::Model& m = own_ ? *own_ : shared;
     if (dist != nullptr) {
       wrenches_ = std::make_unique<DisturbanceWrenches>(*dist, m);
       terms.wrenches.push_back(wrenches_.get());
@@ -148,24 +167,62 @@ class Predictor {
   const std::string& name() const { return name_; }
   bool frozen() const { return frozen_; }
 
-  // Momentum of the simulated state at row k, as this predictor's model sees it.
+  // Momentum of the simulated state at row k, as this predictor's model sees it (the rotor's
+  // spin of that row included).
   dyn::Vec6 momentum(const Recording& rec, int k) {
+    if (act_ != nullptr) {
+      const double h_s = spin_ ? spin_->absoluteSpin(rec.pose[k].R_IB, rec.twist[k],
+                                                     act_->wheelSpeed(k))
+                               : 0.0;
+      holdStep(rec, k, h_s);
+    }
     return prop_->momentum(rec.t[static_cast<std::size_t>(k)], rec.pose[k], rec.twist[k]);
   }
 
-  // Predictions at rec.t[i0..i1] from `pose0`, `yaw0`, momentum `h` at rec.t[i0]; `h` is
-  // updated to the momentum at rec.t[i1] (unchanged when it is conserved).
+  // Predictions at rec.t[i0..i1] from `pose0`, `yaw0`, momentum `h` at rec.t[i0] (as
+  // momentum(rec, i0) left the actuators); `h` is updated to the momentum at rec.t[i1].
   std::vector<dyn::DriftSample> run(const Recording& rec, int i0, int i1,
                                     const dyn::BasePose& pose0, double yaw0, dyn::Vec6& h) {
-    const std::vector<double> times(rec.t.begin() + i0, rec.t.begin() + i1 + 1);
-    std::vector<dyn::DriftSample> out = prop_->run(rec.t[i0], pose0, yaw0, h, times);
+    std::vector<dyn::DriftSample> out;
+    if (act_ == nullptr) {
+      const std::vector<double> times(rec.t.begin() + i0, rec.t.begin() + i1 + 1);
+      out = prop_->run(rec.t[i0], pose0, yaw0, h, times);
+    } else {
+      out = actuatedRun(rec, i0, i1, pose0, yaw0, h);
+    }
     h = out.back().h_O;
     return out;
   }
 
  private:
+  // Step k's thrusts and wheel torque (rotor spin h_s at t_k).
+  void holdStep(const Recording& rec, int k, double h_s) {
+    if (thr_) thr_->setThrust(act_->thrust(k));
+    if (spin_) spin_->setStep(rec.t[static_cast<std::size_t>(k)], h_s, act_->wheelTorque(k));
+  }
+
+  // One step at a time.
+  std::vector<dyn::DriftSample> actuatedRun(const Recording& rec, int i0, int i1,
+                                            const dyn::BasePose& pose0, double yaw0,
+                                            const dyn::Vec6& h) {
+    std::vector<dyn::DriftSample> out;
+    out.reserve(static_cast<std::size_t>(i1 - i0 + 1));
+    prop_->start(rec.t[i0], pose0, yaw0, h);
+    out.push_back(prop_->advance(rec.t[i0]));
+    for (int k = i0; k < i1; ++k) {
+      const auto ks = static_cast<std::size_t>(k);
+      if (k > i0) holdStep(rec, k, spin_ ? spin_->spin(rec.t[ks]) : 0.0);
+      out.push_back(prop_->advance(rec.t[ks + 1]));
+    }
+    return out;
+  }
+
   std::string name_;
   bool frozen_ = false;
+  const RecordedActuators* act_ = nullptr;
+  std::unique_ptr<dyn::Model> own_;  // with actuators: spinModel()
+  std::unique_ptr<dyn::ThrusterWrenches> thr_;
+  std::unique_ptr<RotorSpin> spin_;
   std::unique_ptr<DisturbanceWrenches> wrenches_;  // the informed prediction's disturbances
   std::unique_ptr<dyn::DriftPropagator> prop_;
 };
@@ -206,12 +263,6 @@ std::vector<Maneuver> maneuverWindows(const Scenario& s, double t_end) {
   }
   if (!out.empty()) out.back().t1 = t_end;
   return out;
-}
-
-std::string unmodelledBy(const Scenario& s) {
-  if (!s.testbed.base.actuators.any()) return "";
-  return "the base's thrusters and reaction wheel act in the simulation; no prediction includes "
-         "their wrenches or the gas they spend, so the errors below include their effect";
 }
 
 RunResult runForComparison(Simulation& sim, double max_duration, bool progress) {
@@ -316,7 +367,6 @@ Comparison compareRun(const Scenario& s, const RunResult& r, const CompareOption
   out.sim = rec.sim;
   out.sim_drift = rec.sim.back() - rec.sim.front();
   out.maneuvers = maneuverWindows(s, out.t_end);
-  out.unmodelled = unmodelledBy(s);
 
   // The disturbances the simulation applied, for the informed prediction.
   std::unique_ptr<devices::DisturbanceModel> dist;
@@ -324,12 +374,18 @@ Comparison compareRun(const Scenario& s, const RunResult& r, const CompareOption
     dist = std::make_unique<devices::DisturbanceModel>(s.testbed, s.devices, s.devices_ctx);
     out.disturbances = dist->active();
   }
+  // The base actuators' recorded inputs, for every prediction but the thesis's shortcut.
+  std::unique_ptr<RecordedActuators> act;
+  if (s.testbed.base.actuators.any())
+    act = std::make_unique<RecordedActuators>(s.testbed, r.state);
   std::vector<Predictor> preds;
-  preds.emplace_back("analytic", model, traj, dof, opt, dyn::AttitudeMode::Propagated, nullptr);
-  preds.emplace_back("frozen", model, traj, dof, opt, dyn::AttitudeMode::Frozen, nullptr);
+  preds.emplace_back("analytic", s, model, traj, dof, opt, dyn::AttitudeMode::Propagated, nullptr,
+                     act.get());
+  preds.emplace_back("frozen", s, model, traj, dof, opt, dyn::AttitudeMode::Frozen, nullptr,
+                     nullptr);
   if (out.disturbances)
-    preds.emplace_back("informed", model, traj, dof, opt, dyn::AttitudeMode::Propagated,
-                       dist.get());
+    preds.emplace_back("informed", s, model, traj, dof, opt, dyn::AttitudeMode::Propagated,
+                       dist.get(), act.get());
 
   // Row of each maneuver start: the frozen prediction re-freezes its attitude there.
   std::vector<int> starts;

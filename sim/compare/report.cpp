@@ -63,7 +63,6 @@ nlohmann::ordered_json reportJson(const Comparison& c) {
   j["t_end"] = c.t_end;
   j["complete"] = c.complete;
   j["disturbances"] = c.disturbances;
-  if (!c.unmodelled.empty()) j["unmodelled"] = c.unmodelled;
   j["samples"] = c.t.size();
   j["sim"] = {
       {"start", xyz(c.sim.front())}, {"end", xyz(c.sim.back())}, {"drift", xyz(c.sim_drift)}};
@@ -201,7 +200,6 @@ std::string formatTable(const Comparison& c) {
                  "fssim compare {}: {} bearings, {} at {} s, {:.6g} s{}, {} maneuver(s)\n",
                  c.scenario, c.bearing, c.integrator, c.timestep, c.t_end,
                  c.complete ? "" : " (INCOMPLETE)", c.maneuvers.size());
-  if (!c.unmodelled.empty()) fmt::format_to(std::back_inserter(o), "  NOTE: {}\n", c.unmodelled);
   fmt::format_to(std::back_inserter(o), "  {:<18}{:>13}{:>13}{:>13}{:>15}{:>16}\n", "whole run",
                  "x [m]", "y [m]", "yaw [rad]", "max|pos| [m]", "max|yaw| [rad]");
   fmt::format_to(std::back_inserter(o), "  {:<18}{:>13.4e}{:>13.4e}{:>13.4e}\n", "simulated drift",

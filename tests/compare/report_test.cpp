@@ -9,8 +9,6 @@
 #include <filesystem>
 #include <sstream>
 
-#include "fssim/compare/comparison.hpp"
-#include "fssim/sections/builtin_sections.hpp"
 #include "fssim/util/atomic_file.hpp"
 
 namespace fssim::compare {
@@ -58,33 +56,6 @@ TEST(Report, JsonHoldsPredictionsManeuversAndMissedShares) {
   ASSERT_EQ(j["maneuvers"].size(), 1u);
   EXPECT_EQ(j["maneuvers"][0]["label"], "move A to 30 deg");
   EXPECT_TRUE(j["maneuvers"][0].contains("analytic"));
-}
-
-// A new user's `fssim compare` of an actuated scenario reported an analytic error twice the drift
-// with no word that the predictions leave the thrusters and wheel out: every shipped scenario
-// whose base has them says so (compare.json `unmodelled`, a NOTE line); the others do not.
-TEST(Report, AnActuatedBaseIsNamedAsUnmodelledInEveryShippedScenario) {
-  int actuated = 0, plain = 0;
-  for (const auto& e : fs::directory_iterator(fs::path(FSSIM_SOURCE_DIR) / "scenarios")) {
-    if (e.path().extension() != ".yaml") continue;
-    const Scenario s = loadScenario(e.path().string());
-    Comparison c = sample();
-    c.unmodelled = unmodelledBy(s);
-    const nlohmann::ordered_json j = reportJson(c);
-    const std::string table = formatTable(c);
-    if (s.testbed.base.actuators.any()) {
-      ++actuated;
-      ASSERT_TRUE(j.contains("unmodelled")) << e.path();
-      EXPECT_NE(j["unmodelled"].get<std::string>().find("thrusters"), std::string::npos);
-      EXPECT_NE(table.find("NOTE: the base's thrusters"), std::string::npos) << table;
-    } else {
-      ++plain;
-      EXPECT_FALSE(j.contains("unmodelled")) << e.path();
-      EXPECT_EQ(table.find("NOTE:"), std::string::npos) << e.path();
-    }
-  }
-  EXPECT_GE(actuated, 3);
-  EXPECT_GE(plain, 10);
 }
 
 TEST(Report, CsvHasAHeaderAndOneRowPerStridePlusTheLast) {

@@ -76,10 +76,6 @@ struct Comparison {
   double t_end = 0.0;
   bool complete = true;                                 ///< the run reached its duration
   bool disturbances = false;                            ///< bearing/table disturbances were on
-  /// What the simulation applied that no prediction models ("" when nothing): today the base's
-  /// thrusters and reaction wheel (their wrenches and the falling gas mass are not fed to the
-  /// analytic propagator), so an actuated run's prediction errors are not the model's.
-  std::string unmodelled;
   std::vector<double> t;                                ///< sample times [s]
   std::vector<Eigen::Vector3d> sim;                     ///< simulated x, y, yaw
   Eigen::Vector3d sim_drift = Eigen::Vector3d::Zero();  ///< sim at t_end minus at t = 0
@@ -103,8 +99,6 @@ Comparison compareRun(const Scenario& s, const RunResult& r, const CompareOption
 
 /// Runs `s` in MuJoCo for comparison: one state row per physics step, no files, no render.
 /// `max_duration` > 0 shortens the run (RunOptions::max_duration).
-/// Comparison::unmodelled for scenario `s`: "" unless its base has thrusters or a wheel.
-std::string unmodelledBy(const Scenario& s);
 RunResult runForComparison(const Scenario& s, double max_duration = 0.0, bool progress = false);
 /// Same on an opened simulation (whose compiled model a ghost video can then reuse).
 RunResult runForComparison(Simulation& sim, double max_duration = 0.0, bool progress = false);
