@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace fssim {
 
@@ -23,6 +24,23 @@ CompiledModelPtr compileScenarioModel(const Scenario& s, int min_w, int min_h) {
   } catch (const std::exception& e) {
     throw InputError(s.file, s.where.model.line, s.where.model.key, e.what());
   }
+}
+
+CompiledModelPtr checkSharedModel(const Scenario& s, CompiledModelPtr cm) {
+  const ModelOptions want = modelOptions(s);
+  const ModelOptions& have = cm->options();
+  const Testbed& tb = cm->testbed();
+  const char* diff = have.bearing != want.bearing                               ? "bearing model"
+                     : have.integrator != want.integrator                       ? "integrator"
+                     : have.timestep != effectiveTimestep(s.testbed, want.timestep) ? "timestep"
+                     : tb.name != s.testbed.name                                ? "testbed"
+                     : tb.numJoints() != s.testbed.numJoints()                  ? "links"
+                     : tb.vehicles.size() != s.testbed.vehicles.size()          ? "vehicles"
+                                                                                : nullptr;
+  if (diff)
+    throw std::invalid_argument(
+        fmt::format("the shared model is not a model of scenario '{}': its {} differs", s.name, diff));
+  return cm;
 }
 
 void checkRenderCamera(const RenderRequest& r, const CompiledModel& cm, const std::string& key) {

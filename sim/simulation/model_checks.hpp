@@ -13,6 +13,11 @@ namespace fssim {
 /// become InputErrors at Scenario::where.model.
 CompiledModelPtr compileScenarioModel(const Scenario& s, int min_w, int min_h);
 
+/// `cm` when it is a model of `s` (another run's, shared): the scenario's bearing model,
+/// integrator and timestep, its testbed's name, links and vehicles; std::invalid_argument
+/// naming the first difference otherwise.
+CompiledModelPtr checkSharedModel(const Scenario& s, CompiledModelPtr cm);
+
 /// The devices' timestep bound (at Scenario::where.timestep) and the render requests' cameras
 /// (at each request's line).
 void checkScenarioAgainstModel(const Scenario& s, const CompiledModel& cm,

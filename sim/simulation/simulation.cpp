@@ -89,8 +89,10 @@ Simulation::~Simulation() = default;
 
 void Simulation::init(const OpenOptions& opt) {
   const Scenario& s = *scenario_;
-  cm_ = compileScenarioModel(s, opt.min_offwidth, opt.min_offheight);
-  d_.reset(mj_makeData(cm_->mj()));
+  cm_ = opt.shared_model ? checkSharedModel(s, opt.shared_model)
+                         : compileScenarioModel(s, opt.min_offwidth, opt.min_offheight);
+  rm_ = RunModel(cm_, opt.own_model || runNeedsOwnModel(s));
+  d_.reset(mj_makeData(mj()));
   if (!d_) throw std::runtime_error("MuJoCo could not allocate the simulation's data");
   dt_ = cm_->timestep();
   makeDevices();
@@ -126,7 +128,7 @@ void Simulation::makeDevices() {
 // Initial state: base pose and joint positions, at rest; the vehicles at their pose and twist.
 void Simulation::setInitialState() {
   const Scenario& s = *scenario_;
-  const mjModel* m = cm_->mj();
+  const mjModel* m = mj();
   mjData* d = d_.get();
   const ModelIndex& ix = cm_->index();
   mj_resetData(m, d);
@@ -149,6 +151,7 @@ void Simulation::setInitialState() {
 }
 
 void Simulation::reset() {
+  rm_.restore();
   makeDevices();
   setInitialState();
   gs_.reset();
@@ -204,9 +207,9 @@ void Simulation::updateDevices() {
   if (gs_.tickAt(k_) && !last)
     for (int i = 0; i < numLinks(); ++i)
       if (gs_.plans(i)) send(i, gs_.command(i, t), t, -1);
-  if (ctl_) ctl_->update(k_, cm_->mj(), d_.get(), *dev_, act_.get());
-  dev_->beforeStep(cm_->mj(), d_.get());
-  if (act_) act_->beforeStep(cm_->mj(), d_.get());
+  if (ctl_) ctl_->update(k_, mj(), d_.get(), *dev_, act_.get());
+  dev_->beforeStep(mj(), d_.get());
+  if (act_) act_->beforeStep(mj(), d_.get());
   for (int i = 0; i < numLinks(); ++i) tau_[static_cast<std::size_t>(i)] = dev_->outputTorque(i);
   collectTelemetry();
 }
@@ -234,7 +237,7 @@ void Simulation::collectTelemetry() {
 void Simulation::integrate() {
   if (diverged()) throw Error(ErrorKind::Diverged, "", 0, "", "the simulation diverged: " + error_);
   if (finished()) throw std::logic_error("the scenario has ended");
-  const mjModel* m = cm_->mj();
+  const mjModel* m = mj();
   mjData* d = d_.get();
   // d holds the forward pass of this state, so only the new controls are redone.
   stepAfterForward(m, d);
@@ -272,7 +275,7 @@ long Simulation::advanceTo(double t) {
 }
 
 BaseState Simulation::base() const {
-  const mjModel* m = cm_->mj();
+  const mjModel* m = mj();
   const mjData* d = d_.get();
   const int b = cm_->index().base_body;
   BaseState s;
@@ -289,11 +292,11 @@ BaseState Simulation::base() const {
   return s;
 }
 
-devices::MocapSample Simulation::captureMocap() { return dev_->capture(cm_->mj(), d_.get()); }
+devices::MocapSample Simulation::captureMocap() { return dev_->capture(mj(), d_.get()); }
 
 Eigen::Matrix<double, 6, 1> Simulation::momentum() const {
   Eigen::Vector3d P, L, c;
-  systemMomentum(cm_->mj(), d_.get(), P, L, c);
+  systemMomentum(mj(), d_.get(), P, L, c);
   Eigen::Matrix<double, 6, 1> h;
   h << P, L;
   return h;
@@ -309,7 +312,7 @@ void Simulation::sampleExtra(double* out) const {
 
 Eigen::Vector3d Simulation::centerOfMass() const {
   Eigen::Vector3d P, L, c;
-  systemMomentum(cm_->mj(), d_.get(), P, L, c);
+  systemMomentum(mj(), d_.get(), P, L, c);
   return c;
 }
 

@@ -43,6 +43,7 @@
 #include "fssim/model/mjcf.hpp"
 #include "fssim/scenario/scenario.hpp"
 #include "fssim/simulation/ground_station.hpp"
+#include "fssim/simulation/run_model.hpp"
 
 namespace fssim {
 
@@ -52,6 +53,13 @@ struct OpenOptions {
   /// Smallest offscreen framebuffer the compiled model must offer for renders of this run [px]
   /// (the scenario's own render requests are always accounted for).
   int min_offwidth = 0, min_offheight = 0;
+  /// The run steps its own copy of the mjModel (run_model.hpp) even when runNeedsOwnModel says
+  /// it need not (it does whenever that says so).
+  bool own_model = false;
+  /// A compiled model to share instead of compiling one (another Simulation's modelPtr() of the
+  /// same scenario); it must have the scenario's bearing model, integrator and timestep and its
+  /// testbed's links and vehicles (std::invalid_argument otherwise). nullptr: compile.
+  CompiledModelPtr shared_model;
 };
 
 /// A testbed opened without a scenario.
@@ -112,7 +120,14 @@ class Simulation {
   const std::shared_ptr<const Scenario>& scenarioPtr() const { return scenario_; }
   const CompiledModel& model() const { return *cm_; }
   const CompiledModelPtr& modelPtr() const { return cm_; }
-  const mjModel* mj() const { return cm_->mj(); }
+  /// The model this run steps and reads: its own copy when it has one (run_model.hpp), else
+  /// the compiled model's. Everything that steps or samples this run uses this one.
+  const mjModel* mj() const { return rm_.get(); }
+  /// True when the run steps its own copy of the model.
+  bool ownsModel() const { return rm_.owned(); }
+  /// The run's own copy, whose fields may change between steps (reset() restores them);
+  /// nullptr when the run steps the compiled model.
+  mjModel* mutableModel() { return rm_.mutableCopy(); }
   /// The MuJoCo state (forward pass current after every integrate()).
   const mjData* data() const { return d_.get(); }
   int numLinks() const { return cm_->numLinks(); }
@@ -160,7 +175,8 @@ class Simulation {
   bool diverged() const { return !error_.empty(); }
   /// Why the simulation stopped ("" while it runs).
   const std::string& error() const { return error_; }
-  /// Back to the initial state, devices fresh and seeded as at the start.
+  /// Back to the initial state, devices fresh and seeded as at the start, the run's own model
+  /// (if any) back to the compiled model's fields.
   void reset();
 
   // ---- Reading --------------------------------------------------------------------------------
@@ -211,6 +227,7 @@ class Simulation {
 
   std::shared_ptr<const Scenario> scenario_;
   CompiledModelPtr cm_;
+  RunModel rm_;
   MjDataPtr d_;
   std::unique_ptr<devices::DeviceSet> dev_;
   std::unique_ptr<devices::BaseActuatorSet> act_;

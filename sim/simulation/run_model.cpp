@@ -1,0 +1,22 @@
+#include "fssim/simulation/run_model.hpp"
+
+#include <stdexcept>
+#include <utility>
+
+namespace fssim {
+
+RunModel::RunModel(CompiledModelPtr cm, bool own_copy) : cm_(std::move(cm)) {
+  if (!cm_) throw std::invalid_argument("RunModel needs a compiled model");
+  if (!own_copy) return;
+  copy_.reset(mj_copyModel(nullptr, cm_->mj()));
+  if (!copy_) throw std::runtime_error("MuJoCo could not allocate the run's copy of the model");
+}
+
+void RunModel::restore() {
+  // Same source, same buffer size: mj_copyModel copies into the existing buffer.
+  if (copy_) mj_copyModel(copy_.get(), cm_->mj());
+}
+
+bool runNeedsOwnModel(const Scenario& /*s*/) { return false; }
+
+}  // namespace fssim
