@@ -19,6 +19,7 @@
     <material name="floor" texture="floor" texrepeat="16 16" specular="0.1"/>
     <material name="base" specular="0.3" shininess="0.5" rgba="0.78 0.78 0.8 1"/>
     <material name="link" specular="0.3" shininess="0.5"/>
+    <material name="tank" specular="0.6" shininess="0.8" rgba="0.52 0.55 0.6 1"/>
     <material name="pad" specular="0.2" rgba="0.08 0.08 0.08 1"/>
     <material name="housing" specular="0.5" shininess="0.8" rgba="0.25 0.25 0.27 1"/>
   </asset>
@@ -34,7 +35,17 @@
       <joint name="base_y" type="slide" axis="0 1 0"/>
       <joint name="base_yaw" type="hinge" axis="0 0 1"/>
       <inertial pos="0 0 0" mass="12" fullinertia="0.22 0.22 0.22 0 0 0"/>
-      <geom name="base_box" type="box" size="0.16 0.16 0.2" material="base" contype="0" conaffinity="0"/>
+      <geom name="base_deck_bottom" type="box" size="0.16 0.16 0.006" pos="0 0 -0.194" material="base" contype="0" conaffinity="0"/>
+      <geom name="base_deck_top" type="box" size="0.16 0.16 0.006" pos="0 0 0.194" material="base" contype="0" conaffinity="0"/>
+      <geom name="base_post0" type="cylinder" size="0.012 0.188" pos="0.148 0.148 0" material="housing" contype="0" conaffinity="0"/>
+      <geom name="base_post1" type="cylinder" size="0.012 0.188" pos="0.148 -0.148 0" material="housing" contype="0" conaffinity="0"/>
+      <geom name="base_post2" type="cylinder" size="0.012 0.188" pos="-0.148 0.148 0" material="housing" contype="0" conaffinity="0"/>
+      <geom name="base_post3" type="cylinder" size="0.012 0.188" pos="-0.148 -0.148 0" material="housing" contype="0" conaffinity="0"/>
+      <geom name="base_tank" type="cylinder" size="0.096 0.188" pos="0 0 0" material="tank" contype="0" conaffinity="0"/>
+      <geom name="base_pad0_stud" type="cylinder" size="0.0105 0.01899999999999999" pos="0.1 0 -0.219" material="housing" contype="0" conaffinity="0"/>
+      <geom name="base_pad1_stud" type="cylinder" size="0.0105 0.01899999999999999" pos="-0.05 0.0866 -0.219" material="housing" contype="0" conaffinity="0"/>
+      <geom name="base_pad2_stud" type="cylinder" size="0.0105 0.01899999999999999" pos="-0.05 -0.0866 -0.219" material="housing" contype="0" conaffinity="0"/>
+      <geom name="base_mount0" type="box" size="0.022928500000000004 0.05 0.045" pos="0.1829285 0.015531 -0.13" material="housing" contype="0" conaffinity="0"/>
       <site name="base_marker" pos="0 0 0.2" size="0.02" rgba="0.9 0.1 0.1 1"/>
       <camera name="track" mode="trackcom" pos="0 -2.2 2.0" xyaxes="1 0 0 0 0.6727 0.7399"/>
       <geom name="base_pad0_disc" type="cylinder" size="0.035 0.006" pos="0.1 0 -0.244" material="pad" contype="0" conaffinity="0" group="1"/>

@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <string>
+#include <vector>
 
 #include "fssim/model/testbed.hpp"
 
@@ -20,6 +22,17 @@ inline constexpr double kPadThickness = 0.012;
 // Colours of the parts that are not set per testbed (RGBA).
 inline constexpr std::array<double, 4> kPadRgba{0.08, 0.08, 0.08, 1.0};
 inline constexpr std::array<double, 4> kHousingRgba{0.25, 0.25, 0.27, 1.0};
+inline constexpr std::array<double, 4> kTankRgba{0.52, 0.55, 0.60, 1.0};
+// Visual sizes of the FSS's structure (basePartShapes) [m, or a fraction of the footprint's
+// smaller side or of a pad's radius]: deck plates, corner posts, the compressed-air tank
+// (TESTBED_FACTS: "the FSS houses a tank of compressed air"), the pads' ball studs and the arm
+// mount plates on the faces.
+inline constexpr double kDeckThickness = 0.012;
+inline constexpr double kPostRadius = 0.012;
+inline constexpr double kTankRadiusFraction = 0.3;
+inline constexpr double kStudRadiusFraction = 0.3;
+inline constexpr double kMountPlateHalfWidth = 0.05;
+inline constexpr double kMountPlateHalfHeight = 0.045;
 // The lab around the table (visual only): the granite monolith's half thickness, the gap under
 // the table plane that keeps its top face from z-fighting, its top's height above the floor,
 // the floor's half size [m], and the granite texture's size [texels].
@@ -56,6 +69,31 @@ struct Shape {
 
 /// The base's footprint box, centred on the base CoM, in B.
 Shape baseBox(const Base& B);
+
+/// One visual part of the FSS's structure, in B: a name suffix (the geom is `<body>_<suffix>`)
+/// and what it is made of.
+struct BasePart {
+  enum class Material { Deck, Post, Tank, Stud, Mount };
+  std::string suffix;
+  Material material = Material::Deck;
+  Shape shape;
+};
+/// Joint 1 of an arm mounted on the base: its face's yaw [rad] (a multiple of 90 deg) and the
+/// joint's position in B [m].
+struct ArmMount {
+  double yaw = 0.0;
+  Eigen::Vector3d joint1 = Eigen::Vector3d::Zero();
+};
+/// The FSS drawn from the testbed's figures, all inside the footprint box F = footprint (fx, fy,
+/// fz) centred on the CoM: a bottom and a top deck (fx x fy x kDeckThickness, at z = -fz/2 and
+/// +fz/2 - kDeckThickness), four corner posts between them, the air tank on the CoM's vertical
+/// (radius kTankRadiusFraction min(fx, fy), from deck to deck), a ball stud from each pad's top
+/// face up to the bottom deck (where the pad lies below it), and for each arm a plate on its
+/// face at joint 1's height, reaching out to joint 1 when that lies beyond the face. Visual
+/// only: the bodies' mass and inertia are the testbed's.
+std::vector<BasePart> basePartShapes(const Base& B, const std::vector<ArmMount>& arms);
+/// The arm mounts of a testbed's base (one per arm, from its root link's joint frame).
+std::vector<ArmMount> armMounts(const Testbed& tb);
 /// A link's bar from its joint to its distal joint (a, 0, 0), in L (only drawn when a > 0).
 Shape linkBar(const Link& L);
 /// The servo housing: a cylinder on the link frame's z axis at the joint, in L.

@@ -153,10 +153,31 @@ class Writer {
     line(2, "<material name=\"base\" specular=\"0.3\" shininess=\"0.5\" rgba=\"" +
                 rgba(tb_.base.rgba) + "\"/>");
     line(2, "<material name=\"link\" specular=\"0.3\" shininess=\"0.5\"/>");
+    line(2, "<material name=\"tank\" specular=\"0.6\" shininess=\"0.8\" rgba=\"" +
+                rgba(detail::kTankRgba) + "\"/>");
     line(2, "<material name=\"pad\" specular=\"0.2\" rgba=\"" + rgba(detail::kPadRgba) + "\"/>");
     line(2, "<material name=\"housing\" specular=\"0.5\" shininess=\"0.8\" rgba=\"" +
                 rgba(detail::kHousingRgba) + "\"/>");
     line(1, "</asset>");
+  }
+
+  // The FSS's structure (visual only: no contacts, no mass). `deck_rgba`: the decks' colour
+  // over the base material (a vehicle's own colour), or empty for the material's.
+  void writeBaseParts(int depth, const std::string& body, const std::vector<detail::BasePart>& parts,
+                      const std::string& deck_rgba) {
+    using M = detail::BasePart::Material;
+    for (const detail::BasePart& p : parts) {
+      const bool box = p.shape.type == detail::Shape::Type::Box;
+      const std::string size = box ? vec(p.shape.half)
+                                   : num(p.shape.half.x()) + " " + num(p.shape.half.y());
+      const char* mat = p.material == M::Deck ? "base" : p.material == M::Tank ? "tank" : "housing";
+      const std::string colour =
+          p.material == M::Deck && !deck_rgba.empty() ? " rgba=\"" + deck_rgba + "\"" : "";
+      line(depth, fmt::format("<geom name=\"{}_{}\" type=\"{}\" size=\"{}\" pos=\"{}\" "
+                              "material=\"{}\"{} contype=\"0\" conaffinity=\"0\"/>",
+                              body, p.suffix, box ? "box" : "cylinder", size, vec(p.shape.pos),
+                              mat, colour));
+    }
   }
 
   // Pad geometry: a visual disc, and in the contact model a frictionless contact sphere whose
@@ -192,9 +213,7 @@ class Writer {
     const BaseBodyInertia bi = baseBodyInertia(B.mass, B.inertia, B.actuators.wheel);
     line(3, fmt::format("<inertial pos=\"0 0 0\" mass=\"{}\" {}/>", num(bi.mass),
                         fullinertia(bi.inertia)));
-    line(3, fmt::format("<geom name=\"base_box\" type=\"box\" size=\"{}\" material=\"base\" "
-                        "contype=\"0\" conaffinity=\"0\"/>",
-                        vec(detail::baseBox(B).half)));
+    writeBaseParts(3, "base", detail::basePartShapes(B, detail::armMounts(tb_)), "");
     line(3, fmt::format("<site name=\"base_marker\" pos=\"{}\" size=\"0.02\" "
                         "rgba=\"0.9 0.1 0.1 1\"/>",
                         vec(B.marker)));
@@ -244,9 +263,7 @@ class Writer {
     }
     line(3, fmt::format("<inertial pos=\"0 0 0\" mass=\"{}\" {}/>", num(B.mass),
                         fullinertia(B.inertia)));
-    line(3, fmt::format("<geom name=\"{}_box\" type=\"box\" size=\"{}\" rgba=\"{}\" "
-                        "contype=\"0\" conaffinity=\"0\"/>",
-                        name, vec(detail::baseBox(B).half), rgba(B.rgba)));
+    writeBaseParts(3, name, detail::basePartShapes(B, {}), rgba(B.rgba));
     line(3, fmt::format("<site name=\"{}_marker\" pos=\"{}\" size=\"0.02\" "
                         "rgba=\"0.9 0.1 0.1 1\"/>",
                         name, vec(B.marker)));

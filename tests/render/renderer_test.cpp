@@ -79,14 +79,14 @@ TEST(Renderer, StillHasRequestedSizeAndIsNotBlank) {
   test::expectNoMujocoWarnings(d.get());
 }
 
-// The base's silhouette (segmentation pixels of geom base_box) is centred where the camera
-// projection of the base centre says, for the fixed top camera and the tracking camera.
+// The base's silhouette (segmentation pixels of its top deck, base_deck_top) is centred where
+// the camera projection of the base centre says, for the fixed top camera and the tracking camera.
 TEST(Renderer, BaseAppearsAtItsProjectedPosition) {
   MujocoWarningGuard guard;
   const test::TestModel m = test::nominalModel();
   MjDataPtr d(mj_makeData(m.get()));
   const int W = 320, H = 240;
-  const int box = mj_name2id(m.get(), mjOBJ_GEOM, "base_box");
+  const int box = mj_name2id(m.get(), mjOBJ_GEOM, "base_deck_top");
   const int base = mj_name2id(m.get(), mjOBJ_BODY, "base");
   ASSERT_GE(box, 0);
   for (const char* cam_name : {"top", "track"}) {

@@ -62,10 +62,10 @@ TEST_F(SceneTest, GeomsAreTheModelsWithMujocosColourRule) {
   const auto geom = [&](const char* name) {
     return s["geoms"][static_cast<std::size_t>(geomId(name))];
   };
-  // base_box: default geom rgba, so the material's; A_bar: its own rgba over the material.
-  EXPECT_EQ(m->geom_bodyid[geomId("base_box")], m.cm->index().base_body);
-  const int mat = m->geom_matid[geomId("base_box")];
-  EXPECT_FLOAT_EQ(geom("base_box")["rgba"][0].get<float>(), m->mat_rgba[4 * mat]);
+  // base_deck_top: default geom rgba, so the material's; A_bar: its own rgba over the material.
+  EXPECT_EQ(m->geom_bodyid[geomId("base_deck_top")], m.cm->index().base_body);
+  const int mat = m->geom_matid[geomId("base_deck_top")];
+  EXPECT_FLOAT_EQ(geom("base_deck_top")["rgba"][0].get<float>(), m->mat_rgba[4 * mat]);
   EXPECT_FLOAT_EQ(geom("A_bar")["rgba"][2].get<float>(), 0.75f);
   EXPECT_EQ(geom("table")["type"], "plane");
   EXPECT_EQ(s["cameras"].size(), 3u);
