@@ -28,7 +28,7 @@
     <geom name="table" type="plane" size="2 2 0.05" material="granite" condim="1" contype="1" conaffinity="0"/>
     <geom name="table_slab" type="box" size="2 2 0.15" pos="0 0 -0.151" material="granite_side" contype="0" conaffinity="0" group="0"/>
     <geom name="lab_floor" type="plane" size="8 8 0.05" pos="0 0 -0.8" material="floor" contype="0" conaffinity="0" group="0"/>
-    <camera name="top" pos="0 0 5.0698484809835" xyaxes="1 0 0 0 1 0"/>
+    <camera name="top" pos="0 0 6.035533905932738" xyaxes="1 0 0 0 1 0"/>
     <camera name="oblique" pos="2.2 -2.6 2.0" xyaxes="0.7634 0.6459 0 -0.3163 0.3738 0.8719"/>
     <body name="base" pos="0 0 0.25">
       <joint name="base_x" type="slide" axis="1 0 0"/>
@@ -47,7 +47,7 @@
       <geom name="base_pad2_stud" type="cylinder" size="0.0105 0.01899999999999999" pos="-0.05 -0.0866 -0.219" material="housing" contype="0" conaffinity="0"/>
       <geom name="base_mount0" type="box" size="0.020000000000000004 0.05 0.045" pos="0.18 0 -0.13" material="housing" contype="0" conaffinity="0"/>
       <site name="base_marker" pos="0 0 0.2" size="0.02" rgba="0.9 0.1 0.1 1"/>
-      <camera name="track" mode="trackcom" pos="0 -2.2 2.0" xyaxes="1 0 0 0 0.6727 0.7399"/>
+      <camera name="track" mode="trackcom" pos="0 -3.0 2.73" xyaxes="1 0 0 0 0.6727 0.7399"/>
       <geom name="base_pad0_disc" type="cylinder" size="0.035 0.006" pos="0.1 0 -0.244" material="pad" contype="0" conaffinity="0" group="1"/>
       <site name="base_pad0" pos="0.1 0 -0.25" size="0.005" group="4"/>
       <geom name="base_pad1_disc" type="cylinder" size="0.035 0.006" pos="-0.05 0.0866 -0.244" material="pad" contype="0" conaffinity="0" group="1"/>

@@ -231,6 +231,21 @@ var FssimViewer = (function () {
         self.scene.dirty = true;
         self.scene.render();
       },
+      // The plumes drawn now (thruster name, length [m]) and the links whose rule marker shows.
+      // At time t when given (the scene only: seek draws it).
+      plumes: function (t) {
+        if (t !== undefined) self.scene.setTime(t);
+        return self.scene.plumes.filter(function (p) { return p.group.visible; })
+            .map(function (p) { return { name: p.name, length: p.length }; });
+      },
+      setPlumesVisible: function (on) {
+        self.scene.showPlumes = on;
+        self.scene.setTime(self.t);
+        self.scene.render();
+      },
+      ruleMarks: function () {
+        return self.scene.marks.filter(function (m) { return m.ball.visible; }).map(function (m) { return m.name; });
+      },
       cursors: function () {
         return self.plotsView.items.filter(function (it) { return it.graph && !it.el.hidden; }).map(function (it) {
           var r = it.graphEl.getBoundingClientRect();

@@ -124,6 +124,8 @@ var FssimSources = (function () {
     return { t: f64(f.t), bodies: f.bodies, sites: f.sites, pose: f32(f.pose),
              site_pos: f32(f.site_pos), camera_pose: f32(f.camera_pose),
              ghost: f.ghost ? f32(f.ghost) : null, camera_count: f.camera_count,
+             thruster_count: f.thruster_count || 0,
+             thrust: f.thrust ? f32(f.thrust) : new Float32Array(0),
              stride: f.stride, source_rows: f.source_rows };
   }
   function decodePlot(p) {

@@ -103,6 +103,41 @@ var FssimScene = (function () {
     g.setDrawRange(0, 1);
   }
 
+  // The renders' events (render/scene_decor.hpp, sizes from the scene JSON): a plume per
+  // thruster (a bright core in a translucent sheath, ellipsoids along the exhaust from the
+  // nozzle, in the base's frame) and a ball over each link's joint for the 85 deg rule.
+  function translucent(rgba) {
+    return new THREE.MeshBasicMaterial({ color: colour(rgba), transparent: true, opacity: rgba[3], depthWrite: false });
+  }
+  function addPlumes(self, s, pal) {
+    var unit = new THREE.SphereBufferGeometry(1, 16, 12), z = new THREE.Vector3(0, 0, 1);
+    self.plumes = (s.thrusters || []).map(function (th) {
+      var grp = new THREE.Group();
+      grp.name = 'plume_' + th.name;
+      grp.position.set(th.pos[0], th.pos[1], th.pos[2]);
+      grp.quaternion.setFromUnitVectors(z, new THREE.Vector3(th.exhaust[0], th.exhaust[1], th.exhaust[2]));
+      var sheath = new THREE.Mesh(unit, translucent(pal.plume_sheath)), core = new THREE.Mesh(unit, translucent(pal.plume_core));
+      grp.add(sheath);
+      grp.add(core);
+      grp.visible = false;
+      self.groups[th.body].add(grp);
+      return { name: th.name, group: grp, sheath: sheath, core: core, length: 0 };
+    });
+  }
+  function addRuleMarks(self, s, pal, summary) {
+    var m = s.rule_mark, geo = new THREE.SphereBufferGeometry(m.radius, 16, 12), mat = translucent(pal.rule);
+    self.ruleEvents = ((summary && summary.rule_events) || []).map(function (e) {
+      return { t: e.t, link: s.links.findIndex(function (l) { return l.name === e.link; }) };
+    });
+    self.marks = (s.links || []).map(function (l) {
+      var ball = new THREE.Mesh(geo, mat);
+      ball.name = 'rule_' + l.name;
+      ball.visible = false;
+      self.scene.add(ball);
+      return { name: l.name, body: l.body, ball: ball };
+    });
+  }
+
   function Scene(canvas, data, frames) {
     var s = data.scene, self = this;
     this.sceneData = s;
@@ -142,6 +177,9 @@ var FssimScene = (function () {
       self.groups[g.body].add(o);
       if (self.ghost && g.body === s.base) self.ghost.add(geomObject(g, s.extent, ghostMat));
     });
+    this.showPlumes = true;
+    addPlumes(this, s, pal);
+    addRuleMarks(this, s, pal, data.summary);
     this.trails = [];
     this.trailSources = [];  // per trail: [array name, stride, offset] in the frames
     var ib = frames.bodies.indexOf(s.base);
@@ -217,9 +255,38 @@ var FssimScene = (function () {
     for (var k = 0; k < nb; ++k) this.pose(this.groups[f.bodies[k]], f.pose, 7 * k, 7 * nb, i, w);
     if (this.ghost) this.pose(this.ghost, f.ghost, 0, 7, i, w);
     for (var j = 0; j < this.trails.length; ++j) this.trails[j].geometry.setDrawRange(0, i + 1);
+    this.setPlumes(i);
+    this.setRuleMarks(t);
     if (this.cameraIndex >= 0) {
       var nc = this.frames.camera_count;
       this.pose(this.camera, f.camera_pose, 7 * this.cameraIndex, 7 * nc, i, w);
+    }
+  };
+
+  // Plumes as the state row at or before the time (frame i) records the thrust, as the renders.
+  Scene.prototype.setPlumes = function (i) {
+    var f = this.frames, n = f.thruster_count || 0, pl = this.sceneData.plume;
+    for (var k = 0; k < this.plumes.length; ++k) {
+      var T = k < n && f.thrust.length >= (i + 1) * n ? f.thrust[i * n + k] : 0, p = this.plumes[k];
+      p.length = T > pl.min_thrust ? pl.meters_per_newton * T : 0;
+      p.group.visible = this.showPlumes && p.length > 0;
+      if (!(p.length > 0)) continue;
+      var r = pl.radius0 + pl.spread * p.length, cr = pl.core_width * r, cl = pl.core_length * p.length;
+      p.sheath.scale.set(r, r, 0.5 * p.length);
+      p.sheath.position.set(0, 0, 0.5 * p.length);
+      p.core.scale.set(cr, cr, cl);
+      p.core.position.set(0, 0, cl);
+    }
+  };
+
+  // A link's ball shows for rule_mark.seconds after its last rule event at or before t.
+  Scene.prototype.setRuleMarks = function (t) {
+    var last = this.marks.map(function () { return -Infinity; }), secs = this.sceneData.rule_mark.seconds;
+    this.ruleEvents.forEach(function (e) { if (e.link >= 0 && e.t <= t + 1e-9) last[e.link] = Math.max(last[e.link], e.t); });
+    for (var k = 0; k < this.marks.length; ++k) {
+      var mk = this.marks[k], on = t - last[k] < secs;
+      mk.ball.visible = on;
+      if (on) mk.ball.position.copy(this.groups[mk.body].position).add(new THREE.Vector3(0, 0, this.sceneData.rule_mark.lift));
     }
   };
 

@@ -41,6 +41,8 @@ inline constexpr double kSlabGap = 0.001;
 inline constexpr double kTableHeight = 0.8;
 inline constexpr double kFloorHalfSize = 8.0;
 inline constexpr int kGraniteTexels = 512;
+// The top camera's view: the table's half size times this fills half the image height.
+inline constexpr double kTopMargin = 1.25;
 
 /// Link frame L_i at q = 0 in its parent's frame (B or L_parent): the joint frame J_i moved by
 /// the joint offset (revolute: rotated by `offset` about `axis`; prismatic: translated by

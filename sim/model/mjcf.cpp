@@ -89,8 +89,11 @@ class Writer {
                           num(half.x()), num(half.y())));
       writeLab(half);
     }
-    // Fixed cameras: the whole table from above, and an oblique view of its centre.
-    const double top_h = std::max(half.x(), half.y()) / std::tan(22.5 * M_PI / 180.0) * 1.05;
+    // Fixed cameras: the whole table from above, and an oblique view of its centre. The top
+    // camera leaves a margin of the floor around the table (kTopMargin of its half size), where
+    // the time label and the legend sit clear of the table.
+    const double top_h =
+        std::max(half.x(), half.y()) / std::tan(22.5 * M_PI / 180.0) * detail::kTopMargin;
     line(2,
          fmt::format("<camera name=\"top\" pos=\"0 0 {}\" xyaxes=\"1 0 0 0 1 0\"/>", num(top_h)));
     line(2,
@@ -218,7 +221,7 @@ class Writer {
                         "rgba=\"0.9 0.1 0.1 1\"/>",
                         vec(B.marker)));
     line(3,
-         "<camera name=\"track\" mode=\"trackcom\" pos=\"0 -2.2 2.0\" "
+         "<camera name=\"track\" mode=\"trackcom\" pos=\"0 -3.0 2.73\" "
          "xyaxes=\"1 0 0 0 0.6727 0.7399\"/>");
     for (std::size_t k = 0; k < B.pads.size(); ++k) {
       if (contact)

@@ -52,7 +52,9 @@ void drawLegend(const mjrContext* con, const mjrRect& vp, const LegendEntry* ent
   const int W = kPad + swatch + kPad + text_w + kPad;
   const int H = kPad + n * (ch + kPad);
   const mjrRect box{vp.left + vp.width - W - kPad, vp.bottom + vp.height - H - kPad, W, H};
-  if (box.left < vp.left || box.bottom < vp.bottom) return;  // frame too small for it
+  // A frame too small for it (a contact sheet's tile): the legend would cover more than a
+  // quarter of the width, over the guides; full-size stills carry it.
+  if (box.left < vp.left || box.bottom < vp.bottom || 4 * W > vp.width) return;
   mjr_rectangle(box, 0.0f, 0.0f, 0.0f, 0.55f);
   for (int i = 0; i < n; ++i) {
     const int y = box.bottom + H - (i + 1) * (ch + kPad);  // bottom of line i [px]

@@ -32,7 +32,8 @@ struct Figures {
 // pads are off. Nothing when none applies.
 void drawFigures(const mjrContext* con, const mjrRect& vp, const Figures& f);
 
-// A box at the top right listing `n` entries, each a swatch and its text.
+// A box at the top right listing `n` entries, each a swatch and its text; left out when it
+// would take more than a quarter of the frame's width (a contact sheet's 320 or 480 px tile).
 void drawLegend(const mjrContext* con, const mjrRect& vp, const LegendEntry* entries, int n);
 
 }  // namespace fssim::render_detail

@@ -12,23 +12,20 @@ constexpr float kScaleRgba[4] = {0.95f, 0.95f, 0.92f, 1.0f};
 constexpr float kAxisRgba[3][4] = {
     {0.90f, 0.15f, 0.15f, 1.0f}, {0.15f, 0.80f, 0.20f, 1.0f}, {0.20f, 0.40f, 0.95f, 1.0f}};
 // Scale bar: length, half width, half height, tick spacing, inset from the table edge [m].
-constexpr double kScaleLength = 1.0;
+constexpr double kScaleLength = 0.5;
 constexpr double kScaleHalfWidth = 0.008;
 constexpr double kScaleHalfHeight = 0.002;
-constexpr double kScaleTick = 0.25;
+constexpr double kScaleTick = 0.1;
 constexpr double kGuideInset = 0.18;
+// The axes glyph's x [m]: right of the time label (which takes the top left up to about x = 0
+// in the top view at 320x240), and with the scale bar left of the legend's corner.
+constexpr double kGuideX = 0.2;
 // Axes glyph: arrow length and shaft radius [m].
 constexpr double kAxisLength = 0.3;
 constexpr double kAxisRadius = 0.012;
-// Plume radius at the nozzle and its growth per metre of length [m, m/m].
-constexpr double kPlumeRadius0 = 0.012;
-constexpr double kPlumeSpread = 0.18;
 // Marker ring of a pad off the table: radius and half height [m].
 constexpr double kPadMarkRadius = 0.06;
 constexpr double kPadMarkHalfHeight = 0.004;
-// Ball over a joint where the limit rule acted: radius, height above the joint anchor [m].
-constexpr double kRuleMarkRadius = 0.045;
-constexpr double kRuleMarkLift = 0.09;
 
 using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
 
@@ -103,8 +100,9 @@ void addPlumes(const DecorTargets& t, const mjData* d, std::span<const double> t
     const double r = kPlumeRadius0 + kPlumeSpread * len;
     const double sheath[3] = {r, r, 0.5 * len};
     push(scn, mjGEOM_ELLIPSOID, sheath, nozzle + 0.5 * len * e, R, kPlumeSheathRgba, 0.6f);
-    const double core[3] = {0.45 * r, 0.45 * r, 0.3 * len};
-    push(scn, mjGEOM_ELLIPSOID, core, nozzle + 0.3 * len * e, R, kPlumeCoreRgba, 1.0f);
+    const double core[3] = {kPlumeCoreWidth * r, kPlumeCoreWidth * r, kPlumeCoreLength * len};
+    push(scn, mjGEOM_ELLIPSOID, core, nozzle + kPlumeCoreLength * len * e, R, kPlumeCoreRgba,
+         1.0f);
   }
 }
 
@@ -136,8 +134,8 @@ void addRuleMarks(const DecorTargets& t, const mjData* d, std::span<const std::u
 void addGuides(const DecorTargets& t, mjvScene& scn) {
   if (!(t.table_half.x() > 0)) return;
   // Along the table's far (+y) edge, clear of the time overlay in the top view and in sight
-  // of the oblique camera.
-  const Eigen::Vector2d c(-t.table_half.x() + 4 * kGuideInset, t.table_half.y() - kGuideInset);
+  // of the oblique camera; between the time label and the legend.
+  const Eigen::Vector2d c(kGuideX, t.table_half.y() - kGuideInset);
   // Scale bar from x0 along +x, beside the axes glyph.
   const double x0 = c.x() + kAxisLength + kGuideInset, z = kScaleHalfHeight;
   const double bar[3] = {0.5 * kScaleLength, kScaleHalfWidth, kScaleHalfHeight};
@@ -148,7 +146,7 @@ void addGuides(const DecorTargets& t, mjvScene& scn) {
     push(scn, mjGEOM_BOX, tick, Eigen::Vector3d(x0 + x, c.y(), z), RowMat3::Identity(),
          kScaleRgba, 0.5f);
   }
-  addLabel(scn, Eigen::Vector3d(x0 + kScaleLength + 0.05, c.y(), 0.02), "1 m");
+  addLabel(scn, Eigen::Vector3d(x0 + kScaleLength + 0.05, c.y(), 0.02), "0.5 m");
   // Axes of I: arrows along x, y, z from the corner point.
   const Eigen::Vector3d o(c.x(), c.y(), 0.0);
   const char* names[3] = {"x", "y", "z"};

@@ -26,6 +26,15 @@ inline constexpr const float* kPadOffRgba = palette::kPadOff.data();
 inline constexpr const float* kRuleRgba = palette::kRule.data();
 // Thrust below this is not drawn [N].
 inline constexpr double kPlumeMinThrust = 1e-6;
+// Plume radius at the nozzle and its growth per metre of length [m, m/m]; the core's radius
+// (of the sheath's) and half length (of the plume's length) [fractions].
+inline constexpr double kPlumeRadius0 = 0.012;
+inline constexpr double kPlumeSpread = 0.18;
+inline constexpr double kPlumeCoreWidth = 0.45;
+inline constexpr double kPlumeCoreLength = 0.3;
+// Ball over a joint where the limit rule acted: radius, height above the joint anchor [m].
+inline constexpr double kRuleMarkRadius = 0.045;
+inline constexpr double kRuleMarkLift = 0.09;
 
 // What the decor follows in the model, found once.
 struct DecorTargets {
@@ -61,8 +70,8 @@ void addRuleMarks(const DecorTargets& t, const mjData* d, std::span<const std::u
                   mjvScene& scn);
 
 // Guides on the table (none in free space), along its far (+y) edge: an axes glyph of I (x red,
-// y green, z blue arrows, labelled) 0.72 m from the -x corner, and beside it a 1 m scale bar
-// with 0.25 m ticks and the label "1 m".
+// y green, z blue arrows, labelled) at x = 0.2 m, and beside it a 0.5 m scale bar with 0.1 m
+// ticks and the label "0.5 m".
 void addGuides(const DecorTargets& t, mjvScene& scn);
 
 // The base body's primitive geoms at pose (p_I_B, q_IB) instead of the base's own pose.

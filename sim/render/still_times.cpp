@@ -102,6 +102,13 @@ std::vector<double> informativeTimes(const StateTable& s) {
     keep(m.t_peak);
     keep(m.t_end);
   }
+  // A single still so far (the largest excursion at the run's end: a base drifting to it, a
+  // joint tracking up to it): each maneuver's middle row shows it on its way.
+  if (kept.size() == 1)
+    for (const Maneuver& m : mv) {
+      const auto it = std::upper_bound(s.t.begin(), s.t.end(), 0.5 * (m.t_begin + m.t_end));
+      keep(*std::prev(it));  // the row at or before the middle (the first row is at t_begin)
+    }
   std::sort(kept.begin(), kept.end());
   return kept;
 }

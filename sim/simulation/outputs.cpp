@@ -21,7 +21,7 @@ nlohmann::json pose(double x, double y, double yaw) { return {{"x", x}, {"y", y}
 // "links[].peak_torque": that key of every element). Keys not listed are counts, flags or
 // names; the `base_actuators` and `control` objects name their units in each key's suffix
 // (`suffixes`; the longest suffix that matches applies: "_rad_s" before "_s").
-nlohmann::json unitsJson(bool vehicles) {
+nlohmann::json unitsJson(bool vehicles, bool rule_events) {
   nlohmann::json u = {{"timestep", "s"},
                       {"duration", "s"},
                       {"t_end", "s"},
@@ -47,6 +47,7 @@ nlohmann::json unitsJson(bool vehicles) {
   if (vehicles)
     for (const char* k : {"x", "y"}) u[std::string("vehicles[].*.") + k] = "m";
   if (vehicles) u["vehicles[].*.yaw"] = "rad";
+  if (rule_events) u["rule_events[].t"] = "s";
   u["suffixes"] = {{"_m", "m"},       {"_rad", "rad"},     {"_s", "s"},         {"_hz", "Hz"},
                    {"_per_s", "1/s"}, {"_rad_s", "rad/s"}, {"_N", "N"},         {"_Nm", "N m"},
                    {"_Ns", "N s"},    {"_kg", "kg"},       {"_kg_m2", "kg m^2"}};
@@ -150,6 +151,19 @@ std::string capturesCsv(const Scenario& s, const RunResult& r) {
   return out;
 }
 
+namespace {
+// Each Refused and LimitStop event of the run: t [s], link name, kind.
+nlohmann::json ruleEventsJson(const Scenario& s, const RunResult& r) {
+  nlohmann::json ev = nlohmann::json::array();
+  for (const devices::CommandEvent& e : r.rule_events)
+    ev.push_back(
+        {{"t", e.t},
+         {"link", s.testbed.links[static_cast<std::size_t>(e.link)].name},
+         {"kind", e.kind == devices::CommandEvent::Kind::Refused ? "refused" : "limit_stop"}});
+  return ev;
+}
+}  // namespace
+
 std::string summaryJson(const Scenario& s, const RunResult& r) {
   using nlohmann::json;
   json j;
@@ -201,6 +215,8 @@ std::string summaryJson(const Scenario& s, const RunResult& r) {
                      {"commands_refused", L.commands_refused},
                      {"limit_stops", L.limit_stops}});
   j["links"] = links;
+  // The firmware's joint-limit rule acting (the renders' and the viewer's markers), when it did.
+  if (!r.rule_events.empty()) j["rule_events"] = ruleEventsJson(s, r);
   if (!r.vehicles.empty()) j["vehicles"] = vehiclesJson(r.vehicles);
   const auto& p = r.momentum_max_abs;
   j["momentum_max_abs"] = {{"P_x", p[0]}, {"P_y", p[1]}, {"P_z", p[2]},
@@ -223,7 +239,7 @@ std::string summaryJson(const Scenario& s, const RunResult& r) {
   j["physics_flags"] = r.physics_flags;
   j["input_warnings"] = s.warnings;
   j["flagged"] = !r.physics_flags.empty() || r.mujoco_warnings > 0 || !s.warnings.empty();
-  j["units"] = unitsJson(!r.vehicles.empty());
+  j["units"] = unitsJson(!r.vehicles.empty(), !r.rule_events.empty());
   j["provenance"] = provenanceJson();
   // Text that is not UTF-8 (a file name) is replaced, not an exception after the run.
   return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";

@@ -56,7 +56,9 @@ ojson framesJson(const FrameSet& f, int source_rows) {
           {"pose", f32(f.body_pose)},
           {"site_pos", f32(f.site_pos)},
           {"camera_pose", f32(f.camera_pose)},
-          {"ghost", f.ghost_pose.empty() ? ojson(nullptr) : ojson(f32(f.ghost_pose))}};
+          {"ghost", f.ghost_pose.empty() ? ojson(nullptr) : ojson(f32(f.ghost_pose))},
+          {"thruster_count", f.nthrust},
+          {"thrust", f32(f.thrust)}};
 }
 
 }  // namespace fssim::view

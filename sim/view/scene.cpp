@@ -5,6 +5,8 @@
 
 #include "fssim/model/mjcf.hpp"
 #include "fssim/render/palette.hpp"
+#include "fssim/render/render_job.hpp"
+#include "render/scene_decor.hpp"
 
 namespace fssim::view {
 
@@ -124,6 +126,38 @@ void poseFromMat(const mjtNum* pos, const mjtNum* mat, float* out) {
   for (int k = 0; k < 4; ++k) out[3 + k] = static_cast<float>(q[k]);
 }
 
+// What the page needs to draw the renders' events (render/scene_decor.hpp): the thrusters'
+// nozzles on the base body and exhaust directions in B, the plume's and the rule marker's sizes,
+// and the body of each testbed link (its joint anchor is the body's origin).
+void addEventsJson(const CompiledModel& cm, ojson* scene) {
+  namespace rd = render_detail;
+  const mjModel* m = cm.mj();
+  const auto& units = cm.testbed().base.actuators.thrusters.units;
+  ojson thrusters = ojson::array();
+  for (std::size_t k = 0; k < units.size() && k < cm.index().thruster_site.size(); ++k) {
+    const int site = cm.index().thruster_site[k];
+    const Eigen::Vector3d e = -units[k].direction.normalized();
+    thrusters.push_back({{"name", units[k].name},
+                         {"body", m->site_bodyid[site]},
+                         {"pos", vec(m->site_pos + 3 * site, 3)},
+                         {"exhaust", vec(e.data(), 3)}});
+  }
+  (*scene)["thrusters"] = thrusters;
+  (*scene)["plume"] = {{"meters_per_newton", rd::kPlumeMetersPerNewton},
+                       {"min_thrust", rd::kPlumeMinThrust},
+                       {"radius0", rd::kPlumeRadius0},
+                       {"spread", rd::kPlumeSpread},
+                       {"core_width", rd::kPlumeCoreWidth},
+                       {"core_length", rd::kPlumeCoreLength}};
+  (*scene)["rule_mark"] = {{"radius", rd::kRuleMarkRadius},
+                           {"lift", rd::kRuleMarkLift},
+                           {"seconds", kRuleMarkSeconds}};
+  ojson links = ojson::array();
+  for (std::size_t i = 0; i < cm.testbed().links.size(); ++i)
+    links.push_back({{"name", cm.testbed().links[i].name}, {"body", cm.index().link_body[i]}});
+  (*scene)["links"] = links;
+}
+
 }  // namespace
 
 std::vector<int> movingBodies(const mjModel* m) {
@@ -171,6 +205,7 @@ ojson sceneJson(const CompiledModel& cm) {
   ojson colours = ojson::object();  // the renders' own colour table (render/palette.hpp)
   for (const palette::Named& c : palette::kAll) colours[c.name] = vecf(c.rgba->data(), 4);
   scene["palette"] = colours;
+  addEventsJson(cm, &scene);
   scene["extent"] = static_cast<double>(static_cast<float>(m->stat.extent));
   scene["center"] = vec(m->stat.center, 3);
   scene["znear"] = static_cast<double>(m->vis.map.znear * m->stat.extent);
@@ -183,7 +218,10 @@ int frameStride(int rows, int max_frames) {
   return (rows - 1 + max_frames - 2) / (max_frames - 1);
 }
 
-FramePoser::FramePoser(const CompiledModel& cm) : cm_(cm), d_(mj_makeData(cm.mj())) {}
+FramePoser::FramePoser(const CompiledModel& cm)
+    : cm_(cm),
+      d_(mj_makeData(cm.mj())),
+      thrust_col_(cm.testbed().base.actuators.thrusters.units.size(), -1) {}
 
 FrameSet FramePoser::emptyFrames(int stride) const {
   FrameSet f;
@@ -191,6 +229,7 @@ FrameSet FramePoser::emptyFrames(int stride) const {
   f.bodies = movingBodies(cm_.mj());
   f.sites = cm_.index().ee_site;
   f.ncam = cm_.mj()->ncam;
+  f.nthrust = static_cast<int>(thrust_col_.size());
   return f;
 }
 
@@ -207,6 +246,14 @@ void FramePoser::append(const StateTable& s, const std::vector<int>& rows, const
   f->site_pos.resize(F * ns * 3);
   f->camera_pose.resize(F * nc * 7);
   if (ghost) f->ghost_pose.resize(F * 7);
+  // The recorded thrust column of each testbed thruster (-1: not recorded: no plume).
+  const auto& units = cm_.testbed().base.actuators.thrusters.units;
+  for (std::size_t k = 0; k < thrust_col_.size(); ++k) {
+    const auto it = std::find(s.thrusters.begin(), s.thrusters.end(), units[k].name);
+    thrust_col_[k] = it == s.thrusters.end() ? -1 : static_cast<int>(it - s.thrusters.begin());
+  }
+  const std::size_t nt = thrust_col_.size();
+  f->thrust.resize(F * nt);
   for (std::size_t i = F0; i < F; ++i) {
     const int row = rows[i - F0];
     poser.setRow(row, d);
@@ -222,6 +269,9 @@ void FramePoser::append(const StateTable& s, const std::vector<int>& rows, const
     for (std::size_t k = 0; k < ns; ++k)
       for (int c = 0; c < 3; ++c)
         f->site_pos[(i * ns + k) * 3 + c] = static_cast<float>(d->site_xpos[3 * f->sites[k] + c]);
+    for (std::size_t k = 0; k < nt; ++k)
+      f->thrust[i * nt + k] =
+          thrust_col_[k] < 0 ? 0.0f : static_cast<float>(s.thrustAt(row, thrust_col_[k]));
     for (std::size_t c = 0; c < nc; ++c)
       poseFromMat(d->cam_xpos + 3 * c, d->cam_xmat + 9 * c, &f->camera_pose[(i * nc + c) * 7]);
     if (ghost) {

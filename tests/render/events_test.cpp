@@ -243,6 +243,20 @@ TEST(StillTimes, WithoutJointMotionTheBasesLargestExcursion) {
   EXPECT_NEAR(t[1], 5.0, 1e-9);
 }
 
+// A base drifting away to the run's end (no joint moving), and a joint moving up to the run's
+// end: the largest excursion is the end; the maneuver's middle row is a second still.
+TEST(StillTimes, AManeuverStillGoingAtTheEndAlsoShowsItsMiddle) {
+  StateTable drift = outAndBack();
+  std::fill(drift.q.begin(), drift.q.end(), 0.0);  // the base drifts 0.01 m/s (outAndBack)
+  EXPECT_EQ(informativeTimes(drift), (std::vector<double>{drift.t[25], 5.0}));
+  StateTable tracking = outAndBack();
+  for (std::size_t i = 0; i < tracking.t.size(); ++i) tracking.q[2 * i] = 0.2 * tracking.t[i];
+  const std::vector<Maneuver> mv = findManeuvers(tracking);
+  ASSERT_EQ(mv.size(), 1u);
+  EXPECT_NEAR(mv[0].t_peak, 5.0, 1e-9);
+  EXPECT_EQ(informativeTimes(tracking), (std::vector<double>{tracking.t[25], 5.0}));
+}
+
 TEST(ContactSheet, TilesTheRunsFramesIntoOnePng) {
   MujocoWarningGuard guard;
   const test::TestModel m = test::nominalModel();

@@ -79,8 +79,8 @@ TEST(Renderer, StillHasRequestedSizeAndIsNotBlank) {
   test::expectNoMujocoWarnings(d.get());
 }
 
-// The base's silhouette (segmentation pixels of its top deck, base_deck_top) is centred where
-// the camera projection of the base centre says, for the fixed top camera and the tracking camera.
+// The base's silhouette (segmentation pixels of its top deck, base_deck_top, centred over the
+// CoM) is centred where the camera projection of the deck's centre says, for the fixed top camera and the tracking camera.
 TEST(Renderer, BaseAppearsAtItsProjectedPosition) {
   MujocoWarningGuard guard;
   const test::TestModel m = test::nominalModel();
@@ -115,7 +115,11 @@ TEST(Renderer, BaseAppearsAtItsProjectedPosition) {
       }
     }
     ASSERT_GT(count, 50) << "base not visible";
-    const Eigen::Vector3d p_I(d->xpos + 3 * base);
+    const Eigen::Vector3d p_I(d->geom_xpos + 3 * box);  // the deck's centre, on the base
+    EXPECT_LT((Eigen::Vector2d(p_I.x(), p_I.y()) - Eigen::Vector2d(d->xpos[3 * base],
+                                                                    d->xpos[3 * base + 1]))
+                  .norm(),
+              1e-9);  // over the CoM
     const Eigen::Vector2d uv = project(m.get(), d.get(), cam, p_I, W, H);
     EXPECT_NEAR(su / count, uv.x(), kProjectionTolPx);
     EXPECT_NEAR(sv / count, uv.y(), kProjectionTolPx);

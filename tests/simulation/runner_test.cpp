@@ -15,6 +15,7 @@
 #include "fssim/render/render_job.hpp"
 #include "fssim/render/state_csv.hpp"
 #include "fssim/scenario/scenario.hpp"
+#include "fssim/simulation/outputs.hpp"
 #include "support/mujoco_guard.hpp"
 #include "support/paths.hpp"
 
@@ -165,6 +166,18 @@ TEST(RunScenario, TheJointLimitRulesEventsAreKeptForTheRenders) {
       EXPECT_GE(e.t, r.rule_events[i - 1].t);
     }
   }
+  // summary.json carries them for the viewer page (its markers), in the same order.
+  const nlohmann::json j = nlohmann::json::parse(summaryJson(s, r));
+  ASSERT_TRUE(j.contains("rule_events"));
+  ASSERT_EQ(j["rule_events"].size(), r.rule_events.size());
+  for (std::size_t i = 0; i < r.rule_events.size(); ++i) {
+    EXPECT_EQ(j["rule_events"][i]["t"].get<double>(), r.rule_events[i].t);
+    EXPECT_EQ(j["rule_events"][i]["link"], "B");
+    EXPECT_EQ(j["rule_events"][i]["kind"],
+              r.rule_events[i].kind == Kind::Refused ? "refused" : "limit_stop");
+  }
+  // A run the rule never acted in has no such key.
+  EXPECT_FALSE(nlohmann::json::parse(summaryJson(s, RunResult{})).contains("rule_events"));
 }
 
 TEST(RunScenario, EveryShippedScenarioRunsAndItsOutputsParse) {

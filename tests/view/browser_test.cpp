@@ -10,9 +10,12 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <set>
 
+#include "fssim/render/render_job.hpp"
 #include "fssim/render/state_csv.hpp"
+#include "render/scene_decor.hpp"
 #include "fssim/util/atomic_file.hpp"
 #include "fssim/view/live_server.hpp"
 #include "fssim/view/page.hpp"
@@ -250,6 +253,77 @@ int changedPixels(const Image& a, const Image& c, const json& r) {
       if (std::abs(p[0] - q[0]) + std::abs(p[1] - q[1]) + std::abs(p[2] - q[2]) > 24) ++n;
     }
   return n;
+}
+
+// The renders' events on the page (issue 31, item 5): on station_keeping's first second the
+// page draws a plume on exactly the thrusters whose recorded thrust (state.csv) is above zero,
+// as long as the renders draw it (kPlumeMetersPerNewton N^-1 m), and it shows on screen; the
+// 85 deg rule's marker shows on its link for kRuleMarkSeconds after an event of the summary.
+TEST_F(BrowserTest, PlumesShowExactlyWhileAThrusterFiresAndRuleEventsAreMarked) {
+  test::MujocoWarningGuard guard;
+  const fs::path run = fx->dir.path() / "sk_run";
+  test::writeRun(run, 1.0, "station_keeping");
+  ViewStats st;
+  nlohmann::ordered_json data = viewData(loadRunFolder(run), {}, &st);
+  ASSERT_EQ(st.frame_stride, 1);
+  data["summary"]["rule_events"] = {{{"t", 0.3}, {"link", "B"}, {"kind", "refused"}}};
+  const fs::path page = fx->dir.path() / "sk.html";
+  writeFileAtomic(page, renderPage(data, loadPageAssets()));
+  openPage(page);
+  const StateTable s = loadStateCsv(run / "state.csv");
+  ASSERT_EQ(s.thrusters.size(), 8u);
+  std::vector<double> times(s.t.begin(), s.t.end());
+  const json shown = b().run(
+      "return arguments[0].map(function (t) { return fssimViewer.plumes(t); });", {times});
+  ASSERT_EQ(shown.size(), times.size());
+  int firing = 0, idle = 0;
+  double t_fire = -1, t_idle = -1;
+  for (int r = 0; r < s.rows(); ++r) {
+    std::map<std::string, double> want, got;
+    for (std::size_t k = 0; k < s.thrusters.size(); ++k)
+      if (s.thrustAt(r, static_cast<int>(k)) > 0)
+        want[s.thrusters[k]] = render_detail::kPlumeMetersPerNewton *
+                               static_cast<float>(s.thrustAt(r, static_cast<int>(k)));
+    for (const json& p : shown[static_cast<std::size_t>(r)])
+      got[p["name"].get<std::string>()] = p["length"].get<double>();
+    ASSERT_EQ(got.size(), want.size()) << "t = " << s.t[r];
+    for (const auto& [name, len] : want) {
+      ASSERT_TRUE(got.count(name)) << name << " at t = " << s.t[r];
+      EXPECT_NEAR(got[name], len, 1e-9) << name << " at t = " << s.t[r];
+    }
+    if (want.empty()) {
+      ++idle;
+      if (t_idle < 0 && r > 0) t_idle = s.t[r];
+    } else {
+      ++firing;
+      if (t_fire < 0) t_fire = s.t[r];
+    }
+  }
+  ASSERT_GT(firing, 0);
+  ASSERT_GT(idle, 0);
+  // On screen (oblique camera): pixels change when the plumes are hidden while firing, none idle.
+  b().run("fssimViewer.setCamera('oblique');");
+  const json cam = b().run("return fssimViewer.camera();");
+  for (const double t : {t_fire, t_idle}) {
+    b().run("fssimViewer.seek(arguments[0]);", {t});
+    const Image with = b().screenshot(fx->dir.path() / "plume_on.png");
+    b().run("fssimViewer.setPlumesVisible(false);");
+    const Image without = b().screenshot(fx->dir.path() / "plume_off.png");
+    b().run("fssimViewer.setPlumesVisible(true);");
+    if (t == t_fire)
+      EXPECT_GT(changedPixels(with, without, cam["rect"]), 20) << "t = " << t;
+    else
+      EXPECT_EQ(changedPixels(with, without, cam["rect"]), 0) << "t = " << t;
+  }
+  // The rule's marker: link B from its event at 0.3 s for kRuleMarkSeconds.
+  const auto marks = [&](double t) {
+    return b().run("fssimViewer.seek(arguments[0]); return fssimViewer.ruleMarks();", {t});
+  };
+  EXPECT_EQ(marks(0.29), json::array());
+  EXPECT_EQ(marks(0.3), json::array({"B"}));
+  EXPECT_EQ(marks(0.3 + kRuleMarkSeconds - 0.01), json::array({"B"}));
+  EXPECT_EQ(marks(0.3 + kRuleMarkSeconds + 0.01), json::array());
+  for (const json& e : b().consoleLog()) EXPECT_NE(e.value("level", ""), "SEVERE") << e.dump();
 }
 
 TEST_F(BrowserTest, LivePageFollowsTheSimulationAsItRuns) {

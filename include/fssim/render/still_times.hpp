@@ -11,7 +11,9 @@
 /// joint moves (the base drifts or is station-kept) has one maneuver, the whole run, and its
 /// excursion is the base's, e_b(i) = |p(i) - p(0)| + kYawArm |yaw(i) - yaw(0)| [m].
 /// Times are kept in this order: the largest excursion of all, the run's end, then each
-/// maneuver's peak and end (maneuvers with the largest excursions first); a time closer than
+/// maneuver's peak and end (maneuvers with the largest excursions first), and when that leaves
+/// a single time (the largest excursion at the run's end: a base drifting, or a joint moving, up
+/// to it) each maneuver's middle row (at or before (t_begin + t_end) / 2); a time closer than
 /// kMinStillGap to one already kept is dropped, and at most kMaxAutoStills remain.
 
 #include <vector>
@@ -38,7 +40,7 @@ struct Maneuver {
 std::vector<Maneuver> findManeuvers(const StateTable& s);
 
 /// The still times of `times: auto`, sorted, each a recorded row's time: every maneuver's peak
-/// and end, and the last row's time. At least one (the run's end) for a non-empty table.
+/// and end (and middles, as above), and the last row's time. At least one (the run's end) for a non-empty table.
 std::vector<double> informativeTimes(const StateTable& s);
 
 /// `n` times evenly spaced over [t0, t1] (a contact sheet's frames), t0 and t1 included.

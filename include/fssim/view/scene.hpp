@@ -25,7 +25,11 @@ namespace fssim::view {
 /// `geoms` (body, name, type, size, pos, quat, rgba, specular, shininess, group), `cameras`
 /// (name, fovy [deg]), `lights`, `headlight`, `trail_sites` (site names: the end effectors),
 /// `base` (index of the base body), `palette` (the renders' colour table by name,
-/// fssim/render/palette.hpp), `extent` and `center` (MuJoCo's model statistics).
+/// fssim/render/palette.hpp), `extent` and `center` (MuJoCo's model statistics); the events
+/// the offscreen renders draw (render/scene_decor.hpp), drawn alike by the page: `thrusters`
+/// (name, body, nozzle `pos` in that body, unit `exhaust` direction in it), `plume` (length per
+/// newton [m/N], min_thrust [N], radius0 [m], spread, core_width, core_length), `rule_mark`
+/// (radius, lift [m], seconds [s] shown after a rule event) and `links` (name, body).
 /// Static poses are MuJoCo's at qpos0 (mj_kinematics, mj_comPos, mj_camlight). Geoms of a type
 /// the page cannot draw (meshes, height fields) are listed in `skipped`.
 nlohmann::ordered_json sceneJson(const CompiledModel& cm);
@@ -40,6 +44,8 @@ struct FrameSet {
   std::vector<float> site_pos;     ///< frames x sites x 3
   std::vector<float> camera_pose;  ///< frames x ncam x 7
   std::vector<float> ghost_pose;   ///< frames x 7 (base pose of the ghost); empty: no ghost
+  int nthrust = 0;                 ///< thrusters of the testbed's base
+  std::vector<float> thrust;       ///< frames x nthrust [N], the state row's thrust_<name>
   int stride = 1;                  ///< state rows per frame
 
   std::size_t count() const { return t.size(); }
@@ -57,7 +63,8 @@ class FramePoser {
   explicit FramePoser(const CompiledModel& cm);
   /// A FrameSet with no frames yet, for this model (bodies, sites, ncam set).
   FrameSet emptyFrames(int stride = 1) const;
-  /// Appends one frame per index of `rows` (rows of `s`) to `f`. `ghost` (may be null): a table
+  /// Appends one frame per index of `rows` (rows of `s`) to `f`, with the row's thrust of every
+  /// thruster (0 when `s` has no column for it). `ghost` (may be null): a table
   /// whose base pose at each frame time (interpolateBasePose) is the ghost's. Throws
   /// fssim::InputError (StatePoser's) when `s` does not name the model's joints.
   void append(const StateTable& s, const std::vector<int>& rows, const StateTable* ghost,
@@ -66,6 +73,7 @@ class FramePoser {
  private:
   const CompiledModel& cm_;
   MjDataPtr d_;
+  std::vector<int> thrust_col_;  ///< per testbed thruster, its column in the table (-1: none)
 };
 
 /// Frames at every `stride`-th row of `s` and at its last row (FramePoser).
