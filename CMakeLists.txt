@@ -87,9 +87,10 @@ add_dependencies(fssim_version fssim_git_revision)
 # (the twin's `twin:` section, sim/twin/config: a pure description) < sections (the one set of
 # every part's scenario sections) < simulation (compiled model run, step API, runner, outputs)
 # < {render, compare, calibrate, twin, view} < jobs (a run's outputs and renders; the compare,
-# reactionless and calibrate jobs the CLI and Python adapt) < sweep (many runs).
+# reactionless and calibrate jobs the CLI and Python adapt) < sweep (many runs) < lab (the logs
+# of real floats: docs/LAB_LOGS.md).
 set(FSSIM_PARTS util model dynamics devices scenario reactionless control twin_config sections
-                simulation render compare calibrate twin view jobs sweep)
+                simulation render compare calibrate twin view jobs sweep lab)
 fssim_part(util fssim_version mujoco::mujoco fmt::fmt nlohmann_json::nlohmann_json)
 fssim_part(model fssim_util mujoco::mujoco Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 fssim_part(dynamics fssim_model)
@@ -146,6 +147,14 @@ if(TARGET fssim_view)
 endif()
 fssim_part(jobs fssim_simulation fssim_render fssim_compare fssim_reactionless fssim_calibrate)
 fssim_part(sweep fssim_compare fssim_simulation fssim_dynamics)
+# The lab logs (sim/lab, docs/LAB_LOGS.md): libpcap reads the packet captures of the lab network
+# (`fssim log import float.pcap`).
+pkg_check_modules(PCAP IMPORTED_TARGET libpcap)
+if(NOT PCAP_FOUND)
+  message(FATAL_ERROR "libpcap not found: install the Debian package libpcap-dev "
+                      "(scripts/install-deps.sh installs everything)")
+endif()
+fssim_part(lab fssim_twin fssim_sweep PkgConfig::PCAP)
 
 set(FSSIM_ALL_PARTS)
 foreach(p ${FSSIM_PARTS})

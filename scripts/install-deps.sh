@@ -30,6 +30,7 @@ packages=(
   libjs-three                       # three.js + OrbitControls, inlined into `fssim view` pages
   libjs-dygraphs                    # the plots of `fssim view` pages
   libcpp-httplib-dev                # `fssim view --serve`; the browser tests' WebDriver client
+  libpcap-dev tcpdump               # `fssim log import` reads packet captures; the lab tests make them
   chromium chromium-driver          # browser tests of the viewer (headless, software renderer)
   clang-14 libfuzzer-14-dev         # libFuzzer harnesses (scripts/fuzz.sh): libFuzzer needs clang
 )

@@ -39,4 +39,5 @@ PYBIND11_MODULE(_fssim, m) {
   bindAnalysis(m);
   bindRender(m);
   bindBench(m);
+  bindLab(m);
 }

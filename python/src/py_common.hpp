@@ -86,5 +86,6 @@ void bindRun(pyb::module_& m);
 void bindAnalysis(pyb::module_& m);
 void bindRender(pyb::module_& m);
 void bindBench(pyb::module_& m);
+void bindLab(pyb::module_& m);
 
 }  // namespace fssim::py

@@ -92,13 +92,20 @@ ViconObjects::ViconObjects(const Simulation& sim)
     : mocap_(sim.model(), sim.scenario().devices.mocap, sim.scenario().seed, kStream) {
   const ModelIndex& ix = sim.model().index();
   const Testbed& tb = sim.model().testbed();
+  const std::vector<std::string> names = viconObjectNames(tb);
   sites_.push_back(ix.base_marker_site);
-  objects_.emplace_back().setName("base");
+  objects_.emplace_back().setName(names[0]);
   for (std::size_t k = 0; k < ix.ee_site.size(); ++k) {
     sites_.push_back(ix.ee_site[k]);
-    objects_.emplace_back().setName(tb.links[static_cast<std::size_t>(ix.leaf_link[k])].name +
-                                    "_ee");
+    objects_.emplace_back().setName(names[k + 1]);  // leaf_link[k]: the k-th leaf
   }
+}
+
+std::vector<std::string> viconObjectNames(const Testbed& tb) {
+  std::vector<std::string> names{"base"};
+  for (const auto& L : tb.links)
+    if (L.isLeaf()) names.push_back(L.name + "_ee");
+  return names;
 }
 
 void ViconObjects::capture(const Simulation& sim) {

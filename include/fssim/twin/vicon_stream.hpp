@@ -63,6 +63,10 @@ struct ViconDatagram {
 /// their data size, as Tracker's clients do.
 std::optional<ViconDatagram> decodeViconDatagram(std::span<const uint8_t> bytes);
 
+/// The names of the objects the twin streams for `tb`: `base`, then `<leaf>_ee` for each leaf
+/// link in link order (the model's end-effector sites). Lab logs name them (fssim/lab).
+std::vector<std::string> viconObjectNames(const Testbed& tb);
+
 /// Euler XYZ angles (R = Rx(a) Ry(b) Rz(c)) of a row-major rotation matrix [rad].
 std::array<double, 3> eulerXYZ(const double* R);
 

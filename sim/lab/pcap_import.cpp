@@ -1,0 +1,223 @@
+// A packet capture of the lab network as a lab log (fssim/lab/pcap_import.hpp).
+#include "fssim/lab/pcap_import.hpp"
+
+#include <fmt/format.h>
+#include <pcap/pcap.h>
+
+#include <map>
+#include <memory>
+
+#include "fssim/lab/log_checks.hpp"
+#include "fssim/util/error.hpp"
+
+namespace fssim::lab {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+// DLT_LINUX_SLL2 and DLT_IPV4 by number (older pcap headers lack the names).
+constexpr int kLinuxSll2 = 276;
+constexpr int kIpv4 = 228;
+
+struct UdpPacket {
+  int64_t number = 0;  ///< 1-based
+  int64_t t_ns = 0;
+  twin::Endpoint src, dst;
+  std::vector<uint8_t> payload;
+};
+
+struct Capture {
+  std::vector<UdpPacket> packets;
+  std::map<std::string, int64_t> skipped;
+  int64_t total = 0;
+};
+
+struct PcapCloser {
+  void operator()(pcap_t* p) const { pcap_close(p); }
+};
+
+uint16_t be16(const uint8_t* p) { return static_cast<uint16_t>((p[0] << 8) | p[1]); }
+uint32_t be32(const uint8_t* p) {
+  return (uint32_t{p[0]} << 24) | (uint32_t{p[1]} << 16) | (uint32_t{p[2]} << 8) | p[3];
+}
+
+// Offset of the IPv4 header in a frame of link type `dlt`, or -1 when the frame carries no IPv4.
+int ipv4Offset(int dlt, const uint8_t* f, uint32_t caplen) {
+  switch (dlt) {
+    case DLT_EN10MB: {
+      if (caplen < 14) return -1;
+      int off = 12;
+      uint16_t type = be16(f + off);
+      while ((type == 0x8100 || type == 0x88a8) && caplen >= static_cast<uint32_t>(off + 6)) {
+        off += 4;  // VLAN tags
+        type = be16(f + off);
+      }
+      return type == 0x0800 ? off + 2 : -1;
+    }
+    case DLT_LINUX_SLL: return caplen >= 16 && be16(f + 14) == 0x0800 ? 16 : -1;
+    case kLinuxSll2: return caplen >= 20 && be16(f) == 0x0800 ? 20 : -1;
+    case DLT_RAW:
+    case kIpv4: return caplen >= 1 && (f[0] >> 4) == 4 ? 0 : -1;
+    case DLT_NULL: return caplen >= 4 && (f[0] == 2 || f[3] == 2) ? 4 : -1;
+    default: return -1;
+  }
+}
+
+[[noreturn]] void refuse(const fs::path& file, int64_t number, const std::string& what) {
+  throw InputError(file.string(), 0, fmt::format("packet {}", number), what);
+}
+
+// The UDP datagram of one frame into `out`; false (with `skip` the reason) when it is none.
+bool udpOf(int dlt, const pcap_pkthdr& h, const uint8_t* f, const fs::path& file, int64_t n,
+           UdpPacket& out, std::string& skip) {
+  const int ip = ipv4Offset(dlt, f, h.caplen);
+  if (ip < 0 || h.caplen < static_cast<uint32_t>(ip + 20)) {
+    skip = "not_ipv4";
+    return false;
+  }
+  const uint8_t* p = f + ip;
+  const int ihl = 4 * (p[0] & 15);
+  if (p[9] != 17) {
+    skip = "not_udp";
+    return false;
+  }
+  if ((be16(p + 6) & 0x3fff) != 0) {
+    skip = "ip_fragment";
+    return false;
+  }
+  const uint32_t ip_len = be16(p + 2);
+  if (ihl < 20 || ip_len < static_cast<uint32_t>(ihl + 8))
+    refuse(file, n, fmt::format("an IPv4 header of {} bytes in a packet of {}", ihl, ip_len));
+  if (h.caplen < ip + ip_len)
+    refuse(file, n, fmt::format("cut to {} of its {} bytes by the capture's snap length "
+                                "(capture with tcpdump -s 0)", h.caplen, h.len));
+  const uint8_t* u = p + ihl;
+  const uint32_t udp_len = be16(u + 4);
+  if (udp_len < 8 || udp_len > ip_len - static_cast<uint32_t>(ihl))
+    refuse(file, n, fmt::format("a UDP length of {} in an IPv4 packet of {} bytes", udp_len,
+                                ip_len));
+  out.src = {twin::Ipv4{be32(p + 12)}, be16(u)};
+  out.dst = {twin::Ipv4{be32(p + 16)}, be16(u + 2)};
+  out.payload.assign(u + 8, u + udp_len);
+  return true;
+}
+
+Capture readCapture(const fs::path& file) {
+  char err[PCAP_ERRBUF_SIZE] = {0};
+  std::unique_ptr<pcap_t, PcapCloser> pc(pcap_open_offline_with_tstamp_precision(
+      file.c_str(), PCAP_TSTAMP_PRECISION_NANO, err));
+  if (!pc) throw InputError(file.string(), 0, "", fmt::format("not a readable capture: {}", err),
+                            ErrorKind::Io);
+  const int dlt = pcap_datalink(pc.get());
+  if (dlt != DLT_EN10MB && dlt != DLT_LINUX_SLL && dlt != kLinuxSll2 && dlt != DLT_RAW &&
+      dlt != kIpv4 && dlt != DLT_NULL)
+    throw InputError(file.string(), 0, "",
+                     fmt::format("link type {} ({}) is not Ethernet, Linux cooked, raw IP or BSD "
+                                 "loopback", dlt, pcap_datalink_val_to_name(dlt)
+                                                      ? pcap_datalink_val_to_name(dlt) : "?"));
+  Capture c;
+  pcap_pkthdr* h = nullptr;
+  const u_char* data = nullptr;
+  for (;;) {
+    const int rc = pcap_next_ex(pc.get(), &h, &data);
+    if (rc == PCAP_ERROR_BREAK) break;
+    const int64_t n = c.total + 1;
+    if (rc != 1) refuse(file, n, fmt::format("unreadable: {}", pcap_geterr(pc.get())));
+    c.total = n;
+    UdpPacket u;
+    u.number = n;
+    u.t_ns = int64_t{h->ts.tv_sec} * 1000000000 + h->ts.tv_usec;  // nanosecond precision
+    std::string skip;
+    if (udpOf(dlt, *h, data, file, n, u, skip))
+      c.packets.push_back(std::move(u));
+    else
+      ++c.skipped[skip];
+  }
+  return c;
+}
+
+bool isTelemetryPort(int port, const CapturePorts& ports) {
+  return port >= ports.telemetry_port && (port - ports.telemetry_port) % 10 == 0 &&
+         port != ports.vicon_port && port != ports.command_port;
+}
+
+// Link k's endpoint, from the source of its telemetry.
+std::map<std::pair<uint32_t, int>, int> linkEndpoints(const Capture& c, const LabLayout& layout,
+                                                      const CapturePorts& ports,
+                                                      const fs::path& file) {
+  std::map<std::pair<uint32_t, int>, int> links;
+  const int n = static_cast<int>(layout.links.size());
+  for (const UdpPacket& u : c.packets) {
+    if (!isTelemetryPort(u.dst.port, ports)) continue;
+    const int k = (u.dst.port - ports.telemetry_port) / 10;
+    if (k >= n)
+      refuse(file, u.number,
+             fmt::format("telemetry to port {} is link {}'s, but testbed {} has {} links ({})",
+                         u.dst.port, k + 1, layout.testbed, n, fmt::join(layout.links, ", ")));
+    const auto [it, fresh] = links.emplace(std::pair{u.src.addr.host, u.src.port}, k);
+    if (!fresh && it->second != k)
+      refuse(file, u.number,
+             fmt::format("links {} and {} both send telemetry from {}",
+                         layout.links[static_cast<std::size_t>(it->second)],
+                         layout.links[static_cast<std::size_t>(k)], u.src.str()));
+  }
+  return links;
+}
+
+Record classify(UdpPacket& u, const std::map<std::pair<uint32_t, int>, int>& links,
+                const LabLayout& layout, const CapturePorts& ports, const fs::path& file,
+                bool& keep) {
+  Record r{u.t_ns, Stream::Telemetry, -1, u.src, u.dst, std::move(u.payload)};
+  keep = true;
+  if (isTelemetryPort(u.dst.port, ports)) {
+    r.link = (u.dst.port - ports.telemetry_port) / 10;
+  } else if (u.dst.port == ports.vicon_port) {
+    r.stream = Stream::Vicon;
+    const auto foreign = foreignViconNames(r.payload, layout);
+    if (!foreign.empty())
+      refuse(file, u.number,
+             fmt::format("Vicon object '{}' is not testbed {}'s (its objects: {})", foreign[0],
+                         layout.testbed, fmt::join(layout.vicon_objects, ", ")));
+  } else if (const auto it = links.find({u.dst.addr.host, u.dst.port}); it != links.end()) {
+    r.stream = Stream::Command;
+    r.link = it->second;
+  } else if (u.dst.port == ports.command_port) {
+    refuse(file, u.number,
+           fmt::format("a command to {}, which no link's telemetry came from", u.dst.str()));
+  } else {
+    keep = false;
+  }
+  return r;
+}
+
+}  // namespace
+
+LabLog importCapture(const fs::path& pcap, const LabLayout& layout, const CapturePorts& ports) {
+  Capture c = readCapture(pcap);
+  const auto links = linkEndpoints(c, layout, ports, pcap);
+  LabLog log;
+  for (UdpPacket& u : c.packets) {
+    bool keep = false;
+    Record r = classify(u, links, layout, ports, pcap, keep);
+    if (keep)
+      log.records.push_back(std::move(r));
+    else
+      ++c.skipped["other_port"];
+  }
+  Manifest& m = log.manifest;
+  m.layout = layout;
+  m.source = "pcap";
+  const std::string clock = "the capture's packet timestamp [ns since the Unix epoch]";
+  m.clock = {{"command", clock}, {"telemetry", clock}, {"vicon", clock}};
+  m.checks["packets"] = c.total;
+  m.checks["skipped"] = Json::object();
+  for (const auto& [why, count] : c.skipped) m.checks["skipped"][why] = count;
+  m.extra["capture"] = pcap.filename().string();
+  m.extra["ports"] = {{"command", ports.command_port},
+                      {"telemetry", ports.telemetry_port},
+                      {"vicon", ports.vicon_port}};
+  return log;
+}
+
+}  // namespace fssim::lab
