@@ -17,8 +17,8 @@ namespace {
 using Json = nlohmann::ordered_json;
 // A record as Python sees it: (t_ns, stream, link, src_addr, src_port, dst_addr, dst_port,
 // payload bytes).
-using PyRecord = std::tuple<int64_t, std::string, int, std::string, int, std::string, int,
-                            pyb::bytes>;
+using PyRecord =
+    std::tuple<int64_t, std::string, int, std::string, int, std::string, int, pyb::bytes>;
 
 pyb::bytes bytesOf(std::span<const uint8_t> b) {
   return pyb::bytes(reinterpret_cast<const char*>(b.data()), b.size());
@@ -101,8 +101,8 @@ pyb::dict readLog(const std::filesystem::path& dir) {
   const lab::LabLog log = lab::readLabLog(dir);
   pyb::list records;
   for (const auto& r : log.records)
-    records.append(PyRecord{r.t_ns, lab::toString(r.stream), r.link, r.src.addr.str(),
-                            r.src.port, r.dst.addr.str(), r.dst.port, bytesOf(r.payload)});
+    records.append(PyRecord{r.t_ns, lab::toString(r.stream), r.link, r.src.addr.str(), r.src.port,
+                            r.dst.addr.str(), r.dst.port, bytesOf(r.payload)});
   pyb::dict out;
   out["manifest"] = fromJsonText(lab::manifestJson(log.manifest, log.records).dump());
   out["records"] = records;
@@ -112,38 +112,42 @@ pyb::dict readLog(const std::filesystem::path& dir) {
 }  // namespace
 
 void bindLab(pyb::module_& m) {
-  m.def("_lab_encode_command", [](float v) { return bytesOf(devices::encodeCommand(v)); },
-        pyb::arg("rad_per_s"), "The 4-byte velocity command (float32 LE) [rad/s].");
-  m.def("_lab_decode_command",
-        [](const pyb::bytes& b) -> pyb::object {
-          const std::string s = b;
-          if (s.size() != 4) return pyb::none();
-          std::array<uint8_t, 4> a{};
-          std::memcpy(a.data(), s.data(), 4);
-          return pyb::float_(devices::decodeCommand(a));
-        },
-        pyb::arg("payload"), "A command datagram's velocity [rad/s]; None unless 4 bytes.");
-  m.def("_lab_encode_telemetry",
-        [](float p, float v, float t) { return bytesOf(devices::encodeTelemetry(p, v, t)); },
-        pyb::arg("position"), pyb::arg("velocity"), pyb::arg("torque"),
-        "A link's 16-byte telemetry datagram, with the firmware's checksum.");
+  m.def(
+      "_lab_encode_command", [](float v) { return bytesOf(devices::encodeCommand(v)); },
+      pyb::arg("rad_per_s"), "The 4-byte velocity command (float32 LE) [rad/s].");
+  m.def(
+      "_lab_decode_command",
+      [](const pyb::bytes& b) -> pyb::object {
+        const std::string s = b;
+        if (s.size() != 4) return pyb::none();
+        std::array<uint8_t, 4> a{};
+        std::memcpy(a.data(), s.data(), 4);
+        return pyb::float_(devices::decodeCommand(a));
+      },
+      pyb::arg("payload"), "A command datagram's velocity [rad/s]; None unless 4 bytes.");
+  m.def(
+      "_lab_encode_telemetry",
+      [](float p, float v, float t) { return bytesOf(devices::encodeTelemetry(p, v, t)); },
+      pyb::arg("position"), pyb::arg("velocity"), pyb::arg("torque"),
+      "A link's 16-byte telemetry datagram, with the firmware's checksum.");
   m.def("_lab_decode_telemetry", &decodeTelemetry, pyb::arg("payload"),
         "(position [rad], velocity [rad/s], torque [N m]) of a telemetry datagram; None when\n"
         "it is not 16 bytes or its checksum fails (devices::parseTelemetry).");
   m.def("_lab_decode_vicon", &decodeVicon, pyb::arg("payload"),
         "(frame, [(name, (x, y, z) [mm], (rx, ry, rz) [rad]), ...]) of a Vicon Tracker datagram;\n"
         "None when it is malformed (twin::decodeViconDatagram).");
-  m.def("_lab_layout",
-        [](const std::string& testbed) {
-          const lab::LabLayout l = lab::layoutOf(testbed);
-          pyb::dict d;
-          d["testbed"] = l.testbed;
-          d["testbed_hash"] = l.testbed_hash;
-          d["links"] = l.links;
-          d["vicon_objects"] = l.vicon_objects;
-          return d;
-        },
-        pyb::arg("testbed"), "The log layout of a testbed: link and Vicon object names, hash.");
+  m.def(
+      "_lab_layout",
+      [](const std::string& testbed) {
+        const lab::LabLayout l = lab::layoutOf(testbed);
+        pyb::dict d;
+        d["testbed"] = l.testbed;
+        d["testbed_hash"] = l.testbed_hash;
+        d["links"] = l.links;
+        d["vicon_objects"] = l.vicon_objects;
+        return d;
+      },
+      pyb::arg("testbed"), "The log layout of a testbed: link and Vicon object names, hash.");
   m.def("_lab_write_log", &writeLog, pyb::arg("dir"), pyb::arg("testbed"), pyb::arg("source"),
         pyb::arg("clock"), pyb::arg("checks"), pyb::arg("extra"), pyb::arg("records"),
         "Writes a lab log folder (datagrams.csv, manifest.json) atomically.");

@@ -13,7 +13,7 @@ namespace {
 
 struct ImportArgs {
   std::string capture, testbed, output;
-  lab::CapturePorts ports;
+  lab::CaptureOptions ports;
 };
 
 // One line per stream of what the log holds and what the import skipped.
@@ -21,8 +21,8 @@ void printSummary(const lab::LabLog& log, const std::string& dir) {
   int64_t n[3] = {0, 0, 0};
   for (const auto& r : log.records) ++n[static_cast<int>(r.stream)];
   const auto& checks = log.manifest.checks;
-  std::printf("%s: %lld commands, %lld telemetry, %lld Vicon datagrams of %s packets",
-              dir.c_str(), static_cast<long long>(n[0]), static_cast<long long>(n[1]),
+  std::printf("%s: %lld commands, %lld telemetry, %lld Vicon datagrams of %s packets", dir.c_str(),
+              static_cast<long long>(n[0]), static_cast<long long>(n[1]),
               static_cast<long long>(n[2]), checks["packets"].dump().c_str());
   std::printf("; skipped %s\n", checks["skipped"].dump().c_str());
 }
@@ -33,8 +33,7 @@ std::function<int()> setupLog(CLI::App& app) {
   CLI::App* imp = app.add_subcommand(
       "import", "a packet capture (tcpdump -w float.pcap udp) as a lab log folder");
   imp->add_option("capture", a->capture, "pcap or pcapng file")->required();
-  imp->add_option("--testbed", a->testbed, "the testbed that floated (models/*.yaml)")
-      ->required();
+  imp->add_option("--testbed", a->testbed, "the testbed that floated (models/*.yaml)")->required();
   imp->add_option("-o,--output", a->output, "log folder to write")->required();
   imp->add_option("--command-port", a->ports.command_port, "the links' command port")
       ->check(CLI::Range(1, 65535));
@@ -43,6 +42,9 @@ std::function<int()> setupLog(CLI::App& app) {
       ->check(CLI::Range(1, 65535));
   imp->add_option("--vicon-port", a->ports.vicon_port, "the Vicon Tracker stream's port")
       ->check(CLI::Range(1, 65535));
+  imp->add_flag("--allow-missing", a->ports.allow_missing,
+                "import a capture in which testbed links sent no telemetry or testbed Vicon "
+                "objects appear in no frame (listed in the manifest's checks.missing)");
   return [a] {
     checkOutputFolder(a->output, "-o");
     const lab::LabLayout layout = lab::layoutOf(a->testbed);
@@ -54,8 +56,8 @@ std::function<int()> setupLog(CLI::App& app) {
   };
 }
 
-const Registrar reg({"log", "lab logs of real floats: import a packet capture (LAB_LOGS.md)",
-                     85, setupLog});
+const Registrar reg({"log", "lab logs of real floats: import a packet capture (LAB_LOGS.md)", 85,
+                     setupLog});
 
 }  // namespace
 }  // namespace fssim::cli

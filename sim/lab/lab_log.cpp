@@ -22,7 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
-const char* const kColumns[] = {"record",   "t_ns",     "stream", "link", "src_addr",
+const char* const kColumns[] = {"record",   "t_ns",     "stream",   "link", "src_addr",
                                 "src_port", "dst_addr", "dst_port", "size", "payload"};
 
 int hexDigit(char c) {
@@ -68,9 +68,9 @@ std::vector<uint8_t> payloadCell(const CsvTable& t, std::size_t row, int col, in
   for (std::size_t i = 0; i < out.size(); ++i) {
     const int hi = hexDigit(s[2 * i]), lo = hexDigit(s[2 * i + 1]);
     if (hi < 0 || lo < 0)
-      throw InputError(t.file, t.lines[row], "payload",
-                       fmt::format("'{}' at digit {} is not lowercase hex", s.substr(2 * i, 2),
-                                   2 * i));
+      throw InputError(
+          t.file, t.lines[row], "payload",
+          fmt::format("'{}' at digit {} is not lowercase hex", s.substr(2 * i, 2), 2 * i));
     out[i] = static_cast<uint8_t>(hi * 16 + lo);
   }
   return out;
@@ -78,9 +78,9 @@ std::vector<uint8_t> payloadCell(const CsvTable& t, std::size_t row, int col, in
 
 Record recordOf(const CsvTable& t, std::size_t r, const std::vector<int>& c, int links) {
   if (integerCell(t, r, c[0], 0, INT64_MAX) != static_cast<int64_t>(r))
-    throw InputError(t.file, t.lines[r], "record",
-                     fmt::format("record {} out of order (rows are numbered 0, 1, ...)",
-                                 t.text(r, c[0])));
+    throw InputError(
+        t.file, t.lines[r], "record",
+        fmt::format("record {} out of order (rows are numbered 0, 1, ...)", t.text(r, c[0])));
   Record rec;
   rec.t_ns = integerCell(t, r, c[1], INT64_MIN, INT64_MAX);
   rec.stream = streamCell(t, r, c[2]);
@@ -140,9 +140,12 @@ Manifest manifestOf(const Json& j, const std::string& file) {
 
 const char* toString(Stream s) {
   switch (s) {
-    case Stream::Command: return "command";
-    case Stream::Telemetry: return "telemetry";
-    case Stream::Vicon: return "vicon";
+    case Stream::Command:
+      return "command";
+    case Stream::Telemetry:
+      return "telemetry";
+    case Stream::Vicon:
+      return "vicon";
   }
   return "?";
 }
@@ -175,8 +178,8 @@ std::string datagramsCsv(const std::vector<Record>& records) {
   for (std::size_t i = 0; i < records.size(); ++i) {
     const Record& r = records[i];
     out += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", i, r.t_ns, toString(r.stream), r.link,
-                       r.src.addr.str(), r.src.port, r.dst.addr.str(), r.dst.port,
-                       r.payload.size(), hexOf(r.payload));
+                       r.src.addr.str(), r.src.port, r.dst.addr.str(), r.dst.port, r.payload.size(),
+                       hexOf(r.payload));
   }
   return out;
 }
@@ -203,9 +206,9 @@ Json manifestJson(const Manifest& m, const std::vector<Record>& records) {
 }
 
 void writeLabLog(const fs::path& dir, const LabLog& log) {
-  writeFileSetAtomic(dir, {{kDatagramsFile, datagramsCsv(log.records)},
-                           {kManifestFile, manifestJson(log.manifest, log.records).dump(2) +
-                                               "\n"}});
+  writeFileSetAtomic(dir,
+                     {{kDatagramsFile, datagramsCsv(log.records)},
+                      {kManifestFile, manifestJson(log.manifest, log.records).dump(2) + "\n"}});
 }
 
 LabLog readLabLog(const fs::path& dir) {
@@ -227,8 +230,8 @@ LabLog readLabLog(const fs::path& dir) {
   for (std::size_t r = 0; r < t.rows.size(); ++r) log.records.push_back(recordOf(t, r, c, links));
   if (j.contains("records") && j["records"] != log.records.size())
     throw InputError(mpath.string(), 0, "records",
-                     fmt::format("{} records, but {} holds {}", j["records"].dump(),
-                                 kDatagramsFile, log.records.size()));
+                     fmt::format("{} records, but {} holds {}", j["records"].dump(), kDatagramsFile,
+                                 log.records.size()));
   return log;
 }
 

@@ -103,11 +103,12 @@ Json checksOf(const std::vector<Record>& records, const LabLayout& layout) {
                                    {"telemetry_bad_size", c.telemetry_bad_size},
                                    {"telemetry_bad_checksum", c.telemetry_bad_checksum}};
   }
-  j["vicon"] = {{"datagrams", vicon.datagrams},         {"malformed", vicon.malformed},
-                {"frame_repeated", vicon.frame_repeated}, {"frame_back", vicon.frame_back},
-                {"frames_skipped", vicon.frames_skipped}, {"foreign_objects", vicon.foreign_objects}};
-  j["time_backwards"] = {{"command", backwards[0]}, {"telemetry", backwards[1]},
-                         {"vicon", backwards[2]}};
+  j["vicon"] = {
+      {"datagrams", vicon.datagrams},           {"malformed", vicon.malformed},
+      {"frame_repeated", vicon.frame_repeated}, {"frame_back", vicon.frame_back},
+      {"frames_skipped", vicon.frames_skipped}, {"foreign_objects", vicon.foreign_objects}};
+  j["time_backwards"] = {
+      {"command", backwards[0]}, {"telemetry", backwards[1]}, {"vicon", backwards[2]}};
   return j;
 }
 

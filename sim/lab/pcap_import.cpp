@@ -6,8 +6,10 @@
 
 #include <map>
 #include <memory>
+#include <set>
 
 #include "fssim/lab/log_checks.hpp"
+#include "fssim/twin/vicon_stream.hpp"
 #include "fssim/util/error.hpp"
 
 namespace fssim::lab {
@@ -55,12 +57,17 @@ int ipv4Offset(int dlt, const uint8_t* f, uint32_t caplen) {
       }
       return type == 0x0800 ? off + 2 : -1;
     }
-    case DLT_LINUX_SLL: return caplen >= 16 && be16(f + 14) == 0x0800 ? 16 : -1;
-    case kLinuxSll2: return caplen >= 20 && be16(f) == 0x0800 ? 20 : -1;
+    case DLT_LINUX_SLL:
+      return caplen >= 16 && be16(f + 14) == 0x0800 ? 16 : -1;
+    case kLinuxSll2:
+      return caplen >= 20 && be16(f) == 0x0800 ? 20 : -1;
     case DLT_RAW:
-    case kIpv4: return caplen >= 1 && (f[0] >> 4) == 4 ? 0 : -1;
-    case DLT_NULL: return caplen >= 4 && (f[0] == 2 || f[3] == 2) ? 4 : -1;
-    default: return -1;
+    case kIpv4:
+      return caplen >= 1 && (f[0] >> 4) == 4 ? 0 : -1;
+    case DLT_NULL:
+      return caplen >= 4 && (f[0] == 2 || f[3] == 2) ? 4 : -1;
+    default:
+      return -1;
   }
 }
 
@@ -90,13 +97,15 @@ bool udpOf(int dlt, const pcap_pkthdr& h, const uint8_t* f, const fs::path& file
   if (ihl < 20 || ip_len < static_cast<uint32_t>(ihl + 8))
     refuse(file, n, fmt::format("an IPv4 header of {} bytes in a packet of {}", ihl, ip_len));
   if (h.caplen < ip + ip_len)
-    refuse(file, n, fmt::format("cut to {} of its {} bytes by the capture's snap length "
-                                "(capture with tcpdump -s 0)", h.caplen, h.len));
+    refuse(file, n,
+           fmt::format("cut to {} of its {} bytes by the capture's snap length "
+                       "(capture with tcpdump -s 0)",
+                       h.caplen, h.len));
   const uint8_t* u = p + ihl;
   const uint32_t udp_len = be16(u + 4);
   if (udp_len < 8 || udp_len > ip_len - static_cast<uint32_t>(ihl))
-    refuse(file, n, fmt::format("a UDP length of {} in an IPv4 packet of {} bytes", udp_len,
-                                ip_len));
+    refuse(file, n,
+           fmt::format("a UDP length of {} in an IPv4 packet of {} bytes", udp_len, ip_len));
   out.src = {twin::Ipv4{be32(p + 12)}, be16(u)};
   out.dst = {twin::Ipv4{be32(p + 16)}, be16(u + 2)};
   out.payload.assign(u + 8, u + udp_len);
@@ -105,17 +114,19 @@ bool udpOf(int dlt, const pcap_pkthdr& h, const uint8_t* f, const fs::path& file
 
 Capture readCapture(const fs::path& file) {
   char err[PCAP_ERRBUF_SIZE] = {0};
-  std::unique_ptr<pcap_t, PcapCloser> pc(pcap_open_offline_with_tstamp_precision(
-      file.c_str(), PCAP_TSTAMP_PRECISION_NANO, err));
-  if (!pc) throw InputError(file.string(), 0, "", fmt::format("not a readable capture: {}", err),
-                            ErrorKind::Io);
+  std::unique_ptr<pcap_t, PcapCloser> pc(
+      pcap_open_offline_with_tstamp_precision(file.c_str(), PCAP_TSTAMP_PRECISION_NANO, err));
+  if (!pc)
+    throw InputError(file.string(), 0, "", fmt::format("not a readable capture: {}", err),
+                     ErrorKind::Io);
   const int dlt = pcap_datalink(pc.get());
   if (dlt != DLT_EN10MB && dlt != DLT_LINUX_SLL && dlt != kLinuxSll2 && dlt != DLT_RAW &&
       dlt != kIpv4 && dlt != DLT_NULL)
-    throw InputError(file.string(), 0, "",
-                     fmt::format("link type {} ({}) is not Ethernet, Linux cooked, raw IP or BSD "
-                                 "loopback", dlt, pcap_datalink_val_to_name(dlt)
-                                                      ? pcap_datalink_val_to_name(dlt) : "?"));
+    throw InputError(
+        file.string(), 0, "",
+        fmt::format("link type {} ({}) is not Ethernet, Linux cooked, raw IP or BSD "
+                    "loopback",
+                    dlt, pcap_datalink_val_to_name(dlt) ? pcap_datalink_val_to_name(dlt) : "?"));
   Capture c;
   pcap_pkthdr* h = nullptr;
   const u_char* data = nullptr;
@@ -137,14 +148,14 @@ Capture readCapture(const fs::path& file) {
   return c;
 }
 
-bool isTelemetryPort(int port, const CapturePorts& ports) {
+bool isTelemetryPort(int port, const CaptureOptions& ports) {
   return port >= ports.telemetry_port && (port - ports.telemetry_port) % 10 == 0 &&
          port != ports.vicon_port && port != ports.command_port;
 }
 
 // Link k's endpoint, from the source of its telemetry.
 std::map<std::pair<uint32_t, int>, int> linkEndpoints(const Capture& c, const LabLayout& layout,
-                                                      const CapturePorts& ports,
+                                                      const CaptureOptions& ports,
                                                       const fs::path& file) {
   std::map<std::pair<uint32_t, int>, int> links;
   const int n = static_cast<int>(layout.links.size());
@@ -166,7 +177,7 @@ std::map<std::pair<uint32_t, int>, int> linkEndpoints(const Capture& c, const La
 }
 
 Record classify(UdpPacket& u, const std::map<std::pair<uint32_t, int>, int>& links,
-                const LabLayout& layout, const CapturePorts& ports, const fs::path& file,
+                const LabLayout& layout, const CaptureOptions& ports, const fs::path& file,
                 bool& keep) {
   Record r{u.t_ns, Stream::Telemetry, -1, u.src, u.dst, std::move(u.payload)};
   keep = true;
@@ -191,9 +202,49 @@ Record classify(UdpPacket& u, const std::map<std::pair<uint32_t, int>, int>& lin
   return r;
 }
 
+// The testbed's links without telemetry and Vicon objects in no frame (when there are frames);
+// refused unless options.allow_missing.
+Json missingOf(const LabLog& log, const LabLayout& layout, const CaptureOptions& options,
+               const fs::path& file, int64_t packets) {
+  std::vector<bool> heard(layout.links.size(), false);
+  std::set<std::string> seen;
+  bool vicon = false;
+  for (const Record& r : log.records) {
+    if (r.stream == Stream::Telemetry) heard[static_cast<std::size_t>(r.link)] = true;
+    if (r.stream != Stream::Vicon) continue;
+    if (const auto v = twin::decodeViconDatagram(r.payload)) {
+      vicon = true;
+      for (const auto& o : v->objects) seen.insert(std::string(o.nameView()));
+    }
+  }
+  Json missing = {{"links", Json::array()}, {"vicon_objects", Json::array()}};
+  for (std::size_t k = 0; k < heard.size(); ++k)
+    if (!heard[k]) missing["links"].push_back(layout.links[k]);
+  for (const auto& name : layout.vicon_objects)
+    if (vicon && !seen.contains(name)) missing["vicon_objects"].push_back(name);
+  const auto list = [](const Json& a) {
+    std::string s;
+    for (const auto& v : a) s += (s.empty() ? "" : ", ") + v.get<std::string>();
+    return s;
+  };
+  if (!options.allow_missing && !missing["links"].empty())
+    throw InputError(file.string(), 0, "",
+                     fmt::format("testbed {} has links {} that sent no telemetry in the {} "
+                                 "packets (another testbed's log, or links silent all float "
+                                 "long: --allow-missing imports it)",
+                                 layout.testbed, list(missing["links"]), packets));
+  if (!options.allow_missing && !missing["vicon_objects"].empty())
+    throw InputError(file.string(), 0, "",
+                     fmt::format("testbed {}'s Vicon objects {} are in no Vicon frame of the "
+                                 "capture (another testbed's log, or objects not tracked: "
+                                 "--allow-missing imports it)",
+                                 layout.testbed, list(missing["vicon_objects"])));
+  return missing;
+}
+
 }  // namespace
 
-LabLog importCapture(const fs::path& pcap, const LabLayout& layout, const CapturePorts& ports) {
+LabLog importCapture(const fs::path& pcap, const LabLayout& layout, const CaptureOptions& ports) {
   Capture c = readCapture(pcap);
   const auto links = linkEndpoints(c, layout, ports, pcap);
   LabLog log;
@@ -213,6 +264,7 @@ LabLog importCapture(const fs::path& pcap, const LabLayout& layout, const Captur
   m.checks["packets"] = c.total;
   m.checks["skipped"] = Json::object();
   for (const auto& [why, count] : c.skipped) m.checks["skipped"][why] = count;
+  m.checks["missing"] = missingOf(log, layout, ports, pcap, c.total);
   m.extra["capture"] = pcap.filename().string();
   m.extra["ports"] = {{"command", ports.command_port},
                       {"telemetry", ports.telemetry_port},

@@ -2,13 +2,14 @@
 // random records of every stream, payloads of every size class), the manifest carries the
 // layout and provenance, and a folder that breaks the format is refused naming the file, the
 // line and the column.
+#include "fssim/lab/lab_log.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <random>
 
-#include "fssim/lab/lab_log.hpp"
 #include "fssim/util/atomic_file.hpp"
 #include "fssim/util/error.hpp"
 #include "fssim/util/provenance.hpp"
@@ -21,8 +22,8 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("fssim_lablog_" + std::to_string(::getpid())) /
-                     name;
+  const fs::path d =
+      fs::temp_directory_path() / ("fssim_lablog_" + std::to_string(::getpid())) / name;
   fs::remove_all(d);
   return d;
 }
@@ -83,8 +84,7 @@ TEST(LabLog, WhatIsWrittenIsReadBackExactly) {
 
 // The error of reading a log whose datagrams.csv row 0 has `cell` in column `col` (the error
 // names column `key`, default `col`).
-InputError badCell(const std::string& col, const std::string& cell,
-                   const std::string& key = "") {
+InputError badCell(const std::string& col, const std::string& cell, const std::string& key = "") {
   LabLog log = randomLog(9, 3);
   log.records[0].stream = Stream::Telemetry;
   log.records[0].link = 1;
@@ -94,7 +94,7 @@ InputError badCell(const std::string& col, const std::string& cell,
   std::string text = readFile(dir / kDatagramsFile);
   const std::size_t row = text.find('\n') + 1, end = text.find('\n', row);
   std::string line = text.substr(row, end - row);
-  const char* cols[] = {"record",   "t_ns",     "stream", "link", "src_addr",
+  const char* cols[] = {"record",   "t_ns",     "stream",   "link", "src_addr",
                         "src_port", "dst_addr", "dst_port", "size", "payload"};
   std::vector<std::string> cells;
   for (std::size_t a = 0, b; a <= line.size(); a = b + 1) {

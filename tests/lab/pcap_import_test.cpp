@@ -3,6 +3,8 @@
 // counted; wrong sizes, failed checksums, duplicated and reordered datagrams are kept and
 // counted; a truncated capture, a packet cut by the snap length, a link or Vicon object the
 // testbed does not have are refused naming the file and the packet.
+#include "fssim/lab/pcap_import.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -11,7 +13,6 @@
 #include <random>
 
 #include "fssim/devices/telemetry.hpp"
-#include "fssim/lab/pcap_import.hpp"
 #include "fssim/twin/vicon_stream.hpp"
 #include "fssim/util/error.hpp"
 #include "lab/pcap_writer.hpp"
@@ -23,6 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::Frame;
 using ::testing::HasSubstr;
+using Json = nlohmann::ordered_json;
 
 const twin::Endpoint kGround{twin::Ipv4::of(127, 0, 0, 1), 40000};
 twin::Endpoint linkAt(int k) { return {twin::Ipv4::of(127, 0, 1, 1).plus(k), 4097}; }
@@ -30,7 +32,10 @@ twin::Endpoint telemetryTo(int k) { return {kGround.addr, 25010 + 10 * k}; }
 const twin::Endpoint kViconFrom{twin::Ipv4::of(127, 0, 1, 1), 50000};
 const twin::Endpoint kViconTo{kGround.addr, 51001};
 
-LabLayout nominal() { return layoutOf((test::sourceDir() / "models/fss_marsman_nominal.yaml").string()); }
+LabLayout layoutNamed(const std::string& testbed) {
+  return layoutOf((test::sourceDir() / "models" / testbed).string());
+}
+LabLayout nominal() { return layoutNamed("fss_marsman_nominal.yaml"); }
 
 std::vector<uint8_t> viconPayload(uint32_t frame, std::vector<std::string> names, double x) {
   std::vector<twin::ViconObject> objs(names.size());
@@ -99,7 +104,8 @@ TEST(PcapImport, AFloatBecomesItsDatagramsInOrderAndForeignTrafficIsCounted) {
   // Foreign traffic between the float's packets: ARP, TCP, DNS, the twin's control port.
   const std::vector<uint8_t> junk = {1, 2, 3, 4, 5, 6, 7, 8};
   f.frames.insert(f.frames.begin() + 3, test::arpFrame(f.frames[3].t_ns));
-  f.frames.insert(f.frames.begin() + 7, test::ipFrame(f.frames[7].t_ns, kGround, linkAt(0), junk, 6));
+  f.frames.insert(f.frames.begin() + 7,
+                  test::ipFrame(f.frames[7].t_ns, kGround, linkAt(0), junk, 6));
   f.frames.push_back(test::ipFrame(f.frames.back().t_ns, kGround, {kGround.addr, 53}, junk));
   f.frames.push_back(test::ipFrame(f.frames.back().t_ns, kGround, {linkAt(0).addr, 4096}, junk));
   const fs::path pcap = tempFile("float.pcap");
@@ -203,11 +209,39 @@ TEST(PcapImport, ALogOfAnotherTestbedIsRefused) {
   EXPECT_THAT(e.message(), HasSubstr("Vicon object 'E_ee' is not testbed"));
 }
 
+TEST(PcapImport, ATestbedLinkOrViconObjectAbsentFromTheCaptureIsRefusedUnlessAllowed) {
+  const Float f = makeFloat(3, 18);
+  const fs::path pcap = tempFile("four_links.pcap");
+  test::writePcap(pcap, f.frames);
+  const LabLayout eight = layoutNamed("fss_marsman_two_arm.yaml");
+  ASSERT_EQ(eight.links.size(), 8u);
+  try {
+    importCapture(pcap, eight);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), pcap.string());
+    EXPECT_THAT(e.message(), HasSubstr("has links E, F, G, H that sent no telemetry in the 27"));
+  }
+  CaptureOptions allow;
+  allow.allow_missing = true;
+  const LabLog log = importCapture(pcap, eight, allow);
+  EXPECT_EQ(log.records.size(), f.expected.size());
+  EXPECT_EQ(log.manifest.checks["missing"]["links"], Json({"E", "F", "G", "H"}));
+  EXPECT_EQ(log.manifest.checks["missing"]["vicon_objects"], Json({"H_ee"}));
+
+  Float g = makeFloat(3, 19);
+  for (std::size_t i = 8; i < g.frames.size(); i += 9)  // the Vicon frames: base only
+    g.frames[i] = test::ipFrame(g.frames[i].t_ns, kViconFrom, kViconTo,
+                                viconPayload(static_cast<uint32_t>(i / 9), {"base"}, 1.0));
+  const InputError e = refusal(g.frames);
+  EXPECT_THAT(e.message(), HasSubstr("Vicon objects D_ee are in no Vicon frame"));
+}
+
 TEST(PcapImport, ACommandToAnAddressNoLinkSendsFromIsRefused) {
   Float f = makeFloat(2, 17);
   const auto c = devices::encodeCommand(0.5f);
-  f.frames.push_back(test::ipFrame(f.frames.back().t_ns, kGround,
-                                   {twin::Ipv4::of(127, 0, 1, 9), 4097}, c));
+  f.frames.push_back(
+      test::ipFrame(f.frames.back().t_ns, kGround, {twin::Ipv4::of(127, 0, 1, 9), 4097}, c));
   const InputError e = refusal(f.frames);
   EXPECT_EQ(e.key(), "packet " + std::to_string(f.frames.size()));
   EXPECT_THAT(e.message(), HasSubstr("127.0.1.9:4097, which no link's telemetry came from"));

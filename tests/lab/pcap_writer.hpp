@@ -59,8 +59,8 @@ inline Frame arpFrame(int64_t t_ns) {
 
 /// Writes `frames` as a pcap file (Ethernet, nanosecond timestamps).
 inline void writePcap(const std::filesystem::path& file, const std::vector<Frame>& frames) {
-  pcap_t* dead = pcap_open_dead_with_tstamp_precision(DLT_EN10MB, 65535,
-                                                      PCAP_TSTAMP_PRECISION_NANO);
+  pcap_t* dead =
+      pcap_open_dead_with_tstamp_precision(DLT_EN10MB, 65535, PCAP_TSTAMP_PRECISION_NANO);
   pcap_dumper_t* d = pcap_dump_open(dead, file.c_str());
   if (!d) throw std::runtime_error(pcap_geterr(dead));
   for (const Frame& f : frames) {

@@ -55,8 +55,8 @@ struct Record {
 
 /// What the testbed says the log must look like.
 struct LabLayout {
-  std::string testbed;       ///< the testbed file as given
-  std::string testbed_hash;  ///< "fnv1a64:" + 16 hex digits of the file's bytes
+  std::string testbed;                     ///< the testbed file as given
+  std::string testbed_hash;                ///< "fnv1a64:" + 16 hex digits of the file's bytes
   std::vector<std::string> links;          ///< link names, link k = links[k]
   std::vector<std::string> vicon_objects;  ///< `base`, then `<leaf>_ee` per end effector
 };

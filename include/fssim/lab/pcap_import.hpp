@@ -16,7 +16,9 @@
 /// raw IP or BSD loopback, an IPv4 UDP packet cut short by the capture's snap length (tcpdump
 /// -s) or whose IP and UDP lengths disagree, telemetry to a link the testbed does not have,
 /// two links sending from one address and port, a command to port command_port at an address
-/// no link's telemetry came from, a Vicon object the testbed does not have. Wrong sizes and
+/// no link's telemetry came from, a Vicon object the testbed does not have; and, unless
+/// allow_missing, a testbed link that sent no telemetry or a testbed Vicon object in no frame
+/// of the capture (a log of another testbed, or a link silent all float long). Wrong sizes and
 /// failed checksums are kept and counted (log_checks.hpp): they were on the network.
 
 #include <cstdint>
@@ -26,15 +28,19 @@
 
 namespace fssim::lab {
 
-struct CapturePorts {
-  int command_port = 4097;    ///< links listen here (docs/TWIN.md)
-  int telemetry_port = 25010; ///< link k's telemetry goes to telemetry_port + 10 k
-  int vicon_port = 51001;     ///< the Vicon Tracker stream
+struct CaptureOptions {
+  int command_port = 4097;     ///< links listen here (docs/TWIN.md)
+  int telemetry_port = 25010;  ///< link k's telemetry goes to telemetry_port + 10 k
+  int vicon_port = 51001;      ///< the Vicon Tracker stream
+  /// A testbed link that sent no telemetry, a testbed Vicon object in no frame: refused unless
+  /// set (then listed in `checks.missing`).
+  bool allow_missing = false;
 };
 
 /// The log of the capture `pcap` for `layout`; manifest `source` "pcap", the capture's clock,
-/// `checks.skipped` (counts per reason) and `checks.packets`.
+/// `checks.skipped` (counts per reason), `checks.packets` and `checks.missing` (links, Vicon
+/// objects).
 LabLog importCapture(const std::filesystem::path& pcap, const LabLayout& layout,
-                     const CapturePorts& ports = {});
+                     const CaptureOptions& ports = {});
 
 }  // namespace fssim::lab
