@@ -61,6 +61,22 @@ def start_tcpdump(pcap, ground):
     return p, ""
 
 
+def captured(exe, pcap):
+    """Packets tcpdump has written to `pcap` so far (read back by tcpdump itself)."""
+    p = subprocess.run([exe, "-r", str(pcap), "-n", "-q"], capture_output=True)
+    return p.stdout.count(b"\n")
+
+
+def stop_tcpdump(dump, pcap, packets, limit_s=10.0):
+    """SIGINT once the capture holds `packets` (tcpdump drops what its kernel buffer still holds
+    when it stops: on a loaded machine the float's last datagrams), or after limit_s [s]."""
+    deadline = time.monotonic() + limit_s
+    while time.monotonic() < deadline and captured(dump.args[0], pcap) < packets:
+        time.sleep(0.1)
+    dump.send_signal(signal.SIGINT)
+    dump.wait(5)
+
+
 def need_capture(why):
     if os.environ.get("FSSIM_REQUIRE_SERVICES"):
         pytest.fail(why + " (FSSIM_REQUIRE_SERVICES is set)")
@@ -81,6 +97,7 @@ def record_twin_float(fssim_binary, out, capture):
         sent[0] += 1
 
     twin = None
+    heard = 0
     try:
         with lab.LabClient(TESTBED, links, ground=ground, vicon_source=links[0][0]) as client:
             twin = subprocess.Popen(
@@ -90,17 +107,17 @@ def record_twin_float(fssim_binary, out, capture):
             deadline = time.monotonic() + 20.0
             while twin.poll() is None and time.monotonic() < deadline:
                 client.run(0.2, on_tick=command, tick_s=0.1 / SPEED)
-            client.run(0.3)  # what is still on its way
+            while client.poll(0.3):  # what is still in the sockets
+                pass
             assert twin.wait(5) == 0, twin.stdout.read().decode(errors="replace")
             client.save(out / "client")
+            heard = len(client.records)  # each was on the wire once
     finally:
         if twin is not None and twin.poll() is None:
             twin.kill()
             twin.wait()
         if dump is not None:
-            time.sleep(0.2)
-            dump.send_signal(signal.SIGINT)
-            dump.wait(5)
+            stop_tcpdump(dump, pcap, heard)
     return out / "client", out / "twin", (pcap if dump is not None else None), why
 
 
