@@ -18,17 +18,15 @@ float readFloatLE(const uint8_t* b) {
   return f;
 }
 
-CaptureRecord capture(Simulation& sim, const CaptureRequest& req, bool at_rest) {
-  CaptureRecord c;
+// Capture `c` (sized by its first fill) of the current state, in place.
+void capture(Simulation& sim, bool at_rest, CaptureRecord& c) {
   c.t = sim.time();
-  c.label = req.label;
   c.at_rest = at_rest;
-  c.mocap = sim.captureMocap();
+  sim.captureMocap(c.mocap);
   c.mocap.t = c.t;
   c.q_reading = sim.groundStation().heardPositions();
   c.q_true.resize(static_cast<std::size_t>(sim.numLinks()));
   for (int i = 0; i < sim.numLinks(); ++i) c.q_true[static_cast<std::size_t>(i)] = sim.q(i);
-  return c;
 }
 
 }  // namespace
@@ -74,6 +72,14 @@ RunRecorder::RunRecorder(const Simulation& sim, const RecorderOptions& o)
   figures_ = std::make_unique<RowFigures>(s_.testbed, sampler_, r_.state.cols());
   r_.captures.reserve(s_.captures.size());
   taken_.assign(s_.captures.size(), 0);
+  pending_.resize(s_.captures.size());
+  for (std::size_t c = 0; c < pending_.size(); ++c) {
+    pending_[c].label = s_.captures[c].label;
+    pending_[c].mocap.ee.reserve(pose_.ee.size());
+    pending_[c].mocap.ee_names = pose_.ee_names;
+    pending_[c].q_reading.reserve(static_cast<std::size_t>(sim.numLinks()));
+    pending_[c].q_true.reserve(static_cast<std::size_t>(sim.numLinks()));
+  }
   if (o_.sink) return;  // rows leave as they come: nothing grows with the run
   const auto steps = static_cast<std::size_t>(std::max(o_.expected_steps, 1L));
   r_.state.values.reserve((steps / static_cast<std::size_t>(o_.state_every) + 2) * row_.size());
@@ -202,7 +208,8 @@ void RunRecorder::checkCaptures(Simulation& sim, bool final) {
       rest_ok = false;
     }
     if (take) {
-      r_.captures.push_back(capture(sim, req, rest_ok));
+      capture(sim, rest_ok, pending_[c]);
+      r_.captures.push_back(std::move(pending_[c]));
       if (o_.sink) o_.sink->captureRow(r_.captures.back());
       taken_[c] = 1;
     }

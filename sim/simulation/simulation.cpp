@@ -294,6 +294,8 @@ BaseState Simulation::base() const {
 
 devices::MocapSample Simulation::captureMocap() { return dev_->capture(mj(), d_.get()); }
 
+void Simulation::captureMocap(devices::MocapSample& out) { dev_->capture(mj(), d_.get(), out); }
+
 Eigen::Matrix<double, 6, 1> Simulation::momentum() const {
   Eigen::Vector3d P, L, c;
   systemMomentum(mj(), d_.get(), P, L, c);

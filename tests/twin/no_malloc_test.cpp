@@ -10,6 +10,7 @@
 #include "fssim/sections/builtin_sections.hpp"
 #include "support/malloc_counter.hpp"
 #include "support/mujoco_guard.hpp"
+#include "support/sanitizer.hpp"
 #include "support/paths.hpp"
 #include "twin/twin_test_util.hpp"
 
@@ -72,17 +73,18 @@ TEST(TwinNoMalloc, StepsWithTrafficAndFaultsAllocateNothing) {
 namespace fssim {
 namespace {
 
-// Steps counted in the streaming test: to t = 12 s (default.yaml's later seconds allocate in
-// memory mode as well), fewer under ASan (about 8x slower).
+// Steps counted in the streaming test: to t = 19.5 s, through both of default.yaml's captures
+// (at the ends of the D moves; a capture's record is sized at the start and filled in place),
+// fewer under ASan (about 8x slower).
 #if defined(__SANITIZE_ADDRESS__)
 constexpr int kStreamSteps = 3000;
 #else
-constexpr int kStreamSteps = 11000;
+constexpr int kStreamSteps = 18500;
 #endif
 
 // Issue 26 item 3: the twin kept every row and every received datagram's record in memory
 // for the whole run. Streaming (TwinOptions::record_dir), it keeps only the open ends of its
-// logs: over 11 s of steps (a row per step) with command traffic, bad datagrams and telemetry
+// logs: over 18.5 s of steps (a row per step) with command traffic, bad datagrams and telemetry
 // faults it allocates nothing (the rows go to the files through fixed buffers), the open windows
 // stay within their capacities and far below the records written, and the files grow as it goes.
 TEST(TwinNoMalloc, AStreamingTwinRecordsInBoundedMemory) {
@@ -128,6 +130,8 @@ TEST(TwinNoMalloc, AStreamingTwinRecordsInBoundedMemory) {
   EXPECT_TRUE(rec.commands().empty());             // nothing kept per datagram
   EXPECT_TRUE(rec.result().state.values.empty());  // nor per row
   EXPECT_TRUE(rec.result().telemetry.empty());
+  // t = 0 before counting, then both D moves' ends inside it (none under ASan's shorter span).
+  EXPECT_EQ(rec.result().captures.size(), test::kAddressSanitizer ? 1u : 3u);
 }
 
 // The streamed files of a twin are the bytes the in-memory twin writes at its stop (the same

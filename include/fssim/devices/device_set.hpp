@@ -110,6 +110,8 @@ class DeviceSet {
   double outputTorque(int link) const { return torque_[link]; }
 
   MocapSample capture(const mjModel* m, const mjData* d) { return mocap_.capture(m, d); }
+  /// Same, into `out` (reuses its storage: no allocation once `out` is sized).
+  void capture(const mjModel* m, const mjData* d, MocapSample& out) { mocap_.capture(m, d, out); }
   Mocap& mocap() { return mocap_; }
   const DisturbanceModel& disturbances() const { return dist_; }
   /// Disturbance wrenches of the last evaluation of d's dynamics (the last RK4 stage after an

@@ -126,6 +126,9 @@ class RunRecorder {
   RunResult r_;
   std::vector<double> row_;
   std::vector<char> taken_;  ///< per capture request
+  /// Per capture request, its record sized at construction and filled in place when taken (then
+  /// moved into the result, whose capacity is reserved): a capture allocates nothing.
+  std::vector<CaptureRecord> pending_;
   std::size_t next_capture_ = 0;
   double rest_since_ = -1.0;
   RowHook hook_;

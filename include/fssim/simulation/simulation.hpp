@@ -197,6 +197,8 @@ class Simulation {
   /// A motion-capture sample of the current state, with the scenario's mocap noise (each call
   /// draws from the mocap's seeded stream).
   devices::MocapSample captureMocap();
+  /// Same, into `out` (reuses its storage: no heap allocation once `out` has been filled once).
+  void captureMocap(devices::MocapSample& out);
   /// Total momentum [P; L]: linear [kg m/s] and angular about the system CoM [kg m^2/s], in I
   /// (state_sampler.hpp's definition).
   Eigen::Matrix<double, 6, 1> momentum() const;
