@@ -143,7 +143,7 @@ std::function<int()> setupRender(CLI::App& app) {
   app.add_option("--video-samples", a->video_samples,
                  "multisampling of video frames, 0..16 (default 0; 4: the stills' anti-aliased "
                  "look, about twice the frame time; with --states)")
-      ->check(CLI::Range(0, 16));
+      ->check(CLI::Range(0, kMaxVideoSamples));
   app.add_option("--bearing", a->bearing, "bearing model (default: the testbed file's)")
       ->check(CLI::IsMember({"ideal", "contact", "free"}));
   app.add_option("--ghost", a->ghost, "states CSV whose base is drawn as a ghost (analytic run)");

@@ -176,7 +176,8 @@ class FrameMaker {
     ro.height = sheet ? req.tileHeight() : req.height;
     ro.camera = req.camera;
     ro.overlays = req.overlays;
-    ro.samples = req.kind == RenderKind::Video ? opt.video_samples : kRenderSamples;
+    const int video = req.samples >= 0 ? req.samples : opt.video_samples;
+    ro.samples = req.kind == RenderKind::Video ? video : kRenderSamples;
     return ro;
   }
 

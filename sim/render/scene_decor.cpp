@@ -17,6 +17,7 @@ constexpr double kScaleHalfWidth = 0.008;
 constexpr double kScaleHalfHeight = 0.002;
 constexpr double kScaleTick = 0.1;
 constexpr double kGuideInset = 0.18;
+constexpr double kScaleLabelLift = 0.06;  // the label's offset along +y from the bar [m]
 // The axes glyph's x [m]: right of the time label (which takes the top left up to about x = 0
 // in the top view at 320x240), and with the scale bar left of the legend's corner.
 constexpr double kGuideX = 0.2;
@@ -146,7 +147,9 @@ void addGuides(const DecorTargets& t, mjvScene& scn) {
     push(scn, mjGEOM_BOX, tick, Eigen::Vector3d(x0 + x, c.y(), z), RowMat3::Identity(),
          kScaleRgba, 0.5f);
   }
-  addLabel(scn, Eigen::Vector3d(x0 + kScaleLength + 0.05, c.y(), 0.02), "0.5 m");
+  // Its label beyond its far side, from its left end (not past its right end: in sight of the
+  // oblique camera's right edge).
+  addLabel(scn, Eigen::Vector3d(x0, c.y() + kScaleLabelLift, 0.02), "0.5 m");
   // Axes of I: arrows along x, y, z from the corner point.
   const Eigen::Vector3d o(c.x(), c.y(), 0.0);
   const char* names[3] = {"x", "y", "z"};

@@ -71,7 +71,7 @@ void addRuleMarks(const DecorTargets& t, const mjData* d, std::span<const std::u
 
 // Guides on the table (none in free space), along its far (+y) edge: an axes glyph of I (x red,
 // y green, z blue arrows, labelled) at x = 0.2 m, and beside it a 0.5 m scale bar with 0.1 m
-// ticks and the label "0.5 m".
+// ticks and the label "0.5 m" beyond it.
 void addGuides(const DecorTargets& t, mjvScene& scn);
 
 // The base body's primitive geoms at pose (p_I_B, q_IB) instead of the base's own pose.

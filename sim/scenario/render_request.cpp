@@ -125,12 +125,18 @@ void rejectForeignKeys(const YAML::Node& n, const YamlCtx& ctx, RenderKind kind)
   only("frames", kind == RenderKind::Sheet, "contact sheets (kind: sheet)");
   only("columns", kind == RenderKind::Sheet, "contact sheets (kind: sheet)");
   only("pip", kind != RenderKind::Sheet, "stills and videos");
+  only("samples", kind == RenderKind::Video, "videos (kind: video; stills and sheets use 4)");
 }
 
 void parseVideoKeys(const YAML::Node& n, const YamlCtx& ctx, RenderRequest& r) {
   if (n["fps"]) {
     r.fps = readPositive(n["fps"], ctx / "fps");
     if (r.fps > kMaxFps) (ctx / "fps").fail(n["fps"], fmt::format("at most {} frames/s", kMaxFps));
+  }
+  if (n["samples"]) {
+    r.samples = readInt(n["samples"], ctx / "samples");
+    if (r.samples < 0 || r.samples > kMaxVideoSamples)
+      (ctx / "samples").fail(n["samples"], fmt::format("must be 0..{}", kMaxVideoSamples));
   }
   for (const char* k : {"width", "height"}) {
     const int v = std::string(k) == "width" ? r.width : r.height;
@@ -157,7 +163,7 @@ void parseSheetKeys(const YAML::Node& n, const YamlCtx& ctx, RenderRequest& r) {
 RenderRequest parseRenderRequest(const YAML::Node& n, const YamlCtx& ctx) {
   checkMap(n, ctx,
            {"kind", "name", "times", "span", "width", "height", "fps", "camera", "overlays",
-            "frames", "columns", "pip"},
+            "frames", "columns", "pip", "samples"},
            {"kind"});
   RenderRequest r;
   r.file = ctx.file;

@@ -55,6 +55,19 @@ TEST(RenderJob, StillsAndVideoFromRecordedStates) {
   EXPECT_EQ(std::distance(fs::directory_iterator(rv.files[0]), fs::directory_iterator()), 9);
 }
 
+// A 96x64 video over [t0, t1] from the oblique camera, without trails.
+RenderRequest smallClip(double t0, double t1) {
+  RenderRequest video;
+  video.kind = RenderKind::Video;
+  video.t_begin = t0;
+  video.t_end = t1;
+  video.width = 96;
+  video.height = 64;
+  video.camera = CameraSpec::named("oblique");
+  video.overlays.base_trail = video.overlays.ee_trail = false;
+  return video;
+}
+
 // A video that asks for the stills' look (video_samples = kRenderSamples: anti-aliased edges)
 // has it: a frame is, byte for byte, the still at its time. (Videos could not multisample.)
 TEST(RenderJob, VideoFramesAreDrawnLikeStills) {
@@ -65,16 +78,9 @@ TEST(RenderJob, VideoFramesAreDrawnLikeStills) {
   RenderJobOptions opt = test::quietJob(dir);
   opt.video.ffmpeg = "/nonexistent/ffmpeg";  // the PNG sequence: exact frames
   opt.video_samples = kRenderSamples;
-  RenderRequest video;
-  video.kind = RenderKind::Video;
+  RenderRequest video = smallClip(0.2, 0.3);
   video.name = "clip";
-  video.t_begin = 0.2;
-  video.t_end = 0.3;
   video.fps = 10.0;
-  video.width = 96;
-  video.height = 64;
-  video.camera = CameraSpec::named("oblique");
-  video.overlays.base_trail = video.overlays.ee_trail = false;
   ASSERT_EQ(runRenderRequest(*m, s, video, opt).frames, 2);  // 0.2, 0.3
   RenderRequest still = video;
   still.kind = RenderKind::Still;
@@ -83,6 +89,34 @@ TEST(RenderJob, VideoFramesAreDrawnLikeStills) {
   runRenderRequest(*m, s, still, opt);
   const Image frame = readPng(dir.path() / "clip_frames" / "frame_00001.png");
   EXPECT_TRUE(frame == readPng(dir.path() / stillFileName("snap", 0.3)));
+}
+
+// A scenario's video that asks for `samples: 4` is drawn like the stills without
+// --video-samples (the job's default 0); without the key it keeps that default (no
+// anti-aliasing: other pixels on the edges).
+TEST(RenderJob, ScenarioVideosAskForMultisampling) {
+  test::MujocoWarningGuard guard;
+  const test::TestModel m = test::nominalModel();
+  const StateTable s = parseStateCsv(test::syntheticStatesCsv(7, 0.05), "s.csv");  // 0..0.3 s
+  test::ScratchDir dir("job_samples");
+  RenderJobOptions opt = test::quietJob(dir);
+  opt.video.ffmpeg = "/nonexistent/ffmpeg";  // the PNG sequence: exact frames
+  ASSERT_EQ(opt.video_samples, 0);
+  RenderRequest video = smallClip(0.2, 0.3);
+  video.fps = 10.0;  // frames at 0.2 and 0.3 s
+  RenderRequest still = video;
+  still.kind = RenderKind::Still;
+  still.name = "snap";
+  still.times = {0.3};
+  runRenderRequest(*m, s, still, opt);
+  const Image want = readPng(dir.path() / stillFileName("snap", 0.3));
+  for (const int samples : {kRenderSamples, -1}) {
+    video.samples = samples;
+    video.name = samples < 0 ? "plain" : "aa";
+    ASSERT_EQ(runRenderRequest(*m, s, video, opt).frames, 2);
+    const Image frame = readPng(dir.path() / (video.name + "_frames") / "frame_00001.png");
+    EXPECT_EQ(frame == want, samples == kRenderSamples) << "samples " << samples;
+  }
 }
 
 TEST(RenderJob, RejectsTimesOutsideTheRecordingAndMissingGhost) {

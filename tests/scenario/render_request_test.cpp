@@ -74,6 +74,16 @@ TEST(RenderRequest, StrictValidation) {
   EXPECT_EQ(e.file(), "scn.yaml");
 }
 
+// A video's multisampling (`samples`): 0..16, videos only; without the key, the job's default.
+TEST(RenderRequest, VideoSamples) {
+  EXPECT_EQ(parse("{kind: video, samples: 4}").samples, 4);
+  EXPECT_EQ(parse("{kind: video}").samples, -1);
+  EXPECT_EQ(parseError("{kind: video, samples: 17}").key(), "render[0].samples");
+  EXPECT_EQ(parseError("{kind: video, samples: -1}").key(), "render[0].samples");
+  EXPECT_EQ(parseError("{kind: still, times: 1, samples: 4}").key(), "render[0].samples");
+  EXPECT_EQ(parseError("{kind: sheet, samples: 4}").key(), "render[0].samples");
+}
+
 TEST(RenderRequest, ListOfRequests) {
   const auto v = parseRenderRequests(YAML::Load("[{kind: still, times: 0}, {kind: video}]"),
                                      YamlCtx{"scn.yaml", "render"});

@@ -18,6 +18,8 @@
 ///         span: [0.0, 10.0]           # video: simulated time span [s] (default: whole run)
 ///         fps: 30
 ///         pip: track                  # a second model camera, inset at the bottom right
+///         samples: 4                  # multisampling 0..16 (default 0, or fssim render's
+///                                     # --video-samples); 4: the stills' anti-aliased look
 ///         overlays: {time: true, base_trail: true, ee_trail: true, ghost: false,
 ///                    events: true, guides: true}
 ///       - kind: sheet                 # contact sheet: one PNG `<name>.png` of `frames` frames
@@ -64,12 +66,15 @@ struct OverlayOptions {
   /// Events from the recorded rows: plumes of firing thrusters (length by thrust), a red ring
   /// at every pad off the table, the wheel's speed among the figures at the bottom left.
   bool events = true;
-  /// Guides: a 1 m scale bar and an x/y/z axes glyph on the table, a legend of the trails and
+  /// Guides: a 0.5 m scale bar and an x/y/z axes glyph on the table, a legend of the trails and
   /// the ghost (top right).
   bool guides = true;
 };
 
 enum class RenderKind { Still, Video, Sheet };
+
+/// The most multisamples a video may ask for (`samples`, `fssim render --video-samples`).
+inline constexpr int kMaxVideoSamples = 16;
 
 struct RenderRequest {
   RenderKind kind = RenderKind::Still;
@@ -87,6 +92,9 @@ struct RenderRequest {
   /// Picture-in-picture: a second model camera's view (empty: none) in the bottom-right
   /// corner, a quarter of the width (stills and videos).
   std::string pip;
+  /// Video: multisamples per pixel, 0..kMaxVideoSamples; -1: the job's default
+  /// (RenderJobOptions::video_samples).
+  int samples = -1;
   OverlayOptions overlays;
   std::string file;  ///< where the request was written, for later errors
   int line = 0;
