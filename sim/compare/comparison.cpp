@@ -130,9 +130,9 @@ std::string commandLabel(const Scenario& s, const ScenarioCommand& c) {
 }
 
 // Everything that predicts base poses from a start state over a run of sample times. With
-// the recorded actuators (`act`) it owns its model (spinModel()) and advances one physics step
-// at a time, each step's thrusts and wheel torque held as the simulation held them
-// (actuator_inputs.hpp).
+// the recorded actuators (`act`) it owns its model (spinModel(): its base mass falls as the
+// gas is spent) and advances one physics step at a time, each step's thrusts, wheel torque and
+// base mass held as the simulation held them (actuator_inputs.hpp).
 class Predictor {
  public:
   Predictor(std::string name, const Scenario& s, const dyn::Model& shared,
@@ -147,6 +147,7 @@ class Predictor {
     dyn::DriftTerms terms;
     if (act_ != nullptr) {
       own_ = std::make_unique<dyn::Model>(spinModel(s.testbed, shared.gravity_I));
+      base_mass_ = own_->base_mass;
       const BaseActuators& a = s.testbed.base.actuators;
       if (act_->thrusters()) {
         thr_ = std::make_unique<dyn::ThrusterWrenches>(a.thrusters);
@@ -168,7 +169,7 @@ class Predictor {
   bool frozen() const { return frozen_; }
 
   // Momentum of the simulated state at row k, as this predictor's model sees it (the rotor's
-  // spin of that row included).
+  // spin and the base mass of that row).
   dyn::Vec6 momentum(const Recording& rec, int k) {
     if (act_ != nullptr) {
       const double h_s = spin_ ? spin_->absoluteSpin(rec.pose[k].R_IB, rec.twist[k],
@@ -195,13 +196,15 @@ class Predictor {
   }
 
  private:
-  // Step k's thrusts and wheel torque (rotor spin h_s at t_k).
+  // Step k's thrusts, wheel torque (rotor spin h_s at t_k) and base mass.
   void holdStep(const Recording& rec, int k, double h_s) {
+    setBaseMass(*own_, base_mass_ - act_->spentBefore(k));
     if (thr_) thr_->setThrust(act_->thrust(k));
     if (spin_) spin_->setStep(rec.t[static_cast<std::size_t>(k)], h_s, act_->wheelTorque(k));
   }
 
-  // One step at a time.
+  // One step at a time; where the base lost gas at a step's start, the momentum loses what
+  // the gas carried (the base velocity is continuous) and the propagation restarts there.
   std::vector<dyn::DriftSample> actuatedRun(const Recording& rec, int i0, int i1,
                                             const dyn::BasePose& pose0, double yaw0,
                                             const dyn::Vec6& h) {
@@ -211,7 +214,16 @@ class Predictor {
     out.push_back(prop_->advance(rec.t[i0]));
     for (int k = i0; k < i1; ++k) {
       const auto ks = static_cast<std::size_t>(k);
-      if (k > i0) holdStep(rec, k, spin_ ? spin_->spin(rec.t[ks]) : 0.0);
+      if (k > i0) {
+        const double m_before = own_->base_mass;
+        holdStep(rec, k, spin_ ? spin_->spin(rec.t[ks]) : 0.0);
+        const double dm = m_before - own_->base_mass;
+        if (dm != 0.0) {
+          const dyn::DriftSample& s = out.back();
+          prop_->start(rec.t[ks], s.pose, s.yaw,
+                       spendGas(s.h_O, dm, s.pose.p_I_B, s.t0.tail<3>()));
+        }
+      }
       out.push_back(prop_->advance(rec.t[ks + 1]));
     }
     return out;
@@ -220,7 +232,8 @@ class Predictor {
   std::string name_;
   bool frozen_ = false;
   const RecordedActuators* act_ = nullptr;
-  std::unique_ptr<dyn::Model> own_;  // with actuators: spinModel()
+  std::unique_ptr<dyn::Model> own_;  // with actuators: the base mass falls
+  double base_mass_ = 0.0;           // own_'s full-tank base mass [kg]
   std::unique_ptr<dyn::ThrusterWrenches> thr_;
   std::unique_ptr<RotorSpin> spin_;
   std::unique_ptr<DisturbanceWrenches> wrenches_;  // the informed prediction's disturbances

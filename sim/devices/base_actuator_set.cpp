@@ -9,6 +9,16 @@ BaseActuatorSet::BaseActuatorSet(const CompiledModel& cm) {
   if (!a.any()) throw std::invalid_argument("BaseActuatorSet: the testbed has no base actuators");
   const ModelIndex& ix = cm.index();
   const double dt = cm.timestep();
+  const mjModel* m = cm.mj();
+  base_body_ = ix.base_body;
+  base_mass0_ = m->body_mass[base_body_];
+  for (int j = 0; j < m->njnt; ++j) {
+    if (m->jnt_bodyid[j] != base_body_) continue;
+    const int dof = m->jnt_dofadr[j];
+    if (m->jnt_type[j] == mjJNT_SLIDE) base_trans_dof_.push_back(dof);
+    if (m->jnt_type[j] == mjJNT_FREE)
+      for (int k = 0; k < 3; ++k) base_trans_dof_.push_back(dof + k);
+  }
   if (a.thrusters.fitted()) {
     thrusters_ = ThrusterBank(a.thrusters, dt);
     thruster_act_ = ix.thruster_actuator;
@@ -33,6 +43,21 @@ void BaseActuatorSet::beforeStep(const mjModel*, mjData* d) {
       d->ctrl[thruster_act_[k]] = thrusters_.thrust(static_cast<int>(k));
   }
   if (wheel_ok_) d->ctrl[wheel_act_] = wheel_.step(d->qvel[wheel_dof_]);
+}
+
+void BaseActuatorSet::spendGas(mjModel* m) const {
+  if (!hasThrusters()) return;
+  const double mass = base_mass0_ - thrusters_.propellantUsed();
+  if (m->body_mass[base_body_] == mass) return;
+  m->body_mass[base_body_] = mass;
+  // As mj_setConst: each body's subtree mass.
+  for (int i = 0; i < m->nbody; ++i) m->body_subtreemass[i] = m->body_mass[i];
+  for (int i = m->nbody - 1; i > 0; --i)
+    m->body_subtreemass[m->body_parentid[i]] += m->body_subtreemass[i];
+  // A translation of the base moves its whole subtree: M0 = armature + subtree mass (the
+  // rotations' M0 do not see a mass at the base CoM, on the base's joint axes).
+  for (int dof : base_trans_dof_)
+    m->dof_M0[dof] = m->dof_armature[dof] + m->body_subtreemass[base_body_];
 }
 
 void BaseActuatorSet::sample(const mjData* d, double* out) const {

@@ -17,6 +17,6 @@ void RunModel::restore() {
   if (copy_) mj_copyModel(copy_.get(), cm_->mj());
 }
 
-bool runNeedsOwnModel(const Scenario& /*s*/) { return false; }
+bool runNeedsOwnModel(const Scenario& s) { return s.testbed.base.actuators.thrusters.fitted(); }
 
 }  // namespace fssim

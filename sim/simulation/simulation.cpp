@@ -243,6 +243,8 @@ void Simulation::integrate() {
   stepAfterForward(m, d);
   ++k_;
   d->time = time();
+  // The gas the thrusters spent over the step leaves the base before the new state's pass.
+  if (act_ && rm_.owned()) act_->spendGas(rm_.mutableCopy());
   mj_forward(m, d);
   std::string why = divergence(m, d);
   if (why.empty() && ctl_) why = ctl_->divergence();  // a closed loop that failed

@@ -71,11 +71,13 @@ TEST(RunModel, ACopyStepsBitForBitAsTheCompiledModelOverEveryShippedScenario) {
     o.own_model = true;
     o.shared_model = plain.modelPtr();
     Simulation copy(s, o);
-    ASSERT_FALSE(plain.ownsModel());
+    // A run that changes model fields (thrusters: the base mass) has its copy anyway.
+    const bool needs = runNeedsOwnModel(*s);
+    ASSERT_EQ(plain.ownsModel(), needs);
     ASSERT_TRUE(copy.ownsModel());
     EXPECT_EQ(copy.modelPtr(), plain.modelPtr());  // one compiled model, shared
     EXPECT_NE(copy.mj(), plain.mj());
-    EXPECT_EQ(plain.mj(), plain.model().mj());
+    EXPECT_EQ(plain.mj() == plain.model().mj(), !needs);
     const long n = std::min(kSteps, s->steps);
     EXPECT_EQ(firstDifference(plain, copy, n), -1);
   }

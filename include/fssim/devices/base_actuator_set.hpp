@@ -12,6 +12,16 @@
 /// State columns (only the fitted ones): `thrust_<name>` [N] per thruster (thrust over the
 /// step), `propellant_used` [kg]; `wheel_speed` [rad/s] (rotor relative to the base),
 /// `wheel_torque` [N m] (applied over the step), `wheel_torque_cmd` [N m] (demanded).
+///
+/// Spent gas (spendGas()): the base body's mass in the run's own mjModel falls by the gas the
+/// thrusters spent, a point mass at the base CoM (its CoM and its inertia about it stay).
+/// Called between steps, before the forward pass of the new state: the base mass over step
+/// [t_k, t_k+1) is the full-tank mass less the gas spent before t_k. Besides body_mass it
+/// updates what MuJoCo 2.2.2 derives from it at compile time (mj_setConst) and reads while
+/// stepping: body_subtreemass (mj_comPos, mj_subtreeVel, mj_jacSubtreeCom) and dof_M0 of the
+/// base's translational dofs (mj_crb copies it for "simple" dofs). Kept at their full-tank
+/// values, as regularization and scaling constants of the constraint solver and not the
+/// unconstrained dynamics: body_invweight0, dof_invweight0, stat.meanmass, stat.meaninertia.
 
 #include <mujoco/mujoco.h>
 
@@ -42,6 +52,13 @@ class BaseActuatorSet {
   /// Runs the actuators at d->time and writes their controls into d->ctrl.
   void beforeStep(const mjModel* m, mjData* d);
 
+  /// Sets the base body's mass of `m` (the run's copy of the compiled model this set was
+  /// built for) to the full-tank mass less the gas spent so far, with the fields derived from
+  /// it (above). Idempotent; no allocation. Without thrusters nothing changes.
+  void spendGas(mjModel* m) const;
+  /// Full-tank mass of the base body in the compiled model [kg].
+  double fullTankMass() const { return base_mass0_; }
+
   const ThrusterBank& thrusters() const { return thrusters_; }
   const WheelDrive& wheel() const { return wheel_; }
   /// Rotor speed relative to the base, as the drive's tachometer reads it [rad/s].
@@ -57,6 +74,9 @@ class BaseActuatorSet {
   bool wheel_ok_ = false;
   std::vector<int> thruster_act_;
   int wheel_act_ = -1, wheel_dof_ = -1;
+  int base_body_ = -1;
+  double base_mass0_ = 0.0;
+  std::vector<int> base_trans_dof_;  // the base joints' translational dofs
   std::vector<std::string> columns_;
 };
 

@@ -12,7 +12,8 @@
 /// The valve logic turns a continuous thrust demand into valve commands: pulse-width (the
 /// demand's duty cycle over each `pwm_period`) or a Schmitt trigger (open above `schmitt_on`
 /// of the full force, closed below `schmitt_off`). Gas flows at force / (isp g0) per open
-/// valve from a budget of `propellant` kg; the base mass is not reduced by it (a few grams).
+/// valve from a budget of `propellant` kg, a point mass at the base CoM: the base body's mass
+/// falls as it is spent, between steps (devices::BaseActuatorSet::spendGas; docs/DEVICES.md).
 ///
 /// Reaction wheel. A rotor spinning about the base z axis through the base CoM, driven by a
 /// motor between base and rotor: the commanded torque reaches the rotor through a first-order

@@ -40,8 +40,8 @@ class RunModel {
 };
 
 /// Whether a run of `s` changes model fields between steps and so needs its own copy. Each
-/// feature that does names its condition here; no shipped feature does yet, so every run steps
-/// the compiled model unless its OpenOptions ask for a copy.
+/// feature that does names its condition here: base thrusters (the base body's mass falls as
+/// their gas is spent, devices::BaseActuatorSet::spendGas).
 bool runNeedsOwnModel(const Scenario& s);
 
 }  // namespace fssim

@@ -16,7 +16,9 @@
 ///    take the commands sent at or before t_k, servo loops write the motor torques that act
 ///    over [t_k, t_k+1)); the telemetry the firmwares emitted at t_k and what reached the
 ///    ground station through the emulated UDP path are listed until the next updateDevices.
-/// 2. integrate(): the physics step (bit for bit mj_step, physics_step.hpp), then mj_forward,
+/// 2. integrate(): the physics step (bit for bit mj_step, physics_step.hpp), then the gas the
+///    base's thrusters spent over it leaves the base body of the run's own model
+///    (devices::BaseActuatorSet::spendGas, run_model.hpp), then mj_forward,
 ///    so that the state, the sites and the momentum read after it are current; a non-finite
 ///    state or any MuJoCo warning marks the simulation diverged and stops it.
 ///
