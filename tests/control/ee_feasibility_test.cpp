@@ -157,7 +157,8 @@ TEST(EeFeasibility, TheDriversLagIsPredictedAndALineTheLoopWouldMissIsRefused) {
   const Scenario ideal = editedScenario("ee_tracking", edit("ideal"));
   const EePlan p = planEeLine(eeOf(ideal), ideal);
   EXPECT_TRUE(p.feasible()) << p.reason;
-  const EeTrackingSpec& e = eeOf(editedScenario("ee_tracking"));
+  const Scenario shipped = editedScenario("ee_tracking");
+  const EeTrackingSpec& e = eeOf(shipped);
   EXPECT_LE(e.singular_min, 0.5 * e.damping_threshold);
 }
 

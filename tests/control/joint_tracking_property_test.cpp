@@ -16,7 +16,6 @@
 
 #include "control/control_test_util.hpp"
 #include "support/mujoco_guard.hpp"
-#include "support/sanitizer.hpp"
 
 namespace fssim::control {
 namespace {
@@ -25,7 +24,9 @@ using test::editedScenario;
 using test::runInMemory;
 
 constexpr double kRatio = 5.0;
-constexpr double kSpan = test::kAddressSanitizer ? 2.0 : 6.0;  // [s]
+// Not shortened under ASan: over the first 2 s the loop is still in its first move's transient
+// (4.5-4.9x on default, joint_tracking, bearing_contact), and the claim is the maneuver's.
+constexpr double kSpan = 6.0;  // [s]
 constexpr double kMovedMin = 1e-3;  // [rad] a joint the plan moves by less is not a maneuver
 // A plan that steps a joint's velocity (constant or ramp segments starting or ending at speed)
 // asks for an infinite acceleration: the driver's P loop then leaves the link behind by about
