@@ -167,6 +167,8 @@ class LabClient:
     def send_command(self, link, rad_per_s):
         """Sends link `link` (0-based) the velocity command `rad_per_s` [rad/s]; recorded with
         the time it was sent."""
+        if not isinstance(link, int) or not 0 <= link < len(self.links):
+            raise ValueError(f"link {link!r}: the testbed's links are 0 to {len(self.links) - 1}")
         payload = encode_command(float(rad_per_s))
         t_ns = time.time_ns()
         self._cmd.sendto(payload, self.links[link])

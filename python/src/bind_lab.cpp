@@ -4,6 +4,8 @@
 
 #include <sys/socket.h>
 
+#include <fmt/format.h>
+
 #include <cstring>
 
 #include "fssim/devices/telemetry.hpp"
@@ -69,6 +71,9 @@ lab::Record recordOf(const PyRecord& p) {
   r.src = endpointOf(std::get<3>(p), std::get<4>(p), "src");
   r.dst = endpointOf(std::get<5>(p), std::get<6>(p), "dst");
   const std::string payload = std::get<7>(p);
+  if (payload.size() > static_cast<std::size_t>(lab::kMaxPayload))
+    throw pyb::value_error(fmt::format("a payload of {} bytes: a UDP datagram holds at most {}",
+                                       payload.size(), lab::kMaxPayload));
   r.payload.assign(payload.begin(), payload.end());
   return r;
 }

@@ -38,6 +38,13 @@ def link_endpoints(prefix, n):
     return [(f"{prefix}.{1 + k}", 4097) for k in range(n)]
 
 
+def plain_env():
+    """The environment without the sanitizer runtime the ASan suite preloads into Python:
+    tcpdump is not built with it (its exit would be judged by the leak checker)."""
+    drop = ("LD_PRELOAD", "ASAN_OPTIONS", "LSAN_OPTIONS", "UBSAN_OPTIONS")
+    return {k: v for k, v in os.environ.items() if k not in drop}
+
+
 def start_tcpdump(pcap, ground):
     """tcpdump on lo for the block's traffic, once it listens; or (None, why not)."""
     exe = shutil.which("tcpdump") or ("/usr/bin/tcpdump" if os.path.exists("/usr/bin/tcpdump")
@@ -46,7 +53,7 @@ def start_tcpdump(pcap, ground):
         return None, "tcpdump is not installed (Debian package tcpdump)"
     p = subprocess.Popen([exe, "-i", "lo", "-s", "0", "-U", "-n", "-w", str(pcap),
                           f"udp and host {ground}"], stdout=subprocess.DEVNULL,
-                         stderr=subprocess.PIPE)
+                         stderr=subprocess.PIPE, env=plain_env())
     deadline = time.monotonic() + 5.0
     line = b""
     while time.monotonic() < deadline:
@@ -63,7 +70,7 @@ def start_tcpdump(pcap, ground):
 
 def captured(exe, pcap):
     """Packets tcpdump has written to `pcap` so far (read back by tcpdump itself)."""
-    p = subprocess.run([exe, "-r", str(pcap), "-n", "-q"], capture_output=True)
+    p = subprocess.run([exe, "-r", str(pcap), "-n", "-q"], capture_output=True, env=plain_env())
     return p.stdout.count(b"\n")
 
 
@@ -229,3 +236,13 @@ def test_a_log_of_another_testbed_is_refused(tmp_path):
         lab.write_log(tmp_path / "x", model("fss_marsman_nominal.yaml"), [bad], source="t",
                       clock={})
     assert not (tmp_path / "x").exists()
+
+
+def test_a_command_to_a_link_the_testbed_lacks_is_refused_before_it_is_sent():
+    prefix, ground = loopback_block()
+    links = link_endpoints(prefix, 4)
+    with lab.LabClient(TESTBED, links, ground=ground, vicon_source=links[0][0]) as c:
+        for bad in (-1, 4, 1.0):
+            with pytest.raises(ValueError, match="links are 0 to 3"):
+                c.send_command(bad, 0.1)
+        assert c.records == []

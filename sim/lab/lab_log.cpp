@@ -112,10 +112,11 @@ std::string stringKey(const Json& j, const std::string& file, const char* key) {
 }
 
 Manifest manifestOf(const Json& j, const std::string& file) {
-  if (!j.is_object() || j.value("format", "") != std::string(kFormat))
+  if (!j.is_object() || !j.contains("format") || !j["format"].is_string() ||
+      j["format"].get<std::string>() != kFormat)
     throw InputError(file, 0, "format", fmt::format("not a lab log (format '{}')", kFormat));
   if (!j.contains("version") || !j["version"].is_number_integer() ||
-      j["version"].get<int>() > kFormatVersion || j["version"].get<int>() < 1)
+      j["version"].get<int64_t>() > kFormatVersion || j["version"].get<int64_t>() < 1)
     throw InputError(file, 0, "version",
                      fmt::format("a version this build reads (1 to {})", kFormatVersion));
   Manifest m;
@@ -126,6 +127,9 @@ Manifest manifestOf(const Json& j, const std::string& file) {
   m.layout.testbed_hash = stringKey(j, file, "testbed_hash");
   m.layout.links = stringList(j, file, "links");
   m.layout.vicon_objects = stringList(j, file, "vicon_objects");
+  for (const char* key : {"clock", "checks"})
+    if (j.contains(key) && !j[key].is_object())
+      throw InputError(file, 0, key, "not an object of named entries");
   m.clock = j.value("clock", Json::object());
   m.checks = j.value("checks", Json::object());
   for (const auto& [k, v] : j.items())

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <pcap/pcap.h>
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <set>
@@ -96,11 +97,14 @@ bool udpOf(int dlt, const pcap_pkthdr& h, const uint8_t* f, const fs::path& file
   const uint32_t ip_len = be16(p + 2);
   if (ihl < 20 || ip_len < static_cast<uint32_t>(ihl + 8))
     refuse(file, n, fmt::format("an IPv4 header of {} bytes in a packet of {}", ihl, ip_len));
-  if (h.caplen < ip + ip_len)
+  if (h.caplen < ip + ip_len && h.caplen < h.len)
     refuse(file, n,
            fmt::format("cut to {} of its {} bytes by the capture's snap length "
                        "(capture with tcpdump -s 0)",
                        h.caplen, h.len));
+  if (h.caplen < ip + ip_len)
+    refuse(file, n,
+           fmt::format("an IPv4 length of {} bytes beyond the frame's {}", ip_len, h.caplen - ip));
   const uint8_t* u = p + ihl;
   const uint32_t udp_len = be16(u + 4);
   if (udp_len < 8 || udp_len > ip_len - static_cast<uint32_t>(ihl))
@@ -138,7 +142,14 @@ Capture readCapture(const fs::path& file) {
     c.total = n;
     UdpPacket u;
     u.number = n;
-    u.t_ns = int64_t{h->ts.tv_sec} * 1000000000 + h->ts.tv_usec;  // nanosecond precision
+    // Nanosecond precision. A pcapng clock can put tv_sec beyond what int64 nanoseconds hold
+    // (year 2262): refused rather than wrapped.
+    constexpr int64_t kMaxSeconds = INT64_MAX / 1000000000 - 1;
+    if (h->ts.tv_sec < 0 || int64_t{h->ts.tv_sec} > kMaxSeconds || h->ts.tv_usec < 0 ||
+        h->ts.tv_usec >= 1000000000)
+      refuse(file, n, fmt::format("a timestamp of {} s {} ns, outside 1970 to 2262",
+                                  int64_t{h->ts.tv_sec}, int64_t{h->ts.tv_usec}));
+    u.t_ns = int64_t{h->ts.tv_sec} * 1000000000 + h->ts.tv_usec;
     std::string skip;
     if (udpOf(dlt, *h, data, file, n, u, skip))
       c.packets.push_back(std::move(u));

@@ -149,6 +149,11 @@ TEST(LabLog, ABrokenManifestIsRefusedNamingTheKey) {
   };
   EXPECT_EQ(refused("\"version\": 1", "\"version\": 2"), "version");
   EXPECT_EQ(refused("fssim-lab-log", "other"), "format");
+  // A value of another type, or one beyond int, is refused at its key (not a JSON library's
+  // type error, nor an integer wrapped into range).
+  EXPECT_EQ(refused("\"fssim-lab-log\"", "7"), "format");
+  EXPECT_EQ(refused("\"version\": 1", "\"version\": 4294967297"), "version");
+  EXPECT_EQ(refused("\"clock\": {", "\"clock\": 5, \"clock_was\": {"), "clock");
   EXPECT_EQ(refused("\"records\": 2", "\"records\": 3"), "records");
   EXPECT_EQ(refused("\"links\"", "\"linkz\""), "links");
   EXPECT_EQ(refused("{", "["), "");  // not JSON

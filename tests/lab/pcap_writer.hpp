@@ -62,7 +62,11 @@ inline void writePcap(const std::filesystem::path& file, const std::vector<Frame
   pcap_t* dead =
       pcap_open_dead_with_tstamp_precision(DLT_EN10MB, 65535, PCAP_TSTAMP_PRECISION_NANO);
   pcap_dumper_t* d = pcap_dump_open(dead, file.c_str());
-  if (!d) throw std::runtime_error(pcap_geterr(dead));
+  if (!d) {
+    const std::string why = pcap_geterr(dead);
+    pcap_close(dead);
+    throw std::runtime_error(why);
+  }
   for (const Frame& f : frames) {
     pcap_pkthdr h{};
     h.ts.tv_sec = f.t_ns / 1000000000;
