@@ -22,6 +22,8 @@ address and port only, the Vicon port from ``vicon_source`` only; anything else 
 ``max_records`` datagrams (more are counted, ``dropped_full``).
 """
 
+import math
+import numbers
 import os
 import select
 import socket
@@ -167,8 +169,15 @@ class LabClient:
     def send_command(self, link, rad_per_s):
         """Sends link `link` (0-based) the velocity command `rad_per_s` [rad/s]; recorded with
         the time it was sent."""
-        if not isinstance(link, int) or not 0 <= link < len(self.links):
+        if isinstance(link, bool) or not isinstance(link, numbers.Integral) \
+                or not 0 <= int(link) < len(self.links):
             raise ValueError(f"link {link!r}: the testbed's links are 0 to {len(self.links) - 1}")
+        link = int(link)
+        limit = self.layout["max_command"][link]
+        if isinstance(rad_per_s, (bool, str, bytes)) or not isinstance(rad_per_s, numbers.Real) \
+                or not math.isfinite(rad_per_s) or abs(rad_per_s) > limit:
+            raise ValueError(f"rad_per_s {rad_per_s!r}: a finite velocity of at most {limit:.2f} "
+                             "rad/s in magnitude (the firmware's velocity register)")
         payload = encode_command(float(rad_per_s))
         t_ns = time.time_ns()
         self._cmd.sendto(payload, self.links[link])

@@ -242,7 +242,14 @@ def test_a_command_to_a_link_the_testbed_lacks_is_refused_before_it_is_sent():
     prefix, ground = loopback_block()
     links = link_endpoints(prefix, 4)
     with lab.LabClient(TESTBED, links, ground=ground, vicon_source=links[0][0]) as c:
-        for bad in (-1, 4, 1.0):
+        for bad in (-1, 4, 1.0, True):
             with pytest.raises(ValueError, match="links are 0 to 3"):
                 c.send_command(bad, 0.1)
+        # What the firmware's velocity register cannot hold never leaves (343.96 rad/s with the
+        # default servo parameters, as Simulation.send_velocity_command refuses).
+        for bad in (float("nan"), float("inf"), -1e6, 344.0, "0.5", None):
+            with pytest.raises(ValueError, match="rad_per_s"):
+                c.send_command(1, bad)
         assert c.records == []
+        c.send_command(np.int64(1), 343.0)  # a numpy index and a command inside the limit
+        assert [(r.stream, r.link) for r in c.records] == [("command", 1)]

@@ -169,6 +169,7 @@ std::map<std::pair<uint32_t, int>, int> linkEndpoints(const Capture& c, const La
                                                       const CaptureOptions& ports,
                                                       const fs::path& file) {
   std::map<std::pair<uint32_t, int>, int> links;
+  std::map<int, twin::Endpoint> source;  // link -> its telemetry's source
   const int n = static_cast<int>(layout.links.size());
   for (const UdpPacket& u : c.packets) {
     if (!isTelemetryPort(u.dst.port, ports)) continue;
@@ -183,6 +184,14 @@ std::map<std::pair<uint32_t, int>, int> linkEndpoints(const Capture& c, const La
              fmt::format("links {} and {} both send telemetry from {}",
                          layout.links[static_cast<std::size_t>(it->second)],
                          layout.links[static_cast<std::size_t>(k)], u.src.str()));
+    // One endpoint per link: a second source of link k's telemetry is another sender.
+    const auto [first, first_seen] = source.emplace(k, u.src);
+    if (!first_seen && !(first->second == u.src))
+      refuse(file, u.number,
+             fmt::format("link {}'s telemetry comes from {} and from {}: one of them is not the "
+                         "link",
+                         layout.links[static_cast<std::size_t>(k)], first->second.str(),
+                         u.src.str()));
   }
   return links;
 }

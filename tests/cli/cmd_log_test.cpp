@@ -51,6 +51,14 @@ TEST(CmdLog, ImportWritesTheLogAndRefusesBadCapturesWritingNothing) {
     EXPECT_THAT(r.output, HasSubstr(message));
     EXPECT_FALSE(fs::exists(tmp / "refused")) << file;
   }
+  // A Vicon port that is another stream's would read that stream as Vicon frames.
+  for (const char* port : {"4097", "25030"}) {
+    r = runFssim("log import " + good.string() + tb + (tmp / "refused").string() +
+                 " --vicon-port " + port);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_THAT(r.output, HasSubstr("--vicon-port"));
+    EXPECT_FALSE(fs::exists(tmp / "refused"));
+  }
 }
 
 }  // namespace

@@ -247,6 +247,19 @@ TEST(PcapImport, ACommandToAnAddressNoLinkSendsFromIsRefused) {
   EXPECT_THAT(e.message(), HasSubstr("127.0.1.9:4097, which no link's telemetry came from"));
 }
 
+// A new user's finding: a neighbour's datagram to link A's telemetry port was logged as link
+// A's. A link has one endpoint: a second source of its telemetry is refused, naming both.
+TEST(PcapImport, TelemetryOfOneLinkFromTwoSourcesIsRefused) {
+  Float f = makeFloat(2, 21);
+  const auto d = devices::encodeTelemetry(0.1f, 0.2f, 0.3f);
+  f.frames.push_back(test::ipFrame(f.frames.back().t_ns, {twin::Ipv4::of(127, 0, 1, 200), 4097},
+                                   telemetryTo(0), d));
+  const InputError e = refusal(f.frames);
+  EXPECT_EQ(e.key(), "packet " + std::to_string(f.frames.size()));
+  EXPECT_THAT(e.message(), HasSubstr("link A's telemetry comes from"));
+  EXPECT_THAT(e.message(), HasSubstr("and from 127.0.1.200:4097"));
+}
+
 TEST(PcapImport, AFileThatIsNoCaptureIsRefused) {
   const fs::path p = tempFile("not.pcap");
   std::ofstream(p) << "hello, not a capture\n";
