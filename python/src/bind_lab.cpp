@@ -4,10 +4,14 @@
 
 #include <sys/socket.h>
 
+#include <fmt/format.h>
+
 #include <cstring>
 
 #include "fssim/devices/telemetry.hpp"
 #include "fssim/lab/lab_log.hpp"
+#include "fssim/model/servo_params.hpp"
+#include "fssim/model/testbed_loader.hpp"
 #include "fssim/twin/vicon_stream.hpp"
 #include "py_common.hpp"
 
@@ -69,6 +73,9 @@ lab::Record recordOf(const PyRecord& p) {
   r.src = endpointOf(std::get<3>(p), std::get<4>(p), "src");
   r.dst = endpointOf(std::get<5>(p), std::get<6>(p), "dst");
   const std::string payload = std::get<7>(p);
+  if (payload.size() > static_cast<std::size_t>(lab::kMaxPayload))
+    throw pyb::value_error(fmt::format("a payload of {} bytes: a UDP datagram holds at most {}",
+                                       payload.size(), lab::kMaxPayload));
   r.payload.assign(payload.begin(), payload.end());
   return r;
 }
@@ -145,6 +152,12 @@ void bindLab(pyb::module_& m) {
         d["testbed_hash"] = l.testbed_hash;
         d["links"] = l.links;
         d["vicon_objects"] = l.vicon_objects;
+        // Per link, the largest |command| its firmware's velocity register holds [rad/s]: what
+        // Simulation::sendVelocityCommand and the twin's decoder refuse beyond.
+        std::vector<double> max_command;
+        for (const auto& L : loadTestbed(testbed).links)
+          max_command.push_back(maxVelocityCommand(L.servo));
+        d["max_command"] = max_command;
         return d;
       },
       pyb::arg("testbed"), "The log layout of a testbed: link and Vicon object names, hash.");
