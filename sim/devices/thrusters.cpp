@@ -119,8 +119,21 @@ void ThrusterBank::step(double t) {
       u.stats.impulse += ts_.force * dt_;
     }
   }
-  used_ += open * ts_.massFlow() * dt_;
-  if (gas && used_ >= ts_.propellant) exhausted_at_ = t + dt_;
+  const double spend = open * ts_.massFlow() * dt_;
+  if (gas && spend > 0.0 && used_ + spend >= ts_.propellant) {
+    // The last of the gas lasts `share` of the step: the open valves' thrust for that share
+    // (held over the step), so the gas spent never passes the budget (review finding).
+    const double share = std::clamp((ts_.propellant - used_) / spend, 0.0, 1.0);
+    for (std::size_t k = 0; k < units_.size(); ++k)
+      if (F_[k] > 0.0) {
+        F_[k] *= share;
+        units_[k].stats.impulse -= ts_.force * dt_ * (1.0 - share);
+      }
+    used_ = ts_.propellant;
+    exhausted_at_ = t + dt_;
+  } else {
+    used_ += spend;
+  }
 }
 
 }  // namespace fssim::devices

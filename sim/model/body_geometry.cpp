@@ -77,7 +77,9 @@ Shape mountPlate(const Base& B, const ArmMount& a) {
 std::vector<BasePart> basePartShapes(const Base& B, const std::vector<ArmMount>& arms) {
   using M = BasePart::Material;
   const Eigen::Vector3d h = B.footprint / 2;
-  const double t = kDeckThickness;
+  // Decks of at most a quarter of the base's height each, so that the posts and the tank between
+  // them keep a positive length on a thin footprint (review finding: 24 mm and below).
+  const double t = std::min(kDeckThickness, h.z() / 2);
   std::vector<BasePart> out;
   const Eigen::Vector3d deck(h.x(), h.y(), t / 2);
   out.push_back({"deck_bottom", M::Deck, box(Eigen::Vector3d(0, 0, -h.z() + t / 2), deck)});

@@ -76,11 +76,7 @@ namespace {
 // Steps counted in the streaming test: to t = 19.5 s, through both of default.yaml's captures
 // (at the ends of the D moves; a capture's record is sized at the start and filled in place),
 // fewer under ASan (about 8x slower).
-#if defined(__SANITIZE_ADDRESS__)
-constexpr int kStreamSteps = 3000;
-#else
-constexpr int kStreamSteps = 18500;
-#endif
+constexpr int kStreamSteps = test::kAddressSanitizer ? 3000 : 18500;
 
 // Issue 26 item 3: the twin kept every row and every received datagram's record in memory
 // for the whole run. Streaming (TwinOptions::record_dir), it keeps only the open ends of its
