@@ -73,8 +73,8 @@ TEST(TwinNoMalloc, StepsWithTrafficAndFaultsAllocateNothing) {
 namespace fssim {
 namespace {
 
-// Steps counted in the streaming test: to t = 19.5 s, through both of default.yaml's captures
-// (at the ends of the D moves; a capture's record is sized at the start and filled in place),
+// Steps counted in the streaming test: to t = 19.5 s, through default.yaml's capture at the end
+// of the first D move (a capture's record is sized at the start and filled in place),
 // fewer under ASan (about 8x slower).
 constexpr int kStreamSteps = test::kAddressSanitizer ? 3000 : 18500;
 
@@ -126,8 +126,9 @@ TEST(TwinNoMalloc, AStreamingTwinRecordsInBoundedMemory) {
   EXPECT_TRUE(rec.commands().empty());             // nothing kept per datagram
   EXPECT_TRUE(rec.result().state.values.empty());  // nor per row
   EXPECT_TRUE(rec.result().telemetry.empty());
-  // t = 0 before counting, then both D moves' ends inside it (none under ASan's shorter span).
-  EXPECT_EQ(rec.result().captures.size(), test::kAddressSanitizer ? 1u : 3u);
+  // t = 0 before counting, then the first D move's end inside it (none under ASan's shorter
+  // span; the second waits for rest beyond the counted span).
+  EXPECT_EQ(rec.result().captures.size(), test::kAddressSanitizer ? 1u : 2u);
 }
 
 // The streamed files of a twin are the bytes the in-memory twin writes at its stop (the same
