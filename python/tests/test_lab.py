@@ -85,7 +85,10 @@ def stop_tcpdump(dump, pcap, packets, limit_s=10.0):
 
 
 def need_capture(why):
-    if os.environ.get("FSSIM_REQUIRE_SERVICES"):
+    # FSSIM_REQUIRE_SERVICES says the packages are installed (CI): a missing tcpdump is then a
+    # failure. A tcpdump that is installed but may not capture (no CAP_NET_RAW in a container) is
+    # the machine's limit, not fssim's: the capture half is skipped with tcpdump's reason.
+    if os.environ.get("FSSIM_REQUIRE_SERVICES") and "not installed" in why:
         pytest.fail(why + " (FSSIM_REQUIRE_SERVICES is set)")
     pytest.skip(why)
 
