@@ -10,8 +10,6 @@
 
 #include "fssim/devices/telemetry.hpp"
 #include "fssim/lab/lab_log.hpp"
-#include "fssim/model/servo_params.hpp"
-#include "fssim/model/testbed_loader.hpp"
 #include "fssim/twin/vicon_stream.hpp"
 #include "py_common.hpp"
 
@@ -152,12 +150,7 @@ void bindLab(pyb::module_& m) {
         d["testbed_hash"] = l.testbed_hash;
         d["links"] = l.links;
         d["vicon_objects"] = l.vicon_objects;
-        // Per link, the largest |command| its firmware's velocity register holds [rad/s]: what
-        // Simulation::sendVelocityCommand and the twin's decoder refuse beyond.
-        std::vector<double> max_command;
-        for (const auto& L : loadTestbed(testbed).links)
-          max_command.push_back(maxVelocityCommand(L.servo));
-        d["max_command"] = max_command;
+        d["max_command"] = l.max_command;  // what sendVelocityCommand refuses beyond
         return d;
       },
       pyb::arg("testbed"), "The log layout of a testbed: link and Vicon object names, hash.");

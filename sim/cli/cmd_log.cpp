@@ -47,14 +47,8 @@ std::function<int()> setupLog(CLI::App& app) {
                 "objects appear in no frame (listed in the manifest's checks.missing)");
   return [a] {
     checkOutputFolder(a->output, "-o");
-    // A Vicon port that is the command port or a link's telemetry port would take that
-    // stream's datagrams for Vicon frames.
-    const lab::CaptureOptions& p = a->ports;
-    if (p.vicon_port == p.command_port ||
-        (p.vicon_port >= p.telemetry_port && (p.vicon_port - p.telemetry_port) % 10 == 0))
-      flagError("--vicon-port", fmt::format("{} is also the links' command port ({}) or a "
-                                            "telemetry port ({} + 10 k)",
-                                            p.vicon_port, p.command_port, p.telemetry_port));
+    if (const std::string why = lab::portClash(a->ports); !why.empty())
+      flagError("--vicon-port", why);
     const lab::LabLayout layout = lab::layoutOf(a->testbed);
     lab::LabLog log = lab::importCapture(a->capture, layout, a->ports);
     lab::writeLabLog(a->output, log);

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "fssim/lab/log_checks.hpp"
+#include "fssim/model/servo_params.hpp"
 #include "fssim/model/testbed_loader.hpp"
 #include "fssim/sweep/param_space.hpp"
 #include "fssim/twin/vicon_stream.hpp"
@@ -161,7 +162,10 @@ LabLayout layoutOf(const std::string& testbed) {
   l.testbed = testbed;
   l.testbed_hash = fmt::format("fnv1a64:{:016x}", sweep::fnv1a(readFile(path)));
   l.vicon_objects = twin::viconObjectNames(tb);
-  for (const auto& L : tb.links) l.links.push_back(L.name);
+  for (const auto& L : tb.links) {
+    l.links.push_back(L.name);
+    l.max_command.push_back(maxVelocityCommand(L.servo));
+  }
   return l;
 }
 

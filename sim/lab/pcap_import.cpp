@@ -159,9 +159,13 @@ Capture readCapture(const fs::path& file) {
   return c;
 }
 
+// telemetry_port + 10 k for some k >= 0.
+bool onTelemetryGrid(int port, const CaptureOptions& ports) {
+  return port >= ports.telemetry_port && (port - ports.telemetry_port) % 10 == 0;
+}
+
 bool isTelemetryPort(int port, const CaptureOptions& ports) {
-  return port >= ports.telemetry_port && (port - ports.telemetry_port) % 10 == 0 &&
-         port != ports.vicon_port && port != ports.command_port;
+  return onTelemetryGrid(port, ports) && port != ports.vicon_port && port != ports.command_port;
 }
 
 // Link k's endpoint, from the source of its telemetry.
@@ -264,7 +268,15 @@ Json missingOf(const LabLog& log, const LabLayout& layout, const CaptureOptions&
 
 }  // namespace
 
+std::string portClash(const CaptureOptions& p) {
+  if (p.vicon_port != p.command_port && !onTelemetryGrid(p.vicon_port, p)) return "";
+  return fmt::format("{} is also the links' command port ({}) or a telemetry port ({} + 10 k)",
+                     p.vicon_port, p.command_port, p.telemetry_port);
+}
+
 LabLog importCapture(const fs::path& pcap, const LabLayout& layout, const CaptureOptions& ports) {
+  if (const std::string why = portClash(ports); !why.empty())
+    throw InputError(pcap.string(), 0, "vicon_port", why);
   Capture c = readCapture(pcap);
   const auto links = linkEndpoints(c, layout, ports, pcap);
   LabLog log;

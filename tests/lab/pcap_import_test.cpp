@@ -260,6 +260,20 @@ TEST(PcapImport, TelemetryOfOneLinkFromTwoSourcesIsRefused) {
   EXPECT_THAT(e.message(), HasSubstr("and from 127.0.1.200:4097"));
 }
 
+// The import itself refuses ports that would read one stream as another (the CLI names its
+// flag with the same reason, lab::portClash).
+TEST(PcapImport, AViconPortOfAnotherStreamIsRefused) {
+  const fs::path pcap = tempFile("ports.pcap");
+  test::writePcap(pcap, makeFloat(2, 22).frames);
+  for (const int port : {4097, 25030}) {
+    CaptureOptions o;
+    o.vicon_port = port;
+    EXPECT_THAT(portClash(o), HasSubstr("is also the links' command port"));
+    EXPECT_THROW(importCapture(pcap, layoutNamed("fss_marsman_nominal.yaml"), o), InputError);
+  }
+  EXPECT_EQ(portClash(CaptureOptions{}), "");
+}
+
 TEST(PcapImport, AFileThatIsNoCaptureIsRefused) {
   const fs::path p = tempFile("not.pcap");
   std::ofstream(p) << "hello, not a capture\n";

@@ -59,6 +59,10 @@ struct LabLayout {
   std::string testbed_hash;                ///< "fnv1a64:" + 16 hex digits of the file's bytes
   std::vector<std::string> links;          ///< link names, link k = links[k]
   std::vector<std::string> vicon_objects;  ///< `base`, then `<leaf>_ee` per end effector
+  /// Per link, the largest |velocity command| its firmware's register holds [rad/s]
+  /// (maxVelocityCommand, servo_params.hpp); from the testbed file only (empty when read
+  /// from a manifest).
+  std::vector<double> max_command;
 };
 
 /// The layout of a testbed file (models/*.yaml; a relative path is looked up in the data

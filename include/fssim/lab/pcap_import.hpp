@@ -23,6 +23,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
 
 #include "fssim/lab/lab_log.hpp"
 
@@ -36,6 +37,10 @@ struct CaptureOptions {
   /// set (then listed in `checks.missing`).
   bool allow_missing = false;
 };
+
+/// Why `ports` cannot classify a capture ("" when they can): a Vicon port that is also the
+/// command port or a telemetry port would read that stream as Vicon frames.
+std::string portClash(const CaptureOptions& ports);
 
 /// The log of the capture `pcap` for `layout`; manifest `source` "pcap", the capture's clock,
 /// `checks.skipped` (counts per reason), `checks.packets` and `checks.missing` (links, Vicon
