@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "fssim/model/mjcf.hpp"
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -37,6 +39,10 @@ CompiledModelPtr checkSharedModel(const Scenario& s, CompiledModelPtr cm) {
                      : tb.numJoints() != s.testbed.numJoints()                  ? "links"
                      : tb.vehicles.size() != s.testbed.vehicles.size()          ? "vehicles"
                                                                                 : nullptr;
+  // The model is what its MJCF says: two testbeds of one name (a sweep case with another link
+  // mass, an edited copy) share a model only when their MJCF, with the shared model's options,
+  // is the same text.
+  if (!diff && generateMjcf(tb, have) != generateMjcf(s.testbed, have)) diff = "testbed content";
   if (diff)
     throw std::invalid_argument(
         fmt::format("the shared model is not a model of scenario '{}': its {} differs", s.name, diff));

@@ -5,8 +5,8 @@
 // rows the closed loop's largest joint error must be at least kRatio times smaller than the
 // open loop's. Scenarios with ideal servos have no driver lag to remove (the open loop is exact
 // to the wire's float32), those whose end-effector loop owns the arm have no joint plan, and
-// under station keeping the thrusters' and wheel's wrenches load the joints beyond the lead's
-// free-floating model (NOT MET there, docs/CONTROL.md): all skipped by name in the output. Each run
+// under station keeping the correction couples with the station keeper into a 0.59 Hz, 0.29 deg
+// oscillation (NOT MET there, docs/CONTROL.md "Not done"): all skipped by name in the output. Each run
 // is cut at kSpan (the plans' first moves).
 
 #include <gtest/gtest.h>

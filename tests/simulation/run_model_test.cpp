@@ -138,5 +138,26 @@ TEST(RunModel, AModelOfAnotherScenarioIsNotShared) {
   }
 }
 
+TEST(RunModel, ATestbedOfTheSameNameWithOtherFiguresIsNotShared) {
+  test::MujocoWarningGuard guard;
+  const auto dir = test::sourceDir() / "scenarios";
+  const auto base = std::make_shared<const Scenario>(loadScenario(dir / "default.yaml"));
+  Scenario heavier = *base;
+  heavier.testbed.links[0].mass *= 1.5;  // same testbed name, another link mass
+  ASSERT_EQ(heavier.testbed.name, base->testbed.name);
+  Simulation a(base);
+  OpenOptions o;
+  o.shared_model = a.modelPtr();
+  try {
+    Simulation b(std::make_shared<const Scenario>(heavier), o);
+    ADD_FAILURE() << "a model of another link mass was shared";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("testbed content"), std::string::npos) << e.what();
+  }
+  // The same figures are shared (the check is not a refusal of every second scenario).
+  Simulation same(std::make_shared<const Scenario>(*base), o);
+  EXPECT_EQ(same.modelPtr(), a.modelPtr());
+}
+
 }  // namespace
 }  // namespace fssim
