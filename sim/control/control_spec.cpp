@@ -307,6 +307,20 @@ void checkOwnership(const ControlSpec& spec, const YAML::Node& n, const YamlCtx&
                          fmt::format("link '{}' is commanded by the end-effector loop "
                                      "(control.end_effector, line {}): remove this command",
                                      s.testbed.links[l].name, spec.end_effector->line));
+  // Joint tracking follows the plan's motions (its velocity segments); a target is a position
+  // loop of the ground station's own, which the tracking loop would override unseen.
+  if (!spec.joint_tracking) return;
+  const std::vector<int>& jt = spec.joint_tracking->links;
+  for (const ScenarioCommand& cmd : s.commands)
+    if (cmd.type == "target")
+      for (int l : cmd.links)
+        if (std::find(jt.begin(), jt.end(), l) != jt.end())
+          throw InputError(s.file, cmd.line, "commands",
+                           fmt::format("link '{}' is tracked by control.joint_tracking (line {}), "
+                                       "which follows the plan's motions: a target command on "
+                                       "it would be overridden; use a move, or leave the link "
+                                       "out of joint_tracking.links",
+                                       s.testbed.links[l].name, spec.joint_tracking->line));
 }
 
 SectionOutput parseSection(const YAML::Node& n, const YamlCtx& ctx, const SectionInput& in) {

@@ -47,6 +47,7 @@ StationKeeping::StationKeeping(const StationKeepingSpec& spec, const Scenario& s
       hi_(u_),
       alloc_force_(s.testbed.base.actuators.thrusters.force) {
   const Testbed& tb = s.testbed;
+  T_ff_ = std::max(T_, 1.0 / s.ground_rate_hz);
   const std::string key = "control.station_keeping";
   for (const auto& [w, k] :
        {std::pair{spec.bandwidth, "bandwidth"}, std::pair{spec.yaw_bandwidth, "yaw_bandwidth"}})
@@ -106,10 +107,12 @@ Eigen::Vector3d StationKeeping::feedforward(const Sensors& s, const dyn::BasePos
   // The arm's momentum relative to the base [P_x, P_y, L_z] = S^T H0m qmdot at the velocities
   // the ground station commands (configuration from telemetry); its change since the last
   // tick is the reaction the base must be given over this one to stay put.
+  // A loop faster than the ground station holds the change over T_ff (station_keeping.hpp).
+  if (t_arm_ >= 0.0 && s.t < t_arm_ + T_ff_ - kTimeEps) return w_ff_;
   dyn::Vec6 hm;
   hm.noalias() = dyn::H0m(*ws_) * qd_;
   const Eigen::Vector3d h = dyn::planarSelection().transpose() * hm;
-  w_ff_ = t_arm_ < 0.0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d((h - h_arm_) / T_);
+  w_ff_ = t_arm_ < 0.0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d((h - h_arm_) / T_ff_);
   h_arm_ = h;
   t_arm_ = s.t;
   return w_ff_;

@@ -236,6 +236,17 @@ BaseActuators readBaseActuators(const YAML::Node& bn, const YamlCtx& bc,
     a.thrusters = readThrusters(t, bc / "thrusters", footprint);
   if (const YAML::Node w = bn["reaction_wheel"])
     a.wheel = readWheel(w, bc / "reaction_wheel", mass, inertia);
+  // The gas is part of the base's mass and leaves it as it is spent (run_model.hpp): the base's
+  // body (without the rotor) must keep a positive mass with the tank empty.
+  const double rotor = a.wheel.fitted ? a.wheel.mass : 0.0;
+  if (a.thrusters.fitted() && !(a.thrusters.propellant < mass - rotor))
+    (bc / "thrusters" / "propellant")
+        .fail(bn["thrusters"]["propellant"] ? bn["thrusters"]["propellant"] : bn["thrusters"],
+              fmt::format("{} kg of gas would leave the base ({} kg{}) with {} kg once spent: "
+                          "the propellant is part of the base's mass (kg, not g)",
+                          a.thrusters.propellant, mass,
+                          rotor > 0 ? fmt::format(", {} kg of it the wheel's rotor", rotor) : "",
+                          mass - rotor - a.thrusters.propellant));
   return a;
 }
 

@@ -213,7 +213,19 @@ std::vector<RenderRequest> defaultRenderRequests(const std::string& file) {
 std::vector<RenderRequest> parseRenderRequests(const YAML::Node& n, const YamlCtx& ctx) {
   if (!n.IsSequence()) ctx.fail(n, "expected a list of render requests");
   std::vector<RenderRequest> out;
-  for (std::size_t i = 0; i < n.size(); ++i) out.push_back(parseRenderRequest(n[i], ctx[i]));
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    out.push_back(parseRenderRequest(n[i], ctx[i]));
+    // Every file of a request starts with its name (NAME_tS.mmm.png, NAME.png, NAME.mp4): two
+    // requests of one name would overwrite each other's files (an auto still's time is known
+    // only after the run), so names are unique.
+    for (std::size_t j = 0; j < i; ++j)
+      if (out[j].name == out[i].name)
+        (ctx[i] / "name")
+            .fail(n[i]["name"] ? n[i]["name"] : n[i],
+                  fmt::format("render[{}] (line {}) has the name '{}' too: their files would "
+                              "overwrite each other; give each request its own name",
+                              j, out[j].line, out[i].name));
+  }
   return out;
 }
 

@@ -79,14 +79,16 @@ ResolvedTestbed readTestbed(const YAML::Node& n, const YamlCtx& ctx,
   if (n.IsMap()) {
     checkMap(n, ctx, {"file", "overrides"}, {"file"});
     file_node.reset(n["file"]);  // rebind, not assign: operator= would overwrite `n`
-    overrides.reset(n["overrides"]);
+    if (has_overrides) overrides.reset(n["overrides"]);  // a missing key's node cannot be bound
     if (has_overrides && !overrides.IsMap())
       (ctx / "overrides").fail(overrides, "expected a map of testbed keys");
   }
   const YamlCtx fctx = n.IsMap() ? ctx / "file" : ctx;
   const std::filesystem::path path =
       resolveTestbedFile(readString(file_node, fctx), scenario, file_node, fctx);
-  YAML::Node doc = YAML::Clone(loadYamlFile(path.string()));
+  // A fresh load of its own, merged in place: the file's nodes keep their line numbers (a clone
+  // would drop them, and every testbed error would say line 1).
+  YAML::Node doc = loadYamlFile(path.string());
   if (!doc.IsMap()) throw InputError(path.string(), 1, "", "a testbed file must be a map of keys");
   if (has_overrides) mergeInto(doc, overrides);
   try {

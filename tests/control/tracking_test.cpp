@@ -131,6 +131,12 @@ TEST(Tracking, BadMapsAreInputErrorsAtTheirKey) {
     n["commands"] = YAML::Load("[{type: move, link: A, start: 0.5, to_deg: 30, speed_deg_s: 30}]");
   });
   EXPECT_NE(e.find("commanded by the end-effector loop"), std::string::npos) << e;
+  // A position target on a link joint tracking follows (the loop would override it unseen).
+  e = refusal("joint_tracking", [](YAML::Node& n) {
+    n["commands"].push_back(YAML::Load("{type: target, start: 15, position_deg: {A: 10}}"));
+  });
+  EXPECT_NE(e.find("commands | "), std::string::npos) << e;
+  EXPECT_NE(e.find("tracked by control.joint_tracking"), std::string::npos) << e;
   // The free-floating model has no planar base to control.
   e = refusal("ee_tracking", [](YAML::Node& n) { n["bearing"] = "free"; });
   EXPECT_NE(e.find("planar"), std::string::npos) << e;

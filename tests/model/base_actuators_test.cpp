@@ -123,6 +123,10 @@ const BadActuator kBad[] = {
     {"schmitt_inverted", "    pwm_period: 0.1 ",
      "    pwm_period: 0.1\n    schmitt: {on: 0.2, off: 0.5}", "base.thrusters.schmitt",
      "0 <= off < on <= 1", "    schmitt:"},
+    // 12 kg base, 0.5 kg rotor: 11.5 kg of gas would leave a massless body.
+    {"propellant_heavier_than_the_base",
+     "    propellant: 0.1                 # [kg] of the tank's air set aside for the thrusters",
+     "    propellant: 11.5", "base.thrusters.propellant", "part of the base's mass"},
 };
 
 class BadActuatorInput : public ::testing::TestWithParam<BadActuator> {};

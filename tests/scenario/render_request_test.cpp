@@ -92,5 +92,30 @@ TEST(RenderRequest, ListOfRequests) {
   EXPECT_LT(v[1].t_end, 0.0);  // whole run
 }
 
+// Two requests of one name write the same files (an auto still's end time is only known after
+// the run): refused at the second one's name, naming the first.
+TEST(RenderRequest, TwoRequestsOfOneNameAreRefused) {
+  const char* lists[] = {
+      "[{kind: still, times: auto, camera: top, name: a},\n {kind: still, times: [14], name: a}]",
+      "[{kind: still, times: [1], camera: top},\n {kind: still, times: [2], camera: top}]",
+      "[{kind: video, name: v},\n {kind: video, camera: oblique, name: v}]"};
+  for (const char* y : lists) {
+    try {
+      parseRenderRequests(YAML::Load(y), YamlCtx{"scn.yaml", "render"});
+      ADD_FAILURE() << "no InputError for " << y;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.key(), "render[1].name") << e.what();
+      EXPECT_EQ(e.line(), 2) << e.what();
+      EXPECT_THAT(std::string(e.what()), HasSubstr("render[0] (line 1)")) << e.what();
+    }
+  }
+  // Distinct names (the default ones differ by kind and camera) are fine.
+  const auto v = parseRenderRequests(YAML::Load("[{kind: still, times: [1], camera: top}, "
+                                                "{kind: still, times: [2], camera: oblique}, "
+                                                "{kind: sheet}]"),
+                                     YamlCtx{"scn.yaml", "render"});
+  EXPECT_EQ(v.size(), 3u);
+}
+
 }  // namespace
 }  // namespace fssim

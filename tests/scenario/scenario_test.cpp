@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "fssim/model/yaml_util.hpp"
@@ -85,6 +86,32 @@ TEST(ScenarioLoad, InlineTestbedOverridesApply) {
       "duration: 1\n");
   EXPECT_EQ(s.testbed.base.mass, 15.5);
   EXPECT_EQ(s.testbed.links.size(), 4u);
+}
+
+// A testbed file's own error, reached through a scenario, names the testbed file's line: as a
+// plain path, as {file} alone and as {file, overrides} that leave the bad key alone.
+TEST(ScenarioLoad, AnErrorInTheTestbedFileNamesItsOwnLineWhicheverWayTheScenarioNamesIt) {
+  test::TempDir dir{"scenario_tb"};
+  std::string tb = test::readText(test::sourceDir() / "models" / "fss_marsman_nominal.yaml");
+  const std::string good = "  mass: 12.0";
+  const std::size_t at = tb.find(good);
+  ASSERT_NE(at, std::string::npos);
+  tb.replace(at, good.size(), "  mass: -12.0");
+  const int line = 1 + static_cast<int>(std::count(tb.begin(), tb.begin() + at, '\n'));
+  test::writeText(dir / "tb.yaml", tb);
+  const std::string refs[] = {"testbed: tb.yaml\n", "testbed: {file: tb.yaml}\n",
+                              "testbed: {file: tb.yaml, overrides: {name: other}}\n"};
+  for (const std::string& ref : refs) {
+    test::writeText(dir / "s.yaml", ref + "duration: 1\n");
+    try {
+      loadScenario(dir / "s.yaml", {});
+      ADD_FAILURE() << "no error for " << ref;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), (dir / "tb.yaml").string()) << ref << e.what();
+      EXPECT_EQ(e.line(), line) << ref << e.what();
+      EXPECT_EQ(e.key(), "base.mass") << ref << e.what();
+    }
+  }
 }
 
 struct BadCase {
