@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "control/delayed_gain.hpp"
@@ -12,6 +13,7 @@ namespace fssim::control {
 namespace {
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kTimeEps = 1e-9;
+constexpr double kSpeedSlack = 1e-9;  // relative: a plan at exactly max_speed is accepted
 }  // namespace
 
 double ErrorStat::rms() const { return n > 0 ? std::sqrt(sum2 / static_cast<double>(n)) : 0.0; }
@@ -24,12 +26,33 @@ JointTracking::JointTracking(const JointTrackingSpec& spec, const Scenario& s,
   lead_before_.assign(s.testbed.links.size(), 0.0);
   requireStableDelayedGain(s, spec_.line, "control.joint_tracking.gain", spec_.gain, h_,
                            "telemetry");
+  requireReachableSpeed(s);
   lead_ = std::make_unique<DriverFeedforward>(s, [this](double t, Eigen::VectorXd& q) {
     for (Eigen::Index i = 0; i < q.size(); ++i) q[i] = desired(static_cast<int>(i), t);
   });
 }
 
 JointTracking::~JointTracking() = default;
+
+// The command is clamped to max_speed: a plan faster than that on a tracked link falls behind by
+// (v - max_speed) per second until the abort, so it is refused before the run.
+void JointTracking::requireReachableSpeed(const Scenario& s) const {
+  for (const VelocitySegment& g : s.plan.segments()) {
+    if (std::find(spec_.links.begin(), spec_.links.end(), g.link) == spec_.links.end()) continue;
+    if (!(g.peakSpeed() > spec_.max_speed * (1.0 + kSpeedSlack))) continue;
+    const ScenarioCommand* c =
+        g.command >= 0 && g.command < static_cast<int>(s.commands.size()) ? &s.commands[g.command]
+                                                                          : nullptr;
+    throw InputError(
+        s.file, spec_.line, "control.joint_tracking.max_speed_deg_s",
+        fmt::format("the plan moves link '{}' at up to {:.4g} deg/s ({}), faster than the loop's "
+                    "max_speed_deg_s {:.4g}: the link would fall behind until the abort; raise "
+                    "max_speed_deg_s or slow the command",
+                    names_[static_cast<std::size_t>(g.link)], g.peakSpeed() / kDeg,
+                    c ? fmt::format("{} at line {}", c->type, c->line) : std::string("its plan"),
+                    spec_.max_speed / kDeg));
+  }
+}
 
 double JointTracking::desired(int i, double t) const { return q0_[i] + plan_.displacement(i, t); }
 

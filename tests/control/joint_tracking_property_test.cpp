@@ -4,13 +4,15 @@
 // plan's rate, the drivers' lead of driver_feedforward.hpp, the correction). Over the state
 // rows the closed loop's largest joint error must be at least kRatio times smaller than the
 // open loop's. Scenarios with ideal servos have no driver lag to remove (the open loop is exact
-// to the wire's float32), those whose end-effector loop owns the arm have no joint plan, and
+// to the wire's float32), those whose end-effector loop owns the arm have no joint plan, those
+// with position targets are refused under joint tracking (a loop of their own), and
 // under station keeping the correction couples with the station keeper into a 0.59 Hz, 0.29 deg
 // oscillation (NOT MET there, docs/CONTROL.md "Not done"): all skipped by name in the output. Each run
 // is cut at kSpan (the plans' first moves).
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -52,8 +54,11 @@ TEST(JointTrackingProperty, OnEveryShippedJointManeuverTheLoopBeatsOpenLoop5x) {
     const std::string name = f.path().stem().string();
     const Scenario probe = editedScenario(name);
     const ControlSpec* c = controlOf(probe);
+    const bool targets = std::any_of(probe.commands.begin(), probe.commands.end(),
+                                     [](const ScenarioCommand& k) { return k.type == "target"; });
     const char* skip = probe.devices.servo == devices::ServoMode::Ideal ? "ideal servos"
                        : c && c->end_effector                           ? "end-effector loop"
+                       : targets ? "position targets: a loop of their own, refused under tracking"
                        : c && c->station_keeping
                            ? "station keeping: thrusters and wheel load the joints"
                            : nullptr;

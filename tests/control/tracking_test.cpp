@@ -137,6 +137,12 @@ TEST(Tracking, BadMapsAreInputErrorsAtTheirKey) {
   });
   EXPECT_NE(e.find("commands | "), std::string::npos) << e;
   EXPECT_NE(e.find("tracked by control.joint_tracking"), std::string::npos) << e;
+  // A speed limit below the plan's (30 deg/s moves): the clamped loop could only fall behind.
+  e = refusal("joint_tracking", [](YAML::Node& n) {
+    n["control"]["joint_tracking"]["max_speed_deg_s"] = 5;
+  });
+  EXPECT_NE(e.find("control.joint_tracking.max_speed_deg_s | "), std::string::npos) << e;
+  EXPECT_NE(e.find("at up to 30 deg/s"), std::string::npos) << e;
   // The free-floating model has no planar base to control.
   e = refusal("ee_tracking", [](YAML::Node& n) { n["bearing"] = "free"; });
   EXPECT_NE(e.find("planar"), std::string::npos) << e;

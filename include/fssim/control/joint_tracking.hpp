@@ -32,7 +32,8 @@ class DriverFeedforward;
 class JointTracking final : public Controller {
  public:
   /// Tracks `spec.links` of `s`'s plan at the ground-station period; throws InputError when
-  /// the gain makes the sampled loop unstable.
+  /// the gain makes the sampled loop unstable or the plan moves a tracked link faster than
+  /// spec.max_speed (the clamped command could not follow it).
   JointTracking(const JointTrackingSpec& spec, const Scenario& s, const std::vector<int>& qpos);
   ~JointTracking() override;
   const char* name() const override { return "joint_tracking"; }
@@ -48,6 +49,8 @@ class JointTracking final : public Controller {
   double desired(int i, double t) const;
 
  private:
+  void requireReachableSpeed(const Scenario& s) const;
+
   JointTrackingSpec spec_;
   const CommandPlan& plan_;
   Eigen::VectorXd q0_;
