@@ -99,6 +99,23 @@ void requirePlanar(const Scenario& s, const YAML::Node& at, const YamlCtx& c, co
                            who));
 }
 
+// A hold point the base starts beyond abort_error (or abort_yaw) from would abort the run at its
+// first tick: refused before it, naming the hold.
+void checkHoldReach(const StationKeepingSpec& k, const YAML::Node& m, const YamlCtx& c,
+                    const Scenario& s) {
+  if (!k.hold) return;
+  const Eigen::Vector3d d = *k.hold - s.base_initial;
+  const double dist = d.head<2>().norm();
+  const double dyaw = std::abs(std::remainder(d.z(), 2.0 * M_PI));
+  if (dist <= k.abort_error && dyaw <= k.abort_yaw) return;
+  (c / "hold")
+      .fail(m["hold"],
+            fmt::format("the base starts {:.4g} m and {:.4g} deg from the hold point, beyond "
+                        "abort_error {:.4g} m / abort_yaw_deg {:.4g}: the loop would abort at its "
+                        "first tick (station keeping holds a point, it does not travel to one)",
+                        dist, dyaw / kDeg, k.abort_error, k.abort_yaw / kDeg));
+}
+
 StationKeepingSpec readStationKeeping(const YAML::Node& n, const YamlCtx& c, const Scenario& s,
                                       const MocapStreamSpec& mocap) {
   const YAML::Node m = n.IsNull() ? YAML::Node(YAML::NodeType::Map) : n;
@@ -143,6 +160,7 @@ StationKeepingSpec readStationKeeping(const YAML::Node& n, const YamlCtx& c, con
   if (m["abort_error"]) k.abort_error = readPositive(m["abort_error"], c / "abort_error");
   if (m["abort_yaw_deg"])
     k.abort_yaw = readPositive(m["abort_yaw_deg"], c / "abort_yaw_deg") * kDeg;
+  checkHoldReach(k, m, c, s);
   return k;
 }
 

@@ -143,6 +143,12 @@ TEST(Tracking, BadMapsAreInputErrorsAtTheirKey) {
   });
   EXPECT_NE(e.find("control.joint_tracking.max_speed_deg_s | "), std::string::npos) << e;
   EXPECT_NE(e.find("at up to 30 deg/s"), std::string::npos) << e;
+  // A hold point the base starts beyond abort_error from: the loop would abort at once.
+  e = refusal("station_keeping", [](YAML::Node& n) {
+    n["control"]["station_keeping"]["hold"] = YAML::Load("{x: 5.0, y: 0}");
+  });
+  EXPECT_NE(e.find("control.station_keeping.hold | "), std::string::npos) << e;
+  EXPECT_NE(e.find("abort at its first tick"), std::string::npos) << e;
   // The free-floating model has no planar base to control.
   e = refusal("ee_tracking", [](YAML::Node& n) { n["bearing"] = "free"; });
   EXPECT_NE(e.find("planar"), std::string::npos) << e;
