@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace fssim::devices {
@@ -75,9 +76,31 @@ bool DeviceConfig::hasDisturbances() const {
   return false;
 }
 
+namespace {
+
+// A key of one of the nested maps written at the top of `devices:` (`devices: {drag_time_constant:
+// 90}`) is named with where it belongs, rather than only "unknown key".
+void requireNestedKeysInPlace(const YAML::Node& node, const fssim::YamlCtx& ctx) {
+  if (!node.IsMap()) return;
+  const std::pair<const char*, std::vector<std::string>> nested[] = {
+      {"bearings", {"drag_time_constant", "pads", "tubing_damping"}},
+      {"telemetry", {"loss", "reorder"}}};
+  for (const auto& kv : node) {
+    const std::string k = kv.first.as<std::string>();
+    for (const auto& [map, keys] : nested)
+      if (std::find(keys.begin(), keys.end(), k) != keys.end())
+        (ctx / k).fail(kv.first, fmt::format("'{}' belongs under devices.{}: write "
+                                             "`devices: {{{}: {{{}: ...}}}}`",
+                                             k, map, map, k));
+  }
+}
+
+}  // namespace
+
 DeviceConfig parseDeviceConfig(const YAML::Node& node, const fssim::YamlCtx& ctx) {
   DeviceConfig cfg;
   if (!node || node.IsNull()) return cfg;
+  requireNestedKeysInPlace(node, ctx);
   checkMap(node, ctx,
            {"servo", "firmware_phase", "torque_sensor", "telemetry", "bearings", "table_tilt",
             "mocap"});

@@ -174,6 +174,8 @@ INSTANTIATE_TEST_SUITE_P(
                 4, "testbed.overrides.base.mass", "must be positive"},
         BadCase{"MissingTestbedFile", "testbed: models/nope.yaml\nduration: 1\n", 1, "testbed",
                 "not found"},
+        BadCase{"NestedDevicesKeyAtTheTop", H + "devices:\n  servo: ideal\n  drag_time_constant: 90\n",
+                7, "devices.drag_time_constant", "belongs under devices.bearings"},
         BadCase{"BadDevicesKey", H + "devices: {telemetry: {los: 0.1}}\n", 5,
                 "devices.telemetry.los", "unknown key"},
         BadCase{"CaptureBeforeTime", H + "captures: {times: [-0.5]}\n", 5, "captures.times[0]",
