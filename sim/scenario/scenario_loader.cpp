@@ -101,7 +101,8 @@ void readCore(const YAML::Node& root, const YamlCtx& top, const std::filesystem:
     wholeSteps(readPositive(root["duration"], top / "duration"), s.timestep, root["duration"],
                top / "duration", "the duration");
   s.where.model = locate(root, "bearing", "testbed");
-  s.where.timestep = locate(root, "timestep", "");
+  // Without a `timestep:` the testbed's is used: a bound on it is blamed on the testbed key.
+  s.where.timestep = locate(root, "timestep", "testbed");
   if (root["seed"]) readSeed(root["seed"], top / "seed", s);
   s.devices_ctx = top / "devices";
   if (root["devices"]) s.devices = devices::parseDeviceConfig(root["devices"], s.devices_ctx);

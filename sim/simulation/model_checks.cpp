@@ -65,7 +65,13 @@ void checkRenderCamera(const RenderRequest& r, const CompiledModel& cm, const st
 void checkScenarioAgainstModel(const Scenario& s, const CompiledModel& cm,
                                const devices::DeviceSet& dev) {
   const std::string why = dev.checkTimestep(cm.timestep());
-  if (!why.empty()) throw InputError(s.file, s.where.timestep.line, s.where.timestep.key, why);
+  if (!why.empty())
+    throw InputError(s.file, s.where.timestep.line, s.where.timestep.key,
+                     s.where.timestep.key == "timestep"
+                         ? why
+                         : why + fmt::format(" (the testbed's timestep, {}: give the scenario a "
+                                             "`timestep:`)",
+                                             s.testbed_file));
   for (std::size_t i = 0; i < s.render.size(); ++i) {
     checkRenderCamera(s.render[i], cm, fmt::format("render[{}].camera", i));
     if (!s.render[i].pip.empty()) {

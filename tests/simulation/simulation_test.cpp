@@ -211,6 +211,13 @@ TEST(Simulation, CompiledModelChecksNameTheScenarioKey) {
   EXPECT_EQ(dt.line(), 2);
   EXPECT_EQ(dt.key(), "timestep");
   EXPECT_THAT(dt.what(), HasSubstr("too large for the devices"));
+  // Without a timestep key the testbed's is the one too large: blamed on the testbed key.
+  const InputError tb_dt = openError(
+      "duration: 1\n"
+      "testbed: {file: models/fss_marsman_nominal.yaml, overrides: {timestep: 0.02}}\n");
+  EXPECT_EQ(tb_dt.line(), 2);
+  EXPECT_EQ(tb_dt.key(), "testbed");
+  EXPECT_THAT(tb_dt.what(), HasSubstr("the testbed's timestep"));
   const InputError cam = openError(
       "testbed: models/fss_marsman_nominal.yaml\nduration: 1\n"
       "render:\n  - {kind: still, times: [0.5], camera: topp}\n");
