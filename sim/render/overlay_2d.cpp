@@ -26,20 +26,45 @@ void drawTime(const mjrContext* con, const mjrRect& vp, double time) {
   mjr_overlay(mjFONT_BIG, mjGRID_TOPLEFT, vp, text, nullptr, con);
 }
 
-void drawFigures(const mjrContext* con, const mjrRect& vp, const Figures& f) {
-  char text[240];
-  int len = 0;
-  auto add = [&](const char* fmt, auto... args) {
-    if (len >= static_cast<int>(sizeof(text))) return;
-    if (len > 0) text[len++] = '\n';
-    len += std::snprintf(text + len, sizeof(text) - static_cast<std::size_t>(len), fmt, args...);
+FigureLines figureLines(const Figures& f, int width_px, const int* char_width) {
+  FigureLines out;
+  auto fits = [&](const char* s) {
+    int w = 2 * kPad;
+    for (const char* c = s; *c; ++c) w += char_width[static_cast<unsigned char>(*c)];
+    return w <= width_px;
   };
-  if (f.have_base)
-    add("base x %+.1f mm  y %+.1f mm  yaw %+.2f deg", 1e3 * f.base_x, 1e3 * f.base_y,
-        f.base_yaw * 180.0 / M_PI);
-  if (std::isfinite(f.wheel_speed))
-    add("wheel %+.1f rad/s (%+.0f rpm)", f.wheel_speed, f.wheel_speed * kRadPerSecToRpm);
-  if (f.pads_off > 0) add("%d pad%s off the table", f.pads_off, f.pads_off == 1 ? "" : "s");
+  auto add = [&](const char* full, const char* compact) {
+    const char* pick = fits(full) ? full : compact != nullptr && fits(compact) ? compact : nullptr;
+    if (pick != nullptr) std::snprintf(out.line[out.n++], sizeof out.line[0], "%s", pick);
+  };
+  char full[sizeof out.line[0]], compact[sizeof out.line[0]];
+  if (f.have_base) {
+    const double x = 1e3 * f.base_x, y = 1e3 * f.base_y, yaw = f.base_yaw * 180.0 / M_PI;
+    std::snprintf(full, sizeof full, "base x %+.1f mm  y %+.1f mm  yaw %+.2f deg", x, y, yaw);
+    std::snprintf(compact, sizeof compact, "%+.0f, %+.0f mm  %+.1f deg", x, y, yaw);
+    add(full, compact);
+  }
+  if (std::isfinite(f.wheel_speed)) {
+    std::snprintf(full, sizeof full, "wheel %+.1f rad/s (%+.0f rpm)", f.wheel_speed,
+                  f.wheel_speed * kRadPerSecToRpm);
+    std::snprintf(compact, sizeof compact, "wheel %+.0f rpm", f.wheel_speed * kRadPerSecToRpm);
+    add(full, compact);
+  }
+  if (f.pads_off > 0) {
+    std::snprintf(full, sizeof full, "%d pad%s off the table", f.pads_off,
+                  f.pads_off == 1 ? "" : "s");
+    add(full, nullptr);
+  }
+  return out;
+}
+
+void drawFigures(const mjrContext* con, const mjrRect& vp, const Figures& f) {
+  const FigureLines fl = figureLines(f, vp.width, con->charWidth);
+  char text[sizeof fl.line + 3];
+  int len = 0;
+  for (int i = 0; i < fl.n; ++i)
+    len += std::snprintf(text + len, sizeof text - static_cast<std::size_t>(len), "%s%s",
+                         i > 0 ? "\n" : "", fl.line[i]);
   if (len > 0) mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, vp, text, nullptr, con);
 }
 

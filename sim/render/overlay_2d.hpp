@@ -27,9 +27,19 @@ struct Figures {
   int pads_off = 0;               // pads off the table
 };
 
-// The figures at the bottom left, one per line: "base x +12.3 mm  y -4.5 mm  yaw +1.23 deg",
-// "wheel +12.3 rad/s (+118 rpm)" when the wheel speed is finite, "1 pad off the table" when
-// pads are off. Nothing when none applies.
+// The figures' lines for a frame `width_px` wide (font advances `char_width[c]` [px], ASCII): each
+// line in its full form, else a compact one ("+373, -118 mm  +1.2 deg", "wheel +118 rpm") when
+// the full one would be cut at the frame's edge (a contact sheet's tile, a picture-in-picture
+// inset), else left out.
+struct FigureLines {
+  char line[3][96];
+  int n = 0;
+};
+FigureLines figureLines(const Figures& f, int width_px, const int* char_width);
+
+// The figures at the bottom left, one per line (figureLines): "base x +12.3 mm  y -4.5 mm  yaw
+// +1.23 deg", "wheel +12.3 rad/s (+118 rpm)" when the wheel speed is finite, "1 pad off the
+// table" when pads are off. Nothing when none applies.
 void drawFigures(const mjrContext* con, const mjrRect& vp, const Figures& f);
 
 // A box at the top right listing `n` entries, each a swatch and its text; left out when it
