@@ -358,12 +358,29 @@ std::vector<RenderResult> renderRecorded(const CompiledModel& cm, const StateSam
   std::vector<RenderRequest> todo;
   for (const auto& req : reqs) {
     RenderRequest q = req;
-    // A shortened or stopped run renders what it recorded.
-    q.times.erase(std::remove_if(q.times.begin(), q.times.end(),
-                                 [&](double t) { return t > t_end + 1e-9; }),
-                  q.times.end());
+    // A shortened or stopped run renders what it recorded, and says what it left out.
+    const auto past = std::remove_if(q.times.begin(), q.times.end(),
+                                     [&](double t) { return t > t_end + 1e-9; });
+    if (past != q.times.end()) {
+      std::string ts;
+      for (auto it = past; it != q.times.end(); ++it)
+        ts += fmt::format("{}{:g}", ts.empty() ? "" : ", ", *it);
+      RenderResult skipped;
+      skipped.notice = fmt::format("render '{}': still{} at t = {} s past the run's end ({:g} s): "
+                                   "not drawn",
+                                   q.name, q.times.end() - past > 1 ? "s" : "", ts, t_end);
+      out.push_back(std::move(skipped));
+    }
+    q.times.erase(past, q.times.end());
     if (q.kind == RenderKind::Still && q.times.empty() && !q.auto_times) continue;
-    if (q.kind != RenderKind::Still && q.t_begin > t_end) continue;
+    if (q.kind != RenderKind::Still && q.t_begin > t_end) {
+      RenderResult skipped;
+      skipped.notice = fmt::format("render '{}' starts at t = {:g} s, past the run's end ({:g} s): "
+                                   "not drawn",
+                                   q.name, q.t_begin, t_end);
+      out.push_back(std::move(skipped));
+      continue;
+    }
     if (q.kind != RenderKind::Still && q.t_end > t_end) q.t_end = t_end;
     checkRenderRequest(cm, table, q, opt);
     todo.push_back(std::move(q));

@@ -300,5 +300,37 @@ TEST(RunScenario, RenderRequestsAreCarriedOutFromTheRecordedRows) {
   EXPECT_EQ(img.height, 120);
 }
 
+// A shortened run draws what it recorded and says which stills and spans it left out.
+TEST(RunScenario, RendersPastAShortenedRunsEndAreNamedInNotices) {
+  test::MujocoWarningGuard guard;
+  const std::string text =
+      "name: render\ntestbed: models/fss_marsman_nominal.yaml\nduration: 1\n"
+      "outputs: {state_every: 10}\n"
+      "render:\n  - {kind: still, name: top, times: [0.2, 0.7, 0.9], camera: top, width: 160, "
+      "height: 120}\n"
+      "  - {kind: sheet, name: late, span: [0.6, 1.0], frames: 2, columns: 2, width: 320, "
+      "height: 120}\n";
+  const Scenario s = parseScenario(YAML::Load(text), test::sourceDir() / "scenarios" / "r.yaml");
+  test::TempDir dir("render_short");
+  Simulation sim(std::make_shared<const Scenario>(s));
+  RunOptions o;
+  o.progress = false;
+  o.max_duration = 0.5;
+  const RunResult r = runSimulation(sim, o);
+  RenderJobOptions ro;
+  ro.out_dir = dir.path();
+  ro.progress = false;
+  std::string notices;
+  int files = 0;
+  for (const RenderResult& rr : renderRecorded(sim.model(), r.state, r.t_end, s.render, ro)) {
+    notices += rr.notice + "\n";
+    files += static_cast<int>(rr.files.size());
+  }
+  EXPECT_EQ(files, 1);  // the still at 0.2 s
+  EXPECT_TRUE(std::filesystem::exists(dir / stillFileName("top", 0.2)));
+  EXPECT_THAT(notices, HasSubstr("render 'top': stills at t = 0.7, 0.9 s past the run's end"));
+  EXPECT_THAT(notices, HasSubstr("render 'late' starts at t = 0.6 s, past the run's end"));
+}
+
 }  // namespace
 }  // namespace fssim
