@@ -206,6 +206,9 @@ void bindRun(pyb::module_& m) {
             return out;
           },
           "files written by write() / fssim.run(output=...)")
+      .def_property_readonly(
+          "notices", [](const RunRef& r) { return r.r.notices; },
+          "what the last write() left out and why (e.g. stills past a shortened run's end)")
       .def("__repr__", [](const RunRef& r) {
         return fmt::format("<fssim.RunResult {} {} s, {} steps, {} state rows{}>", r.scenario->name,
                            r.r.t_end, r.r.steps, r.r.state.rows(),

@@ -168,3 +168,22 @@ def test_an_output_that_is_a_file_is_refused_before_the_run(tmp_path):
     with pytest.raises(fssim.InputError) as e:
         res.write(f)
     assert e.value.key == "dir"
+
+
+def test_a_shortened_runs_write_names_the_stills_past_its_end(tmp_path):
+    # A still at 0.9 s of a run cut at 0.5 s: the write draws the 0.2 s one and says which it
+    # left out, once per write (a second write does not repeat the first's notices).
+    from pathlib import Path
+    models = (Path(scenario("default.yaml")).parent.parent / "models").resolve()
+    f = tmp_path / "short.yaml"
+    f.write_text(
+        f"testbed: {models / 'fss_marsman_nominal.yaml'}\nduration: 1\n"
+        "render:\n  - {kind: still, name: top, times: [0.2, 0.9], camera: top,"
+        " width: 160, height: 120}\n")
+    res = fssim.run(f, max_duration=0.5)
+    res.write(tmp_path / "a")
+    first = list(res.notices)
+    assert any("t = 0.9 s past the run's end (0.5 s): not drawn" in n for n in first), first
+    assert (tmp_path / "a" / "top_t0.200.png").exists()
+    res.write(tmp_path / "b")
+    assert list(res.notices) == first

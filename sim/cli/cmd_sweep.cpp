@@ -207,6 +207,8 @@ int rerun(const SweepArgs& a) {
   for (std::size_t k = 0; k < spec.metrics.size(); ++k)
     std::printf("  %-24s %s\n", spec.metrics[k].name.c_str(),
                 fmt::format("{}", r.metrics[k]).c_str());
+  if (keep.sim)
+    for (const std::string& n : keep.run.notices) std::printf("  note: %s\n", n.c_str());
   std::printf("  wrote %s\n", out.c_str());
   int rc = r.ok() ? kOk : kFailure;
   if (dir.finished(a.case_index)) {

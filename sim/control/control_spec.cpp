@@ -133,6 +133,19 @@ StationKeepingSpec readStationKeeping(const YAML::Node& n, const YamlCtx& c, con
   k.rate_hz = 1.0 / a.thrusters.pwm_period;
   if (m["rate_hz"]) k.rate_hz = readPositive(m["rate_hz"], c / "rate_hz");
   checkWholeSteps(k.rate_hz, s.timestep, m["rate_hz"] ? m["rate_hz"] : n, c / "rate_hz");
+  // The arm's momentum the feedforward differences changes once per ground tick: a faster loop
+  // holds each change over the tick (station_keeping.hpp), which needs whole loop periods in it.
+  const double per_tick = k.rate_hz / s.ground_rate_hz;
+  if (per_tick > 1.0 && std::abs(per_tick - std::round(per_tick)) > 1e-9)
+    (c / "rate_hz")
+        .fail(m["rate_hz"] ? m["rate_hz"] : n,
+              fmt::format("{:g} Hz is {:g} loop periods per ground-station tick ({:g} Hz): a loop "
+                          "faster than the ground station must run a whole number of times per "
+                          "tick (the arm's momentum it feeds forward changes once per tick); use "
+                          "{:g} or {:g} Hz",
+                          k.rate_hz, per_tick, s.ground_rate_hz,
+                          std::floor(per_tick) * s.ground_rate_hz,
+                          std::ceil(per_tick) * s.ground_rate_hz));
   if (m["bandwidth"]) k.bandwidth = readPositive(m["bandwidth"], c / "bandwidth");
   if (m["damping"]) k.damping = readPositive(m["damping"], c / "damping");
   if (m["yaw_bandwidth"]) k.yaw_bandwidth = readPositive(m["yaw_bandwidth"], c / "yaw_bandwidth");

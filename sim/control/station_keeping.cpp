@@ -47,7 +47,10 @@ StationKeeping::StationKeeping(const StationKeepingSpec& spec, const Scenario& s
       hi_(u_),
       alloc_force_(s.testbed.base.actuators.thrusters.force) {
   const Testbed& tb = s.testbed;
-  T_ff_ = std::max(T_, 1.0 / s.ground_rate_hz);
+  // The hold: the ground tick, a whole number of loop periods (control_spec.cpp refuses other
+  // rates above the ground station's); T itself when the loop is not faster than the ground
+  // station: bit for bit the unheld law.
+  T_ff_ = T_ * std::max(1.0, std::round(1.0 / (s.ground_rate_hz * T_)));
   const std::string key = "control.station_keeping";
   for (const auto& [w, k] :
        {std::pair{spec.bandwidth, "bandwidth"}, std::pair{spec.yaw_bandwidth, "yaw_bandwidth"}})

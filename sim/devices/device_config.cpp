@@ -84,9 +84,12 @@ void requireNestedKeysInPlace(const YAML::Node& node, const fssim::YamlCtx& ctx)
   if (!node.IsMap()) return;
   const std::pair<const char*, std::vector<std::string>> nested[] = {
       {"bearings", {"drag_time_constant", "pads", "tubing_damping"}},
-      {"telemetry", {"loss", "reorder"}}};
+      {"telemetry", {"loss", "reorder"}},
+      {"table_tilt", {"angle_urad", "direction_deg"}},
+      {"mocap", {"position_sigma", "angle_sigma_deg"}}};
   for (const auto& kv : node) {
-    const std::string k = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) continue;  // checkMap names a key that is not a plain word
+    const std::string k = kv.first.Scalar();
     for (const auto& [map, keys] : nested)
       if (std::find(keys.begin(), keys.end(), k) != keys.end())
         (ctx / k).fail(kv.first, fmt::format("'{}' belongs under devices.{}: write "

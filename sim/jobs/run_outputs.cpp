@@ -16,6 +16,7 @@ void writeRunAndRenders(const CompiledModel& cm, const Scenario& s, RunResult& r
                         bool progress) {
   r.out_dir = dir;
   r.files = writeRunOutputs(s, r, dir);
+  r.notices.clear();  // this writing's own (a second write does not repeat the first's)
   if (reqs.empty()) return;
   RenderJobOptions ro;
   ro.out_dir = dir;

@@ -242,10 +242,10 @@ BaseActuators readBaseActuators(const YAML::Node& bn, const YamlCtx& bc,
   if (a.thrusters.fitted() && !(a.thrusters.propellant < mass - rotor))
     (bc / "thrusters" / "propellant")
         .fail(bn["thrusters"]["propellant"] ? bn["thrusters"]["propellant"] : bn["thrusters"],
-              fmt::format("{} kg of gas would leave the base ({} kg{}) with {} kg once spent: "
-                          "the propellant is part of the base's mass (kg, not g)",
+              fmt::format("{:.4g} kg of gas would leave the base ({:.4g} kg{}) with {:.4g} kg "
+                          "once spent: the propellant is part of the base's mass (kg, not g)",
                           a.thrusters.propellant, mass,
-                          rotor > 0 ? fmt::format(", {} kg of it the wheel's rotor", rotor) : "",
+                          rotor > 0 ? fmt::format(", {:.4g} kg of it the wheel's rotor", rotor) : "",
                           mass - rotor - a.thrusters.propellant));
   return a;
 }

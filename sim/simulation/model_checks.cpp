@@ -41,7 +41,9 @@ CompiledModelPtr checkSharedModel(const Scenario& s, CompiledModelPtr cm) {
                                                                                 : nullptr;
   // The model is what its MJCF says: two testbeds of one name (a sweep case with another link
   // mass, an edited copy) share a model only when their MJCF, with the shared model's options,
-  // is the same text.
+  // is the same text. Not compared: the device figures the MJCF does not hold (servo gains,
+  // thruster timing and gas, wheel limits, vehicles' initial twists), which the run's devices
+  // take from the shared model's testbed: share a model only between runs of one scenario.
   if (!diff && generateMjcf(tb, have) != generateMjcf(s.testbed, have)) diff = "testbed content";
   if (diff)
     throw std::invalid_argument(
@@ -69,8 +71,9 @@ void checkScenarioAgainstModel(const Scenario& s, const CompiledModel& cm,
     throw InputError(s.file, s.where.timestep.line, s.where.timestep.key,
                      s.where.timestep.key == "timestep"
                          ? why
-                         : why + fmt::format(" (the testbed's timestep, {}: give the scenario a "
-                                             "`timestep:`)",
+                         : why + fmt::format(" (the testbed's timestep, from {} or the "
+                                             "scenario's testbed overrides: give the scenario "
+                                             "a `timestep:`)",
                                              s.testbed_file));
   for (std::size_t i = 0; i < s.render.size(); ++i) {
     checkRenderCamera(s.render[i], cm, fmt::format("render[{}].camera", i));

@@ -4,7 +4,8 @@
 // its own periods, a spike N times the reaction that tripped the authority gate (rate 50 Hz on
 // station_keeping.yaml: 36 mm after 6 s, 257 mm after 30 s, against 0.80 mm at 10 Hz). Over
 // every shipped station-keeping scenario, the loop run at faster rates (up to the motion
-// capture's) must hold the base as well as at the scenario's own rate, within kSlack.
+// capture's, whole multiples of the ground rate) must hold the base as well as at the
+// scenario's own rate, within kSlack; other rates above the ground rate are refused.
 
 #include <gtest/gtest.h>
 
@@ -45,7 +46,8 @@ TEST(StationKeepingRate, AFasterLoopHoldsTheBaseAsWellOnEveryShippedScenario) {
     if (c == nullptr || !c->station_keeping) continue;
     const double own = positionErrorMax(name, 0.0);
     const double own_rate = c->station_keeping->rate_hz;
-    for (const double mult : {2.0, 5.0}) {
+    // Whole multiples of the ground rate (others are refused on load, below).
+    for (const double mult : {2.0, 4.0, 5.0}) {
       const double rate = own_rate * mult;
       if (rate > c->mocap.rate_hz) continue;  // refused: faster than its input
       const double fast = positionErrorMax(name, rate);
@@ -55,7 +57,25 @@ TEST(StationKeepingRate, AFasterLoopHoldsTheBaseAsWellOnEveryShippedScenario) {
       ++checked;
     }
   }
-  EXPECT_GE(checked, 4);
+  EXPECT_GE(checked, 6);
+}
+
+// A loop faster than the ground station but not a whole number of times per ground tick
+// cannot hold the reaction over whole periods (at 25 Hz the 0.12 s holds straddled the 0.1 s
+// ticks: 1.9 mm against 0.78 mm): refused on load at its key, naming the rates that work.
+TEST(StationKeepingRate, ARateThatIsNotAWholeMultipleOfTheGroundRateIsRefused) {
+  for (const double rate : {12.5, 25.0, 40.0 / 3.0}) {
+    try {
+      editedScenario("station_keeping", [&](YAML::Node& n) {
+        n["control"]["station_keeping"]["rate_hz"] = rate;
+      });
+      ADD_FAILURE() << rate << " Hz accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.key(), "control.station_keeping.rate_hz") << e.what();
+      EXPECT_NE(std::string(e.what()).find("whole number of times per tick"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 }  // namespace

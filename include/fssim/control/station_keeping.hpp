@@ -21,9 +21,10 @@
 /// to the base, at the joint velocities qmdot_k the ground station has just commanded (its own
 /// knowledge) and the configuration from telemetry (zero with feedforward: none). Both change
 /// only once per ground-station tick T_g (commands and telemetry at the ground rate): a loop
-/// faster than that evaluates the change once per T_ff (at its first tick at least T_ff after
-/// the last) and holds it, rather than giving it all within one of its own periods (a spike of
-/// T_g / T times the reaction that saturates the thrusters). The encoder
+/// faster than that (a whole number of its periods per ground tick, checked on load) evaluates
+/// the change once per ground tick and holds it over the tick, so the impulse is the change,
+/// rather than giving it all within one of its own periods (a spike of T_g / T times the
+/// reaction that saturates the thrusters). The encoder
 /// velocities in the telemetry are too coarse to differentiate (one count per servo update). The
 /// torque goes to the wheel first (motor torque tau_m = tau_u - tau_z within its limit, tau_u =
 /// -wheel_unload J_w Omega once |Omega| exceeds half the speed limit, so the thrusters spin it
@@ -118,7 +119,7 @@ class StationKeeping final : public Controller {
   // Feedforward state: the arm's commanded momentum [P_x, P_y, L_z] at the last tick.
   Eigen::Vector3d h_arm_ = Eigen::Vector3d::Zero(), w_ff_ = Eigen::Vector3d::Zero();
   double t_arm_ = -1.0;
-  double T_ff_ = 0.0;  // [s] max(T, ground-station tick)
+  double T_ff_ = 0.0;  // [s] max(T, T_g): the feedforward's hold
   // Last tick, for the columns.
   Eigen::Vector3d err_ = Eigen::Vector3d::Zero(), w_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d err_int_ = Eigen::Vector3d::Zero();  // int e dt [m s, m s, rad s]
