@@ -87,7 +87,8 @@ var FssimViewer = (function () {
       this.frames = S.decodeFrames(d.frames);
       this.plots = d.plots.map(S.decodePlot);
     } catch (e) { return 'the page data cannot be decoded: ' + e.message; }
-    var e1 = FssimValidate.scene(d.scene) || FssimValidate.frames(this.frames, d.scene);
+    var e1 = FssimValidate.scene(d.scene) || FssimValidate.frames(this.frames, d.scene) ||
+        FssimValidate.ruleEvents(d.live ? d.rule_events : d.summary && d.summary.rule_events);
     if (e1) return e1;
     for (var i = 0; i < this.plots.length; ++i) {
       var e2 = FssimValidate.plot(this.plots[i]);

@@ -7,7 +7,8 @@
 //                             scene, frames, plots; arrays as base64 little-endian numbers
 //   subscribe(listener)       listener(event) is called with later data; a static source never
 //                             calls it. A live source calls it with {kind: 'chunk', frames,
-//                             plots} (to append), {kind: 'reset', frames, plots} (to replace),
+//                             plots, rule_events} (to append), {kind: 'reset', frames, plots,
+//                             rule_events} (to replace),
 //                             {kind: 'end'} and {kind: 'status', text}.
 // FssimSources.fromPage() reads the page's embedded data and picks the source: a live page
 // embeds the summary and the scene with `live: {events}` (the server-sent event stream).
@@ -59,7 +60,8 @@ var FssimSources = (function () {
             if (first) {
               if (!ev.frames || !(ev.frames.count > 0)) return;  // nothing to draw yet
               first = false;
-              var d = Object.assign({}, init, { frames: ev.frames, plots: ev.plots });
+              var d = Object.assign({}, init, { frames: ev.frames, plots: ev.plots,
+                                                rule_events: ev.rule_events || [] });
               resolve(d);
               return;
             }

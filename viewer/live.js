@@ -1,6 +1,8 @@
 // fssim view: the live part of the page (a live data source, data_source.js). Each event of the
 // feed is decoded and checked like the static data (validate.js), then appended to the frames
-// and the plots (a reset replaces them); the oldest frames beyond the window are dropped. While
+// (poses, thrust: the scene draws the plumes from them as on a static page), the plots and the
+// 85 deg rule's events (the scene's marks) (a reset replaces them); the oldest frames beyond the
+// window are dropped, and the events no mark shows for any more. While
 // "follow" is on, the time stays at the newest frame; any seek by the user turns it off.
 'use strict';
 
@@ -22,7 +24,7 @@ var FssimLive = (function () {
   Store.prototype.drop = function (k) { this.buf.copyWithin(0, k, this.n); this.n -= k; };
   Store.prototype.view = function () { return this.buf.subarray(0, this.n); };
 
-  var FIELDS = ['t', 'pose', 'site_pos', 'camera_pose'];
+  var FIELDS = ['t', 'pose', 'site_pos', 'camera_pose', 'thrust'];
 
   function Feed(viewer, source, cfg) {
     var self = this, f = viewer.frames;
@@ -36,7 +38,7 @@ var FssimLive = (function () {
     this.plotsDirty = false;
     this.lastPlotRefresh = -Infinity;
     this.per = { t: 1, pose: 7 * f.bodies.length, site_pos: 3 * f.sites.length,
-                 camera_pose: 7 * f.camera_count };
+                 camera_pose: 7 * f.camera_count, thrust: f.thruster_count };
     this.stores = {};
     FIELDS.forEach(function (k) { self.stores[k] = new Store(f[k]); });
     var box = document.getElementById('follow');
@@ -69,10 +71,13 @@ var FssimLive = (function () {
   };
 
   // Decodes and checks an event; returns what is wrong, or null.
-  Feed.prototype.check = function (f, plots, reset) {
+  Feed.prototype.check = function (f, plots, ruleEvents, reset) {
     var scene = this.v.data.scene, per = this.per;
+    var er = FssimValidate.ruleEvents(ruleEvents);
+    if (er) return er;
     if (f.bodies.length * 7 !== per.pose || f.sites.length * 3 !== per.site_pos ||
-        f.camera_count * 7 !== per.camera_pose) return 'frames of another model (bodies, sites, cameras)';
+        f.camera_count * 7 !== per.camera_pose || f.thruster_count !== per.thrust)
+      return 'frames of another model (bodies, sites, cameras, thrusters)';
     if (f.t.length) {
       var e = FssimValidate.frames(f, scene);
       if (e) return e;
@@ -94,16 +99,18 @@ var FssimLive = (function () {
       f = S.decodeFrames(ev.frames);
       plots = ev.plots.map(S.decodePlot);
     } catch (e) { return this.fail('an event cannot be decoded: ' + e.message); }
-    var err = this.check(f, plots, reset);
+    var err = this.check(f, plots, ev.rule_events, reset);
     if (err) return this.fail(err);
     ++this.events;
     if (reset) {
       ++this.resets;
       FIELDS.forEach(function (k) { self.stores[k].n = 0; });
       this.v.plotsView.reset(plots);
+      this.v.scene.ruleEvents = [];
     } else {
       this.v.plotsView.append(plots);
     }
+    this.v.scene.addRuleEvents(ev.rule_events, this.window + (this.window >> 2));
     FIELDS.forEach(function (k) { self.stores[k].push(f[k]); });
     this.trim();
     var fr = this.v.frames;
@@ -121,6 +128,7 @@ var FssimLive = (function () {
     var drop = n - this.window;
     FIELDS.forEach(function (k) { self.stores[k].drop(drop * self.per[k]); });
     this.v.plotsView.trimBefore(this.stores.t.buf[0]);
+    this.v.scene.dropRuleEventsBefore(this.stores.t.buf[0]);
   };
 
   // Called every animation frame by the viewer.

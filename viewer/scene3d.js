@@ -124,11 +124,9 @@ var FssimScene = (function () {
       return { name: th.name, group: grp, sheath: sheath, core: core, length: 0 };
     });
   }
-  function addRuleMarks(self, s, pal, summary) {
+  function addRuleMarks(self, s, pal) {
     var m = s.rule_mark, geo = new THREE.SphereBufferGeometry(m.radius, 16, 12), mat = translucent(pal.rule);
-    self.ruleEvents = ((summary && summary.rule_events) || []).map(function (e) {
-      return { t: e.t, link: s.links.findIndex(function (l) { return l.name === e.link; }) };
-    });
+    self.ruleEvents = [];
     self.marks = (s.links || []).map(function (l) {
       var ball = new THREE.Mesh(geo, mat);
       ball.name = 'rule_' + l.name;
@@ -179,7 +177,9 @@ var FssimScene = (function () {
     });
     this.showPlumes = true;
     addPlumes(this, s, pal);
-    addRuleMarks(this, s, pal, data.summary);
+    addRuleMarks(this, s, pal);
+    // A static page's events are its summary's; a live page's come with the feed (live.js).
+    this.addRuleEvents(data.live ? data.rule_events : data.summary && data.summary.rule_events);
     this.trails = [];
     this.trailSources = [];  // per trail: [array name, stride, offset] in the frames
     var ib = frames.bodies.indexOf(s.base);
@@ -277,6 +277,22 @@ var FssimScene = (function () {
       p.core.scale.set(cr, cr, cl);
       p.core.position.set(0, 0, cl);
     }
+  };
+
+  // The 85 deg rule's events as summary.json lists them (t [s], link name), appended in time
+  // order; the oldest beyond `max` go. setTime draws them.
+  Scene.prototype.addRuleEvents = function (list, max) {
+    var links = this.sceneData.links || [], ev = this.ruleEvents;
+    (list || []).forEach(function (e) {
+      ev.push({ t: e.t, link: links.findIndex(function (l) { return l.name === e.link; }) });
+    });
+    if (max !== undefined && ev.length > max) ev.splice(0, ev.length - max);
+  };
+  // Forgets the events a mark no longer shows for at time t0 and after (a live window's start).
+  Scene.prototype.dropRuleEventsBefore = function (t0) {
+    var secs = this.sceneData.rule_mark.seconds, ev = this.ruleEvents, k = 0;
+    while (k < ev.length && ev[k].t < t0 - secs) ++k;
+    ev.splice(0, k);
   };
 
   // A link's ball shows for rule_mark.seconds after its last rule event at or before t.

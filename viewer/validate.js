@@ -35,6 +35,8 @@ var FssimValidate = (function () {
     return sized(f.pose, F * nb * 7, 'frames.pose') || sized(f.site_pos, F * ns * 3, 'frames.sites') ||
         sized(f.camera_pose, F * nc * 7, 'frames.cameras') ||
         (f.ghost ? sized(f.ghost, F * 7, 'frames.ghost') : null) ||
+        (f.thrust ? sized(f.thrust, F * (f.thruster_count || 0), 'frames.thrust') ||
+                    finiteAll(f.thrust, 'frames.thrust') : null) ||
         finiteAll(f.t, 'frames.t') || nonDecreasing(f.t, 'frames.t') ||
         finiteAll(f.pose, 'frames.pose') || unitQuats(f.pose, 7, 'frames.pose') ||
         finiteAll(f.site_pos, 'frames.sites') || finiteAll(f.camera_pose, 'frames.cameras') ||
@@ -52,6 +54,16 @@ var FssimValidate = (function () {
     return finiteAll(p.t, what + ' time') || nonDecreasing(p.t, what + ' time');
   }
 
+  // The 85 deg rule's events (summary.json's rule_events, or a live event's): t, link name.
+  function ruleEvents(list) {
+    if (list === undefined || list === null) return null;
+    if (!Array.isArray(list)) return 'rule_events: not a list';
+    for (var i = 0; i < list.length; ++i)
+      if (!list[i] || !isFinite(list[i].t) || typeof list[i].link !== 'string')
+        return 'rule_events: event ' + i + ' has no finite time t or no link name';
+    return null;
+  }
+
   function scene(s) {
     if (!s || !Array.isArray(s.bodies) || !Array.isArray(s.geoms) || !Array.isArray(s.cameras))
       return 'scene: bodies, geoms and cameras are missing';
@@ -63,5 +75,5 @@ var FssimValidate = (function () {
     return null;
   }
 
-  return { frames: frames, plot: plot, scene: scene };
+  return { frames: frames, plot: plot, scene: scene, ruleEvents: ruleEvents };
 })();

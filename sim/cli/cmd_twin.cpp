@@ -104,7 +104,10 @@ std::unique_ptr<view::LiveServer> attachLiveView(const TwinArgs& a, twin::Twin& 
   if (!warn.empty()) std::fprintf(stderr, "%s\n", warn.c_str());
   view::LiveServer* feed = live.get();
   t.setRowHook([feed](std::span<const double> row) { feed->publishRow(row); });
-  t.setStepObserver([feed](const Simulation& s) { feed->publishTelemetry(s.receivedTelemetry()); });
+  t.setStepObserver([feed](const Simulation& s) {
+    feed->publishTelemetry(s.receivedTelemetry());
+    feed->publishRuleEvents(s.commandEvents());  // the 85 deg rule's: the page marks them
+  });
   return live;
 }
 

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fssim/simulation/rule_events.hpp"
 #include "fssim/util/atomic_file.hpp"
 #include "fssim/util/provenance.hpp"
 
@@ -155,11 +156,7 @@ namespace {
 // Each Refused and LimitStop event of the run: t [s], link name, kind.
 nlohmann::json ruleEventsJson(const Scenario& s, const RunResult& r) {
   nlohmann::json ev = nlohmann::json::array();
-  for (const devices::CommandEvent& e : r.rule_events)
-    ev.push_back(
-        {{"t", e.t},
-         {"link", s.testbed.links[static_cast<std::size_t>(e.link)].name},
-         {"kind", e.kind == devices::CommandEvent::Kind::Refused ? "refused" : "limit_stop"}});
+  for (const devices::CommandEvent& e : r.rule_events) ev.push_back(ruleEventJson(s.testbed, e));
   return ev;
 }
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "fssim/simulation/rule_events.hpp"
 #include "simulation/run_figures.hpp"
 
 namespace fssim {
@@ -98,10 +99,9 @@ void RunRecorder::afterUpdate(Simulation& sim, bool final) {
   logTelemetry(sim);
   // The rule's events for fssim run's renders; a streamed recording (the twin) renders nothing
   // from them and keeps nothing that grows with the run.
-  using Kind = devices::CommandEvent::Kind;
   if (!o_.sink)
     for (const devices::CommandEvent& e : sim.commandEvents())
-      if (e.kind == Kind::Refused || e.kind == Kind::LimitStop) r_.rule_events.push_back(e);
+      if (isRuleEvent(e)) r_.rule_events.push_back(e);
   if (sim.stepIndex() % o_.state_every == 0 || final) {
     sampler_.sample(sim.mj(), sim.data(), sim.time(), sim.outputTorques().data(), row_.data());
     double* out = row_.data() + sampler_.cols();

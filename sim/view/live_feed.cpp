@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "fssim/render/render_job.hpp"
+#include "fssim/simulation/rule_events.hpp"
 #include "fssim/util/csv.hpp"
 #include "fssim/view/plots.hpp"
 #include "view/data_json.hpp"
@@ -97,7 +98,8 @@ ojson LiveFeed::pageData(const nlohmann::json& summary, double send_hz) const {
   return data;
 }
 
-bool LiveFeed::add(const std::vector<double>& rows, const std::vector<LiveDatagram>& dg) {
+bool LiveFeed::add(const std::vector<double>& rows, const std::vector<LiveDatagram>& dg,
+                   const std::vector<devices::CommandEvent>& rule_events) {
   const std::size_t w = columns_.size(), n = rows.size() / w;
   bool restart = false;
   // A row before the newest one: the simulation started again; the window restarts there.
@@ -112,6 +114,7 @@ bool LiveFeed::add(const std::vector<double>& rows, const std::vector<LiveDatagr
   if (restart) {
     win_rows_.clear();
     win_dg_.clear();
+    win_ev_.clear();
     last_dg_t_ = -1e300;
   }
   win_rows_.insert(win_rows_.end(), rows.begin() + static_cast<long>(first * w), rows.end());
@@ -127,9 +130,24 @@ bool LiveFeed::add(const std::vector<double>& rows, const std::vector<LiveDatagr
     win_dg_.push_back(d);
     ++new_dg_;
   }
-  if (new_rows_ > 0 || new_dg_ > 0 || restart) window_valid_ = false;
+  takeRuleEvents(rule_events);
+  if (new_rows_ > 0 || new_dg_ > 0 || new_ev_ > 0 || restart) window_valid_ = false;
   trim();
   return restart;
+}
+
+// The rule's events of the model's links; window_rows of them at most (the oldest go first).
+void LiveFeed::takeRuleEvents(const std::vector<devices::CommandEvent>& ev) {
+  new_ev_ = 0;
+  for (const devices::CommandEvent& e : ev) {
+    if (!isRuleEvent(e) || e.link < 0 || e.link >= static_cast<int>(links_.size())) continue;
+    win_ev_.push_back(e);
+    ++new_ev_;
+  }
+  const std::size_t max = static_cast<std::size_t>(window_rows_);
+  if (win_ev_.size() <= max + max / 4) return;
+  win_ev_.erase(win_ev_.begin(), win_ev_.end() - static_cast<long>(max));
+  new_ev_ = std::min(new_ev_, max);
 }
 
 // Keeps about window_rows rows (trimmed by a quarter at a time) and the datagrams of their span.
@@ -143,9 +161,15 @@ void LiveFeed::trim() {
   const auto keep = std::find_if(win_dg_.begin(), win_dg_.end(),
                                  [&](const LiveDatagram& d) { return d.t_sent >= t0; });
   win_dg_.erase(win_dg_.begin(), keep);
+  // A rule mark shows kRuleMarkSeconds after its event: the events still showing at t0 stay.
+  const auto keep_ev = std::find_if(win_ev_.begin(), win_ev_.end(),
+                                    [&](const auto& e) { return e.t >= t0 - kRuleMarkSeconds; });
+  win_ev_.erase(win_ev_.begin(), keep_ev);
+  new_ev_ = std::min(new_ev_, win_ev_.size());
 }
 
-std::string LiveFeed::encode(const double* rows, int n, const LiveDatagram* dg, int ndg) {
+std::string LiveFeed::encode(const double* rows, int n, const LiveDatagram* dg, int ndg,
+                             const devices::CommandEvent* ev, int nev) {
   FrameSet f = poser_.emptyFrames();
   ojson plots = ojson::array();
   if (n > 0) {
@@ -161,22 +185,28 @@ std::string LiveFeed::encode(const double* rows, int n, const LiveDatagram* dg, 
   }
   for (const Plot& p : telemetryPlots(telemetryTable(dg, ndg, links_), links_))
     plots.push_back(plotJson(p));
-  const ojson chunk = {{"frames", framesJson(f, n)}, {"plots", plots}};
+  ojson rule_events = ojson::array();
+  for (int i = 0; i < nev; ++i) rule_events.push_back(ojson(ruleEventJson(cm_->testbed(), ev[i])));
+  const ojson chunk = {
+      {"frames", framesJson(f, n)}, {"plots", plots}, {"rule_events", rule_events}};
   return chunk.dump();
 }
 
 std::string LiveFeed::lastChunk() {
   const std::size_t w = columns_.size(), n = win_rows_.size() / w;
   const std::size_t r0 = n - std::min(n, new_rows_),
-                    d0 = win_dg_.size() - std::min(win_dg_.size(), new_dg_);
+                    d0 = win_dg_.size() - std::min(win_dg_.size(), new_dg_),
+                    e0 = win_ev_.size() - std::min(win_ev_.size(), new_ev_);
   return encode(win_rows_.data() + r0 * w, static_cast<int>(n - r0), win_dg_.data() + d0,
-                static_cast<int>(win_dg_.size() - d0));
+                static_cast<int>(win_dg_.size() - d0), win_ev_.data() + e0,
+                static_cast<int>(win_ev_.size() - e0));
 }
 
 std::string LiveFeed::window() {
   if (!window_valid_) {
     window_cache_ =
-        encode(win_rows_.data(), windowRows(), win_dg_.data(), static_cast<int>(win_dg_.size()));
+        encode(win_rows_.data(), windowRows(), win_dg_.data(), static_cast<int>(win_dg_.size()),
+               win_ev_.data(), static_cast<int>(win_ev_.size()));
     window_valid_ = true;
   }
   return window_cache_;

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "fssim/simulation/rule_events.hpp"
 #include "fssim/view/page.hpp"
 #include "view/http_guard.hpp"
 #include "view/live_feed.hpp"
@@ -63,18 +64,22 @@ struct LiveServer::Impl {
         feed(std::move(cm), std::move(columns), o.window_rows),
         rows(static_cast<std::size_t>(o.row_capacity), feed.columns().size()),
         datagrams(static_cast<std::size_t>(o.telemetry_capacity), 1),
+        rule_events(static_cast<std::size_t>(o.telemetry_capacity), 1),
         http(liveLimits(o)) {}
 
   LiveOptions opt;
   LiveFeed feed;  // the pump's (under pump_m)
   SpscRing<double> rows;
   SpscRing<LiveDatagram> datagrams;
-  std::atomic<long> rows_published{0}, rows_dropped{0}, dg_published{0}, dg_dropped{0};
+  SpscRing<devices::CommandEvent> rule_events;
+  std::atomic<long> rows_published{0}, rows_dropped{0}, dg_published{0}, dg_dropped{0},
+      ev_published{0}, ev_dropped{0};
   std::atomic<bool> stopped{false};
 
   std::mutex pump_m;  // the feed and the pump's buffers
   std::vector<double> row_buf;
   std::vector<LiveDatagram> dg_buf;
+  std::vector<devices::CommandEvent> ev_buf;
   long rows_sent = 0, events = 0, resets = 0;
 
   std::mutex clients_m;
@@ -98,12 +103,14 @@ void LiveServer::Impl::pumpOnce() {
   std::lock_guard<std::mutex> lk(pump_m);
   row_buf.clear();
   dg_buf.clear();
+  ev_buf.clear();
   const std::size_t n = rows.popAll(&row_buf);
   const std::size_t nd = datagrams.popAll(&dg_buf);
+  const std::size_t ne = rule_events.popAll(&ev_buf);
   bool reset_all = false;
   Event chunk;
-  if (n > 0 || nd > 0) {
-    reset_all = feed.add(row_buf, dg_buf);
+  if (n > 0 || nd > 0 || ne > 0) {
+    reset_all = feed.add(row_buf, dg_buf, ev_buf);
     rows_sent += static_cast<long>(n);
     if (!reset_all) {
       chunk = sse("chunk", feed.lastChunk());
@@ -241,6 +248,16 @@ void LiveServer::publishTelemetry(std::span<const ReceivedTelemetry> received) {
   }
 }
 
+void LiveServer::publishRuleEvents(std::span<const devices::CommandEvent> events) {
+  Impl& im = *impl_;
+  for (const devices::CommandEvent& e : events) {
+    if (!isRuleEvent(e)) continue;
+    im.ev_published.fetch_add(1, std::memory_order_relaxed);
+    if (im.stopped.load(std::memory_order_relaxed) || !im.rule_events.push(&e))
+      im.ev_dropped.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
 void LiveServer::flush() { impl_->pumpOnce(); }
 
 void LiveServer::stop() {
@@ -281,6 +298,8 @@ LiveStats LiveServer::stats() const {
   s.rows_dropped = im.rows_dropped.load();
   s.telemetry_published = im.dg_published.load();
   s.telemetry_dropped = im.dg_dropped.load();
+  s.rule_events_published = im.ev_published.load();
+  s.rule_events_dropped = im.ev_dropped.load();
   {
     std::lock_guard<std::mutex> lk(im.pump_m);
     s.telemetry_late = im.feed.late();

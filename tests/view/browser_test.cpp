@@ -2,7 +2,8 @@
 // console errors, draws the scene and the plots, puts the base where its recorded pose projects,
 // the slider moves the plot cursors and a click on a plot moves time there; a page whose embedded
 // data is broken says what is wrong instead of drawing; the live page of a LiveServer fed by a
-// Simulation stepped here draws the newest state as it is published. Skipped, saying so, when
+// Simulation stepped here draws the newest state as it is published, and the plumes and rule
+// marks of an actuated run as the static page does. Skipped, saying so, when
 // chromium or chromedriver is not installed.
 #include <fmt/format.h>
 #include <gmock/gmock.h>
@@ -255,29 +256,17 @@ int changedPixels(const Image& a, const Image& c, const json& r) {
   return n;
 }
 
-// The renders' events on the page (issue 31, item 5): on station_keeping's first second the
-// page draws a plume on exactly the thrusters whose recorded thrust (state.csv) is above zero,
-// as long as the renders draw it (kPlumeMetersPerNewton N^-1 m), and it shows on screen; the
-// 85 deg rule's marker shows on its link for kRuleMarkSeconds after an event of the summary.
-TEST_F(BrowserTest, PlumesShowExactlyWhileAThrusterFiresAndRuleEventsAreMarked) {
-  test::MujocoWarningGuard guard;
-  const fs::path run = fx->dir.path() / "sk_run";
-  test::writeRun(run, 1.0, "station_keeping");
-  ViewStats st;
-  nlohmann::ordered_json data = viewData(loadRunFolder(run), {}, &st);
-  ASSERT_EQ(st.frame_stride, 1);
-  data["summary"]["rule_events"] = {{{"t", 0.3}, {"link", "B"}, {"kind", "refused"}}};
-  const fs::path page = fx->dir.path() / "sk.html";
-  writeFileAtomic(page, renderPage(data, loadPageAssets()));
-  openPage(page);
-  const StateTable s = loadStateCsv(run / "state.csv");
-  ASSERT_EQ(s.thrusters.size(), 8u);
+// The plumes the page draws at every row of `s` (fssimViewer.plumes at the row's time): on
+// exactly the thrusters whose recorded thrust is above zero, as long as the renders draw them
+// (kPlumeMetersPerNewton N^-1 m). `t_fire`: the first firing row's time; `t_idle`: the first
+// idle row's after the first row.
+void expectPlumesAsRecorded(test::Browser& b, const StateTable& s, double* t_fire, double* t_idle) {
   std::vector<double> times(s.t.begin(), s.t.end());
-  const json shown = b().run(
-      "return arguments[0].map(function (t) { return fssimViewer.plumes(t); });", {times});
+  const json shown =
+      b.run("return arguments[0].map(function (t) { return fssimViewer.plumes(t); });", {times});
   ASSERT_EQ(shown.size(), times.size());
   int firing = 0, idle = 0;
-  double t_fire = -1, t_idle = -1;
+  *t_fire = *t_idle = -1;
   for (int r = 0; r < s.rows(); ++r) {
     std::map<std::string, double> want, got;
     for (std::size_t k = 0; k < s.thrusters.size(); ++k)
@@ -293,37 +282,103 @@ TEST_F(BrowserTest, PlumesShowExactlyWhileAThrusterFiresAndRuleEventsAreMarked) 
     }
     if (want.empty()) {
       ++idle;
-      if (t_idle < 0 && r > 0) t_idle = s.t[r];
+      if (*t_idle < 0 && r > 0) *t_idle = s.t[r];
     } else {
       ++firing;
-      if (t_fire < 0) t_fire = s.t[r];
+      if (*t_fire < 0) *t_fire = s.t[r];
     }
   }
   ASSERT_GT(firing, 0);
   ASSERT_GT(idle, 0);
-  // On screen (oblique camera): pixels change when the plumes are hidden while firing, none idle.
-  b().run("fssimViewer.setCamera('oblique');");
-  const json cam = b().run("return fssimViewer.camera();");
+}
+
+// On screen (oblique camera): pixels change when the plumes are hidden at t_fire, none at t_idle.
+void expectPlumesOnScreen(test::Browser& b, const fs::path& dir, double t_fire, double t_idle) {
+  b.run("fssimViewer.setCamera('oblique');");
+  const json cam = b.run("return fssimViewer.camera();");
   for (const double t : {t_fire, t_idle}) {
-    b().run("fssimViewer.seek(arguments[0]);", {t});
-    const Image with = b().screenshot(fx->dir.path() / "plume_on.png");
-    b().run("fssimViewer.setPlumesVisible(false);");
-    const Image without = b().screenshot(fx->dir.path() / "plume_off.png");
-    b().run("fssimViewer.setPlumesVisible(true);");
+    b.run("fssimViewer.seek(arguments[0]);", {t});
+    const Image with = b.screenshot(dir / "plume_on.png");
+    b.run("fssimViewer.setPlumesVisible(false);");
+    const Image without = b.screenshot(dir / "plume_off.png");
+    b.run("fssimViewer.setPlumesVisible(true);");
     if (t == t_fire)
       EXPECT_GT(changedPixels(with, without, cam["rect"]), 20) << "t = " << t;
     else
       EXPECT_EQ(changedPixels(with, without, cam["rect"]), 0) << "t = " << t;
   }
-  // The rule's marker: link B from its event at 0.3 s for kRuleMarkSeconds.
+}
+
+// The rule's marker: on `link` from its event at t_event for kRuleMarkSeconds, on no link else.
+void expectRuleMark(test::Browser& b, double t_event, const std::string& link) {
   const auto marks = [&](double t) {
-    return b().run("fssimViewer.seek(arguments[0]); return fssimViewer.ruleMarks();", {t});
+    return b.run("fssimViewer.seek(arguments[0]); return fssimViewer.ruleMarks();", {t});
   };
-  EXPECT_EQ(marks(0.29), json::array());
-  EXPECT_EQ(marks(0.3), json::array({"B"}));
-  EXPECT_EQ(marks(0.3 + kRuleMarkSeconds - 0.01), json::array({"B"}));
-  EXPECT_EQ(marks(0.3 + kRuleMarkSeconds + 0.01), json::array());
+  EXPECT_EQ(marks(t_event - 0.01), json::array());
+  EXPECT_EQ(marks(t_event), json::array({link}));
+  EXPECT_EQ(marks(t_event + kRuleMarkSeconds - 0.01), json::array({link}));
+  EXPECT_EQ(marks(t_event + kRuleMarkSeconds + 0.01), json::array());
+}
+
+// The renders' events on the page (issue 31, item 5): on station_keeping's first second the
+// page draws a plume on exactly the thrusters whose recorded thrust (state.csv) is above zero,
+// and it shows on screen; the 85 deg rule's marker shows on its link for kRuleMarkSeconds after
+// an event of the summary.
+TEST_F(BrowserTest, PlumesShowExactlyWhileAThrusterFiresAndRuleEventsAreMarked) {
+  test::MujocoWarningGuard guard;
+  const fs::path run = fx->dir.path() / "sk_run";
+  test::writeRun(run, 1.0, "station_keeping");
+  ViewStats st;
+  nlohmann::ordered_json data = viewData(loadRunFolder(run), {}, &st);
+  ASSERT_EQ(st.frame_stride, 1);
+  data["summary"]["rule_events"] = {{{"t", 0.3}, {"link", "B"}, {"kind", "refused"}}};
+  const fs::path page = fx->dir.path() / "sk.html";
+  writeFileAtomic(page, renderPage(data, loadPageAssets()));
+  openPage(page);
+  const StateTable s = loadStateCsv(run / "state.csv");
+  ASSERT_EQ(s.thrusters.size(), 8u);
+  double t_fire = -1, t_idle = -1;
+  expectPlumesAsRecorded(b(), s, &t_fire, &t_idle);
+  if (HasFatalFailure()) return;
+  expectPlumesOnScreen(b(), fx->dir.path(), t_fire, t_idle);
+  expectRuleMark(b(), 0.3, "B");
   for (const json& e : b().consoleLog()) EXPECT_NE(e.value("level", ""), "SEVERE") << e.dump();
+}
+
+// The live page draws the same events from the feed (issue 31, item 5): station_keeping's first
+// second stepped here, recorded by the one recorder (its thrust_<name> columns) and published as
+// the twin does; the page is opened at 0.3 s, so that most rows and the rule's event (link B at
+// 0.45 s, published as a step's command events are) reach it in later events.
+TEST_F(BrowserTest, LivePageDrawsThePlumesAndRuleMarksAsTheStaticPage) {
+  test::MujocoWarningGuard guard;
+  const auto sim = Simulation::open(test::sourceDir() / "scenarios" / "station_keeping.yaml");
+  test::TwinLoop twin(*sim, 10);
+  LiveOptions o;  // the pump on, as in the twin
+  o.summary = {{"scenario", sim->scenario().name}};
+  LiveServer live(sim->modelPtr(), twin.columns(), o);
+  twin.attach(live);
+  const auto shownUpTo = [&](double t) {
+    return b().waitFor(fmt::format("fssimViewer.live && fssimViewer.live().t1 >= {}", t), 30);
+  };
+  twin.stepTo(301);
+  b().open(live.url());
+  ASSERT_TRUE(b().waitFor("window.fssimViewer && window.fssimViewer.ready", 30));
+  ASSERT_TRUE(shownUpTo(twin.lastRow()[0]));
+  const devices::CommandEvent refused{1, devices::CommandEvent::Kind::Refused, -1, 0.45, 0.0f};
+  live.publishRuleEvents({&refused, 1});
+  twin.stepTo(1001);
+  ASSERT_TRUE(shownUpTo(twin.lastRow()[0]));
+  EXPECT_GE(b().run("return fssimViewer.live().events;").get<int>(), 1);  // after the first
+  const StateTable s = stateTableOf(twin.published, sim->model().testbed(), "published");
+  ASSERT_EQ(s.thrusters.size(), 8u);  // every thruster's column, from the recorder
+  ASSERT_EQ(static_cast<int>(b().run("return fssimViewer.live().frames;").get<int>()), s.rows());
+  double t_fire = -1, t_idle = -1;
+  expectPlumesAsRecorded(b(), s, &t_fire, &t_idle);
+  if (HasFatalFailure()) return;
+  expectPlumesOnScreen(b(), fx->dir.path(), t_fire, t_idle);
+  expectRuleMark(b(), refused.t, sim->model().testbed().links[1].name);
+  for (const json& e : b().consoleLog()) EXPECT_NE(e.value("level", ""), "SEVERE") << e.dump();
+  live.stop();
 }
 
 TEST_F(BrowserTest, LivePageFollowsTheSimulationAsItRuns) {
@@ -331,8 +386,9 @@ TEST_F(BrowserTest, LivePageFollowsTheSimulationAsItRuns) {
   const auto sim = Simulation::open(test::sourceDir() / "scenarios" / "default.yaml");
   LiveOptions o;  // the pump on (20 events/s), as in the twin
   o.summary = {{"scenario", "default"}, {"seed", sim->scenario().seed}};
-  LiveServer live(sim->modelPtr(), StateSampler(sim->model()).columns(), o);
-  test::TwinLoop twin(*sim, live, 10);
+  test::TwinLoop twin(*sim, 10);
+  LiveServer live(sim->modelPtr(), twin.columns(), o);
+  twin.attach(live);
   const auto lastT = [&] { return twin.lastRow()[0]; };
   const auto shownUpTo = [&](double t) {
     return b().waitFor(fmt::format("fssimViewer.live && fssimViewer.live().t1 >= {}", t), 30);

@@ -14,6 +14,7 @@
 #include <cmath>
 
 #include "fssim/render/render_job.hpp"
+#include "fssim/simulation/rule_events.hpp"
 #include "fssim/simulation/state_sampler.hpp"
 #include "fssim/view/scene.hpp"
 #include "support/malloc_counter.hpp"
@@ -47,7 +48,8 @@ LiveOptions manualFlush() {
 TEST(LiveServer, StreamsASimulationSteppedHereAsTheStaticPageWouldDrawIt) {
   test::MujocoWarningGuard guard;
   const auto sim = Simulation::open(test::sourceDir() / "scenarios" / "default.yaml");
-  LiveServer live(sim->modelPtr(), StateSampler(sim->model()).columns(), manualFlush());
+  test::TwinLoop pub(*sim, 10);
+  LiveServer live(sim->modelPtr(), pub.columns(), manualFlush());
   // The page: the viewer with the scene and where the feed is, no frames.
   httplib::Client cli("127.0.0.1", live.port());
   cli.set_read_timeout(5, 0);
@@ -59,7 +61,7 @@ TEST(LiveServer, StreamsASimulationSteppedHereAsTheStaticPageWouldDrawIt) {
   test::EventReader reader(live.port());
   ASSERT_TRUE(waitFor([&] { return live.stats().clients == 1; }, 5));
 
-  test::TwinLoop pub(*sim, live, 10);
+  pub.attach(live);
   pub.stepTo(3001, 7);  // 3 s: 301 rows, 30 datagrams per link; an event every 7 rows
   live.stop();
   ASSERT_TRUE(reader.waitDone(10));
@@ -122,10 +124,13 @@ TEST(LiveServer, PublishNeverAllocatesAndDropsWhatAFullQueueCannotTake) {
   const std::vector<double> short_row(row.begin(), row.end() - 1);
   const ReceivedTelemetry rx[2] = {{0, 0.0, 0.001, {0.1f, 0.2f, 0.3f, 0.0f}},
                                    {1, 0.0, 0.001, {0.4f, 0.5f, 0.6f, 0.0f}}};
+  using Kind = devices::CommandEvent::Kind;
+  const devices::CommandEvent ev[2] = {{0, Kind::Refused, 1, 0.0, 0.1f}, {1, Kind::Taken, 2, 0.0}};
   test::startCountingAllocations();
   for (int i = 0; i < 40; ++i) {
     row[0] = 0.01 * i;
     live.publish(row, rx);
+    live.publishRuleEvents(ev);  // the rule's (the first) queued, the other ignored
   }
   live.publishRow(short_row);  // not a row of these columns: dropped
   const long allocations = test::stopCountingAllocations();
@@ -135,6 +140,8 @@ TEST(LiveServer, PublishNeverAllocatesAndDropsWhatAFullQueueCannotTake) {
   EXPECT_EQ(st.rows_dropped, 41 - 16);
   EXPECT_EQ(st.telemetry_published, 80);
   EXPECT_EQ(st.telemetry_dropped, 0);
+  EXPECT_EQ(st.rule_events_published, 40);
+  EXPECT_EQ(st.rule_events_dropped, 0);
   live.flush();
   st = live.stats();
   EXPECT_EQ(st.rows_sent, 16);
@@ -227,6 +234,65 @@ TEST(LiveFeed, ASimulationStartedAgainRestartsTheWindow) {
   EXPECT_EQ(page["summary"]["testbed"], sim->model().testbed().name);
   EXPECT_EQ(page["live"]["window_rows"], 100);
   EXPECT_THROW(LiveFeed(sim->modelPtr(), {"t", "base_y", "base_x"}, 10), std::invalid_argument);
+}
+
+// The feed of an actuated run (issue 31, item 5): the recorder's columns carry thrust_<name> of
+// every thruster of the model; a chunk's frames carry its rows' thrust (float32, as the static
+// page's) and the 85 deg rule's events it took (only those) as summary.json writes them; the
+// window keeps the events, a bounded number of them, and drops those no mark shows for any more.
+TEST(LiveFeed, ChunksCarryTheRecordedThrustAndTheRulesEvents) {
+  test::MujocoWarningGuard guard;
+  const auto sim = Simulation::open(test::sourceDir() / "scenarios" / "station_keeping.yaml");
+  const Testbed& tb = sim->model().testbed();
+  test::TwinLoop twin(*sim, 10);
+  std::vector<int> col;
+  for (const Thruster& u : tb.base.actuators.thrusters.units) {
+    const auto& c = twin.columns();
+    ASSERT_NE(std::find(c.begin(), c.end(), "thrust_" + u.name), c.end()) << u.name;
+    col.push_back(twin.published.column("thrust_" + u.name));
+  }
+  ASSERT_EQ(col.size(), 8u);
+  LiveFeed feed(sim->modelPtr(), twin.columns(), 60);
+  twin.stepTo(1001);  // 101 rows, to t = 1 s
+  const std::vector<double>& v = twin.published.values;
+  const std::size_t w = twin.published.columns.size(), half = 50 * w;
+  feed.add({v.begin(), v.begin() + static_cast<long>(half)}, {});
+  using Kind = devices::CommandEvent::Kind;
+  const std::vector<devices::CommandEvent> ev = {{1, Kind::Refused, 7, 0.6, 0.5f},
+                                                 {0, Kind::Taken, 8, 0.6, 0.5f},
+                                                 {2, Kind::LimitStop, 8, 0.7}};
+  EXPECT_FALSE(feed.add({v.begin() + static_cast<long>(half), v.end()}, {}, ev));
+  const nlohmann::json chunk = nlohmann::json::parse(feed.lastChunk());
+  const nlohmann::json rules = {{{"t", 0.6}, {"link", "B"}, {"kind", "refused"}},
+                                {{"t", 0.7}, {"link", "C"}, {"kind", "limit_stop"}}};
+  EXPECT_EQ(chunk["rule_events"], rules);
+  EXPECT_EQ(chunk["rule_events"][0], ruleEventJson(tb, ev[0]));
+  ASSERT_EQ(chunk["frames"]["thruster_count"].get<std::size_t>(), col.size());
+  const auto thrust = test::decodeArray<float>(chunk["frames"]["thrust"]);
+  const int n = twin.published.rows() - 50;
+  ASSERT_EQ(thrust.size(), static_cast<std::size_t>(n) * col.size());
+  int firing = 0;
+  for (int r = 0; r < n; ++r)
+    for (std::size_t k = 0; k < col.size(); ++k) {
+      const double want = twin.published.at(50 + r, col[k]);
+      EXPECT_EQ(thrust[static_cast<std::size_t>(r) * col.size() + k], static_cast<float>(want));
+      firing += want > 0 ? 1 : 0;
+    }
+  EXPECT_GT(firing, 0);
+  EXPECT_EQ(nlohmann::json::parse(feed.window())["rule_events"], rules);
+  // Many events: the window keeps window_rows (60) of them, a quarter more at most.
+  feed.add({}, {}, std::vector<devices::CommandEvent>(200, ev[0]));
+  const std::size_t kept = nlohmann::json::parse(feed.window())["rule_events"].size();
+  EXPECT_GE(kept, 60u);
+  EXPECT_LE(kept, 75u);
+  // Rows from 2 s on: the window starts there, the events of 0.6 s show no mark any more.
+  std::vector<double> later;
+  for (int r = 0; r < 60; ++r) {
+    later.insert(later.end(), v.end() - static_cast<long>(w), v.end());
+    later[later.size() - w] = 2.0 + 0.01 * r;
+  }
+  EXPECT_FALSE(feed.add(later, {}));
+  EXPECT_EQ(nlohmann::json::parse(feed.window())["rule_events"], nlohmann::json::array());
 }
 
 }  // namespace

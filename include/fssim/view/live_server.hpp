@@ -13,7 +13,9 @@
 ///   window kept so far, so a browser that connects late or falls behind starts from the same
 ///   picture), then a `chunk` event about `send_hz` times a second with what was published since
 ///   the last one, `end` when the server stops. Each event's data is one JSON object
-///   `{frames: {...}, plots: [...]}` with the fields of the static page's data (docs/VIEWER.md).
+///   `{frames: {...}, plots: [...], rule_events: [...]}` with the fields of the static page's
+///   data (docs/VIEWER.md): the frames carry the rows' thrust_<name> columns (the plumes), and
+///   rule_events the 85 deg rule's events as summary.json writes them (the page's marks).
 ///
 /// Threads: publish*() are called by ONE producer thread (the simulation's). They copy into
 /// preallocated single-producer queues and return: no lock, no allocation, no system call; when
@@ -61,6 +63,8 @@ struct LiveStats {
   long telemetry_published = 0;  ///< datagrams handed to publish
   long telemetry_dropped = 0;    ///< datagrams the full queue refused
   long telemetry_late = 0;       ///< datagrams older than one already sent (plots keep time order)
+  long rule_events_published = 0;  ///< 85 deg rule events handed to publish (isRuleEvent)
+  long rule_events_dropped = 0;    ///< rule events the full queue refused
   long rows_sent = 0;            ///< rows the pump encoded into events
   long events = 0;               ///< chunk events encoded
   long resets = 0;               ///< reset events sent (new or slow browsers)
@@ -70,7 +74,8 @@ struct LiveStats {
 class LiveServer {
  public:
   /// Binds `opt.address`:`opt.port` and starts serving. `columns`: the names of a published
-  /// row's values, the state CSV's (StateSampler::columns(): t, the base pose, q_<link>, ...).
+  /// row's values, the state CSV's (RunRecorder::columns(): t, the base pose, q_<link>, ...,
+  /// and thrust_<thruster> when the model has thrusters: the page's plumes).
   /// Throws fssim::InputError (key --view: the port; --view-address: the address) when it cannot
   /// bind, std::invalid_argument for bad
   /// options or columns the page cannot pose the model from.
@@ -87,6 +92,10 @@ class LiveServer {
   void publishRow(std::span<const double> row);
   /// Datagrams the ground station accepted (Simulation::receivedTelemetry()). Same guarantees.
   void publishTelemetry(std::span<const ReceivedTelemetry> received);
+  /// A step's firmware command events (Simulation::commandEvents()): the 85 deg rule's
+  /// (isRuleEvent, rule_events.hpp) are queued (telemetry_capacity of them), the others ignored.
+  /// Same guarantees.
+  void publishRuleEvents(std::span<const devices::CommandEvent> events);
   /// Both: a row and the datagrams received since the previous call.
   void publish(std::span<const double> row, std::span<const ReceivedTelemetry> received = {}) {
     publishTelemetry(received);
