@@ -89,8 +89,9 @@ void printEndpoints(const twin::Twin& t, const TwinConfig& c, const Testbed& tb)
   std::fflush(stdout);
 }
 
-// `--view PORT`: the viewer's live feed (docs/VIEWER.md, "Live"): every recorded state row and
-// every datagram the emulated ground station accepted go to the browsers as they happen. The
+// `--view PORT`: the viewer's live feed (docs/VIEWER.md, "Live"): every recorded state row (the
+// recorder's columns: thrust_<name> too, the page's plumes), every datagram the emulated ground
+// station accepted and the 85 deg rule's events go to the browsers as they happen. The
 // publishing never blocks or allocates on the twin's thread (a full queue drops and counts).
 std::unique_ptr<view::LiveServer> attachLiveView(const TwinArgs& a, twin::Twin& t,
                                                  const Simulation& sim, bool is_scenario) {
