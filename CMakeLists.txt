@@ -88,9 +88,9 @@ add_dependencies(fssim_version fssim_git_revision)
 # every part's scenario sections) < simulation (compiled model run, step API, runner, outputs)
 # < {render, compare, calibrate, twin, view} < jobs (a run's outputs and renders; the compare,
 # reactionless and calibrate jobs the CLI and Python adapt) < sweep (many runs) < lab (the logs
-# of real floats: docs/LAB_LOGS.md).
+# of real floats: docs/LAB_LOGS.md) < replay (a log run again beside the model: docs/REPLAY.md).
 set(FSSIM_PARTS util model dynamics devices scenario reactionless control twin_config sections
-                simulation render compare calibrate twin view jobs sweep lab)
+                simulation render compare calibrate twin view jobs sweep lab replay)
 fssim_part(util fssim_version mujoco::mujoco fmt::fmt nlohmann_json::nlohmann_json)
 fssim_part(model fssim_util mujoco::mujoco Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 fssim_part(dynamics fssim_model)
@@ -155,6 +155,7 @@ if(NOT PCAP_FOUND)
                       "(scripts/install-deps.sh installs everything)")
 endif()
 fssim_part(lab fssim_twin fssim_sweep PkgConfig::PCAP)
+fssim_part(replay fssim_lab)
 
 set(FSSIM_ALL_PARTS)
 foreach(p ${FSSIM_PARTS})

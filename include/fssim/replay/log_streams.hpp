@@ -1,0 +1,74 @@
+#pragma once
+/// @file log_streams.hpp
+/// @brief A lab log (fssim/lab/lab_log.hpp) decoded for a replay (docs/REPLAY.md): per link the
+/// velocity commands and the telemetry, and the Vicon frames, each with its host timestamp
+/// [ns] and its record number, checked against the testbed that is replayed.
+///
+/// Decoding goes through the one codec of each stream (devices::decodeCommand,
+/// devices::parseTelemetry, twin::decodeViconDatagram). What the ground station would have
+/// dropped is dropped here too, and counted (`dropped`): a command that is not 4 bytes or not a
+/// finite float32, telemetry of the wrong size or whose checksum fails, a Vicon datagram that
+/// does not decode, a Vicon frame number seen before (a duplicated or reordered frame: frames
+/// are kept in increasing frame number). Refused (InputError naming datagrams.csv, the record's
+/// line and `record N`, or manifest.json and its key): a log of another testbed (its links or
+/// Vicon objects are not the replayed testbed's), a Vicon object name that is not the
+/// testbed's, a timestamp earlier than the previous one of the same stream (the host clock
+/// jumped back), a log without telemetry from every link or without a base Vicon frame.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "fssim/lab/lab_log.hpp"
+
+namespace fssim::replay {
+
+struct CommandSample {
+  int64_t record = 0;
+  int64_t t_ns = 0;    ///< host clock (the ground station's send) [ns]
+  float value = 0.0f;  ///< [rad/s]
+};
+
+struct TelemetrySample {
+  int64_t record = 0;
+  int64_t t_ns = 0;                                       ///< host clock (arrival) [ns]
+  float position = 0.0f, velocity = 0.0f, torque = 0.0f;  ///< [rad, rad/s, N m]
+};
+
+/// One Vicon object of a frame: planar pose from TransX, TransY [mm] and RotZ [rad].
+struct ViconPose {
+  bool seen = false;
+  double x = 0.0, y = 0.0, yaw = 0.0;  ///< [m, m, rad] in I
+};
+
+struct ViconFrame {
+  int64_t record = 0;              ///< the frame's first datagram
+  int64_t t_ns = 0;                ///< host clock (arrival of its first datagram) [ns]
+  uint32_t frame = 0;              ///< Tracker's frame number
+  std::vector<ViconPose> objects;  ///< in the layout's vicon_objects order
+};
+
+struct LogStreams {
+  std::filesystem::path datagrams_file;                 ///< names records in messages
+  std::vector<std::vector<CommandSample>> commands;     ///< per link, in record order
+  std::vector<std::vector<TelemetrySample>> telemetry;  ///< per link, in record order
+  std::vector<ViconFrame> frames;                       ///< increasing frame number
+  /// What was dropped and why: command_bad, telemetry_bad (size or checksum), vicon_malformed,
+  /// vicon_frame_again (duplicated or reordered frame numbers).
+  int64_t command_bad = 0, telemetry_bad = 0, vicon_malformed = 0, vicon_frame_again = 0;
+};
+
+/// The log's link and Vicon object names must be `links` and `vicon_objects` (the replayed
+/// testbed's); InputError naming `dir`/manifest.json and the key otherwise.
+void checkLayout(const lab::LabLog& log, const std::filesystem::path& dir,
+                 const std::vector<std::string>& links,
+                 const std::vector<std::string>& vicon_objects);
+
+/// Decodes `log` (read from `dir`) as above.
+LogStreams decodeStreams(const lab::LabLog& log, const std::filesystem::path& dir);
+
+/// InputError at record `record` of `s.datagrams_file` (line record + 2), key `record N`.
+[[noreturn]] void recordError(const LogStreams& s, int64_t record, const std::string& message);
+
+}  // namespace fssim::replay

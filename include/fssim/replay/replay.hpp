@@ -1,0 +1,65 @@
+#pragma once
+/// @file replay.hpp
+/// @brief `fssim replay LOG`: a lab log's float run again through the model, beside the log
+/// (docs/REPLAY.md).
+///
+/// 1. Clocks (clock_fit.hpp): per link the tick line h = a_k + P_k n, the Vicon line
+///    h = a_v + P_v f. The replay's time t [s] is the links' firmware clock: t = (h - h_0) / s,
+///    s = P / T_fw (P the links' mean host period, T_fw the testbed's firmware period, so s = 1
+///    on the hardware and 1/K for a twin at --speed K), h_0 the host time of link 0's first
+///    tick at which every link has reported. Link k's telemetry of tick n is compared at the
+///    replay tick m = round((a_k + P_k n - h_0) / P); Vicon frame f at the step nearest
+///    (a_v + P_v f - h_0) / s; a command sent at host time h reaches its link's firmware at
+///    the first step at or after (h - h_0) / s (commands sent before h_0 at the first step).
+/// 2. Initial state: each link's joint angle from its telemetry of replay tick 0 (or its first
+///    after), the base (x, y, yaw) of its CoM from the base marker of the Vicon frame nearest
+///    t = 0 (the marker's rigid offset in the base body removed), at rest.
+/// 3. The run: each physics step as the twin runs one (twin.hpp): the commands due enter their
+///    firmware (Simulation::sendVelocityCommand), updateDevices (the firmware ticks take them),
+///    the comparison, integrate.
+/// 4. Residuals, logged - simulated: per Vicon frame the base marker and each end effector
+///    (x, y [m], yaw [rad], wrapped to (-pi, pi]) against a noise-free motion capture of the
+///    replay; per telemetry datagram the position and velocity against the replay's own
+///    firmware reading of that tick (the same encoder and float32 path, so an identical model
+///    gives 0). Segments: maneuvering while a link's latest command is not zero or a joint
+///    moves faster than kMovingRate, else coasting.
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "fssim/lab/lab_log.hpp"
+#include "fssim/scenario/scenario.hpp"
+
+namespace fssim::replay {
+
+/// A joint faster than this counts as moving (a maneuver settling) [rad/s].
+inline constexpr double kMovingRate = 1e-3;
+/// A Vicon arrival farther than this from its fitted line is a host clock jump [s of host].
+inline constexpr double kViconJumpS = 0.02;
+
+struct ReplayOptions {
+  std::filesystem::path log_dir;
+  /// The scenario whose testbed, bearing, integrator, timestep and devices are replayed (its
+  /// plan, captures and initial state are not); empty: the testbed the manifest names.
+  std::filesystem::path scenario;
+};
+
+/// What a replay gives: the two residual tables (their columns and row-major values) and the
+/// summary (clocks, initial state, per quantity and segment max |r| and RMS).
+struct ReplayResult {
+  std::vector<std::string> vicon_columns, joint_columns;
+  std::vector<double> vicon_rows, joint_rows;
+  nlohmann::ordered_json summary;
+  double simulated_s = 0.0;  ///< replay time span [s]
+};
+
+/// Reads the log, aligns it and runs it (InputError for a log that cannot be replayed, naming
+/// the file and record or key).
+ReplayResult runReplay(const ReplayOptions& opt);
+
+/// residuals_vicon.csv, residuals_joints.csv, summary.json (last) into `dir`, atomically.
+void writeReplay(const std::filesystem::path& dir, const ReplayResult& r);
+
+}  // namespace fssim::replay

@@ -1,0 +1,156 @@
+// The clocks of a lab log mapped onto the replay's time (alignment.hpp).
+#include "replay/alignment.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "fssim/replay/replay.hpp"
+#include "fssim/util/error.hpp"
+
+namespace fssim::replay {
+
+namespace {
+
+// One stream's samples for a fit: index n, host time h, record.
+struct Series {
+  std::vector<double> n;
+  std::vector<int64_t> h, rec;
+};
+
+// A fit whose residual exceeds `limit_ns` is a host clock jump: refused at the largest step
+// between consecutive residuals.
+ClockFit fitChecked(const LogStreams& s, const Series& x, double limit_ns,
+                    const std::string& what) {
+  if (x.h.size() < 2)
+    throw InputError(
+        s.datagrams_file.string(), 0, what,
+        fmt::format("{}: fewer than two datagrams, its clock cannot be estimated", what));
+  const ClockFit f = fitLine(x.n, x.h);
+  if (f.max_ns <= limit_ns) return f;
+  std::size_t at = 1;
+  double worst = -1;
+  for (std::size_t i = 1; i < x.h.size(); ++i) {
+    const double e1 = static_cast<double>(x.h[i]) - f.at(x.n[i]);
+    const double e0 = static_cast<double>(x.h[i - 1]) - f.at(x.n[i - 1]);
+    if (std::abs(e1 - e0) > worst) {
+      worst = std::abs(e1 - e0);
+      at = i;
+    }
+  }
+  recordError(s, x.rec[at],
+              fmt::format("{} arrivals leave their fitted clock by up to {:.3f} ms (limit {:.3f} "
+                          "ms): the host clock jumped by {:.3f} ms after record {}; cut the log "
+                          "there",
+                          what, f.max_ns * 1e-6, limit_ns * 1e-6, worst * 1e-6, x.rec[at - 1]));
+}
+
+nlohmann::ordered_json fitJson(const ClockFit& f) {
+  return {{"period_host_ms", f.period_ns * 1e-6},
+          {"jitter_rms_ms", f.rms_ns * 1e-6},
+          {"jitter_max_ms", f.max_ns * 1e-6}};
+}
+
+// Per link: tick indices, the fit, and the ticks' replay indices (once h0 and P are known).
+void fitLinks(const LogStreams& s, Alignment& a, std::vector<Series>& series) {
+  const std::size_t nl = s.telemetry.size();
+  a.link.resize(nl);
+  series.resize(nl);
+  for (std::size_t k = 0; k < nl; ++k) {
+    std::vector<int64_t> h;
+    for (const TelemetrySample& t : s.telemetry[k]) h.push_back(t.t_ns);
+    const std::vector<int64_t> n = tickIndices(h);
+    Series& x = series[k];
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      if (n[i] < 0) continue;
+      x.n.push_back(static_cast<double>(n[i]));
+      x.h.push_back(h[i]);
+      x.rec.push_back(s.telemetry[k][i].record);
+    }
+    // Half a period: beyond it the tick index itself is in doubt.
+    const double half = x.h.size() > 1 ? 0.5 * static_cast<double>(x.h.back() - x.h.front()) /
+                                             std::max(1.0, x.n.back() - x.n.front())
+                                       : 0.0;
+    a.link[k] = fitChecked(s, x, half, fmt::format("telemetry of link {}", k));
+    a.tel_tick.emplace_back(n.size(), -1);
+    a.same_tick += static_cast<long>(std::count(n.begin(), n.end(), int64_t{-1}));
+  }
+}
+
+// t = 0: link 0's first tick at which every link has reported (within half a period).
+void placeOrigin(const LogStreams& s, Alignment& a, double fw_period_s) {
+  double p = 0.0, latest = -1e300;
+  for (std::size_t k = 0; k < a.link.size(); ++k) {
+    p += a.link[k].period_ns / static_cast<double>(a.link.size());
+    latest = std::max(latest, static_cast<double>(s.telemetry[k].front().t_ns));
+  }
+  a.period_ns = p;
+  a.ns_per_s = p / fw_period_s;
+  const ClockFit& l0 = a.link[0];
+  const double n0 = std::ceil((latest - 0.5 * p - l0.a_ns) / l0.period_ns - 1e-9);
+  a.h0_ns = l0.at(std::max(0.0, n0));
+}
+
+void mapTicks(const LogStreams& s, Alignment& a) {
+  for (std::size_t k = 0; k < a.link.size(); ++k) {
+    const std::vector<int64_t> n = [&] {
+      std::vector<int64_t> h;
+      for (const TelemetrySample& t : s.telemetry[k]) h.push_back(t.t_ns);
+      return tickIndices(h);
+    }();
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      if (n[i] < 0) continue;
+      const double m = (a.link[k].at(static_cast<double>(n[i])) - a.h0_ns) / a.period_ns;
+      const auto mi = std::llround(m);
+      a.tel_tick[k][i] = mi >= 0 ? mi : -1;
+    }
+    const double m0 = (a.link[k].a_ns - a.h0_ns) / a.period_ns;
+    nlohmann::ordered_json j = fitJson(a.link[k]);
+    j["phase_s"] = (m0 - std::round(m0)) * a.period_ns / a.ns_per_s;
+    j["rate_vs_links"] = a.link[k].period_ns / a.period_ns;
+    a.json["links"].push_back(j);
+  }
+}
+
+void fitVicon(const LogStreams& s, Alignment& a, double dt) {
+  Series x;
+  for (const ViconFrame& f : s.frames) {
+    x.n.push_back(static_cast<double>(f.frame) - static_cast<double>(s.frames.front().frame));
+    x.h.push_back(f.t_ns);
+    x.rec.push_back(f.record);
+  }
+  a.vicon = fitChecked(s, x, kViconJumpS * 1e9, "Vicon frames");
+  for (const double n : x.n) {
+    const double t = (a.vicon.at(n) - a.h0_ns) / a.ns_per_s;
+    const auto k = std::llround(t / dt);
+    a.frame_step.push_back(k >= 0 ? static_cast<long>(k) : -1);
+  }
+  nlohmann::ordered_json j = fitJson(a.vicon);
+  const double period_s = a.vicon.period_ns / a.ns_per_s;
+  j["rate_hz"] = period_s > 0 ? 1.0 / period_s : 0.0;
+  const double f_origin = (a.h0_ns - a.vicon.a_ns) / a.vicon.period_ns;  // frames since first
+  j["frame_at_t0"] = static_cast<double>(s.frames.front().frame) + f_origin;
+  // The nearest frame's arrival minus the links' tick-0 arrival (host): the offset of Vicon's
+  // frame grid from the links' ticks, their latency difference modulo a frame.
+  j["vs_links_ms"] = (std::round(f_origin) - f_origin) * a.vicon.period_ns * 1e-6;
+  a.json["vicon"] = j;
+}
+
+}  // namespace
+
+Alignment align(const LogStreams& s, double fw_period_s, double dt) {
+  Alignment a;
+  a.dt = dt;
+  std::vector<Series> series;
+  fitLinks(s, a, series);
+  placeOrigin(s, a, fw_period_s);
+  mapTicks(s, a);
+  fitVicon(s, a, dt);
+  a.json["host_ns_per_replay_s"] = a.ns_per_s;
+  a.json["speed"] = 1e9 / a.ns_per_s;  // replay seconds per host second (a twin's --speed)
+  a.json["telemetry_same_tick"] = a.same_tick;
+  return a;
+}
+
+}  // namespace fssim::replay

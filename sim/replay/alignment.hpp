@@ -1,0 +1,35 @@
+#pragma once
+// The clocks of a lab log mapped onto the replay's time (internal to sim/replay; replay.hpp,
+// point 1, says how).
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "fssim/replay/clock_fit.hpp"
+#include "fssim/replay/log_streams.hpp"
+
+namespace fssim::replay {
+
+struct Alignment {
+  double h0_ns = 0.0;          ///< host time of the replay's t = 0
+  double ns_per_s = 1e9;       ///< host ns per replay second (s x 1e9)
+  double period_ns = 0.0;      ///< the links' mean host period P
+  double dt = 0.0;             ///< the replay's physics step [s]
+  std::vector<ClockFit> link;  ///< per link
+  /// Per link and telemetry sample, the replay tick m it is compared at; -1: not compared (a
+  /// second datagram of its tick, or before t = 0).
+  std::vector<std::vector<int64_t>> tel_tick;
+  long same_tick = 0;  ///< telemetry dropped as a second datagram of its tick
+  ClockFit vicon;
+  std::vector<long> frame_step;  ///< per frame, the replay step it is compared at; -1 before 0
+  nlohmann::ordered_json json;   ///< summary.json's `clocks`
+  /// The replay time of host time h [s].
+  double timeOf(int64_t h_ns) const { return (static_cast<double>(h_ns) - h0_ns) / ns_per_s; }
+};
+
+/// The alignment of `s` for firmware period `fw_period_s` and physics step `dt` [s]; InputError
+/// for a stream too short to fit (fewer than two datagrams) or a host clock jump.
+Alignment align(const LogStreams& s, double fw_period_s, double dt);
+
+}  // namespace fssim::replay

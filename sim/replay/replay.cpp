@@ -1,0 +1,239 @@
+// `fssim replay LOG`: a lab log run again beside the log (fssim/replay/replay.hpp).
+#include "fssim/replay/replay.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "fssim/devices/mocap.hpp"
+#include "fssim/model/servo_params.hpp"
+#include "fssim/util/error.hpp"
+#include "fssim/util/provenance.hpp"
+#include "replay/alignment.hpp"
+#include "replay/replay_setup.hpp"
+#include "replay/residuals.hpp"
+#include "replay/vicon_pass.hpp"
+
+namespace fssim::replay {
+
+namespace {
+
+constexpr const char* kAxes[3] = {"x", "y", "yaw"};
+
+// The replay, step by step: the log's streams with their replay steps, the simulation, the
+// residual tables and statistics.
+class Runner {
+ public:
+  Runner(const LogStreams& s, const Alignment& a, Simulation& sim,
+         const std::vector<std::string>& objects, const std::vector<std::string>& links);
+  void run();
+  ReplayResult& result() { return r_; }
+  const ResidualStats& stats() const { return stats_; }
+  const Segments& segments() const { return seg_; }
+  long commandsBeforeOrigin() const { return before_origin_; }
+  long commandsFed() const { return fed_; }
+  long commandsOutOfRange() const { return out_of_range_; }
+  long commandsSkipped() const { return skipped_; }
+  const ViconLag& viconLag() const { return lag_; }
+
+ private:
+  void feedCommands();
+  bool maneuvering() const;
+  void compareTelemetry(bool moving);
+
+  const LogStreams& s_;
+  const Alignment& a_;
+  Simulation& sim_;
+  ViconPass vicon_;
+  ResidualStats stats_;
+  Segments seg_;
+  ReplayResult r_;
+  std::vector<std::size_t> next_cmd_, next_tel_;
+  std::vector<float> last_cmd_;
+  std::vector<double> max_cmd_;
+  ViconLag lag_;
+  std::size_t n_objects_, n_links_;
+  long before_origin_ = 0, skipped_ = 0, fed_ = 0, out_of_range_ = 0;
+  double fw_period_;
+};
+
+std::vector<std::string> quantities(const std::vector<std::string>& objects,
+                                    const std::vector<std::string>& links) {
+  std::vector<std::string> q;
+  for (const auto& o : objects)
+    for (const char* ax : kAxes) q.push_back(o + "_" + ax);
+  for (const auto& l : links) {
+    q.push_back("q_" + l);
+    q.push_back("qdot_" + l);
+  }
+  return q;
+}
+
+Runner::Runner(const LogStreams& s, const Alignment& a, Simulation& sim,
+               const std::vector<std::string>& objects, const std::vector<std::string>& links)
+    : s_(s),
+      a_(a),
+      sim_(sim),
+      vicon_(sim, objects.size(), sim.totalSteps()),
+      stats_(quantities(objects, links)),
+      next_cmd_(links.size(), 0),
+      next_tel_(links.size(), 0),
+      last_cmd_(links.size(), 0.0f),
+      n_objects_(objects.size()),
+      n_links_(links.size()),
+      fw_period_(a.period_ns / a.ns_per_s) {
+  for (const auto& L : sim.model().testbed().links) max_cmd_.push_back(maxVelocityCommand(L.servo));
+  r_.vicon_columns = {"t", "frame", "record", "maneuvering"};
+  for (const auto& o : objects)
+    for (const char* kind : {"log", "sim", "res"})
+      for (const char* ax : kAxes) r_.vicon_columns.push_back(fmt::format("{}_{}_{}", o, ax, kind));
+  r_.joint_columns = {"t",     "link",  "record",   "maneuvering", "q_log",
+                      "q_sim", "q_res", "qdot_log", "qdot_sim",    "qdot_res"};
+}
+
+// Commands whose replay time is at or before step k enter their firmware now.
+void Runner::feedCommands() {
+  const double t = sim_.time();
+  for (std::size_t l = 0; l < n_links_; ++l) {
+    const auto& c = s_.commands[l];
+    while (next_cmd_[l] < c.size() && a_.timeOf(c[next_cmd_[l]].t_ns) <= t + 1e-9) {
+      const CommandSample& x = c[next_cmd_[l]++];
+      if (std::abs(x.value) > max_cmd_[l]) {  // the link's decoder drops it (as the twin does)
+        ++out_of_range_;
+        continue;
+      }
+      // Before t = 0 a running firmware takes one per tick: what was sent a period or more
+      // before is in the initial state; what was sent within the last period waits at tick 0.
+      const double tc = a_.timeOf(x.t_ns);
+      if (tc <= -fw_period_) {
+        ++skipped_;
+        continue;
+      }
+      if (tc < 0) ++before_origin_;
+      sim_.sendVelocityCommand(static_cast<int>(l), static_cast<double>(x.value), x.record);
+      last_cmd_[l] = x.value;
+      ++fed_;
+    }
+  }
+}
+
+bool Runner::maneuvering() const {
+  for (std::size_t l = 0; l < n_links_; ++l)
+    if (last_cmd_[l] != 0.0f || std::abs(sim_.qdot(static_cast<int>(l))) > kMovingRate) return true;
+  return false;
+}
+
+// Each datagram a firmware emitted now against the log's datagram of that link and tick.
+void Runner::compareTelemetry(bool moving) {
+  const double fw_period = a_.period_ns / a_.ns_per_s;
+  for (const EmittedTelemetry& e : sim_.emittedTelemetry()) {
+    const auto l = static_cast<std::size_t>(e.link);
+    const long m = std::lround(e.t_sent / fw_period);
+    const auto& tel = s_.telemetry[l];
+    const auto& tick = a_.tel_tick[l];
+    std::size_t& i = next_tel_[l];
+    while (i < tel.size() && tick[i] < m) ++i;
+    if (i == tel.size() || tick[i] != m) continue;  // lost on the way, or a second of a tick
+    const auto sim = devices::parseTelemetry(e.bytes);
+    const TelemetrySample& x = tel[i++];
+    const double q = x.position, qs = sim->position, v = x.velocity, vs = sim->velocity;
+    const double row[] = {e.t_sent,
+                          static_cast<double>(l),
+                          static_cast<double>(x.record),
+                          moving ? 1.0 : 0.0,
+                          q,
+                          qs,
+                          q - qs,
+                          v,
+                          vs,
+                          v - vs};
+    r_.joint_rows.insert(r_.joint_rows.end(), std::begin(row), std::end(row));
+    stats_.add(3 * n_objects_ + 2 * l, q - qs, moving);
+    stats_.add(3 * n_objects_ + 2 * l + 1, v - vs, moving);
+  }
+}
+
+void Runner::run() {
+  const long n = sim_.totalSteps();
+  for (long k = 0; k <= n; ++k) {
+    feedCommands();
+    sim_.updateDevices();
+    const bool moving = maneuvering();
+    seg_.at(sim_.time(), moving);
+    compareTelemetry(moving);
+    vicon_.record(sim_, moving);
+    if (k == n) break;
+    sim_.integrate();
+    if (sim_.diverged())
+      throw Error(ErrorKind::Diverged, "", 0, "",
+                  fmt::format("the replay diverged at t = {} s: {}", sim_.time(), sim_.error()));
+  }
+  r_.simulated_s = sim_.time();
+  // The Vicon frames at the lag their motion says, within a firmware period.
+  const long max_shift = std::lround(a_.period_ns / a_.ns_per_s / a_.dt);
+  lag_ = vicon_.estimateLag(s_, a_, max_shift);
+  vicon_.compare(s_, a_, lag_.shift, r_, stats_);
+}
+
+// The replay's last step: the latest telemetry tick or Vicon frame it compares.
+long lastStep(const Alignment& a, long steps_per_tick) {
+  long last = 0;
+  for (const auto& ticks : a.tel_tick)
+    for (const int64_t m : ticks) last = std::max(last, static_cast<long>(m) * steps_per_tick);
+  for (const long k : a.frame_step) last = std::max(last, k);
+  return last;
+}
+
+}  // namespace
+
+ReplayResult runReplay(const ReplayOptions& opt) {
+  const lab::LabLog log = lab::readLabLog(opt.log_dir);
+  const std::unique_ptr<Simulation> model = openModel(opt, log);
+  const LogStreams s = decodeStreams(log, opt.log_dir);
+  const Scenario& sc = model->scenario();
+  const double fw_period = 1.0 / sc.testbed.links.front().servo.firmware_rate_hz;
+  const Alignment a = align(s, fw_period, sc.timestep);
+  const long spt = std::lround(fw_period / sc.timestep);
+  nlohmann::ordered_json initial;
+  const std::unique_ptr<Simulation> sim =
+      openAtInitialState(*model, s, a, lastStep(a, spt), initial);
+  const auto& layout = log.manifest.layout;
+  Runner run(s, a, *sim, layout.vicon_objects, layout.links);
+  run.run();
+  ReplayResult r = std::move(run.result());
+  nlohmann::ordered_json& j = r.summary;
+  j["log"] = opt.log_dir.string();
+  j["log_source"] = log.manifest.source;
+  j["log_testbed"] = layout.testbed;
+  j["log_testbed_hash"] = layout.testbed_hash;
+  j["scenario"] = opt.scenario.string();
+  j["testbed"] = sc.testbed_file;
+  j["timestep_s"] = sc.timestep;
+  j["steps"] = sim->totalSteps();
+  j["replayed_s"] = r.simulated_s;
+  j["clocks"] = a.json;
+  const ViconLag& lag = run.viconLag();
+  // Vicon's latency beyond the links': its frames are compared -shift steps before arrival says.
+  j["clocks"]["vicon"]["latency_vs_links_s"] = -static_cast<double>(lag.shift) * a.dt;
+  j["clocks"]["vicon"]["latency_vs_links_host_ms"] =
+      -static_cast<double>(lag.shift) * a.dt * a.ns_per_s * 1e-6;
+  j["clocks"]["vicon"]["latency_determined"] = lag.determined;
+  j["clocks"]["vicon"]["lag_cost_m2"] = {{"best", lag.cost_best},
+                                         {"unshifted", lag.cost_unshifted}};
+  j["initial"] = initial;
+  j["commands"] = {{"fed", run.commandsFed()},
+                   {"before_t0", run.commandsBeforeOrigin()},
+                   {"skipped_before_t0", run.commandsSkipped()},
+                   {"out_of_range", run.commandsOutOfRange()}};
+  j["dropped"] = {{"command_bad", s.command_bad},
+                  {"telemetry_bad", s.telemetry_bad},
+                  {"vicon_malformed", s.vicon_malformed},
+                  {"vicon_frame_again", s.vicon_frame_again}};
+  j["segments"] = run.segments().json(r.simulated_s);
+  j["residuals"] = run.stats().json();
+  j["provenance"] = provenanceJson();
+  return r;
+}
+
+}  // namespace fssim::replay

@@ -1,0 +1,25 @@
+#pragma once
+// The simulation a replay runs, opened at the log's initial state (internal to sim/replay;
+// replay.hpp, point 2).
+
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "fssim/replay/replay.hpp"
+#include "fssim/simulation/simulation.hpp"
+#include "replay/alignment.hpp"
+
+namespace fssim::replay {
+
+/// The scenario (or the manifest's testbed) of `opt` as a Simulation, without its plan; the
+/// log must be of its testbed (checkLayout). InputError for a scenario with closed loops (they
+/// would command the links beside the log).
+std::unique_ptr<Simulation> openModel(const ReplayOptions& opt, const lab::LabLog& log);
+
+/// A simulation of `model`'s scenario from the log's initial state, `steps` steps long, with
+/// summary.json's `initial` in `initial`.
+std::unique_ptr<Simulation> openAtInitialState(const Simulation& model, const LogStreams& s,
+                                               const Alignment& a, long steps,
+                                               nlohmann::ordered_json& initial);
+
+}  // namespace fssim::replay
