@@ -92,7 +92,20 @@ void placeOrigin(const LogStreams& s, Alignment& a, double fw_period_s) {
   a.h0_ns = l0.at(std::max(0.0, n0));
 }
 
+// Per replay tick m of a link, the host time its telemetry arrived: observed where it was
+// logged, else its fitted line's (tick index n = m - c); non-decreasing.
+void arrivals(const std::vector<TelemetrySample>& tel, const std::vector<int64_t>& tick,
+              const ClockFit& fit, int64_t c, std::vector<double>& out) {
+  const int64_t last = tick.empty() ? -1 : *std::max_element(tick.begin(), tick.end());
+  out.resize(static_cast<std::size_t>(last + 1));
+  for (int64_t m = 0; m <= last; ++m) out[static_cast<std::size_t>(m)] = fit.at(double(m - c));
+  for (std::size_t i = 0; i < tel.size(); ++i)
+    if (tick[i] >= 0) out[static_cast<std::size_t>(tick[i])] = static_cast<double>(tel[i].t_ns);
+  for (std::size_t m = 1; m < out.size(); ++m) out[m] = std::max(out[m], out[m - 1]);
+}
+
 void mapTicks(const LogStreams& s, Alignment& a) {
+  a.arrival.resize(a.link.size());
   for (std::size_t k = 0; k < a.link.size(); ++k) {
     const std::vector<int64_t> n = [&] {
       std::vector<int64_t> h;
@@ -106,6 +119,7 @@ void mapTicks(const LogStreams& s, Alignment& a) {
       a.tel_tick[k][i] = mi >= 0 ? mi : -1;
     }
     const double m0 = (a.link[k].a_ns - a.h0_ns) / a.period_ns;
+    arrivals(s.telemetry[k], a.tel_tick[k], a.link[k], std::llround(m0), a.arrival[k]);
     nlohmann::ordered_json j = fitJson(a.link[k]);
     j["phase_s"] = (m0 - std::round(m0)) * a.period_ns / a.ns_per_s;
     j["rate_vs_links"] = a.link[k].period_ns / a.period_ns;
@@ -123,6 +137,7 @@ void fitVicon(const LogStreams& s, Alignment& a, double dt) {
   a.vicon = fitChecked(s, x, kViconJumpS * 1e9, "Vicon frames");
   for (const double n : x.n) {
     const double t = (a.vicon.at(n) - a.h0_ns) / a.ns_per_s;
+    a.frame_at.push_back(t / dt);
     const auto k = std::llround(t / dt);
     a.frame_step.push_back(k >= 0 ? static_cast<long>(k) : -1);
   }
@@ -138,6 +153,17 @@ void fitVicon(const LogStreams& s, Alignment& a, double dt) {
 }
 
 }  // namespace
+
+double Alignment::commandTime(std::size_t k, int64_t h_ns) const {
+  const std::vector<double>& arr = arrival[k];
+  const double h = static_cast<double>(h_ns), period = period_ns / ns_per_s;
+  const auto it = std::lower_bound(arr.begin(), arr.end(), h);
+  if (it == arr.begin()) return std::min(timeOf(h_ns), 0.0);  // waiting at tick 0
+  const auto m = static_cast<double>(it - arr.begin());
+  if (it == arr.end()) return std::max(timeOf(h_ns), (m - 1.0) * period + dt);  // after the last
+  const double f = (h - *(it - 1)) / (*it - *(it - 1));                         // in (0, 1]
+  return (m - 1.0 + f) * period;
+}
 
 Alignment align(const LogStreams& s, double fw_period_s, double dt) {
   Alignment a;

@@ -21,10 +21,18 @@ struct Alignment {
   /// second datagram of its tick, or before t = 0).
   std::vector<std::vector<int64_t>> tel_tick;
   long same_tick = 0;  ///< telemetry dropped as a second datagram of its tick
+  /// Per link and replay tick m, the host arrival of its telemetry [ns] (fitted where lost).
+  std::vector<std::vector<double>> arrival;
   ClockFit vicon;
+  std::vector<double> frame_at;   ///< per frame, its fitted replay time / dt (not rounded)
   std::vector<long> frame_step;  ///< per frame, the replay step it is compared at; -1 before 0
   nlohmann::ordered_json json;   ///< summary.json's `clocks`
-  /// The replay time of host time h [s].
+  /// The replay time at which a command sent to link k at host time h reaches its firmware
+  /// [s]: between the ticks whose telemetry arrived just before and just after h (linear in h
+  /// between those arrivals), so it is taken by the first tick whose telemetry came after it.
+  /// Before tick 0's arrival: min(timeOf(h), 0).
+  double commandTime(std::size_t k, int64_t h_ns) const;
+  /// The replay time of host time h on the links' mean clock [s].
   double timeOf(int64_t h_ns) const { return (static_cast<double>(h_ns) - h0_ns) / ns_per_s; }
 };
 

@@ -35,6 +35,8 @@ ClockFit fitLine(const std::vector<double>& n, const std::vector<int64_t>& h) {
     }
   }
   f.rms_ns = std::sqrt(ss / m);
+  if (snn > 0 && f.period_ns != 0.0)
+    f.period_sigma_rel = f.rms_ns / std::sqrt(snn) / std::abs(f.period_ns);
   return f;
 }
 

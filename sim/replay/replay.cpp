@@ -20,14 +20,23 @@ namespace fssim::replay {
 namespace {
 
 constexpr const char* kAxes[3] = {"x", "y", "yaw"};
+// Firmware ticks of the trials that decide the commands sent just before t = 0.
+constexpr long kPendingTrialTicks = 10;
 
 // The replay, step by step: the log's streams with their replay steps, the simulation, the
 // residual tables and statistics.
 class Runner {
  public:
+  /// `feed_pending[l]`: link l's commands sent within the period before t = 0 reach it.
   Runner(const LogStreams& s, const Alignment& a, Simulation& sim,
-         const std::vector<std::string>& objects, const std::vector<std::string>& links);
-  void run();
+         const std::vector<std::string>& objects, const std::vector<std::string>& links,
+         std::vector<uint8_t> feed_pending);
+  /// Steps 0..last (the whole replay: totalSteps()), then the Vicon pass when whole.
+  void run(long last);
+  /// Sum of squared joint-angle residuals of link l [rad^2].
+  double jointCost(std::size_t l) const;
+  /// Per link, the commands sent within the period before t = 0.
+  long pending(std::size_t l) const;
   ReplayResult& result() { return r_; }
   const ResidualStats& stats() const { return stats_; }
   const Segments& segments() const { return seg_; }
@@ -52,8 +61,10 @@ class Runner {
   std::vector<std::size_t> next_cmd_, next_tel_;
   std::vector<float> last_cmd_;
   std::vector<double> max_cmd_;
+  std::vector<std::vector<double>> cmd_t_;  ///< per link, each command's replay time
   ViconLag lag_;
   std::size_t n_objects_, n_links_;
+  std::vector<uint8_t> feed_pending_;
   long before_origin_ = 0, skipped_ = 0, fed_ = 0, out_of_range_ = 0;
   double fw_period_;
 };
@@ -71,7 +82,8 @@ std::vector<std::string> quantities(const std::vector<std::string>& objects,
 }
 
 Runner::Runner(const LogStreams& s, const Alignment& a, Simulation& sim,
-               const std::vector<std::string>& objects, const std::vector<std::string>& links)
+               const std::vector<std::string>& objects, const std::vector<std::string>& links,
+               std::vector<uint8_t> feed_pending)
     : s_(s),
       a_(a),
       sim_(sim),
@@ -82,8 +94,13 @@ Runner::Runner(const LogStreams& s, const Alignment& a, Simulation& sim,
       last_cmd_(links.size(), 0.0f),
       n_objects_(objects.size()),
       n_links_(links.size()),
+      feed_pending_(std::move(feed_pending)),
       fw_period_(a.period_ns / a.ns_per_s) {
   for (const auto& L : sim.model().testbed().links) max_cmd_.push_back(maxVelocityCommand(L.servo));
+  for (std::size_t l = 0; l < n_links_; ++l) {
+    cmd_t_.emplace_back();
+    for (const CommandSample& c : s.commands[l]) cmd_t_.back().push_back(a.commandTime(l, c.t_ns));
+  }
   r_.vicon_columns = {"t", "frame", "record", "maneuvering"};
   for (const auto& o : objects)
     for (const char* kind : {"log", "sim", "res"})
@@ -97,7 +114,8 @@ void Runner::feedCommands() {
   const double t = sim_.time();
   for (std::size_t l = 0; l < n_links_; ++l) {
     const auto& c = s_.commands[l];
-    while (next_cmd_[l] < c.size() && a_.timeOf(c[next_cmd_[l]].t_ns) <= t + 1e-9) {
+    while (next_cmd_[l] < c.size() && cmd_t_[l][next_cmd_[l]] <= t + 1e-9) {
+      const double tc = cmd_t_[l][next_cmd_[l]];
       const CommandSample& x = c[next_cmd_[l]++];
       if (std::abs(x.value) > max_cmd_[l]) {  // the link's decoder drops it (as the twin does)
         ++out_of_range_;
@@ -105,8 +123,11 @@ void Runner::feedCommands() {
       }
       // Before t = 0 a running firmware takes one per tick: what was sent a period or more
       // before is in the initial state; what was sent within the last period waits at tick 0.
-      const double tc = a_.timeOf(x.t_ns);
       if (tc <= -fw_period_) {
+        ++skipped_;
+        continue;
+      }
+      if (tc < 0 && !feed_pending_[l]) {
         ++skipped_;
         continue;
       }
@@ -154,9 +175,23 @@ void Runner::compareTelemetry(bool moving) {
   }
 }
 
-void Runner::run() {
+double Runner::jointCost(std::size_t l) const {
+  const std::size_t w = r_.joint_columns.size();
+  double c = 0.0;
+  for (std::size_t i = 0; i + w <= r_.joint_rows.size(); i += w)
+    if (r_.joint_rows[i + 1] == static_cast<double>(l))
+      c += r_.joint_rows[i + 6] * r_.joint_rows[i + 6];
+  return c;
+}
+
+long Runner::pending(std::size_t l) const {
+  return static_cast<long>(std::count_if(cmd_t_[l].begin(), cmd_t_[l].end(),
+                                         [&](double t) { return t < 0 && t > -fw_period_; }));
+}
+
+void Runner::run(long last) {
   const long n = sim_.totalSteps();
-  for (long k = 0; k <= n; ++k) {
+  for (long k = 0; k <= last; ++k) {
     feedCommands();
     sim_.updateDevices();
     const bool moving = maneuvering();
@@ -170,10 +205,16 @@ void Runner::run() {
                   fmt::format("the replay diverged at t = {} s: {}", sim_.time(), sim_.error()));
   }
   r_.simulated_s = sim_.time();
+  if (last < n) return;  // a trial
   // The Vicon frames at the lag their motion says, within a firmware period.
   const long max_shift = std::lround(a_.period_ns / a_.ns_per_s / a_.dt);
-  lag_ = vicon_.estimateLag(s_, a_, max_shift);
-  vicon_.compare(s_, a_, lag_.shift, r_, stats_);
+  // Drifts: up to 10 sigma of the rate the two host-clock lines give (the links' pooled).
+  double links_var = 0.0;
+  for (const ClockFit& f : a_.link) links_var += f.period_sigma_rel * f.period_sigma_rel;
+  links_var /= static_cast<double>(a_.link.size() * a_.link.size());
+  const double sigma = std::sqrt(links_var + a_.vicon.period_sigma_rel * a_.vicon.period_sigma_rel);
+  lag_ = vicon_.estimateLag(s_, a_, max_shift, 10.0 * sigma);
+  vicon_.compare(s_, a_, lag_, r_, stats_);
 }
 
 // The replay's last step: the latest telemetry tick or Vicon frame it compares.
@@ -183,6 +224,37 @@ long lastStep(const Alignment& a, long steps_per_tick) {
     for (const int64_t m : ticks) last = std::max(last, static_cast<long>(m) * steps_per_tick);
   for (const long k : a.frame_step) last = std::max(last, k);
   return last;
+}
+
+// Whether each link got the commands sent within the period before t = 0 (a link that was
+// not yet up lost them; a running one holds them at tick 0): both trials over the first second,
+// each link takes the one whose joint angles follow its telemetry better (the closer, ties: fed).
+std::vector<uint8_t> choosePending(const LogStreams& s, const Alignment& a, Simulation& sim,
+                                   const lab::LabLayout& layout, long spt,
+                                   nlohmann::ordered_json& out) {
+  const std::size_t nl = layout.links.size();
+  std::vector<uint8_t> feed(nl, 1);
+  const long last = std::min(sim.totalSteps(), kPendingTrialTicks * spt);
+  Runner fed(s, a, sim, layout.vicon_objects, layout.links, feed);
+  bool any = false;
+  for (std::size_t l = 0; l < nl; ++l) any = any || fed.pending(l) > 0;
+  out = nlohmann::ordered_json::array();
+  if (!any) return feed;
+  fed.run(last);
+  sim.reset();
+  Runner lost(s, a, sim, layout.vicon_objects, layout.links, std::vector<uint8_t>(nl, 0));
+  lost.run(last);
+  sim.reset();
+  for (std::size_t l = 0; l < nl; ++l) {
+    if (fed.pending(l) == 0) continue;
+    feed[l] = fed.jointCost(l) <= lost.jointCost(l) ? 1 : 0;
+    out.push_back({{"link", layout.links[l]},
+                   {"commands", fed.pending(l)},
+                   {"reached", feed[l] == 1},
+                   {"cost_reached_rad2", fed.jointCost(l)},
+                   {"cost_lost_rad2", lost.jointCost(l)}});
+  }
+  return feed;
 }
 
 }  // namespace
@@ -199,8 +271,10 @@ ReplayResult runReplay(const ReplayOptions& opt) {
   const std::unique_ptr<Simulation> sim =
       openAtInitialState(*model, s, a, lastStep(a, spt), initial);
   const auto& layout = log.manifest.layout;
-  Runner run(s, a, *sim, layout.vicon_objects, layout.links);
-  run.run();
+  const std::vector<uint8_t> feed =
+      choosePending(s, a, *sim, layout, spt, initial["pending_commands"]);
+  Runner run(s, a, *sim, layout.vicon_objects, layout.links, feed);
+  run.run(sim->totalSteps());
   ReplayResult r = std::move(run.result());
   nlohmann::ordered_json& j = r.summary;
   j["log"] = opt.log_dir.string();
@@ -219,6 +293,8 @@ ReplayResult runReplay(const ReplayOptions& opt) {
   j["clocks"]["vicon"]["latency_vs_links_host_ms"] =
       -static_cast<double>(lag.shift) * a.dt * a.ns_per_s * 1e-6;
   j["clocks"]["vicon"]["latency_determined"] = lag.determined;
+  j["clocks"]["vicon"]["rate_hz_from_motion"] =
+      j["clocks"]["vicon"]["rate_hz"].get<double>() / (1.0 + lag.drift);
   j["clocks"]["vicon"]["lag_cost_m2"] = {{"best", lag.cost_best},
                                          {"unshifted", lag.cost_unshifted}};
   j["initial"] = initial;

@@ -4,11 +4,16 @@
 // the frames compared at that lag (replay.hpp, points 1 and 4).
 //
 // The arrivals alone cannot tell a frame's instant from its latency: a frame taken at X arrives
-// at X + L_v, a tick at Y at Y + L_t, and only the sums are seen. The motion can: the frames
-// are compared against the replay's capture shifted by s steps, s in [-S, S], and the shift
-// whose sum of squared position residuals (every object, x and y) is least is the estimate
-// (ties: the smallest |s|). When the cost does not vary by more than (1 um)^2 per frame over
-// the shifts (nothing moved enough), the lag is undetermined and s = 0.
+// at X + L_v, a tick at Y at Y + L_t, and only the sums are seen; and the Vicon clock's rate
+// against the links' is known only as well as the two host-clock lines give it (the links' 10 Hz
+// line is the weaker one). The motion tells both: frame i, whose arrival puts it at step k_i,
+// is compared against the replay's capture at step
+//     k_i' = round(k_i + s + d (k_i - k_0)),   s in [-S, S] steps, d = j delta, |j| <= J,
+// (delta = 0.5 / span steps, J from the lines' rate uncertainty, at most kMaxDrifts), and the
+// (s, d) whose sum of squared position residuals (every object, x and y) is least is the
+// estimate (ties: the smallest |d|, then |s|). When the cost does not vary by more than
+// (1 um)^2 per frame over the candidates (nothing moved enough), the lag is undetermined and
+// s = d = 0.
 
 #include <cstdint>
 #include <vector>
@@ -21,9 +26,13 @@
 
 namespace fssim::replay {
 
+/// Largest |j| of the drift candidates.
+inline constexpr long kMaxDrifts = 40;
+
 struct ViconLag {
-  long shift = 0;                                ///< frames compared at their step + shift
-  bool determined = false;                       ///< the cost varies with the shift
+  long shift = 0;           ///< frames compared at their step + shift (at the first frame)
+  double drift = 0.0;       ///< plus drift x (steps since the first frame)
+  bool determined = false;  ///< the cost varies with the candidates
   double cost_best = 0.0, cost_unshifted = 0.0;  ///< sum of squared residuals [m^2]
 };
 
@@ -32,9 +41,11 @@ class ViconPass {
   ViconPass(const Simulation& sim, std::size_t n_objects, long steps);
   /// The capture of step `steps recorded so far` (after its updateDevices). No allocation.
   void record(const Simulation& sim, bool moving);
-  ViconLag estimateLag(const LogStreams& s, const Alignment& a, long max_shift) const;
-  /// The rows (ReplayResult::vicon_rows) and statistics of the frames at `shift`.
-  void compare(const LogStreams& s, const Alignment& a, long shift, ReplayResult& r,
+  /// The (s, d) as above for S = max_shift and drifts up to max_drift.
+  ViconLag estimateLag(const LogStreams& s, const Alignment& a, long max_shift,
+                       double max_drift) const;
+  /// The rows (ReplayResult::vicon_rows) and statistics of the frames at `lag`.
+  void compare(const LogStreams& s, const Alignment& a, const ViconLag& lag, ReplayResult& r,
                ResidualStats& stats) const;
   /// Whether step k was maneuvering.
   bool moving(long k) const { return moving_[static_cast<std::size_t>(k)] != 0; }
@@ -43,8 +54,11 @@ class ViconPass {
   const double* pose(long k) const {
     return pose_.data() + static_cast<std::size_t>(k) * 3 * n_obj_;
   }
-  /// Sum of squared x, y residuals of the frames whose steps +- max_shift are recorded.
-  double cost(const LogStreams& s, const Alignment& a, long shift, long max_shift) const;
+  /// The step frame i is compared at under `lag` (-1: none).
+  long stepOf(const Alignment& a, std::size_t i, long shift, double drift) const;
+  /// Sum of squared x, y residuals of the frames at (shift, drift) whose steps are `margin`
+  /// inside the recorded ones.
+  double cost(const LogStreams& s, const Alignment& a, long shift, double drift, long margin) const;
 
   devices::Mocap truth_;
   devices::MocapSample sample_;

@@ -24,6 +24,8 @@ struct ClockFit {
   double rms_ns = 0.0;     ///< RMS of the residuals
   double max_ns = 0.0;     ///< max |residual|
   int64_t max_at = -1;     ///< sample (position in the input) of the max |residual|
+  /// 1-sigma uncertainty of the period, relative: rms / sqrt(sum (n - mean n)^2) / P.
+  double period_sigma_rel = 0.0;
   double at(double n) const { return a_ns + period_ns * n; }
 };
 
