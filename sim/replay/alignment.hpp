@@ -24,7 +24,7 @@ struct Alignment {
   /// Per link and replay tick m, the host arrival of its telemetry [ns] (fitted where lost).
   std::vector<std::vector<double>> arrival;
   ClockFit vicon;
-  std::vector<double> frame_at;   ///< per frame, its fitted replay time / dt (not rounded)
+  std::vector<double> frame_at;  ///< per frame, its fitted replay time / dt (not rounded)
   std::vector<long> frame_step;  ///< per frame, the replay step it is compared at; -1 before 0
   nlohmann::ordered_json json;   ///< summary.json's `clocks`
   /// The replay time at which a command sent to link k at host time h reaches its firmware

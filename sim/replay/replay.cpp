@@ -22,6 +22,8 @@ namespace {
 constexpr const char* kAxes[3] = {"x", "y", "yaw"};
 // Firmware ticks of the trials that decide the commands sent just before t = 0.
 constexpr long kPendingTrialTicks = 10;
+// Smallest range of Vicon drifts searched (vicon_pass.hpp): 2000 ppm.
+constexpr double kMinDrift = 2e-3;
 
 // The replay, step by step: the log's streams with their replay steps, the simulation, the
 // residual tables and statistics.
@@ -208,12 +210,14 @@ void Runner::run(long last) {
   if (last < n) return;  // a trial
   // The Vicon frames at the lag their motion says, within a firmware period.
   const long max_shift = std::lround(a_.period_ns / a_.ns_per_s / a_.dt);
-  // Drifts: up to 10 sigma of the rate the two host-clock lines give (the links' pooled).
+  // Drifts: up to 10 sigma of the rate the two host-clock lines give (the links' pooled), and
+  // at least kMinDrift (a short log's lines are bent by the sender's own scheduling: a twin
+  // catching up after its start).
   double links_var = 0.0;
   for (const ClockFit& f : a_.link) links_var += f.period_sigma_rel * f.period_sigma_rel;
   links_var /= static_cast<double>(a_.link.size() * a_.link.size());
   const double sigma = std::sqrt(links_var + a_.vicon.period_sigma_rel * a_.vicon.period_sigma_rel);
-  lag_ = vicon_.estimateLag(s_, a_, max_shift, 10.0 * sigma);
+  lag_ = vicon_.estimateLag(s_, a_, max_shift, std::max(kMinDrift, 10.0 * sigma));
   vicon_.compare(s_, a_, lag_, r_, stats_);
 }
 
@@ -289,9 +293,8 @@ ReplayResult runReplay(const ReplayOptions& opt) {
   j["clocks"] = a.json;
   const ViconLag& lag = run.viconLag();
   // Vicon's latency beyond the links': its frames are compared -shift steps before arrival says.
-  j["clocks"]["vicon"]["latency_vs_links_s"] = -static_cast<double>(lag.shift) * a.dt;
-  j["clocks"]["vicon"]["latency_vs_links_host_ms"] =
-      -static_cast<double>(lag.shift) * a.dt * a.ns_per_s * 1e-6;
+  j["clocks"]["vicon"]["latency_vs_links_s"] = -lag.shift * a.dt;
+  j["clocks"]["vicon"]["latency_vs_links_host_ms"] = -lag.shift * a.dt * a.ns_per_s * 1e-6;
   j["clocks"]["vicon"]["latency_determined"] = lag.determined;
   j["clocks"]["vicon"]["rate_hz_from_motion"] =
       j["clocks"]["vicon"]["rate_hz"].get<double>() / (1.0 + lag.drift);

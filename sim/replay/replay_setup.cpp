@@ -65,11 +65,14 @@ Eigen::VectorXd initialJoints(const LogStreams& s, const Alignment& a,
 // offset in the base body read from `model` at its own initial pose.
 Eigen::Vector3d initialBase(const Simulation& model, const LogStreams& s, const Alignment& a,
                             nlohmann::ordered_json& initial) {
-  std::size_t j = 0;
-  while (j < s.frames.size() && (a.frame_step[j] < 0 || !s.frames[j].objects[0].seen)) ++j;
+  // The frame nearest t = 0 that holds the base.
+  std::size_t j = s.frames.size();
+  for (std::size_t i = 0; i < s.frames.size(); ++i)
+    if (s.frames[i].objects[0].seen &&
+        (j == s.frames.size() || std::abs(a.frame_at[i]) < std::abs(a.frame_at[j])))
+      j = i;
   if (j == s.frames.size())
-    throw InputError(s.datagrams_file.string(), 0, "vicon",
-                     "no Vicon frame holds the base at or after t = 0");
+    throw InputError(s.datagrams_file.string(), 0, "vicon", "no Vicon frame holds the base");
   devices::Mocap truth(model.model(), devices::MocapConfig{}, 0);
   const devices::MocapSample m = truth.capture(model.mj(), model.data());
   const Eigen::Vector3d b0 = model.scenario().base_initial;

@@ -8,12 +8,15 @@
 // against the links' is known only as well as the two host-clock lines give it (the links' 10 Hz
 // line is the weaker one). The motion tells both: frame i, whose arrival puts it at step k_i,
 // is compared against the replay's capture at step
-//     k_i' = round(k_i + s + d (k_i - k_0)),   s in [-S, S] steps, d = j delta, |j| <= J,
-// (delta = 0.5 / span steps, J from the lines' rate uncertainty, at most kMaxDrifts), and the
+//     k_i' = round(x_i + s + d (x_i - x_0)),   x_i the unrounded k_i,
+// first on the grid s in [-S, S] whole steps, d = j delta (delta = 0.5 / span steps, |j| <= J
+// from the lines' rate uncertainty, at most kMaxDrifts), then around the best on a grid ten
+// times finer in s and five in d (a fraction of a step: x_0 is not on the step grid); the
 // (s, d) whose sum of squared position residuals (every object, x and y) is least is the
-// estimate (ties: the smallest |d|, then |s|). When the cost does not vary by more than
-// (1 um)^2 per frame over the candidates (nothing moved enough), the lag is undetermined and
-// s = d = 0.
+// estimate (the centre of the candidates within round-off of the least: rounding to whole
+// steps makes the least a small region; the coarse grid's ties go to the smallest |d|, |s|). When
+// the cost does not vary by more than (1 um)^2 per frame over the candidates (nothing moved
+// enough), the lag is undetermined and s = d = 0.
 
 #include <cstdint>
 #include <vector>
@@ -30,7 +33,7 @@ namespace fssim::replay {
 inline constexpr long kMaxDrifts = 40;
 
 struct ViconLag {
-  long shift = 0;           ///< frames compared at their step + shift (at the first frame)
+  double shift = 0.0;       ///< frames compared at their step + shift (at the first frame)
   double drift = 0.0;       ///< plus drift x (steps since the first frame)
   bool determined = false;  ///< the cost varies with the candidates
   double cost_best = 0.0, cost_unshifted = 0.0;  ///< sum of squared residuals [m^2]
@@ -54,11 +57,16 @@ class ViconPass {
   const double* pose(long k) const {
     return pose_.data() + static_cast<std::size_t>(k) * 3 * n_obj_;
   }
-  /// The step frame i is compared at under `lag` (-1: none).
-  long stepOf(const Alignment& a, std::size_t i, long shift, double drift) const;
+  /// The step frame i is compared at under (shift, drift) (may be outside the replay).
+  long stepOf(const Alignment& a, std::size_t i, double shift, double drift) const;
   /// Sum of squared x, y residuals of the frames at (shift, drift) whose steps are `margin`
   /// inside the recorded ones.
-  double cost(const LogStreams& s, const Alignment& a, long shift, double drift, long margin) const;
+  double cost(const LogStreams& s, const Alignment& a, double shift, double drift,
+              long margin) const;
+  /// The least cost of the grid shift0 + i ds (|i| <= ns) x drift0 + j dd (|j| <= nd) into
+  /// `lag`; returns the largest cost seen.
+  double search(const LogStreams& s, const Alignment& a, long margin, double shift0, double ds,
+                long ns, double drift0, double dd, long nd, ViconLag& lag) const;
 
   devices::Mocap truth_;
   devices::MocapSample sample_;
