@@ -1,18 +1,70 @@
-"""`fssim replay` on floats of `fssim twin` (docs/REPLAY.md): the float recorded by the Python lab
+"""`fssim replay` on floats of `fssim twin` (docs/REPLAY.md): a float recorded by the Python lab
 client, and the same float captured by tcpdump on the loopback interface and imported, replay
 through the same model to residuals at round-off: the joints' telemetry bit for bit, the Vicon
-poses to a few ulp of their millimetres. The clocks are estimated from the logs: the twin's
---speed from the links' tick lines. The recording is test_lab.py's (a real-time twin at speed 3,
-1.5 simulated s, link B commanded every 0.1 simulated s)."""
+poses to a few ulp of their millimetres. The clocks are estimated from the logs (the twin's
+--speed from the links' tick lines, the Vicon lag and rate from the motion).
+
+The ground station here answers each telemetry datagram of link B with its next command, as a
+ground station closing its loop on the telemetry does: the command then reaches the twin well
+inside the period before the next tick. A command sent within the tick's own processing time
+(tens of microseconds between the twin reading its socket and its telemetry leaving) cannot be
+placed from the log: docs/REPLAY.md, "Limits". Loopback only, bounded in time (1.5 simulated s
+at speed 3)."""
 
 import csv
 import json
+import math
 import subprocess
+import time
 
+import fssim.lab as lab
 from conftest import SOURCE_DIR
-from test_lab import SPEED, need_capture, record_twin_float
+from test_lab import (DURATION, SPEED, TESTBED, link_endpoints, loopback_block, need_capture,
+                      start_tcpdump, stop_tcpdump)
 
 VICON_ROUND_OFF = 1e-12  # [m, rad]: the mm of the Vicon stream x 1e-3
+
+
+def answer_telemetry(client, state):
+    """Link B's next command for each of its telemetry datagrams heard since the last call."""
+    new = [r for r in client.records[state["seen"]:] if r.stream == "telemetry" and r.link == 1]
+    state["seen"] = len(client.records)
+    for _ in new:
+        n = state["sent"]
+        client.send_command(1, 0.3 * math.sin(0.5 * n) if n < 8 else 0.0)
+        state["sent"] += 1
+
+
+def record_float(fssim_binary, out):
+    """The twin in the background, the client answering its telemetry, tcpdump on lo."""
+    prefix, ground = loopback_block()
+    pcap = out / "float.pcap"
+    dump, why = start_tcpdump(pcap, ground)
+    links = link_endpoints(prefix, 4)
+    state = {"seen": 0, "sent": 0}
+    twin, heard = None, 0
+    try:
+        with lab.LabClient(TESTBED, links, ground=ground, vicon_source=links[0][0]) as client:
+            twin = subprocess.Popen(
+                [fssim_binary, "twin", TESTBED, "--duration", str(DURATION), "--speed",
+                 str(SPEED), "--links-base", links[0][0], "--ground", ground, "-o", out / "twin"],
+                cwd=SOURCE_DIR, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+            deadline = time.monotonic() + 20.0
+            while twin.poll() is None and time.monotonic() < deadline:
+                client.poll(0.005)
+                answer_telemetry(client, state)
+            while client.poll(0.3):
+                pass
+            assert twin.wait(5) == 0, twin.stdout.read().decode(errors="replace")
+            client.save(out / "client")
+            heard = len(client.records)
+    finally:
+        if twin is not None and twin.poll() is None:
+            twin.kill()
+            twin.wait()
+        if dump is not None:
+            stop_tcpdump(dump, pcap, heard)
+    return out / "client", out / "twin", (pcap if dump is not None else None), why
 
 
 def replay(fssim_binary, log, out):
@@ -24,26 +76,25 @@ def replay(fssim_binary, log, out):
 
 
 def check_round_off(summary, twin_dir):
-    res = summary["residuals"]
-    for name, r in res.items():
+    for name, r in summary["residuals"].items():
         assert r["all"]["n"] > 0, name
         limit = 0.0 if name.startswith("q") else VICON_ROUND_OFF
         assert r["all"]["max_abs"] <= limit, (name, r["all"])
     assert abs(summary["clocks"]["speed"] - SPEED) < 0.01 * SPEED
-    # The replay fed the links what the twin received (the others never reached it).
+    assert {s["kind"] for s in summary["segments"]} == {"maneuvering", "coasting"}
+    # The replay's firmware took what the twin's took.
     with open(twin_dir / "commands.csv") as f:
         taken = sum(1 for r in csv.DictReader(f) if r["status"] == "taken")
-    assert summary["commands"]["fed"] == taken
+    assert summary["commands"]["taken"] == taken
 
 
 def test_a_twin_float_replays_to_round_off_from_the_client_log_and_the_capture(fssim_binary,
                                                                                tmp_path):
-    client_dir, twin_dir, pcap, why = record_twin_float(fssim_binary, tmp_path, capture=True)
+    client_dir, twin_dir, pcap, why = record_float(fssim_binary, tmp_path)
     check_round_off(replay(fssim_binary, client_dir, tmp_path / "replay_client"), twin_dir)
     if pcap is None:
         need_capture(why)
-    p = subprocess.run([fssim_binary, "log", "import", pcap, "--testbed",
-                        "models/fss_marsman_nominal.yaml", "-o", tmp_path / "pcap"],
-                       cwd=SOURCE_DIR, capture_output=True)
+    p = subprocess.run([fssim_binary, "log", "import", pcap, "--testbed", TESTBED, "-o",
+                        tmp_path / "pcap"], cwd=SOURCE_DIR, capture_output=True)
     assert p.returncode == 0, p.stderr.decode(errors="replace")
     check_round_off(replay(fssim_binary, tmp_path / "pcap", tmp_path / "replay_pcap"), twin_dir)

@@ -46,6 +46,7 @@ class Runner {
   long commandsFed() const { return fed_; }
   long commandsOutOfRange() const { return out_of_range_; }
   long commandsSkipped() const { return skipped_; }
+  long commandsTaken() const { return taken_; }
   const ViconLag& viconLag() const { return lag_; }
 
  private:
@@ -67,7 +68,7 @@ class Runner {
   ViconLag lag_;
   std::size_t n_objects_, n_links_;
   std::vector<uint8_t> feed_pending_;
-  long before_origin_ = 0, skipped_ = 0, fed_ = 0, out_of_range_ = 0;
+  long before_origin_ = 0, skipped_ = 0, fed_ = 0, out_of_range_ = 0, taken_ = 0;
   double fw_period_;
 };
 
@@ -196,6 +197,9 @@ void Runner::run(long last) {
   for (long k = 0; k <= last; ++k) {
     feedCommands();
     sim_.updateDevices();
+    for (const devices::CommandEvent& e : sim_.commandEvents())
+      taken_ += e.kind == devices::CommandEvent::Kind::Taken ||
+                e.kind == devices::CommandEvent::Kind::Refused;
     const bool moving = maneuvering();
     seg_.at(sim_.time(), moving);
     compareTelemetry(moving);
@@ -302,6 +306,7 @@ ReplayResult runReplay(const ReplayOptions& opt) {
                                          {"unshifted", lag.cost_unshifted}};
   j["initial"] = initial;
   j["commands"] = {{"fed", run.commandsFed()},
+                   {"taken", run.commandsTaken()},
                    {"before_t0", run.commandsBeforeOrigin()},
                    {"skipped_before_t0", run.commandsSkipped()},
                    {"out_of_range", run.commandsOutOfRange()}};
