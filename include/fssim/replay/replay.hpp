@@ -36,8 +36,10 @@ namespace fssim::replay {
 
 /// A joint faster than this counts as moving (a maneuver settling) [rad/s].
 inline constexpr double kMovingRate = 1e-3;
-/// A Vicon arrival farther than this from its fitted line is a host clock jump [s of host].
-inline constexpr double kViconJumpS = 0.02;
+/// A Vicon arrival farther than this from its fitted line is a host clock jump [s of host]
+/// (a forward jump of J leaves residuals of about +-J/2; Tracker over Ethernet arrives within a
+/// few ms of its line, a twin on a loaded machine within about 6 ms).
+inline constexpr double kViconJumpS = 0.01;
 
 struct ReplayOptions {
   std::filesystem::path log_dir;
