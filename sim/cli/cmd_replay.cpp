@@ -13,6 +13,7 @@ namespace {
 
 struct ReplayArgs {
   std::string log, scenario, output;
+  bool no_plot = false;
 };
 
 std::function<int()> setupReplay(CLI::App& app) {
@@ -22,6 +23,7 @@ std::function<int()> setupReplay(CLI::App& app) {
                  "replay this scenario's testbed, bearing, timestep and devices (default: the "
                  "testbed the log's manifest names)");
   app.add_option("-o,--output", a->output, "output folder (default out/replay_<log folder>)");
+  app.add_flag("--no-plot", a->no_plot, "do not draw residuals.png (gnuplot)");
   return [a] {
     const std::filesystem::path log(a->log);
     const std::string out =
@@ -35,7 +37,8 @@ std::function<int()> setupReplay(CLI::App& app) {
     const replay::ReplayResult r = replay::runReplay(opt);
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    replay::writeReplay(out, r);
+    for (const std::string& n : replay::writeReplay(out, r, !a->no_plot))
+      std::fprintf(stderr, "fssim replay: %s\n", n.c_str());
     const auto& res = r.summary["residuals"];
     std::printf(
         "%s: %.3f s replayed in %.3f s (%.0fx real time); max |residual|: base x %.3g m, "

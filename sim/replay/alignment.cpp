@@ -13,14 +13,26 @@ namespace fssim::replay {
 
 namespace {
 
+// Datagrams on each side of a clock jump whose median residuals are compared.
+constexpr std::size_t kJumpWindow = 9;
+
 // One stream's samples for a fit: index n, host time h, record.
 struct Series {
   std::vector<double> n;
   std::vector<int64_t> h, rec;
 };
 
-// A fit whose residual exceeds `limit_ns` is a host clock jump: refused at the largest step
-// between consecutive residuals.
+// Median of v[from, from + n).
+double medianOf(const std::vector<double>& v, std::size_t from, std::size_t n) {
+  std::vector<double> w(v.begin() + static_cast<std::ptrdiff_t>(from),
+                        v.begin() + static_cast<std::ptrdiff_t>(from + n));
+  std::nth_element(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(n / 2), w.end());
+  return w[n / 2];
+}
+
+// A host clock jump is a step in the level of the residuals: the median of the kJumpWindow
+// residuals after a datagram minus that of the kJumpWindow before it beyond `limit_ns`
+// (one late datagram, or a short burst of them, is not). Refused at the largest step.
 ClockFit fitChecked(const LogStreams& s, const Series& x, double limit_ns,
                     const std::string& what) {
   if (x.h.size() < 2)
@@ -28,22 +40,24 @@ ClockFit fitChecked(const LogStreams& s, const Series& x, double limit_ns,
         s.datagrams_file.string(), 0, what,
         fmt::format("{}: fewer than two datagrams, its clock cannot be estimated", what));
   const ClockFit f = fitLine(x.n, x.h);
-  if (f.max_ns <= limit_ns) return f;
-  std::size_t at = 1;
-  double worst = -1;
-  for (std::size_t i = 1; i < x.h.size(); ++i) {
-    const double e1 = static_cast<double>(x.h[i]) - f.at(x.n[i]);
-    const double e0 = static_cast<double>(x.h[i - 1]) - f.at(x.n[i - 1]);
-    if (std::abs(e1 - e0) > worst) {
-      worst = std::abs(e1 - e0);
+  const std::size_t w = kJumpWindow, n = x.h.size();
+  if (n < 2 * w) return f;
+  std::vector<double> e(n);
+  for (std::size_t i = 0; i < n; ++i) e[i] = static_cast<double>(x.h[i]) - f.at(x.n[i]);
+  std::size_t at = 0;
+  double worst = 0.0;
+  for (std::size_t i = w; i + w <= n; ++i) {
+    const double step = std::abs(medianOf(e, i, w) - medianOf(e, i - w, w));
+    if (step > worst) {
+      worst = step;
       at = i;
     }
   }
+  if (worst <= limit_ns) return f;
   recordError(s, x.rec[at],
-              fmt::format("{} arrivals leave their fitted clock by up to {:.3f} ms (limit {:.3f} "
-                          "ms): the host clock jumped by {:.3f} ms after record {}; cut the log "
-                          "there",
-                          what, f.max_ns * 1e-6, limit_ns * 1e-6, worst * 1e-6, x.rec[at - 1]));
+              fmt::format("{} arrivals step off their fitted clock by {:.3f} ms (limit {:.3f} "
+                          "ms): the host clock jumped after record {}; cut the log there",
+                          what, worst * 1e-6, limit_ns * 1e-6, x.rec[at - 1]));
 }
 
 nlohmann::ordered_json fitJson(const ClockFit& f) {
@@ -112,13 +126,14 @@ void mapTicks(const LogStreams& s, Alignment& a) {
       for (const TelemetrySample& t : s.telemetry[k]) h.push_back(t.t_ns);
       return tickIndices(h);
     }();
+    // The replay's firmware ticks at one rate: link k's tick n is replay tick n + c_k, c_k the
+    // replay tick nearest its tick 0.
+    const double m0 = (a.link[k].a_ns - a.h0_ns) / a.period_ns;
     for (std::size_t i = 0; i < n.size(); ++i) {
       if (n[i] < 0) continue;
-      const double m = (a.link[k].at(static_cast<double>(n[i])) - a.h0_ns) / a.period_ns;
-      const auto mi = std::llround(m);
+      const int64_t mi = n[i] + std::llround(m0);
       a.tel_tick[k][i] = mi >= 0 ? mi : -1;
     }
-    const double m0 = (a.link[k].a_ns - a.h0_ns) / a.period_ns;
     arrivals(s.telemetry[k], a.tel_tick[k], a.link[k], std::llround(m0), a.arrival[k]);
     nlohmann::ordered_json j = fitJson(a.link[k]);
     j["phase_s"] = (m0 - std::round(m0)) * a.period_ns / a.ns_per_s;

@@ -284,6 +284,8 @@ ReplayResult runReplay(const ReplayOptions& opt) {
   Runner run(s, a, *sim, layout.vicon_objects, layout.links, feed);
   run.run(sim->totalSteps());
   ReplayResult r = std::move(run.result());
+  r.objects = layout.vicon_objects;
+  r.links = layout.links;
   nlohmann::ordered_json& j = r.summary;
   j["log"] = opt.log_dir.string();
   j["log_source"] = log.manifest.source;

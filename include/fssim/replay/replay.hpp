@@ -7,10 +7,15 @@
 ///    h = a_v + P_v f. The replay's time t [s] is the links' firmware clock: t = (h - h_0) / s,
 ///    s = P / T_fw (P the links' mean host period, T_fw the testbed's firmware period, so s = 1
 ///    on the hardware and 1/K for a twin at --speed K), h_0 the host time of link 0's first
-///    tick at which every link has reported. Link k's telemetry of tick n is compared at the
-///    replay tick m = round((a_k + P_k n - h_0) / P); Vicon frame f at the step nearest
-///    (a_v + P_v f - h_0) / s; a command sent at host time h reaches its link's firmware at
-///    the first step at or after (h - h_0) / s (commands sent before h_0 at the first step).
+///    tick at which every link has reported. Link k's tick n is replay tick m = n + c_k, c_k =
+///    round((a_k - h_0) / P) (the replay's firmwares tick together: the estimated phases are
+///    reported); Vicon frame f at the step nearest (a_v + P_v f - h_0) / s, then shifted and
+///    stretched by the lag and drift its motion says (vicon_pass.hpp); a command sent to link k
+///    at host time h reaches its firmware between the ticks whose telemetry arrived just before
+///    and just after h (Alignment::commandTime), so the first tick whose telemetry came after
+///    it takes it. Commands sent a period or more before t = 0 are skipped (a running firmware
+///    took them before the log's state); those of the last period before it wait at tick 0 if
+///    the link's telemetry over the first second says they reached it (both are tried).
 /// 2. Initial state: each link's joint angle from its telemetry of replay tick 0 (or its first
 ///    after), the base (x, y, yaw) of its CoM from the base marker of the Vicon frame nearest
 ///    t = 0 (the marker's rigid offset in the base body removed), at rest.
@@ -51,6 +56,7 @@ struct ReplayOptions {
 /// What a replay gives: the two residual tables (their columns and row-major values) and the
 /// summary (clocks, initial state, per quantity and segment max |r| and RMS).
 struct ReplayResult {
+  std::vector<std::string> objects, links;  ///< the Vicon objects and links compared
   std::vector<std::string> vicon_columns, joint_columns;
   std::vector<double> vicon_rows, joint_rows;
   nlohmann::ordered_json summary;
@@ -61,7 +67,13 @@ struct ReplayResult {
 /// the file and record or key).
 ReplayResult runReplay(const ReplayOptions& opt);
 
-/// residuals_vicon.csv, residuals_joints.csv, summary.json (last) into `dir`, atomically.
-void writeReplay(const std::filesystem::path& dir, const ReplayResult& r);
+/// residuals_vicon.csv, residuals_joints.csv, residuals.gp, summary.json (last) into `dir`,
+/// atomically; then, with `plot`, gnuplot draws residuals.png from them (written to a
+/// temporary file, renamed when gnuplot succeeded). Returns what could not be done (gnuplot
+/// missing or failing), each a line for the user.
+std::vector<std::string> writeReplay(const std::filesystem::path& dir, const ReplayResult& r,
+                                     bool plot = true);
+/// The gnuplot script of residuals.png (run in the output folder: `gnuplot residuals.gp`).
+std::string residualsScript(const ReplayResult& r);
 
 }  // namespace fssim::replay
