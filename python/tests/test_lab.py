@@ -93,8 +93,9 @@ def need_capture(why):
     pytest.skip(why)
 
 
-def record_twin_float(fssim_binary, out, capture):
-    """The twin in the background, the client recording and commanding link B; returns the
+def record_twin_float(fssim_binary, out, capture, drive=None):
+    """The twin in the background, the client recording and commanding link B (on its own
+    0.1 / SPEED s timer, or as drive(client) does, called while the twin runs); returns the
     client's log folder, the twin's folder and the capture (or None, why)."""
     prefix, ground = loopback_block()
     pcap = out / "float.pcap"
@@ -116,7 +117,10 @@ def record_twin_float(fssim_binary, out, capture):
                 cwd=SOURCE_DIR, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
             deadline = time.monotonic() + 20.0
             while twin.poll() is None and time.monotonic() < deadline:
-                client.run(0.2, on_tick=command, tick_s=0.1 / SPEED)
+                if drive is None:
+                    client.run(0.2, on_tick=command, tick_s=0.1 / SPEED)
+                else:
+                    drive(client)
             while client.poll(0.3):  # what is still in the sockets
                 pass
             assert twin.wait(5) == 0, twin.stdout.read().decode(errors="replace")

@@ -15,56 +15,28 @@ import csv
 import json
 import math
 import subprocess
-import time
 
-import fssim.lab as lab
 from conftest import SOURCE_DIR
-from test_lab import (DURATION, SPEED, TESTBED, link_endpoints, loopback_block, need_capture,
-                      start_tcpdump, stop_tcpdump)
+from test_lab import SPEED, TESTBED, need_capture, record_twin_float
 
 VICON_ROUND_OFF = 1e-12  # [m, rad]: the mm of the Vicon stream x 1e-3
 
 
-def answer_telemetry(client, state):
-    """Link B's next command for each of its telemetry datagrams heard since the last call."""
-    new = [r for r in client.records[state["seen"]:] if r.stream == "telemetry" and r.link == 1]
-    state["seen"] = len(client.records)
-    for _ in new:
-        n = state["sent"]
-        client.send_command(1, 0.3 * math.sin(0.5 * n) if n < 8 else 0.0)
-        state["sent"] += 1
-
-
-def record_float(fssim_binary, out):
-    """The twin in the background, the client answering its telemetry, tcpdump on lo."""
-    prefix, ground = loopback_block()
-    pcap = out / "float.pcap"
-    dump, why = start_tcpdump(pcap, ground)
-    links = link_endpoints(prefix, 4)
+def answerer():
+    """drive(client) for record_twin_float: link B's next command for each of its telemetry
+    datagrams heard since the last call."""
     state = {"seen": 0, "sent": 0}
-    twin, heard = None, 0
-    try:
-        with lab.LabClient(TESTBED, links, ground=ground, vicon_source=links[0][0]) as client:
-            twin = subprocess.Popen(
-                [fssim_binary, "twin", TESTBED, "--duration", str(DURATION), "--speed",
-                 str(SPEED), "--links-base", links[0][0], "--ground", ground, "-o", out / "twin"],
-                cwd=SOURCE_DIR, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
-            deadline = time.monotonic() + 20.0
-            while twin.poll() is None and time.monotonic() < deadline:
-                client.poll(0.005)
-                answer_telemetry(client, state)
-            while client.poll(0.3):
-                pass
-            assert twin.wait(5) == 0, twin.stdout.read().decode(errors="replace")
-            client.save(out / "client")
-            heard = len(client.records)
-    finally:
-        if twin is not None and twin.poll() is None:
-            twin.kill()
-            twin.wait()
-        if dump is not None:
-            stop_tcpdump(dump, pcap, heard)
-    return out / "client", out / "twin", (pcap if dump is not None else None), why
+
+    def drive(client):
+        client.poll(0.005)
+        new = [r for r in client.records[state["seen"]:]
+               if r.stream == "telemetry" and r.link == 1]
+        state["seen"] = len(client.records)
+        for _ in new:
+            n = state["sent"]
+            client.send_command(1, 0.3 * math.sin(0.5 * n) if n < 8 else 0.0)
+            state["sent"] += 1
+    return drive
 
 
 def replay(fssim_binary, log, out):
@@ -90,7 +62,8 @@ def check_round_off(summary, twin_dir):
 
 def test_a_twin_float_replays_to_round_off_from_the_client_log_and_the_capture(fssim_binary,
                                                                                tmp_path):
-    client_dir, twin_dir, pcap, why = record_float(fssim_binary, tmp_path)
+    client_dir, twin_dir, pcap, why = record_twin_float(fssim_binary, tmp_path, capture=True,
+                                                       drive=answerer())
     check_round_off(replay(fssim_binary, client_dir, tmp_path / "replay_client"), twin_dir)
     if pcap is None:
         need_capture(why)

@@ -13,6 +13,7 @@
 #include "replay/twin_log.hpp"
 #include "support/mujoco_guard.hpp"
 #include "support/paths.hpp"
+#include "support/sanitizer.hpp"
 
 namespace fssim::replay {
 namespace {
@@ -59,7 +60,9 @@ TEST(Replay, ATwinFloatReplaysToRoundOffWithItsClocksEstimated) {
   test::MujocoWarningGuard guard;
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (int c = 0; c < 3; ++c) {
+  // Under ASan (8x slower) the first case only (it is the first of the three in Release).
+  const int cases = test::kAddressSanitizer ? 1 : 3;
+  for (int c = 0; c < cases; ++c) {
     TwinLogSpec spec;
     spec.seed = rng();
     spec.speed = 1.0 + 4.0 * u(rng);
