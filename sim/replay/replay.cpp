@@ -160,6 +160,7 @@ void Runner::compareTelemetry(bool moving) {
     while (i < tel.size() && tick[i] < m) ++i;
     if (i == tel.size() || tick[i] != m) continue;  // lost on the way, or a second of a tick
     const auto sim = devices::parseTelemetry(e.bytes);
+    if (!sim) continue;  // the replay's own firmware always closes its checksum
     const TelemetrySample& x = tel[i++];
     const double q = x.position, qs = sim->position, v = x.velocity, vs = sim->velocity;
     const double row[] = {e.t_sent,

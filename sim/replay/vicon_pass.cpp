@@ -100,7 +100,7 @@ ViconLag ViconPass::estimateLag(const LogStreams& s, const Alignment& a, long ma
   // Finer around the best, over the frames that stay in the replay there.
   const double s0 = std::round(lag.shift), d0 = delta * std::round(lag.drift / delta);
   const auto fine =
-      static_cast<long>(std::ceil(std::abs(s0) + 1.5 + (std::abs(d0) + delta) * span));
+      static_cast<long>(std::ceil(std::abs(s0) + 2.5 + (std::abs(d0) + delta) * span));
   lag.cost_best = std::numeric_limits<double>::infinity();
   worst = std::max(worst, search(s, a, fine, s0, 0.1, 10, d0, 0.2 * delta, 5, lag));
   lag.determined = worst - lag.cost_best > kDeterminedM2 * static_cast<double>(s.frames.size());

@@ -9,8 +9,10 @@
 /// increment of 0 is a second datagram of one tick (a duplicate or a reordered one), dropped.
 /// Then the least-squares line h = a + P n (per link; per Vicon frame number f: h = a + P f)
 /// gives the stream's offset a, its period P on the host clock and the residual jitter
-/// e_i = h_i - (a + P n_i) (RMS and max |e|). A residual beyond half a period (telemetry) or
-/// beyond the Vicon limit is a host clock that jumped: InputError naming the record.
+/// e_i = h_i - (a + P n_i) (RMS and max |e|). A step in the residuals' level (the median of the
+/// 9 after a datagram minus that of the 9 before) beyond half a period (telemetry) or beyond
+/// the Vicon limit (replay.hpp) is a host clock that jumped: InputError naming the record
+/// (sim/replay/alignment.cpp; a stream of fewer than 18 datagrams is not checked).
 
 #include <cstdint>
 #include <vector>

@@ -41,9 +41,10 @@ namespace fssim::replay {
 
 /// A joint faster than this counts as moving (a maneuver settling) [rad/s].
 inline constexpr double kMovingRate = 1e-3;
-/// A Vicon arrival farther than this from its fitted line is a host clock jump [s of host]
-/// (a forward jump of J leaves residuals of about +-J/2; Tracker over Ethernet arrives within a
-/// few ms of its line, a twin on a loaded machine within about 6 ms).
+/// A step in the Vicon arrivals' level (the median residual from their fitted line over 9
+/// frames after a frame minus that over the 9 before) beyond this is a host clock jump [s of
+/// host] (clock_fit.hpp; Tracker over Ethernet stays within a few ms of its line, and a burst of
+/// late frames from a loaded twin does not move a 9-frame median).
 inline constexpr double kViconJumpS = 0.01;
 
 struct ReplayOptions {
