@@ -22,12 +22,16 @@ ControlStage::ControlStage(const ControlSpec& spec, const Scenario& s, const Com
     loops_.push_back(std::make_unique<JointTracking>(*spec.joint_tracking, s, ix.link_qpos));
   if (spec.end_effector) loops_.push_back(std::make_unique<EeTracking>(*spec.end_effector, s, cm));
 
+  for (std::size_t j = 0; j < loops_.size(); ++j)
+    if (!spec.station_keeping || j > 0) tick_order_.push_back(j);
+  if (spec.station_keeping) tick_order_.push_back(0);  // loops_[0], after the arm's loops
   owned_ = loopLinks(spec, n);
   heard_.assign(static_cast<std::size_t>(n), HeardLink{});
   for (int i = 0; i < n; ++i) heard_[static_cast<std::size_t>(i)].position = s.q_initial[i];
   sent_.assign(static_cast<std::size_t>(n), 0.0);
   cmd_.qdot.assign(static_cast<std::size_t>(n), 0.0);
   cmd_.qdot_set.assign(static_cast<std::size_t>(n), 0);
+  cmd_.qdot_motion.assign(static_cast<std::size_t>(n), std::nan(""));
   cmd_.thrust.assign(s.testbed.base.actuators.thrusters.units.size(), 0.0);
   for (const auto& loop : loops_) {
     period_steps_.push_back(std::max(1L, std::lround(loop->period() / dt_)));
@@ -46,7 +50,7 @@ void ControlStage::update(long k, const mjModel* m, const mjData* d, devices::De
   s.telemetry = heard_;
   s.sent = sent_;
   s.wheel_speed = act != nullptr ? act->wheelSpeed(d) : 0.0;
-  for (std::size_t j = 0; j < loops_.size(); ++j) {
+  for (const std::size_t j : tick_order_) {
     loops_[j]->sense(s);
     if (k % period_steps_[j] != 0) continue;
     loops_[j]->tick(s, cmd_);
@@ -54,8 +58,9 @@ void ControlStage::update(long k, const mjModel* m, const mjData* d, devices::De
     for (std::size_t i = 0; i < cmd_.qdot_set.size(); ++i) {
       if (!cmd_.qdot_set[i]) continue;
       dev.setVelocityCommand(static_cast<int>(i), cmd_.qdot[i], t);
-      sent_[i] = cmd_.qdot[i];
+      sent_[i] = std::isnan(cmd_.qdot_motion[i]) ? cmd_.qdot[i] : cmd_.qdot_motion[i];
       cmd_.qdot_set[i] = 0;
+      cmd_.qdot_motion[i] = std::nan("");
     }
     if (act != nullptr && cmd_.thrust_set && act->hasThrusters()) act->demandThrust(cmd_.thrust);
     if (act != nullptr && cmd_.wheel_set && act->hasWheel())

@@ -66,9 +66,8 @@ void JointTracking::tick(const Sensors& s, Commands& out) {
   for (std::size_t j = 0; j < spec_.links.size(); ++j) {
     const int i = spec_.links[j];
     const HeardLink& hl = s.telemetry[static_cast<std::size_t>(i)];
-    const double ff = (desired(i, t + h_) - desired(i, t) + lead_->lead(i) -
-                       lead_before_[static_cast<std::size_t>(i)]) /
-                      h_;
+    const double motion = (desired(i, t + h_) - desired(i, t)) / h_;
+    const double ff = motion + (lead_->lead(i) - lead_before_[static_cast<std::size_t>(i)]) / h_;
     double e = 0.0;
     if (hl.t_sent >= 0.0) e = desired(i, hl.t_sent) - hl.position;
     err_meas_[j] = e;
@@ -76,6 +75,11 @@ void JointTracking::tick(const Sensors& s, Commands& out) {
     out.qdot[static_cast<std::size_t>(i)] =
         std::clamp(ff + spec_.gain * e, -spec_.max_speed, spec_.max_speed);
     out.qdot_set[static_cast<std::size_t>(i)] = 1;
+    // The motion station keeping feeds forward is the plan's: the lead loads the driver, and
+    // the correction answers a telemetry error a tick old (fed forward, it kept the joints and
+    // the base in a 0.59 Hz, 0.29 deg oscillation).
+    out.qdot_motion[static_cast<std::size_t>(i)] =
+        std::clamp(motion, -spec_.max_speed, spec_.max_speed);
   }
 }
 

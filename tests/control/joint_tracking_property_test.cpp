@@ -5,10 +5,9 @@
 // rows the closed loop's largest joint error must be at least kRatio times smaller than the
 // open loop's. Scenarios with ideal servos have no driver lag to remove (the open loop is exact
 // to the wire's float32), those whose end-effector loop owns the arm have no joint plan, those
-// with position targets are refused under joint tracking (a loop of their own), and
-// under station keeping the correction couples with the station keeper into a 0.59 Hz, 0.29 deg
-// oscillation (NOT MET there, docs/CONTROL.md "Not done"): all skipped by name in the output. Each run
-// is cut at kSpan (the plans' first moves).
+// with position targets are refused under joint tracking (a loop of their own): skipped by
+// name in the output. Under station keeping the bound is kStationKept (NOT the 5x: docs/CONTROL.md
+// "Not done"). Each run is cut at kSpan (the plans' first moves).
 
 #include <gtest/gtest.h>
 
@@ -35,6 +34,13 @@ constexpr double kMovedMin = 1e-3;  // [rad] a joint the plan moves by less is n
 // H*_ii dv / B_i within H*_ii / B_i (~40 ms) whatever the ground station sends at 10 Hz
 // (docs/CONTROL.md, "Joint tracking"): there the loop must only be no worse than open loop.
 constexpr double kNoWorse = 1.1;
+// Under station keeping the thrusters' and wheel's wrenches, decided at run time from the base
+// error, load the joints beyond the lead's free-floating model (computed ahead from the plan):
+// there the loop must stay within kStationKept of open loop (measured over the first 6 s:
+// station_keeping 0.069 vs 0.263 deg, station_keeping_default 0.34 vs 0.79, the reactionless
+// plan 0.0225 vs 0.0178; before station keeping fed forward the plan's motion only, not the
+// corrections, 0.29 deg on both of the first two and on the third: a sustained oscillation).
+constexpr double kStationKept = 1.5;
 
 bool stepsVelocity(const CommandPlan& p) {
   for (const VelocitySegment& g : p.segments()) {
@@ -59,8 +65,6 @@ TEST(JointTrackingProperty, OnEveryShippedJointManeuverTheLoopBeatsOpenLoop5x) {
     const char* skip = probe.devices.servo == devices::ServoMode::Ideal ? "ideal servos"
                        : c && c->end_effector                           ? "end-effector loop"
                        : targets ? "position targets: a loop of their own, refused under tracking"
-                       : c && c->station_keeping
-                           ? "station keeping: thrusters and wheel load the joints"
                            : nullptr;
     if (skip != nullptr) {
       std::printf("%s: skipped (%s)\n", name.c_str(), skip);
@@ -86,10 +90,15 @@ TEST(JointTrackingProperty, OnEveryShippedJointManeuverTheLoopBeatsOpenLoop5x) {
     ASSERT_TRUE(rc.complete) << name << ": " << rc.error;
     const double closed_err = test::jointErrorMax(closed, rc.state);
     const bool steps = stepsVelocity(open.plan);
+    const bool kept = c && c->station_keeping;
     std::printf("%s: max joint error %.3g deg closed, %.3g deg open loop (%.1fx)%s\n", name.c_str(),
                 closed_err * 180 / M_PI, open_err * 180 / M_PI, open_err / closed_err,
-                steps ? "; the plan steps a joint's velocity" : "");
-    if (steps) {
+                kept    ? "; station kept"
+                : steps ? "; the plan steps a joint's velocity"
+                        : "");
+    if (kept) {
+      EXPECT_LT(closed_err, kStationKept * open_err) << name;
+    } else if (steps) {
       EXPECT_LT(closed_err, kNoWorse * open_err) << name;
     } else {
       EXPECT_LT(kRatio * closed_err, open_err) << name;

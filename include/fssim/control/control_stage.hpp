@@ -11,7 +11,10 @@
 /// 1. the mocap stream captures and delivers its frames (devices/mocap_stream.hpp);
 /// 2. every loop senses (estimators take new frames), then each loop due at k ticks and its
 ///    commands go out: joint velocities as the ground station's UDP commands
-///    (DeviceSet::setVelocityCommand), thrust and wheel-torque demands to the base actuators;
+///    (DeviceSet::setVelocityCommand), thrust and wheel-torque demands to the base actuators.
+///    The arm's loops tick before station keeping, whose feedforward takes the arm's reaction
+///    from the planned joint velocities just sent (Commands::qdot_motion: joint tracking's
+///    corrections fed forward sustained a 0.59 Hz, 0.29 deg oscillation of the joints);
 /// 3. every loop observes the true state at t (figures, divergence).
 /// Links a loop commands get no plan command (ownsLink). Telemetry accepted by the ground
 /// station is passed in by receive(). Built once; update() does not allocate.
@@ -58,7 +61,8 @@ class ControlStage {
   void sample(double* out) const;
 
  private:
-  std::vector<std::unique_ptr<Controller>> loops_;
+  std::vector<std::unique_ptr<Controller>> loops_;  // in column order
+  std::vector<std::size_t> tick_order_;              // the arm's loops, then station keeping
   std::vector<long> period_steps_;
   std::unique_ptr<devices::MocapStream> mocap_;
   std::vector<HeardLink> heard_;

@@ -40,6 +40,10 @@ struct Sensors {
 struct Commands {
   std::vector<double> qdot;    ///< per link [rad/s], the ground station's UDP command
   std::vector<char> qdot_set;  ///< per link: commanded this tick
+  /// Per link, the planned joint velocity the command carries out [rad/s], NaN: qdot itself.
+  /// Joint tracking sends its plan's rate plus the drivers' lead and a telemetry correction;
+  /// station keeping feeds forward the reaction of the planned motion only (control_stage.hpp).
+  std::vector<double> qdot_motion;
   std::vector<double> thrust;  ///< per thruster demand [N]
   bool thrust_set = false;
   double wheel_torque = 0.0;  ///< wheel motor torque demand [N m]
