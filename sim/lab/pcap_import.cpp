@@ -1,4 +1,5 @@
 // A packet capture of the lab network as a lab log (fssim/lab/pcap_import.hpp).
+#include "fssim/devices/telemetry.hpp"
 #include "fssim/lab/pcap_import.hpp"
 
 #include <fmt/format.h>
@@ -168,6 +169,23 @@ bool isTelemetryPort(int port, const CaptureOptions& ports) {
   return onTelemetryGrid(port, ports) && port != ports.vicon_port && port != ports.command_port;
 }
 
+// A datagram whose checksum closes, as a link's telemetry does: to a port of the grid beyond the
+// testbed's links it is another testbed's link; anything else there (a DNS reply to an
+// ephemeral port, 1 in 10 of them on the grid) is another program's, skipped.
+bool looksLikeTelemetry(const UdpPacket& u) {
+  devices::Datagram d{};
+  if (u.payload.size() != d.size()) return false;
+  std::copy(u.payload.begin(), u.payload.end(), d.begin());
+  return devices::parseTelemetry(d).has_value();
+}
+
+// The testbed link a datagram to the telemetry grid is for, or -1 (another program's).
+int telemetryLinkOf(const UdpPacket& u, const CaptureOptions& ports, int n) {
+  if (!isTelemetryPort(u.dst.port, ports)) return -1;
+  const int k = (u.dst.port - ports.telemetry_port) / 10;
+  return k < n || looksLikeTelemetry(u) ? k : -1;
+}
+
 // Link k's endpoint, from the source of its telemetry.
 std::map<std::pair<uint32_t, int>, int> linkEndpoints(const Capture& c, const LabLayout& layout,
                                                       const CaptureOptions& ports,
@@ -176,12 +194,13 @@ std::map<std::pair<uint32_t, int>, int> linkEndpoints(const Capture& c, const La
   std::map<int, twin::Endpoint> source;  // link -> its telemetry's source
   const int n = static_cast<int>(layout.links.size());
   for (const UdpPacket& u : c.packets) {
-    if (!isTelemetryPort(u.dst.port, ports)) continue;
-    const int k = (u.dst.port - ports.telemetry_port) / 10;
+    const int k = telemetryLinkOf(u, ports, n);
+    if (k < 0) continue;
     if (k >= n)
       refuse(file, u.number,
-             fmt::format("telemetry to port {} is link {}'s, but testbed {} has {} links ({})",
-                         u.dst.port, k + 1, layout.testbed, n, fmt::join(layout.links, ", ")));
+             fmt::format("telemetry to port {} is link {}'s (counting from 0), but testbed {} "
+                         "has {} links ({})",
+                         u.dst.port, k, layout.testbed, n, fmt::join(layout.links, ", ")));
     const auto [it, fresh] = links.emplace(std::pair{u.src.addr.host, u.src.port}, k);
     if (!fresh && it->second != k)
       refuse(file, u.number,
@@ -203,10 +222,13 @@ std::map<std::pair<uint32_t, int>, int> linkEndpoints(const Capture& c, const La
 Record classify(UdpPacket& u, const std::map<std::pair<uint32_t, int>, int>& links,
                 const LabLayout& layout, const CaptureOptions& ports, const fs::path& file,
                 bool& keep) {
+  const int link = telemetryLinkOf(u, ports, static_cast<int>(layout.links.size()));
   Record r{u.t_ns, Stream::Telemetry, -1, u.src, u.dst, std::move(u.payload)};
   keep = true;
-  if (isTelemetryPort(u.dst.port, ports)) {
-    r.link = (u.dst.port - ports.telemetry_port) / 10;
+  if (link >= 0) {
+    r.link = link;
+  } else if (isTelemetryPort(u.dst.port, ports)) {
+    keep = false;  // another program's datagram to a port of the grid (telemetryLinkOf)
   } else if (u.dst.port == ports.vicon_port) {
     r.stream = Stream::Vicon;
     const auto foreign = foreignViconNames(r.payload, layout);

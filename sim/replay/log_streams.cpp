@@ -101,7 +101,11 @@ void addVicon(LogStreams& s, const lab::Record& r, int64_t record,
   }
   for (const twin::ViconObject& o : d->objects) {
     ViconPose& p = f->objects[static_cast<std::size_t>(indexOf(names, o.nameView()))];
-    p = {true, o.trans_mm[0] * 1e-3, o.trans_mm[1] * 1e-3, o.rot_rad[2]};
+    // A pose that is not a number (a Tracker's "occluded" or a corrupt datagram) is not seen:
+    // it takes no part in the lag search, the residuals or the initial pose.
+    const bool finite = std::isfinite(o.trans_mm[0]) && std::isfinite(o.trans_mm[1]) &&
+                        std::isfinite(o.rot_rad[2]);
+    p = {finite, o.trans_mm[0] * 1e-3, o.trans_mm[1] * 1e-3, o.rot_rad[2]};
   }
 }
 

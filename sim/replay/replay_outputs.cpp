@@ -60,7 +60,8 @@ std::vector<std::string> writeReplay(const fs::path& dir, const ReplayResult& r,
   writeFileSetAtomic(dir, {{"residuals_vicon.csv", tableCsv(r.vicon_columns, r.vicon_rows)},
                            {"residuals_joints.csv", tableCsv(r.joint_columns, r.joint_rows)},
                            {"residuals.gp", residualsScript(r)},
-                           {"summary.json", r.summary.dump(2) + "\n"}});
+                           {"summary.json", r.summary.dump(2) + "\n"}},
+                     {"residuals.png"});  // an older replay's plot goes with the set it showed
   if (!plot) return {};
   const fs::path tmp = dir / "residuals.png.tmp";
   const sweep::ProcessResult p = sweep::runProcess({"gnuplot", "residuals.gp"}, dir);

@@ -45,7 +45,12 @@ double ViconPass::cost(const LogStreams& s, const Alignment& a, double shift, do
   for (std::size_t i = 0; i < s.frames.size(); ++i) {
     const long k = a.frame_step[i];
     if (k < margin || k + margin > last || !complete(s.frames[i])) continue;  // all in range
-    const double* p = pose(stepOf(a, i, shift, drift));
+    // The drift term grows with the frame's distance from the first one, which may lie long
+    // before t = 0 (a recorder started before the links): a shifted step outside the replay
+    // takes no part either.
+    const long ks = stepOf(a, i, shift, drift);
+    if (ks < 0 || ks > last) continue;
+    const double* p = pose(ks);
     for (std::size_t j = 0; j < n_obj_; ++j) {
       const ViconPose& o = s.frames[i].objects[j];
       c += (o.x - p[3 * j]) * (o.x - p[3 * j]) + (o.y - p[3 * j + 1]) * (o.y - p[3 * j + 1]);

@@ -130,17 +130,20 @@ bool LiveFeed::add(const std::vector<double>& rows, const std::vector<LiveDatagr
     win_dg_.push_back(d);
     ++new_dg_;
   }
-  takeRuleEvents(rule_events);
+  // After a restart, events at times beyond the new run's newest row are the old run's.
+  takeRuleEvents(rule_events, restart ? last_t_ : std::numeric_limits<double>::infinity());
   if (new_rows_ > 0 || new_dg_ > 0 || new_ev_ > 0 || restart) window_valid_ = false;
   trim();
   return restart;
 }
 
 // The rule's events of the model's links; window_rows of them at most (the oldest go first).
-void LiveFeed::takeRuleEvents(const std::vector<devices::CommandEvent>& ev) {
+void LiveFeed::takeRuleEvents(const std::vector<devices::CommandEvent>& ev, double t_max) {
   new_ev_ = 0;
   for (const devices::CommandEvent& e : ev) {
-    if (!isRuleEvent(e) || e.link < 0 || e.link >= static_cast<int>(links_.size())) continue;
+    if (!isRuleEvent(e) || e.link < 0 || e.link >= static_cast<int>(links_.size()) ||
+        e.t > t_max)
+      continue;
     win_ev_.push_back(e);
     ++new_ev_;
   }

@@ -57,7 +57,7 @@ class LiveFeed {
  private:
   std::string encode(const double* rows, int n, const LiveDatagram* dg, int ndg,
                      const devices::CommandEvent* ev, int nev);
-  void takeRuleEvents(const std::vector<devices::CommandEvent>& ev);
+  void takeRuleEvents(const std::vector<devices::CommandEvent>& ev, double t_max);
   void trim();
 
   CompiledModelPtr cm_;

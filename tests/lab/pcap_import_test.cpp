@@ -191,6 +191,21 @@ TEST(PcapImport, APacketCutByTheSnapLengthIsRefused) {
   EXPECT_THAT(e.message(), HasSubstr("snap length"));
 }
 
+// Another program's datagram to a port of the telemetry grid beyond the testbed's links (a DNS
+// reply to an ephemeral port: 1 in 10 of them are on the grid) is skipped and counted, not
+// taken for another testbed's link: the float is not lost to it.
+TEST(PcapImport, AForeignDatagramOnTheTelemetryGridIsSkipped) {
+  Float f = makeFloat(2, 17);
+  const std::vector<uint8_t> dns(37, 0xab);
+  f.frames.insert(f.frames.begin() + 4,
+                  test::ipFrame(f.frames[4].t_ns, linkAt(4), telemetryTo(46), dns));
+  const fs::path pcap = tempFile("foreign.pcap");
+  test::writePcap(pcap, f.frames);
+  const LabLog log = importCapture(pcap, nominal());
+  EXPECT_EQ(log.manifest.checks["skipped"].value("other_port", 0), 1);
+  EXPECT_EQ(log.records.size(), f.expected.size());
+}
+
 TEST(PcapImport, ALogOfAnotherTestbedIsRefused) {
   Float f = makeFloat(2, 15);
   const auto d = devices::encodeTelemetry(0.1f, 0.2f, 0.3f);
@@ -198,7 +213,7 @@ TEST(PcapImport, ALogOfAnotherTestbedIsRefused) {
                   test::ipFrame(f.frames[4].t_ns, linkAt(4), telemetryTo(4), d));
   InputError e = refusal(f.frames);
   EXPECT_EQ(e.key(), "packet 5");
-  EXPECT_THAT(e.message(), HasSubstr("link 5's, but testbed"));
+  EXPECT_THAT(e.message(), HasSubstr("link 4's (counting from 0), but testbed"));
   EXPECT_THAT(e.message(), HasSubstr("has 4 links (A, B, C, D)"));
 
   f = makeFloat(2, 16);
