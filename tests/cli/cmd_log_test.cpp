@@ -41,7 +41,7 @@ TEST(CmdLog, ImportWritesTheLogAndRefusesBadCapturesWritingNothing) {
   EXPECT_TRUE(fs::exists(tmp / "log/datagrams.csv"));
 
   const std::pair<fs::path, std::string> bad[] = {
-      {other, "key 'packet 5': telemetry to port 25050 is link 5's"},
+      {other, "key 'packet 5': telemetry to port 25050 is link 4's (counting from 0)"},
       {cut, "key 'packet 4': unreadable: truncated dump file"},
       {tmp / "missing.pcap", "not a readable capture"}};
   for (const auto& [file, message] : bad) {
