@@ -78,20 +78,27 @@ bool DeviceConfig::hasDisturbances() const {
 
 namespace {
 
+// The keys of devices:' nested maps, read by their parsers below and named by
+// requireNestedKeysInPlace.
+const std::vector<std::string> kTelemetryKeys = {"loss", "reorder"};
+const std::vector<std::string> kBearingsKeys = {"drag_time_constant", "pads", "tubing_damping"};
+const std::vector<std::string> kTiltKeys = {"angle_urad", "direction_deg"};
+const std::vector<std::string> kMocapKeys = {"position_sigma", "angle_sigma_deg"};
+
 // A key of one of the nested maps written at the top of `devices:` (`devices: {drag_time_constant:
 // 90}`) is named with where it belongs, rather than only "unknown key".
 void requireNestedKeysInPlace(const YAML::Node& node, const fssim::YamlCtx& ctx) {
   if (!node.IsMap()) return;
-  const std::pair<const char*, std::vector<std::string>> nested[] = {
-      {"bearings", {"drag_time_constant", "pads", "tubing_damping"}},
-      {"telemetry", {"loss", "reorder"}},
-      {"table_tilt", {"angle_urad", "direction_deg"}},
-      {"mocap", {"position_sigma", "angle_sigma_deg"}}};
+  const std::pair<const char*, const std::vector<std::string>*> nested[] = {
+      {"bearings", &kBearingsKeys},
+      {"telemetry", &kTelemetryKeys},
+      {"table_tilt", &kTiltKeys},
+      {"mocap", &kMocapKeys}};
   for (const auto& kv : node) {
     if (!kv.first.IsScalar()) continue;  // checkMap names a key that is not a plain word
     const std::string k = kv.first.Scalar();
     for (const auto& [map, keys] : nested)
-      if (std::find(keys.begin(), keys.end(), k) != keys.end())
+      if (std::find(keys->begin(), keys->end(), k) != keys->end())
         (ctx / k).fail(kv.first, fmt::format("'{}' belongs under devices.{}: write "
                                              "`devices: {{{}: {{{}: ...}}}}`",
                                              k, map, map, k));
@@ -118,13 +125,13 @@ DeviceConfig parseDeviceConfig(const YAML::Node& node, const fssim::YamlCtx& ctx
     readTorqueSensor(node["torque_sensor"], ctx / "torque_sensor", cfg.torque_sensor);
   if (const YAML::Node t = node["telemetry"]) {
     const YamlCtx c = ctx / "telemetry";
-    checkMap(t, c, {"loss", "reorder"});
+    checkMap(t, c, kTelemetryKeys);
     if (t["loss"]) cfg.telemetry_loss = readProbability(t["loss"], c / "loss");
     if (t["reorder"]) cfg.telemetry_reorder = readProbability(t["reorder"], c / "reorder");
   }
   if (const YAML::Node b = node["bearings"]) {
     const YamlCtx c = ctx / "bearings";
-    checkMap(b, c, {"drag_time_constant", "pads", "tubing_damping"});
+    checkMap(b, c, kBearingsKeys);
     if (b["drag_time_constant"])
       cfg.drag_time_constant = readPositive(b["drag_time_constant"], c / "drag_time_constant");
     if (b["pads"]) readPads(b["pads"], c / "pads", cfg.pads);
@@ -142,14 +149,14 @@ DeviceConfig parseDeviceConfig(const YAML::Node& node, const fssim::YamlCtx& ctx
   }
   if (const YAML::Node t = node["table_tilt"]) {
     const YamlCtx c = ctx / "table_tilt";
-    checkMap(t, c, {"angle_urad", "direction_deg"}, {"angle_urad"});
+    checkMap(t, c, kTiltKeys, {"angle_urad"});
     cfg.tilt.angle = readNonNegative(t["angle_urad"], c / "angle_urad") * kMicro;
     if (cfg.tilt.angle > 0.1) (c / "angle_urad").fail(t["angle_urad"], "tilt above 0.1 rad");
     if (t["direction_deg"]) cfg.tilt.direction = readDouble(t["direction_deg"], c / "direction_deg") * kDeg;
   }
   if (const YAML::Node mc = node["mocap"]) {
     const YamlCtx c = ctx / "mocap";
-    checkMap(mc, c, {"position_sigma", "angle_sigma_deg"});
+    checkMap(mc, c, kMocapKeys);
     if (mc["position_sigma"])
       cfg.mocap.position_sigma = readNonNegative(mc["position_sigma"], c / "position_sigma");
     if (mc["angle_sigma_deg"])

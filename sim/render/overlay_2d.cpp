@@ -12,11 +12,13 @@ constexpr double kRadPerSecToRpm = 60.0 / (2.0 * M_PI);
 // Margin of the legend box and gap between its lines [px].
 constexpr int kPad = 6;
 
-int textWidth(const mjrContext* con, const char* s) {
+// Width of `s` in a font of advances `char_width` [px].
+int textWidth(const int* char_width, const char* s) {
   int w = 0;
-  for (const char* c = s; *c; ++c) w += con->charWidth[static_cast<unsigned char>(*c)];
+  for (const char* c = s; *c; ++c) w += char_width[static_cast<unsigned char>(*c)];
   return w;
 }
+int textWidth(const mjrContext* con, const char* s) { return textWidth(con->charWidth, s); }
 
 }  // namespace
 
@@ -28,11 +30,7 @@ void drawTime(const mjrContext* con, const mjrRect& vp, double time) {
 
 FigureLines figureLines(const Figures& f, int width_px, const int* char_width) {
   FigureLines out;
-  auto fits = [&](const char* s) {
-    int w = 2 * kPad;
-    for (const char* c = s; *c; ++c) w += char_width[static_cast<unsigned char>(*c)];
-    return w <= width_px;
-  };
+  auto fits = [&](const char* s) { return 2 * kPad + textWidth(char_width, s) <= width_px; };
   auto add = [&](const char* full, const char* compact) {
     const char* pick = fits(full) ? full : compact != nullptr && fits(compact) ? compact : nullptr;
     if (pick != nullptr) std::snprintf(out.line[out.n++], sizeof out.line[0], "%s", pick);

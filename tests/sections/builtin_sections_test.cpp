@@ -16,17 +16,12 @@
 
 #include "fssim/model/yaml_util.hpp"
 #include "support/paths.hpp"
+#include "support/shipped.hpp"
 
 namespace fssim {
 namespace {
 
-std::vector<std::filesystem::path> shippedScenarios() {
-  std::vector<std::filesystem::path> out;
-  for (const auto& e : std::filesystem::directory_iterator(test::sourceDir() / "scenarios"))
-    if (e.path().extension() == ".yaml") out.push_back(e.path());
-  std::sort(out.begin(), out.end());
-  return out;
-}
+using test::shippedScenarios;
 
 // The section keys the file has at its top level.
 std::vector<std::string> sectionKeysOf(const std::filesystem::path& file,

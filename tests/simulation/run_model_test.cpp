@@ -17,6 +17,7 @@
 #include "fssim/simulation/simulation.hpp"
 #include "support/mujoco_guard.hpp"
 #include "support/paths.hpp"
+#include "support/shipped.hpp"
 
 namespace fssim {
 namespace {
@@ -25,13 +26,7 @@ namespace {
 // shipped scenario, cheap under ASan.
 constexpr long kSteps = 120;
 
-std::vector<std::filesystem::path> shippedScenarios() {
-  std::vector<std::filesystem::path> out;
-  for (const auto& e : std::filesystem::directory_iterator(test::sourceDir() / "scenarios"))
-    if (e.path().extension() == ".yaml") out.push_back(e.path());
-  std::sort(out.begin(), out.end());
-  return out;
-}
+using test::shippedScenarios;
 
 // The run's state: qpos, qvel, act, sensors and the motor torques, as raw doubles.
 std::vector<double> state(const Simulation& sim) {
