@@ -1,6 +1,7 @@
 #include "fssim/util/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -140,6 +141,23 @@ std::string outputFolderProblem(const fs::path& dir) {
   for (auto p = dir.parent_path(); !p.empty() && p != p.parent_path(); p = p.parent_path())
     if (fs::exists(p, ec) && !fs::is_directory(p, ec))
       return fmt::format("'{}' is inside '{}', an existing file", dir.string(), p.string());
+  // A folder that cannot be made (a read-only or virtual file system such as /proc, no
+  // permission): try to make its first missing component now and take it away again.
+  fs::path missing;
+  for (fs::path p = fs::absolute(dir, ec); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    missing = p;
+    if (p == p.parent_path()) break;
+  }
+  if (missing.empty()) {
+    if (::access(dir.c_str(), W_OK | X_OK) != 0)
+      return fmt::format("'{}' is not writable: {}", dir.string(), std::strerror(errno));
+    return "";
+  }
+  if (::mkdir(missing.c_str(), 0755) != 0) {
+    if (errno == EEXIST) return "";  // made meanwhile by another run
+    return fmt::format("'{}' cannot be made: {}", missing.string(), std::strerror(errno));
+  }
+  ::rmdir(missing.c_str());
   return "";
 }
 

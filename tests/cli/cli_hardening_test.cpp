@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "fssim/util/atomic_file.hpp"
 #include "support/paths.hpp"
 
 namespace fssim {
@@ -83,6 +84,23 @@ TEST(CliHardening, OutputThatIsAFileIsRefusedBeforeTheRun) {
       test::runFssim("dynamics models/fss_marsman_nominal.yaml -o '" + dir.path().string() + "'");
   EXPECT_EQ(d.exit_code, 2) << d.output;
   EXPECT_THAT(d.output, HasSubstr("is an existing folder, not a file"));
+}
+
+// -o in a folder that cannot be made (/proc, a virtual file system): the run simulated, then
+// failed creating the folder (exit 1). Refused before the run now, and nothing is left behind.
+TEST(CliHardening, OutputThatCannotBeMadeIsRefusedBeforeTheRun) {
+  const std::string out = "/proc/fssim_cannot_make/run";
+  for (const std::string cmd : {"run scenarios/joint_B.yaml --max-duration 0.1 --no-render",
+                                "compare scenarios/joint_B.yaml --max-duration 0.1 --no-plots"}) {
+    const test::CliResult r = test::runFssim(cmd + " -o " + out);
+    EXPECT_EQ(r.exit_code, 2) << cmd << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr("-o: '/proc/fssim_cannot_make' cannot be made")) << cmd;
+    EXPECT_THAT(r.output, Not(HasSubstr("simulated"))) << cmd;
+  }
+  // A folder that can be made is not left behind by the check.
+  test::TempDir dir("h_omake");
+  EXPECT_EQ(outputFolderProblem(dir / "a" / "b"), "");
+  EXPECT_FALSE(std::filesystem::exists(dir / "a"));
 }
 
 TEST(CliHardening, AMistypedCommandGetsASuggestion) {
