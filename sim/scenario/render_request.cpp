@@ -210,16 +210,30 @@ std::vector<RenderRequest> defaultRenderRequests(const std::string& file) {
   return {still, sheet};
 }
 
+namespace {
+// Whether two requests of one name would write a file of the same name. Fixed-time stills are
+// named to the millisecond (NAME_tS.mmm.png), so two of them collide only at a shared time; any
+// other kind, or an auto still (its times known only after the run), takes the name itself.
+bool filesMayCollide(const RenderRequest& a, const RenderRequest& b) {
+  if (a.name != b.name) return false;
+  if (a.kind != RenderKind::Still || b.kind != RenderKind::Still || a.auto_times || b.auto_times)
+    return true;
+  for (double ta : a.times)
+    for (double tb : b.times)
+      if (fmt::format("{:.3f}", ta) == fmt::format("{:.3f}", tb)) return true;
+  return false;
+}
+}  // namespace
+
 std::vector<RenderRequest> parseRenderRequests(const YAML::Node& n, const YamlCtx& ctx) {
   if (!n.IsSequence()) ctx.fail(n, "expected a list of render requests");
   std::vector<RenderRequest> out;
   for (std::size_t i = 0; i < n.size(); ++i) {
     out.push_back(parseRenderRequest(n[i], ctx[i]));
     // Every file of a request starts with its name (NAME_tS.mmm.png, NAME.png, NAME.mp4): two
-    // requests of one name would overwrite each other's files (an auto still's time is known
-    // only after the run), so names are unique.
+    // requests whose files would overwrite each other need their own names.
     for (std::size_t j = 0; j < i; ++j)
-      if (out[j].name == out[i].name)
+      if (filesMayCollide(out[j], out[i]))
         (ctx[i] / "name")
             .fail(n[i]["name"] ? n[i]["name"] : n[i],
                   fmt::format("render[{}] (line {}) has the name '{}' too: their files would "

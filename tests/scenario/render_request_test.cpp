@@ -92,12 +92,14 @@ TEST(RenderRequest, ListOfRequests) {
   EXPECT_LT(v[1].t_end, 0.0);  // whole run
 }
 
-// Two requests of one name write the same files (an auto still's end time is only known after
-// the run): refused at the second one's name, naming the first.
+// Two requests of one name that write a file of the same name (an auto still's end time is only
+// known after the run; fixed-time stills at one millisecond): refused at the second one's name,
+// naming the first.
 TEST(RenderRequest, TwoRequestsOfOneNameAreRefused) {
   const char* lists[] = {
       "[{kind: still, times: auto, camera: top, name: a},\n {kind: still, times: [14], name: a}]",
-      "[{kind: still, times: [1], camera: top},\n {kind: still, times: [2], camera: top}]",
+      "[{kind: still, times: [1, 2], camera: top},\n {kind: still, times: [2.0004], camera: top}]",
+      "[{kind: still, times: [1], camera: top},\n {kind: sheet, camera: top, name: still_top}]",
       "[{kind: video, name: v},\n {kind: video, camera: oblique, name: v}]"};
   for (const char* y : lists) {
     try {
@@ -115,6 +117,13 @@ TEST(RenderRequest, TwoRequestsOfOneNameAreRefused) {
                                                 "{kind: sheet}]"),
                                      YamlCtx{"scn.yaml", "render"});
   EXPECT_EQ(v.size(), 3u);
+  // Stills of one name at times of different milliseconds write different files
+  // (NAME_tS.mmm.png): two unnamed stills of one camera are fine (they were refused).
+  const auto w = parseRenderRequests(
+      YAML::Load("[{kind: still, times: [1], camera: top}, {kind: still, times: [2, 3.5], "
+                 "camera: top, width: 320, height: 240}]"),
+      YamlCtx{"scn.yaml", "render"});
+  EXPECT_EQ(w.size(), 2u);
 }
 
 }  // namespace
