@@ -133,7 +133,8 @@ std::vector<fs::path> writeFileSetAtomic(const fs::path& dir, const std::vector<
   return paths;
 }
 
-std::string outputFolderProblem(const fs::path& dir) {
+std::string outputFolderProblem(const fs::path& folder) {
+  const fs::path dir = folder.empty() ? fs::path(".") : folder;  // a bare file name's folder
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     return fmt::format("'{}' is an existing file, not a folder", dir.string());

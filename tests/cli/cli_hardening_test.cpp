@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -101,6 +102,22 @@ TEST(CliHardening, OutputThatCannotBeMadeIsRefusedBeforeTheRun) {
   test::TempDir dir("h_omake");
   EXPECT_EQ(outputFolderProblem(dir / "a" / "b"), "");
   EXPECT_FALSE(std::filesystem::exists(dir / "a"));
+  // A bare file name's folder (its parent_path() is empty) is the current one.
+  EXPECT_EQ(outputFolderProblem(""), "");
+  const test::CliResult m = test::runFssim("model models/fss_marsman_nominal.yaml -o '" +
+                                           (dir / "m.xml").string() + "'");
+  EXPECT_EQ(m.exit_code, 0) << m.output;
+}
+
+// A bare file name for -o (no folder part) writes in the current folder: the folder check took
+// its parent "" for a folder that is not writable (a new user's finding).
+TEST(CliHardening, OutputFileWithoutAFolderIsWrittenInTheCurrentFolder) {
+  test::TempDir dir("h_obare");
+  const std::string models = std::string(FSSIM_SOURCE_DIR) + "/models/fss_marsman_nominal.yaml";
+  const std::string cmd = "cd '" + dir.path().string() + "' && '" + FSSIM_BINARY + "' model '" +
+                          models + "' -o nom.xml 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "nom.xml"));
 }
 
 TEST(CliHardening, AMistypedCommandGetsASuggestion) {
