@@ -16,7 +16,6 @@ GroundStation::GroundStation(const CommandPlan* plan, const Eigen::VectorXd& q_i
 
 void GroundStation::reset() {
   q_heard_ = q0_;
-  t_heard_.assign(q0_.size(), -1.0);
 }
 
 double GroundStation::command(int link, double t) const {
@@ -24,12 +23,10 @@ double GroundStation::command(int link, double t) const {
   return groundStationCommand(*plan_, link, t, h_, q_heard_[static_cast<std::size_t>(link)]);
 }
 
-void GroundStation::receive(int link, double t_sent, double position) {
-  const auto i = static_cast<std::size_t>(link);
-  if (t_sent > t_heard_[i]) {  // a reordered older datagram does not override a newer one
-    t_heard_[i] = t_sent;
-    q_heard_[i] = position;
-  }
+void GroundStation::receive(int link, double position) {
+  // The last datagram to arrive: the packet carries no send time or sequence number, so a real
+  // ground station cannot tell a held-back older datagram from a newer one.
+  q_heard_[static_cast<std::size_t>(link)] = position;
 }
 
 }  // namespace fssim

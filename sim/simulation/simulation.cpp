@@ -228,7 +228,7 @@ void Simulation::collectTelemetry() {
     double t_sent = 0.0;
     while (dev_->receiveTelemetry(i, tm, &t_sent)) {
       received_.push_back({i, t_sent, t, tm});
-      gs_.receive(i, t_sent, tm.position);
+      gs_.receive(i, tm.position);
       if (ctl_) ctl_->receive(i, t_sent, tm.position, tm.velocity);
     }
   }

@@ -112,9 +112,7 @@ void GroundClient::drain(double t_row) {
         }
         if (const auto tm = devices::parseTelemetry(d)) {
           row.ok = true;
-          // The newest arrival is what a real ground station has heard (no send times on UDP).
-          gs_.receive(static_cast<int>(k), arrivals_, tm->position);
-          arrivals_ += 1.0;
+          gs_.receive(static_cast<int>(k), tm->position);  // the last arrival is what it heard
         }
       }
       rx_.push_back(row);

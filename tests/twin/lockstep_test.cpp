@@ -26,9 +26,7 @@ struct Recordings {
 
 // Runs `name` through fssim run and through the twin commanded over UDP; writes both recordings
 // with the writers of `fssim run` and reads them back.
-Recordings runBoth(const std::string& name) {
-  const auto scenario =
-      std::make_shared<const Scenario>(loadScenario(test::sourceDir() / "scenarios" / name));
+Recordings runBoth(const std::shared_ptr<const Scenario>& scenario) {
   test::TempDir dir("twin_lockstep");
   RunOptions ro;
   ro.write_files = false;
@@ -62,6 +60,11 @@ Recordings runBoth(const std::string& name) {
   out.counters = tw->counters();
   out.commands = tw->recorder().commands();
   return out;
+}
+
+Recordings runBoth(const std::string& name) {
+  return runBoth(
+      std::make_shared<const Scenario>(loadScenario(test::sourceDir() / "scenarios" / name)));
 }
 
 void expectMeaningful(const Recordings& r, int links, long ticks) {
@@ -99,6 +102,26 @@ TEST(TwinLockstep, ClosedLoopTargetsOnReceivedTelemetryEqualFssimRun) {
   const StateSamples& st = r.twin_result.state;
   for (const char* q : {"q_A", "q_B", "q_C", "q_D"})  // back to zero by the target loop
     EXPECT_LT(std::abs(st.at(st.rows() - 1, st.column(q))), 0.02) << q;
+}
+
+// Telemetry held back behind the next datagram, under a position target that closes on it. The
+// packet carries no send time or sequence number, so the ground station over UDP takes the last
+// datagram to arrive; fssim run's emulated ground station took the one sent last and differed
+// (a new user's finding: from t = 4.13 s on a target scenario with reorder 0.1).
+TEST(TwinLockstep, ReorderedTelemetryUnderATargetEqualsFssimRun) {
+  test::MujocoWarningGuard guard;
+  test::TempDir dir("twin_lockstep_reorder");
+  std::string text = test::readText(test::sourceDir() / "scenarios" / "all_joints.yaml");
+  const std::string tb = "testbed: models/fss_marsman_nominal.yaml";
+  text.replace(text.find(tb), tb.size(),
+               "testbed: " + (test::sourceDir() / "models" / "fss_marsman_nominal.yaml").string() +
+                   "\ndevices: {telemetry: {reorder: 0.3}}");
+  test::writeText(dir / "reordered.yaml", text);
+  const auto scenario = std::make_shared<const Scenario>(loadScenario(dir / "reordered.yaml"));
+  const Recordings r = runBoth(scenario);
+  EXPECT_GT(r.twin_result.links[0].packets_sent, 0);
+  EXPECT_TRUE(r.state == r.run_state) << "state.csv differs";
+  EXPECT_TRUE(r.telemetry == r.run_telemetry) << "telemetry.csv differs";
 }
 
 }  // namespace

@@ -33,9 +33,11 @@ class GroundStation {
   }
   /// The plan's command for `link` at the tick at time t [rad/s] (0 without a plan).
   double command(int link, double t) const;
-  /// A datagram from `link` sent at t_sent with `position` [rad] arrived and passed the checksum.
-  void receive(int link, double t_sent, double position);
-  /// Newest heard position of `link` [rad] (q_initial until the first datagram).
+  /// A datagram from `link` with `position` [rad] arrived and passed the checksum. The last to
+  /// arrive is what the ground station has heard: the packet carries no send time or sequence
+  /// number, so a datagram held back behind a newer one (reordering) overrides it, as in the lab.
+  void receive(int link, double position);
+  /// Last heard position of `link` [rad] (q_initial until the first datagram).
   double heardPosition(int link) const { return q_heard_[static_cast<std::size_t>(link)]; }
   const std::vector<double>& heardPositions() const { return q_heard_; }
   /// Back to the state of construction.
@@ -46,7 +48,7 @@ class GroundStation {
 
  private:
   const CommandPlan* plan_ = nullptr;
-  std::vector<double> q0_, q_heard_, t_heard_;
+  std::vector<double> q0_, q_heard_;
   std::vector<char> loop_links_;
   long steps_per_tick_ = 0;
   double h_ = 0.0;

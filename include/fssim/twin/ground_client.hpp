@@ -136,7 +136,6 @@ class GroundClient {
   Clock::time_point wall0_{};
   uint64_t commands_total_ = 0, tlm_total_ = 0, vicon_total_ = 0, twin_tlm_ = 0;
   long ticks_ = 0, ticks_skipped_ = 0, vicon_bad_ = 0;
-  double arrivals_ = 0.0;  ///< arrival order, for GroundStation::receive
   std::vector<TelemetryRow> rx_;
   std::vector<Clock::time_point> rx_at_;
   std::vector<SentCommand> sent_;
