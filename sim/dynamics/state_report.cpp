@@ -33,13 +33,22 @@ json list(const Eigen::VectorXd& v) {
   return a;
 }
 
-// An InputError naming `key` when a value of `v` is NaN or infinite (the command line's
-// "'nan' is not a finite number", for callers that pass numbers: Python).
+// Largest magnitude of a state value [rad, m, rad/s, m/s]: beyond it sin/cos keep no digits
+// of the angle and products of rates overflow to inf/NaN (1e308 gave a report of nulls).
+constexpr double kMaxStateValue = 1e6;
+
+// An InputError naming `key` when a value of `v` is NaN, infinite or beyond kMaxStateValue (the
+// command line's "'nan' is not a finite number", for callers that pass numbers: Python).
 void requireFinite(const Eigen::VectorXd& v, const StateQuery& q, const std::string& key) {
-  for (Eigen::Index i = 0; i < v.size(); ++i)
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
     if (!std::isfinite(v[i]))
       throw InputError(q.source, 0, key,
                        fmt::format("value {} is {}: not a finite number", i + 1, v[i]));
+    if (std::abs(v[i]) > kMaxStateValue)
+      throw InputError(q.source, 0, key,
+                       fmt::format("value {} is {:g}: beyond +-{:g} (rad, m, rad/s, m/s)", i + 1,
+                                   v[i], kMaxStateValue));
+  }
 }
 
 // `v`, or zeros when empty; an InputError naming `key` when it has not n values.

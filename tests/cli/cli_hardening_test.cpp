@@ -64,6 +64,14 @@ TEST(CliHardening, DynamicsRefusesNonFiniteAndNamesTheFlag) {
     EXPECT_THAT(r.output, Not(HasSubstr("command line"))) << v;
     EXPECT_THAT(r.output, Not(HasSubstr("null"))) << v;
   }
+  // Finite but beyond any state: the report was all nulls (inf - inf), exit 0.
+  for (const char* flags : {"--q 1e308,0,0,0", "--qdot 0,0,-1e300,0", "--base 1e200,0,0"}) {
+    const test::CliResult big =
+        test::runFssim(std::string("dynamics models/fss_marsman_nominal.yaml ") + flags);
+    EXPECT_EQ(big.exit_code, 2) << flags << ": " << big.output;
+    EXPECT_THAT(big.output, HasSubstr("beyond +-1e+06")) << flags;
+    EXPECT_THAT(big.output, Not(HasSubstr("null"))) << flags;
+  }
   const test::CliResult r = test::runFssim("dynamics models/fss_marsman_nominal.yaml --qdot '1;2'");
   EXPECT_THAT(r.output, HasSubstr("error: --qdot: '1;2' is not a number"));
 }
