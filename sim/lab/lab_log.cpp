@@ -155,12 +155,16 @@ const char* toString(Stream s) {
   return "?";
 }
 
+std::string fileHash(const fs::path& file) {
+  return fmt::format("fnv1a64:{:016x}", sweep::fnv1a(readFile(file)));
+}
+
 LabLayout layoutOf(const std::string& testbed) {
   const fs::path path = fs::exists(testbed) ? fs::path(testbed) : shippedFile(testbed);
   const Testbed tb = loadTestbed(path.string());
   LabLayout l;
   l.testbed = testbed;
-  l.testbed_hash = fmt::format("fnv1a64:{:016x}", sweep::fnv1a(readFile(path)));
+  l.testbed_hash = fileHash(path);
   l.vicon_objects = twin::viconObjectNames(tb);
   for (const auto& L : tb.links) {
     l.links.push_back(L.name);

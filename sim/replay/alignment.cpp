@@ -30,6 +30,27 @@ double medianOf(const std::vector<double>& v, std::size_t from, std::size_t n) {
   return w[n / 2];
 }
 
+// A gap between two datagrams of a stream beyond kMaxGapPeriods of its own period (the median
+// interval per index): a host clock that jumped, or an absurd timestamp (one would lengthen the
+// replay to it). Refused at the datagram after the gap.
+void checkGaps(const LogStreams& s, const Series& x, const std::string& what) {
+  std::vector<double> per;
+  for (std::size_t i = 1; i < x.h.size(); ++i)
+    if (x.n[i] > x.n[i - 1])
+      per.push_back(static_cast<double>(x.h[i] - x.h[i - 1]) / (x.n[i] - x.n[i - 1]));
+  if (per.empty()) return;
+  const double p = medianOf(per, 0, per.size());
+  for (std::size_t i = 1; i < x.h.size(); ++i) {
+    const double gap = static_cast<double>(x.h[i] - x.h[i - 1]);
+    if (gap > kMaxGapPeriods * std::max(p, 1.0))
+      recordError(s, x.rec[i],
+                  fmt::format("{}: nothing for {:.3f} s after record {} (more than {:.0f} of its "
+                              "periods of {:.3f} ms): the host clock jumped, or a timestamp is "
+                              "absurd; cut the log there",
+                              what, gap * 1e-9, x.rec[i - 1], kMaxGapPeriods, p * 1e-6));
+  }
+}
+
 // A host clock jump is a step in the level of the residuals: the median of the kJumpWindow
 // residuals after a datagram minus that of the kJumpWindow before it beyond `limit_ns`
 // (one late datagram, or a short burst of them, is not). Refused at the largest step.
@@ -39,6 +60,7 @@ ClockFit fitChecked(const LogStreams& s, const Series& x, double limit_ns,
     throw InputError(
         s.datagrams_file.string(), 0, what,
         fmt::format("{}: fewer than two datagrams, its clock cannot be estimated", what));
+  checkGaps(s, x, what);
   const ClockFit f = fitLine(x.n, x.h);
   const std::size_t w = kJumpWindow, n = x.h.size();
   if (n < 2 * w) return f;
@@ -145,7 +167,7 @@ void mapTicks(const LogStreams& s, Alignment& a) {
 void fitVicon(const LogStreams& s, Alignment& a, double dt) {
   Series x;
   for (const ViconFrame& f : s.frames) {
-    x.n.push_back(static_cast<double>(f.frame) - static_cast<double>(s.frames.front().frame));
+    x.n.push_back(static_cast<double>(f.index - s.frames.front().index));
     x.h.push_back(f.t_ns);
     x.rec.push_back(f.record);
   }
@@ -160,7 +182,7 @@ void fitVicon(const LogStreams& s, Alignment& a, double dt) {
   const double period_s = a.vicon.period_ns / a.ns_per_s;
   j["rate_hz"] = period_s > 0 ? 1.0 / period_s : 0.0;
   const double f_origin = (a.h0_ns - a.vicon.a_ns) / a.vicon.period_ns;  // frames since first
-  j["frame_at_t0"] = static_cast<double>(s.frames.front().frame) + f_origin;
+  j["frame_at_t0"] = static_cast<double>(s.frames.front().index) + f_origin;
   // The nearest frame's arrival minus the links' tick-0 arrival (host): the offset of Vicon's
   // frame grid from the links' ticks, their latency difference modulo a frame.
   j["vs_links_ms"] = (std::round(f_origin) - f_origin) * a.vicon.period_ns * 1e-6;
@@ -172,12 +194,14 @@ void fitVicon(const LogStreams& s, Alignment& a, double dt) {
 double Alignment::commandTime(std::size_t k, int64_t h_ns) const {
   const std::vector<double>& arr = arrival[k];
   const double h = static_cast<double>(h_ns), period = period_ns / ns_per_s;
-  const auto it = std::lower_bound(arr.begin(), arr.end(), h);
+  // The first tick whose telemetry arrived after h: a command stamped at a tick's very arrival
+  // (a reply to it) reaches the firmware after that tick.
+  const auto it = std::upper_bound(arr.begin(), arr.end(), h);
   if (it == arr.begin()) return std::min(timeOf(h_ns), 0.0);  // waiting at tick 0
   const auto m = static_cast<double>(it - arr.begin());
   if (it == arr.end()) return std::max(timeOf(h_ns), (m - 1.0) * period + dt);  // after the last
-  const double f = (h - *(it - 1)) / (*it - *(it - 1));                         // in (0, 1]
-  return (m - 1.0 + f) * period;
+  const double f = (h - *(it - 1)) / (*it - *(it - 1));                         // in [0, 1)
+  return std::max((m - 1.0 + f) * period, (m - 1.0) * period + dt);
 }
 
 Alignment align(const LogStreams& s, double fw_period_s, double dt) {

@@ -29,7 +29,8 @@ struct Alignment {
   nlohmann::ordered_json json;   ///< summary.json's `clocks`
   /// The replay time at which a command sent to link k at host time h reaches its firmware
   /// [s]: between the ticks whose telemetry arrived just before and just after h (linear in h
-  /// between those arrivals), so it is taken by the first tick whose telemetry came after it.
+  /// between those arrivals), so it is taken by the first tick whose telemetry came after it
+  /// (one stamped at an arrival's very instant, a reply to that telemetry, by the next tick).
   /// Before tick 0's arrival: min(timeOf(h), 0).
   double commandTime(std::size_t k, int64_t h_ns) const;
   /// The replay time of host time h on the links' mean clock [s].

@@ -3,7 +3,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <numeric>
 
 #include "fssim/devices/telemetry.hpp"
 #include "fssim/twin/vicon_stream.hpp"
@@ -67,16 +70,64 @@ void addTelemetry(LogStreams& s, const lab::Record& r, int64_t record) {
       {record, r.t_ns, t->position, t->velocity, t->torque});
 }
 
+// The Vicon frames' numbering: the host period of one frame number [ns] (the median over
+// consecutive frames of the arrival interval per number, increments of 1 to 10) and the offset
+// added to Tracker's numbers since the last jump in them.
+struct ViconNumbering {
+  double period_ns = 0.0;
+  int64_t offset = 0;
+};
+
+ViconNumbering viconNumbering(const lab::LabLog& log) {
+  std::vector<double> per;
+  int64_t f0 = -1, h0 = 0;
+  for (const lab::Record& r : log.records) {
+    if (r.stream != lab::Stream::Vicon) continue;
+    const auto d = twin::decodeViconDatagram(r.payload);
+    if (!d) continue;
+    const int64_t df = static_cast<int64_t>(d->frame) - f0;
+    if (f0 >= 0 && df >= 1 && df <= 10 && r.t_ns > h0)
+      per.push_back(static_cast<double>(r.t_ns - h0) / static_cast<double>(df));
+    f0 = d->frame;
+    h0 = r.t_ns;
+  }
+  ViconNumbering n;
+  if (per.empty()) return n;
+  std::nth_element(per.begin(), per.begin() + static_cast<std::ptrdiff_t>(per.size() / 2),
+                   per.end());
+  n.period_ns = per[per.size() / 2];
+  return n;
+}
+
+// The index of a frame numbered `frame` arriving at h: Tracker's number plus the offset, unless
+// the number jumps against the arrivals (ahead of what they say by more than kViconNumberJumpS,
+// or back by more than that: a renumbered stream, a corrupt number): then the count continues
+// from the previous frame by its arrival interval (a gap, as a lost telemetry tick is).
+int64_t frameIndex(LogStreams& s, ViconNumbering& num, uint32_t frame, int64_t h) {
+  int64_t idx = static_cast<int64_t>(frame) + num.offset;
+  if (s.frames.empty() || num.period_ns <= 0.0) return idx;
+  const ViconFrame& prev = s.frames.back();
+  const double by_time = static_cast<double>(h - prev.t_ns) / num.period_ns;
+  const double tol = kViconNumberJumpS * 1e9 / num.period_ns;
+  const auto df = static_cast<double>(idx - prev.index);
+  if (df <= by_time + tol && df >= -tol) return idx;
+  const int64_t fixed = prev.index + std::max<int64_t>(1, std::llround(by_time));
+  num.offset += fixed - idx;
+  ++s.vicon_renumbered;
+  return fixed;
+}
+
 // A frame's datagram: a new frame, the next part of the current one, or a repeat (dropped).
 void addVicon(LogStreams& s, const lab::Record& r, int64_t record,
-              const std::vector<std::string>& names) {
+              const std::vector<std::string>& names, ViconNumbering& num) {
   const auto d = twin::decodeViconDatagram(r.payload);
   if (!d) {
     ++s.vicon_malformed;
     return;
   }
-  const bool same = !s.frames.empty() && d->frame == s.frames.back().frame;
-  if (!s.frames.empty() && d->frame < s.frames.back().frame) {
+  const int64_t idx = frameIndex(s, num, d->frame, r.t_ns);
+  const bool same = !s.frames.empty() && idx == s.frames.back().index;
+  if (!s.frames.empty() && idx < s.frames.back().index) {
     ++s.vicon_frame_again;  // reordered or stale
     return;
   }
@@ -97,6 +148,7 @@ void addVicon(LogStreams& s, const lab::Record& r, int64_t record,
     f->record = record;
     f->t_ns = r.t_ns;
     f->frame = d->frame;
+    f->index = idx;
     f->objects.resize(names.size());
   }
   for (const twin::ViconObject& o : d->objects) {
@@ -107,6 +159,49 @@ void addVicon(LogStreams& s, const lab::Record& r, int64_t record,
                         std::isfinite(o.rot_rad[2]);
     p = {finite, o.trans_mm[0] * 1e-3, o.trans_mm[1] * 1e-3, o.rot_rad[2]};
   }
+}
+
+// A link's side of a row: where its telemetry came from, where a command went.
+const twin::Endpoint& linkSide(const lab::Record& r) {
+  return r.stream == lab::Stream::Telemetry ? r.src : r.dst;
+}
+
+// The `link` column against the addresses: every link is its own host (TWIN.md, "Addresses and
+// ports"; both recorders refuse two links on one endpoint), so the rows of one link-side
+// endpoint are one link's. A row labelled otherwise than most of its endpoint's rows is a
+// relabelled row: refused (it would be compared as another link's).
+void checkLinkLabels(const LogStreams& s, const lab::LabLog& log) {
+  std::map<std::pair<std::string, int>, std::vector<int64_t>> rows;  // endpoint -> per link
+  const std::size_t nl = log.manifest.layout.links.size();
+  for (const lab::Record& r : log.records) {
+    if (r.stream == lab::Stream::Vicon) continue;
+    auto& n = rows[{linkSide(r).addr.str(), linkSide(r).port}];
+    n.resize(nl, 0);
+    ++n[static_cast<std::size_t>(r.link)];
+  }
+  for (std::size_t i = 0; i < log.records.size(); ++i) {
+    const lab::Record& r = log.records[i];
+    if (r.stream == lab::Stream::Vicon) continue;
+    const auto& n = rows[{linkSide(r).addr.str(), linkSide(r).port}];
+    const auto most = static_cast<std::size_t>(std::max_element(n.begin(), n.end()) - n.begin());
+    if (most == static_cast<std::size_t>(r.link)) continue;
+    const auto& names = log.manifest.layout.links;
+    recordError(s, static_cast<int64_t>(i),
+                fmt::format("its link column says link {} ({}), but {} ({} of this {}) is link "
+                            "{}'s ({}) in {} of its {} rows: a relabelled row",
+                            r.link, names[static_cast<std::size_t>(r.link)], linkSide(r).str(),
+                            r.stream == lab::Stream::Telemetry ? "the source" : "the destination",
+                            lab::toString(r.stream), most, names[most], n[most],
+                            std::accumulate(n.begin(), n.end(), int64_t{0})));
+  }
+}
+
+// An exact copy of the previous datagram of its socket (the same bytes and addresses) within
+// kDuplicateNs of it: the network (a mirrored switch port, a capture on two interfaces)
+// delivered it twice.
+bool exactCopy(const lab::Record& r, const lab::Record* prev) {
+  return prev && r.t_ns - prev->t_ns <= kDuplicateNs && r.payload == prev->payload &&
+         r.src == prev->src && r.dst == prev->dst;
 }
 
 void checkComplete(const LogStreams& s, const std::vector<std::string>& links) {
@@ -152,14 +247,22 @@ LogStreams decodeStreams(const lab::LabLog& log, const std::filesystem::path& di
   const auto& layout = log.manifest.layout;
   s.commands.resize(layout.links.size());
   s.telemetry.resize(layout.links.size());
-  // Per stream and link (Vicon: link -1, slot 0).
+  checkLinkLabels(s, log);
+  // Per stream and link (Vicon: link -1, slot 0): the last timestamp, the last record kept.
   std::vector<int64_t> last(3 * (layout.links.size() + 1), INT64_MIN);
+  std::vector<const lab::Record*> kept(last.size(), nullptr);
+  ViconNumbering num = viconNumbering(log);
   for (std::size_t i = 0; i < log.records.size(); ++i) {
     const lab::Record& r = log.records[i];
     const auto rec = static_cast<int64_t>(i);
     const std::size_t slot = static_cast<std::size_t>(r.stream) * (layout.links.size() + 1) +
                              static_cast<std::size_t>(r.link + 1);
     checkTime(s, r, rec, last[slot]);
+    if (exactCopy(r, kept[slot])) {
+      ++s.duplicates;
+      continue;
+    }
+    kept[slot] = &r;
     switch (r.stream) {
       case lab::Stream::Command:
         addCommand(s, r, rec);
@@ -168,7 +271,7 @@ LogStreams decodeStreams(const lab::LabLog& log, const std::filesystem::path& di
         addTelemetry(s, r, rec);
         break;
       case lab::Stream::Vicon:
-        addVicon(s, r, rec, layout.vicon_objects);
+        addVicon(s, r, rec, layout.vicon_objects, num);
         break;
     }
   }

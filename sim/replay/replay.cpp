@@ -270,7 +270,8 @@ std::vector<uint8_t> choosePending(const LogStreams& s, const Alignment& a, Simu
 
 ReplayResult runReplay(const ReplayOptions& opt) {
   const lab::LabLog log = lab::readLabLog(opt.log_dir);
-  const std::unique_ptr<Simulation> model = openModel(opt, log);
+  ReplayedTestbed tb;
+  const std::unique_ptr<Simulation> model = openModel(opt, log, tb);
   const LogStreams s = decodeStreams(log, opt.log_dir);
   const Scenario& sc = model->scenario();
   const double fw_period = 1.0 / sc.testbed.links.front().servo.firmware_rate_hz;
@@ -293,7 +294,8 @@ ReplayResult runReplay(const ReplayOptions& opt) {
   j["log_testbed"] = layout.testbed;
   j["log_testbed_hash"] = layout.testbed_hash;
   j["scenario"] = opt.scenario.string();
-  j["testbed"] = sc.testbed_file;
+  j["testbed"] = tb.file;
+  j["testbed_hash"] = tb.hash;
   j["timestep_s"] = sc.timestep;
   j["steps"] = sim->totalSteps();
   j["replayed_s"] = r.simulated_s;
@@ -303,6 +305,7 @@ ReplayResult runReplay(const ReplayOptions& opt) {
   j["clocks"]["vicon"]["latency_vs_links_s"] = -lag.shift * a.dt;
   j["clocks"]["vicon"]["latency_vs_links_host_ms"] = -lag.shift * a.dt * a.ns_per_s * 1e-6;
   j["clocks"]["vicon"]["latency_determined"] = lag.determined;
+  j["clocks"]["vicon"]["latency_at_search_edge"] = lag.at_edge;
   j["clocks"]["vicon"]["rate_hz_from_motion"] =
       j["clocks"]["vicon"]["rate_hz"].get<double>() / (1.0 + lag.drift);
   j["clocks"]["vicon"]["lag_cost_m2"] = {{"best", lag.cost_best},
@@ -316,7 +319,9 @@ ReplayResult runReplay(const ReplayOptions& opt) {
   j["dropped"] = {{"command_bad", s.command_bad},
                   {"telemetry_bad", s.telemetry_bad},
                   {"vicon_malformed", s.vicon_malformed},
-                  {"vicon_frame_again", s.vicon_frame_again}};
+                  {"vicon_frame_again", s.vicon_frame_again},
+                  {"duplicates", s.duplicates}};
+  j["clocks"]["vicon"]["renumbered"] = s.vicon_renumbered;
   j["segments"] = run.segments().json(r.simulated_s);
   j["residuals"] = run.stats().json();
   j["provenance"] = provenanceJson();

@@ -16,7 +16,40 @@ namespace fssim::replay {
 
 namespace fs = std::filesystem;
 
-std::unique_ptr<Simulation> openModel(const ReplayOptions& opt, const lab::LabLog& log) {
+namespace {
+
+// The manifest's testbed file: as written when absolute; else in the log folder, the current
+// folder, the data folders (the first that holds it); its hash the manifest's.
+fs::path manifestTestbed(const ReplayOptions& opt, const lab::LabLog& log) {
+  const std::string& tb = log.manifest.layout.testbed;
+  const std::string mfile = (opt.log_dir / lab::kManifestFile).string();
+  fs::path path = tb;
+  if (path.is_relative())
+    for (const fs::path& p : {opt.log_dir / tb, fs::path(tb)})
+      if (fs::is_regular_file(p)) {
+        path = p;
+        break;
+      }
+  if (!fs::is_regular_file(path)) path = shippedFile(tb);
+  if (!fs::is_regular_file(path))
+    throw InputError(mfile, 0, "testbed",
+                     fmt::format("the testbed file '{}' is not in the log folder, the current "
+                                 "folder or the data folders (or give --scenario)",
+                                 tb));
+  const std::string hash = lab::fileHash(path);
+  if (hash != log.manifest.layout.testbed_hash)
+    throw InputError(mfile, 0, "testbed_hash",
+                     fmt::format("the log was recorded with testbed '{}' of hash {}, but {} has "
+                                 "{}: another or a changed file (copy the log's testbed into "
+                                 "the log folder, or give --scenario to replay another model)",
+                                 tb, log.manifest.layout.testbed_hash, path.string(), hash));
+  return path;
+}
+
+}  // namespace
+
+std::unique_ptr<Simulation> openModel(const ReplayOptions& opt, const lab::LabLog& log,
+                                      ReplayedTestbed& file) {
   std::unique_ptr<Simulation> sim;
   OpenOptions o;
   o.run_plan = false;
@@ -27,11 +60,13 @@ std::unique_ptr<Simulation> openModel(const ReplayOptions& opt, const lab::LabLo
       throw InputError(opt.scenario.string(), 0, "control",
                        "a replay feeds the log's commands; the scenario's closed loops would "
                        "command the links too (remove the control: section)");
+    file.file = sim->scenario().testbed_file;
   } else {
-    const std::string& tb = log.manifest.layout.testbed;
-    const fs::path path = fs::exists(tb) ? fs::path(tb) : shippedFile(tb);
+    const fs::path path = manifestTestbed(opt, log);
     sim = std::make_unique<Simulation>(loadTestbed(path.string()), TestbedOptions{});
+    file.file = path.string();
   }
+  file.hash = fs::is_regular_file(file.file) ? lab::fileHash(file.file) : "";
   const Testbed& tb = sim->model().testbed();
   std::vector<std::string> links;
   for (const auto& L : tb.links) links.push_back(L.name);

@@ -109,7 +109,11 @@ ViconLag ViconPass::estimateLag(const LogStreams& s, const Alignment& a, long ma
   lag.cost_best = std::numeric_limits<double>::infinity();
   worst = std::max(worst, search(s, a, fine, s0, 0.1, 10, d0, 0.2 * delta, 5, lag));
   lag.determined = worst - lag.cost_best > kDeterminedM2 * static_cast<double>(s.frames.size());
-  if (!lag.determined) lag = {0.0, 0.0, false, lag.cost_unshifted, lag.cost_unshifted};
+  if (!lag.determined) return {0.0, 0.0, false, false, lag.cost_unshifted, lag.cost_unshifted};
+  // The least cost at the edge of the range searched: the truth may lie beyond it.
+  lag.at_edge = std::abs(lag.shift) >= static_cast<double>(max_shift) - 0.5 ||
+                (nd > 0 && std::abs(lag.drift) >= (static_cast<double>(nd) - 0.5) * delta);
+  lag.determined = !lag.at_edge;
   return lag;
 }
 

@@ -16,7 +16,8 @@
 // estimate (the centre of the candidates within round-off of the least: rounding to whole
 // steps makes the least a small region; the coarse grid's ties go to the smallest |d|, |s|). When
 // the cost does not vary by more than (1 um)^2 per frame over the candidates (nothing moved
-// enough), the lag is undetermined and s = d = 0.
+// enough), the lag is undetermined and s = d = 0; when the least lies at the edge of the range
+// searched, the lag found is used but not determined either (the truth may lie beyond).
 
 #include <cstdint>
 #include <vector>
@@ -35,7 +36,11 @@ inline constexpr long kMaxDrifts = 40;
 struct ViconLag {
   double shift = 0.0;       ///< frames compared at their step + shift (at the first frame)
   double drift = 0.0;       ///< plus drift x (steps since the first frame)
-  bool determined = false;  ///< the cost varies with the candidates
+  /// The cost varies with the candidates and its least is inside the range searched.
+  bool determined = false;
+  /// The least cost lies at the edge of the range (|s| within half a step of S, |d| within half
+  /// a grid step of the largest drift): the (s, d) found are used, but not determined.
+  bool at_edge = false;
   double cost_best = 0.0, cost_unshifted = 0.0;  ///< sum of squared residuals [m^2]
 };
 

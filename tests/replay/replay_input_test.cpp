@@ -112,13 +112,16 @@ TEST(ReplayInput, GapsDuplicatesAndReorderedDatagramsAreRepaired) {
   // Gaps: five telemetry datagrams of link C in a row, twenty Vicon frames.
   for (int n = 0; n < 5; ++n) drop(nth(log, lab::Stream::Telemetry, 6, 2));
   for (int n = 0; n < 20; ++n) drop(nth(log, lab::Stream::Vicon, 90));
-  // Duplicates, right behind the original: telemetry of link B, a Vicon frame.
+  // Duplicates, right behind the original: telemetry of link B, a Vicon frame; each once as an
+  // exact copy 20 us later (delivered twice: kDuplicateNs), once 2 ms later (sent twice).
   for (const auto& [s, k, l] :
        {std::tuple{lab::Stream::Telemetry, 9, 1}, {lab::Stream::Vicon, 40, -2}}) {
     const std::size_t i = nth(log, s, k, l);
-    lab::Record copy = log.records[i];
-    copy.t_ns += 20'000;
-    log.records.insert(log.records.begin() + static_cast<long>(i) + 1, copy);
+    for (const int64_t after : {int64_t{2'000'000}, int64_t{20'000}}) {
+      lab::Record copy = log.records[i];
+      copy.t_ns += after;
+      log.records.insert(log.records.begin() + static_cast<long>(i) + 1, copy);
+    }
   }
   // Reordered: link A's telemetry of tick 12 held back until just after tick 13's; two Vicon
   // frames swapped (their arrival times as recorded).
@@ -134,6 +137,7 @@ TEST(ReplayInput, GapsDuplicatesAndReorderedDatagramsAreRepaired) {
   const test::TempDir dir("replay_repair");
   const ReplayResult r = replayOf(log, dir);
   expectRoundOff(r);
+  EXPECT_EQ(r.summary["dropped"]["duplicates"].get<long>(), 2);          // the exact copies
   EXPECT_EQ(r.summary["clocks"]["telemetry_same_tick"].get<long>(), 2);  // the copy, the late one
   EXPECT_EQ(r.summary["dropped"]["vicon_frame_again"].get<long>(), 2);   // the copy, the swapped
   // Every other telemetry datagram compared: the clean log's, minus 5 lost, 1 late.
@@ -141,6 +145,146 @@ TEST(ReplayInput, GapsDuplicatesAndReorderedDatagramsAreRepaired) {
       std::count_if(clean.records.begin(), clean.records.end(),
                     [](const lab::Record& x) { return x.stream == lab::Stream::Telemetry; }));
   EXPECT_EQ(static_cast<long>(r.joint_rows.size() / r.joint_columns.size()), tel - 6);
+}
+
+// Index of the last record of `stream` (and link, unless -2).
+std::size_t lastOf(const lab::LabLog& log, lab::Stream stream, int link = -2) {
+  for (std::size_t i = log.records.size(); i-- > 0;)
+    if (log.records[i].stream == stream && (link == -2 || log.records[i].link == link)) return i;
+  return log.records.size();
+}
+
+std::size_t countOf(const lab::LabLog& log, lab::Stream stream) {
+  return static_cast<std::size_t>(
+      std::count_if(log.records.begin(), log.records.end(),
+                    [&](const lab::Record& x) { return x.stream == stream; }));
+}
+
+// One absurd timestamp at a stream's end lengthened the replay to it (+1e6 s: std::bad_alloc,
+// exit 1): a gap beyond kMaxGapPeriods of the stream's period is refused at the record after it.
+TEST(ReplayInput, AGapFarBeyondAStreamsRateIsRefused) {
+  test::TwinLogSpec spec;
+  spec.duration = 1.0;
+  const lab::LabLog good = test::makeTwinLog(spec);
+  for (const auto& [stream, link, late_s] : {std::tuple{lab::Stream::Telemetry, 2, 1000.0},
+                                             {lab::Stream::Telemetry, 0, 1e6},
+                                             {lab::Stream::Vicon, -2, 1000.0}}) {
+    lab::LabLog log = good;
+    const std::size_t i = lastOf(log, stream, link);
+    log.records[i].t_ns += static_cast<int64_t>(late_s * 1e9);
+    const std::string m = refusal(log, "datagrams.csv");
+    EXPECT_THAT(m, HasSubstr(fmt::format(":{}: key 'record {}'", i + 2, i)));
+    EXPECT_THAT(m, HasSubstr("the host clock jumped, or a timestamp is absurd"));
+  }
+}
+
+// A Vicon frame number that jumped skewed the Vicon clock fit (the frames after a single corrupt
+// number were dropped as older; a renumbering near the end bent the line): a jump against the
+// arrivals is a gap, the count continues by the arrivals, and the residuals stay at round-off.
+TEST(ReplayInput, AViconFrameNumberThatJumpsIsRebasedOnTheArrivals) {
+  test::TwinLogSpec spec;
+  spec.duration = 2.0;
+  const lab::LabLog good = test::makeTwinLog(spec);
+  // (first frame, frames, by): the rest renumbered from the middle; from 5 frames before the
+  // end (fewer than a clock-jump window); one corrupt number; a restart from 0 (back).
+  for (const auto& [from, count, by] :
+       {std::tuple{100, 1000, 1000}, {196, 1000, 1000}, {120, 1, 1000}, {150, 1000, -150}}) {
+    SCOPED_TRACE(::testing::Message() << "from " << from << " by " << by);
+    lab::LabLog log = good;
+    for (int n = from; n < from + count && n < 201; ++n) {
+      auto& p = log.records[nth(log, lab::Stream::Vicon, n)].payload;
+      const uint32_t f = static_cast<uint32_t>(n + by);
+      for (int b = 0; b < 4; ++b) p[static_cast<std::size_t>(b)] = static_cast<uint8_t>(f >> (8 * b));
+    }
+    const test::TempDir dir("replay_renumber");
+    const ReplayResult r = replayOf(log, dir);
+    expectRoundOff(r);
+    EXPECT_NEAR(r.summary["clocks"]["vicon"]["rate_hz"].get<double>(), spec.vicon_rate_hz, 0.01);
+    EXPECT_EQ(r.summary["clocks"]["vicon"]["renumbered"].get<long>(), count == 1 ? 2 : 1);
+    EXPECT_EQ(r.vicon_rows.size() / r.vicon_columns.size(), countOf(log, lab::Stream::Vicon));
+  }
+}
+
+// The link column was not checked against the addresses: a relabelled row was compared as
+// another link's. Telemetry of link C labelled B, a command to D labelled A: refused at the row.
+TEST(ReplayInput, ARowWhoseLinkIsNotItsEndpointsIsRefused) {
+  test::TwinLogSpec spec;
+  spec.duration = 1.0;
+  const lab::LabLog good = test::makeTwinLog(spec);
+  for (const auto& [stream, n, from, to] :
+       {std::tuple{lab::Stream::Telemetry, 4, 2, 1}, {lab::Stream::Command, 3, 3, 0}}) {
+    lab::LabLog log = good;
+    const std::size_t i = nth(log, stream, n, from);
+    ASSERT_LT(i, log.records.size());
+    log.records[i].link = to;
+    const std::string m = refusal(log, "datagrams.csv");
+    EXPECT_THAT(m, HasSubstr(fmt::format(":{}: key 'record {}'", i + 2, i)));
+    EXPECT_THAT(m, HasSubstr(fmt::format("link {}'s", from)));
+    EXPECT_THAT(m, HasSubstr("a relabelled row"));
+  }
+}
+
+// Every datagram delivered twice (a mirrored switch port, 1 us apart) was refused as a clock
+// step of 0.001 ms: the exact copies are dropped and counted, the float replays to round-off.
+TEST(ReplayInput, EveryDatagramDeliveredTwiceIsRepaired) {
+  test::TwinLogSpec spec;
+  spec.duration = 1.0;
+  const lab::LabLog good = test::makeTwinLog(spec);
+  lab::LabLog log = good;
+  log.records.clear();
+  for (const lab::Record& x : good.records) {
+    log.records.push_back(x);
+    log.records.push_back(x);
+    log.records.back().t_ns += 1'000;
+  }
+  const test::TempDir dir("replay_twice");
+  const ReplayResult r = replayOf(log, dir);
+  expectRoundOff(r);
+  EXPECT_EQ(r.summary["dropped"]["duplicates"].get<std::size_t>(), good.records.size());
+  EXPECT_EQ(r.joint_rows.size() / r.joint_columns.size(), countOf(good, lab::Stream::Telemetry));
+  EXPECT_EQ(r.summary["commands"]["fed"].get<std::size_t>(), countOf(good, lab::Stream::Command));
+}
+
+// A command stamped at the very arrival of its link's telemetry (a reply to it; a capture's us
+// timestamps tie) went to that tick (lower_bound): it belongs to the next, and replays to 0.
+TEST(ReplayInput, ACommandStampedAtATelemetryArrivalGoesToTheNextTick) {
+  test::TwinLogSpec spec;
+  spec.duration = 1.5;
+  lab::LabLog log = test::makeTwinLog(spec);
+  // Each command was sent half a period before the tick that took it: stamp it at the arrival
+  // of the telemetry of the tick before (the last before it).
+  long moved = 0;
+  for (lab::Record& c : log.records) {
+    if (c.stream != lab::Stream::Command) continue;
+    const lab::Record* before = nullptr;
+    for (const lab::Record& t : log.records)
+      if (t.stream == lab::Stream::Telemetry && t.link == c.link && t.t_ns < c.t_ns) before = &t;
+    if (!before) continue;
+    c.t_ns = before->t_ns;
+    ++moved;
+  }
+  ASSERT_GT(moved, 10);
+  const test::TempDir dir("replay_reply");
+  expectRoundOff(replayOf(log, dir));
+}
+
+// A lag or drift at the edge of its search was reported determined: Vicon 0.25 s later than
+// the links (the search spans a firmware period, 0.1 s), or its latency growing by 1 % (beyond
+// the drifts searched): `latency_determined` false, `latency_at_search_edge` true.
+TEST(ReplayInput, ALagOrDriftAtTheEdgeOfItsSearchIsNotDetermined) {
+  for (const auto& [latency_s, growth] : {std::pair{0.25, 0.0}, {2e-4, 0.01}}) {
+    test::TwinLogSpec spec;
+    spec.duration = 2.0;
+    spec.vicon_latency_s = latency_s;
+    spec.vicon_latency_growth = growth;
+    spec.command = [](int l, double t) { return l == 1 && t < 1.8 ? 0.4 : NAN; };
+    const test::TempDir dir("replay_edge");
+    const ReplayResult r = replayOf(test::makeTwinLog(spec), dir);
+    const auto& v = r.summary["clocks"]["vicon"];
+    SCOPED_TRACE(v.dump());
+    EXPECT_FALSE(v["latency_determined"].get<bool>());
+    EXPECT_TRUE(v["latency_at_search_edge"].get<bool>());
+  }
 }
 
 }  // namespace

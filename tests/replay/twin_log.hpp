@@ -26,6 +26,7 @@ struct TwinLogSpec {
   double speed = 1.0;             ///< simulated s per host s (the twin's --speed)
   double latency_s = 2e-4;        ///< telemetry transit [host s]
   double vicon_latency_s = 2e-4;  ///< Vicon transit [host s]
+  double vicon_latency_growth = 0.0;  ///< plus this x host time since t = 0 [host s per s]
   double jitter_s = 1e-4;         ///< plus uniform [0, jitter) [host s]
   double vicon_rate_hz = 100.0;
   uint64_t seed = 1;
@@ -36,7 +37,13 @@ struct TwinLogSpec {
   };
 };
 
-inline twin::Endpoint endpoint(const char* a, int port) { return {*twin::Ipv4::parse(a), port}; }
+inline twin::Endpoint endpoint(const std::string& a, int port) {
+  return {*twin::Ipv4::parse(a), port};
+}
+/// Link l's own endpoint, as the twin gives it (TWIN.md: 127.0.1.1 + l, port 4097).
+inline twin::Endpoint linkEndpoint(int l) {
+  return endpoint("127.0.1." + std::to_string(1 + l), 4097);
+}
 
 /// The log of a float of `spec` (records in host-time order).
 inline lab::LabLog makeTwinLog(const TwinLogSpec& spec) {
@@ -69,7 +76,7 @@ inline lab::LabLog makeTwinLog(const TwinLogSpec& spec) {
                              lab::Stream::Command,
                              l,
                              endpoint("127.0.0.1", 40000),
-                             endpoint("127.0.1.1", 4097),
+                             linkEndpoint(l),
                              {b.begin(), b.end()}});
     }
     sim.updateDevices();
@@ -79,14 +86,15 @@ inline lab::LabLog makeTwinLog(const TwinLogSpec& spec) {
       log.records.push_back({host(rx.t_received, spec.latency_s),
                              lab::Stream::Telemetry,
                              rx.link,
-                             endpoint("127.0.1.1", 4097),
+                             linkEndpoint(rx.link),
                              endpoint("127.0.0.1", 25010 + 10 * rx.link),
                              {b.begin(), b.end()}});
     }
     if (t + 1e-9 >= static_cast<double>(frame) / spec.vicon_rate_hz) {
       vicon.capture(sim);
       const int n = twin::encodeViconDatagram(static_cast<uint32_t>(frame), vicon.objects(), buf);
-      log.records.push_back({host(t, spec.vicon_latency_s),
+      const double lat = spec.vicon_latency_s + spec.vicon_latency_growth * t / spec.speed;
+      log.records.push_back({host(t, lat),
                              lab::Stream::Vicon,
                              -1,
                              endpoint("127.0.1.1", 50000),

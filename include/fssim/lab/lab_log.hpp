@@ -65,6 +65,9 @@ struct LabLayout {
   std::vector<double> max_command;
 };
 
+/// "fnv1a64:" + 16 hex digits of the FNV-1a 64 hash of the file's bytes (LabLayout::testbed_hash).
+std::string fileHash(const std::filesystem::path& file);
+
 /// The layout of a testbed file (models/*.yaml; a relative path is looked up in the data
 /// folders). InputError for a bad file.
 LabLayout layoutOf(const std::string& testbed);

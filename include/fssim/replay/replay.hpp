@@ -47,6 +47,12 @@ inline constexpr double kMovingRate = 1e-3;
 /// late frames from a loaded twin does not move a 9-frame median).
 inline constexpr double kViconJumpS = 0.01;
 
+/// A gap between two datagrams of one stream (a link's telemetry, the Vicon frames) longer than
+/// this many of the stream's own periods is refused: a host clock that jumped, or an absurd
+/// timestamp (one at the end would lengthen the replay to it) (10 s of 10 Hz telemetry, 1 s of
+/// 100 Hz Vicon).
+inline constexpr double kMaxGapPeriods = 100.0;
+
 struct ReplayOptions {
   std::filesystem::path log_dir;
   /// The scenario whose testbed, bearing, integrator, timestep and devices are replayed (its
