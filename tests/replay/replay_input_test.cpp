@@ -250,6 +250,11 @@ TEST(ReplayInput, EveryDatagramDeliveredTwiceIsRepaired) {
 TEST(ReplayInput, ACommandStampedAtATelemetryArrivalGoesToTheNextTick) {
   test::TwinLogSpec spec;
   spec.duration = 1.5;
+  // On every other tick only: a command one tick early would find the firmware's buffer empty.
+  spec.command = [](int l, double t) {
+    return l == 1 && std::lround(10.0 * t) % 2 == 0 && t < 1.3 ? 0.1 + 0.3 * std::sin(3.0 * t)
+                                                               : NAN;
+  };
   lab::LabLog log = test::makeTwinLog(spec);
   // Each command was sent half a period before the tick that took it: stamp it at the arrival
   // of the telemetry of the tick before (the last before it).
@@ -263,7 +268,7 @@ TEST(ReplayInput, ACommandStampedAtATelemetryArrivalGoesToTheNextTick) {
     c.t_ns = before->t_ns;
     ++moved;
   }
-  ASSERT_GT(moved, 10);
+  ASSERT_GE(moved, 5);
   const test::TempDir dir("replay_reply");
   expectRoundOff(replayOf(log, dir));
 }
