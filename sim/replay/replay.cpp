@@ -47,6 +47,9 @@ class Runner {
   long commandsOutOfRange() const { return out_of_range_; }
   long commandsSkipped() const { return skipped_; }
   long commandsTaken() const { return taken_; }
+  long commandsRefused() const { return refused_; }
+  /// Commands whose replay time is after the last step (never fed).
+  long commandsAfterEnd() const;
   const ViconLag& viconLag() const { return lag_; }
 
  private:
@@ -68,7 +71,7 @@ class Runner {
   ViconLag lag_;
   std::size_t n_objects_, n_links_;
   std::vector<uint8_t> feed_pending_;
-  long before_origin_ = 0, skipped_ = 0, fed_ = 0, out_of_range_ = 0, taken_ = 0;
+  long before_origin_ = 0, skipped_ = 0, fed_ = 0, out_of_range_ = 0, taken_ = 0, refused_ = 0;
   double fw_period_;
 };
 
@@ -188,6 +191,13 @@ double Runner::jointCost(std::size_t l) const {
   return c;
 }
 
+long Runner::commandsAfterEnd() const {
+  long n = 0;
+  for (std::size_t l = 0; l < n_links_; ++l)
+    n += static_cast<long>(s_.commands[l].size() - next_cmd_[l]);
+  return n;
+}
+
 long Runner::pending(std::size_t l) const {
   return static_cast<long>(std::count_if(cmd_t_[l].begin(), cmd_t_[l].end(),
                                          [&](double t) { return t < 0 && t > -fw_period_; }));
@@ -198,9 +208,10 @@ void Runner::run(long last) {
   for (long k = 0; k <= last; ++k) {
     feedCommands();
     sim_.updateDevices();
-    for (const devices::CommandEvent& e : sim_.commandEvents())
-      taken_ += e.kind == devices::CommandEvent::Kind::Taken ||
-                e.kind == devices::CommandEvent::Kind::Refused;
+    for (const devices::CommandEvent& e : sim_.commandEvents()) {
+      taken_ += e.kind == devices::CommandEvent::Kind::Taken;
+      refused_ += e.kind == devices::CommandEvent::Kind::Refused;
+    }
     const bool moving = maneuvering();
     seg_.at(sim_.time(), moving);
     compareTelemetry(moving);
@@ -313,6 +324,8 @@ ReplayResult runReplay(const ReplayOptions& opt) {
   j["initial"] = initial;
   j["commands"] = {{"fed", run.commandsFed()},
                    {"taken", run.commandsTaken()},
+                   {"refused", run.commandsRefused()},
+                   {"after_end", run.commandsAfterEnd()},
                    {"before_t0", run.commandsBeforeOrigin()},
                    {"skipped_before_t0", run.commandsSkipped()},
                    {"out_of_range", run.commandsOutOfRange()}};

@@ -1,10 +1,15 @@
 // `fssim replay` on logs that are not clean (docs/REPLAY.md, "Bad input"): a log of another
-// testbed (its links, its Vicon objects, a foreign object in a frame) and host clocks that jump
-// (back, forward) are refused naming the file and the record or key; gaps, duplicated and
-// reordered datagrams are repaired as documented and still replay to round-off.
+// testbed (its links, its Vicon objects, a foreign object in a frame, a testbed file of another
+// hash), host clocks that jump (back, forward), a gap far beyond a stream's rate (an absurd
+// timestamp) and a relabelled row are refused naming the file and the record or key; gaps,
+// duplicated (also every datagram twice) and reordered datagrams and a Vicon frame numbering
+// that jumps are repaired as documented and still replay to round-off; a command at a
+// telemetry's arrival goes to the next tick; a lag beyond its search is not determined.
 #include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <fstream>
 
 #include "fssim/replay/replay.hpp"
 #include "fssim/util/error.hpp"
@@ -37,6 +42,14 @@ std::string refusal(const lab::LabLog& log, const std::string& file) {
   }
   ADD_FAILURE() << "not refused";
   return "";
+}
+
+// Refused at record `i` of datagrams.csv (its line and key), the message holding `what`.
+std::string expectRefusedAt(const lab::LabLog& log, std::size_t i, const std::string& what) {
+  const std::string m = refusal(log, "datagrams.csv");
+  EXPECT_THAT(m, HasSubstr(fmt::format(":{}: key 'record {}'", i + 2, i)));
+  EXPECT_THAT(m, HasSubstr(what));
+  return m;
 }
 
 void expectRoundOff(const ReplayResult& r) {
@@ -79,9 +92,7 @@ TEST(ReplayInput, ALogOfAnotherTestbedIsRefused) {
   other = good;
   const std::size_t i = nth(other, lab::Stream::Vicon, 7);
   other.records[i].payload[8] = 'X';  // "base" -> "Xase"
-  const std::string m = refusal(other, "datagrams.csv");
-  EXPECT_THAT(m, HasSubstr(fmt::format(":{}: key 'record {}'", i + 2, i)));
-  EXPECT_THAT(m, HasSubstr("Vicon object 'Xase'"));
+  expectRefusedAt(other, i, "Vicon object 'Xase'");
 }
 
 TEST(ReplayInput, AHostClockThatJumpsIsRefusedAtTheRecord) {
@@ -172,9 +183,7 @@ TEST(ReplayInput, AGapFarBeyondAStreamsRateIsRefused) {
     lab::LabLog log = good;
     const std::size_t i = lastOf(log, stream, link);
     log.records[i].t_ns += static_cast<int64_t>(late_s * 1e9);
-    const std::string m = refusal(log, "datagrams.csv");
-    EXPECT_THAT(m, HasSubstr(fmt::format(":{}: key 'record {}'", i + 2, i)));
-    EXPECT_THAT(m, HasSubstr("the host clock jumped, or a timestamp is absurd"));
+    expectRefusedAt(log, i, "the host clock jumped, or a timestamp is absurd");
   }
 }
 
@@ -217,9 +226,7 @@ TEST(ReplayInput, ARowWhoseLinkIsNotItsEndpointsIsRefused) {
     const std::size_t i = nth(log, stream, n, from);
     ASSERT_LT(i, log.records.size());
     log.records[i].link = to;
-    const std::string m = refusal(log, "datagrams.csv");
-    EXPECT_THAT(m, HasSubstr(fmt::format(":{}: key 'record {}'", i + 2, i)));
-    EXPECT_THAT(m, HasSubstr(fmt::format("link {}'s", from)));
+    const std::string m = expectRefusedAt(log, i, fmt::format("is link {}'s", from));
     EXPECT_THAT(m, HasSubstr("a relabelled row"));
   }
 }
@@ -273,6 +280,25 @@ TEST(ReplayInput, ACommandStampedAtATelemetryArrivalGoesToTheNextTick) {
   expectRoundOff(replayOf(log, dir));
 }
 
+// A command after the replay's last step was not counted, and `taken` counted the firmware's
+// refusals too: one sent to link B after the float's end is `after_end`, the others taken.
+TEST(ReplayInput, CommandsAfterTheEndAreCountedAndTakenIsTakenOnly) {
+  test::TwinLogSpec spec;
+  spec.duration = 1.0;
+  lab::LabLog log = test::makeTwinLog(spec);
+  const std::size_t c = nth(log, lab::Stream::Command, 0, 1);
+  lab::Record late = log.records[c];
+  late.t_ns = log.records[lastOf(log, lab::Stream::Telemetry, 1)].t_ns + 300'000'000;
+  log.records.push_back(late);
+  const test::TempDir dir("replay_after_end");
+  const ReplayResult r = replayOf(log, dir);
+  const auto& n = r.summary["commands"];
+  EXPECT_EQ(n["after_end"].get<std::size_t>(), 1u);
+  EXPECT_EQ(n["fed"].get<std::size_t>(), countOf(log, lab::Stream::Command) - 1);
+  EXPECT_EQ(n["refused"].get<long>(), 0);
+  EXPECT_EQ(n["taken"], n["fed"]);
+}
+
 // A lag or drift at the edge of its search was reported determined: Vicon 0.25 s later than
 // the links (the search spans a firmware period, 0.1 s), or its latency growing by 1 % (beyond
 // the drifts searched): `latency_determined` false, `latency_at_search_edge` true.
@@ -289,6 +315,37 @@ TEST(ReplayInput, ALagOrDriftAtTheEdgeOfItsSearchIsNotDetermined) {
     SCOPED_TRACE(v.dump());
     EXPECT_FALSE(v["latency_determined"].get<bool>());
     EXPECT_TRUE(v["latency_at_search_edge"].get<bool>());
+  }
+}
+
+// The testbed file was not checked against the manifest's hash, and a relative one was looked
+// up in the current folder first: a log folder's own copy of its testbed (a lab's edited file,
+// under the shipped name) is the one replayed, and recorded; a file of another hash is refused.
+TEST(ReplayInput, TheManifestsTestbedIsTheLogFoldersAndOfItsHash) {
+  test::TwinLogSpec spec;
+  spec.duration = 0.5;
+  lab::LabLog log = test::makeTwinLog(spec);
+  const test::TempDir dir("replay_testbed");
+  const fs::path copy = dir.path() / "log/models/fss_marsman_nominal.yaml";
+  fs::create_directories(copy.parent_path());
+  fs::copy_file(test::sourceDir() / spec.testbed, copy);
+  { std::ofstream(copy, std::ios::app) << "# the lab's copy\n"; }
+  log.manifest.layout.testbed = "models/fss_marsman_nominal.yaml";  // relative, as given
+  log.manifest.layout.testbed_hash = lab::fileHash(copy);
+  ReplayOptions opt;
+  opt.log_dir = dir.path() / "log";
+  lab::writeLabLog(opt.log_dir, log);
+  const ReplayResult r = runReplay(opt);
+  EXPECT_EQ(fs::path(r.summary["testbed"].get<std::string>()), copy);
+  EXPECT_EQ(r.summary["testbed_hash"], log.manifest.layout.testbed_hash);
+  expectRoundOff(r);
+  fs::remove(copy);  // now the shipped file, whose hash is not the log's
+  try {
+    runReplay(opt);
+    ADD_FAILURE() << "not refused";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.file(), HasSubstr("manifest.json"));
+    EXPECT_THAT(e.what(), HasSubstr("key 'testbed_hash'"));
   }
 }
 
