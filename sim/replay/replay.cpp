@@ -54,7 +54,7 @@ class Runner {
 
  private:
   void feedCommands();
-  bool maneuvering() const;
+  bool maneuvering();
   void compareTelemetry(bool moving);
 
   const LogStreams& s_;
@@ -71,6 +71,7 @@ class Runner {
   ViconLag lag_;
   std::size_t n_objects_, n_links_;
   std::vector<uint8_t> feed_pending_;
+  double last_active_ = -1e300;  ///< the last time a command or a joint was active [s]
   long before_origin_ = 0, skipped_ = 0, fed_ = 0, out_of_range_ = 0, taken_ = 0, refused_ = 0;
   double fw_period_;
 };
@@ -145,10 +146,14 @@ void Runner::feedCommands() {
   }
 }
 
-bool Runner::maneuvering() const {
+// Maneuvering while a link's latest command is not zero or a joint moves, and kSettleS after.
+bool Runner::maneuvering() {
   for (std::size_t l = 0; l < n_links_; ++l)
-    if (last_cmd_[l] != 0.0f || std::abs(sim_.qdot(static_cast<int>(l))) > kMovingRate) return true;
-  return false;
+    if (last_cmd_[l] != 0.0f || std::abs(sim_.qdot(static_cast<int>(l))) > kMovingRate) {
+      last_active_ = sim_.time();
+      return true;
+    }
+  return sim_.time() - last_active_ < kSettleS - 1e-9;
 }
 
 // Each datagram a firmware emitted now against the log's datagram of that link and tick.

@@ -95,9 +95,30 @@ TEST(Replay, ATwinFloatReplaysToRoundOffWithItsClocksEstimated) {
                 0.3 * spec.jitter_s * 1e3 + 1e-6);
     EXPECT_EQ(x.r.summary["commands"]["fed"].get<long>(), countOf(x.log, lab::Stream::Command));
     const auto& seg = x.r.summary["segments"];
-    ASSERT_GE(seg.size(), 2u);
+    // Maneuvering first; the end may still be (a joint settling near kMovingRate until then).
+    ASSERT_GE(seg.size(), 1u);
     EXPECT_EQ(seg[0]["kind"], "maneuvering");
-    EXPECT_EQ(seg.back()["kind"], "coasting");
+  }
+}
+
+// The segment labels flickered every 1-3 ms while a joint settled near kMovingRate: a coast
+// begins only after kSettleS without a command or a moving joint, so no segment but the last is
+// shorter than that (the random floats of the test above, which stop and settle).
+TEST(Replay, SegmentsDoNotFlickerWhileAJointSettles) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int c = 0; c < 3; ++c) {
+    TwinLogSpec spec;
+    spec.seed = rng();
+    spec.duration = 2.0;
+    const double a = 0.2 + 0.5 * u(rng), w = 1.0 + 4.0 * u(rng), stop = 0.5 + u(rng);
+    spec.command = [a, w, stop](int l, double t) { return t < stop ? a * std::sin(w * t + l) : 0.0; };
+    const test::TempDir dir("replay_segments");
+    const Replayed x = replayOf(test::makeTwinLog(spec), dir);
+    const auto& seg = x.r.summary["segments"];
+    SCOPED_TRACE(seg.dump());
+    for (std::size_t i = 0; i + 1 < seg.size(); ++i)
+      EXPECT_GE(seg[i]["to_s"].get<double>() - seg[i]["from_s"].get<double>(), kSettleS - 1e-9);
   }
 }
 

@@ -41,6 +41,9 @@ namespace fssim::replay {
 
 /// A joint faster than this counts as moving (a maneuver settling) [rad/s].
 inline constexpr double kMovingRate = 1e-3;
+/// A coasting segment begins only after this long without a command or a moving joint (a joint
+/// settling near kMovingRate crosses it every few ms) [s].
+inline constexpr double kSettleS = 0.05;
 /// A step in the Vicon arrivals' level (the median residual from their fitted line over 9
 /// frames after a frame minus that over the 9 before) beyond this is a host clock jump [s of
 /// host] (clock_fit.hpp; Tracker over Ethernet stays within a few ms of its line, and a burst of
