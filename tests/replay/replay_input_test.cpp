@@ -203,7 +203,8 @@ TEST(ReplayInput, AViconFrameNumberThatJumpsIsRebasedOnTheArrivals) {
     for (int n = from; n < from + count && n < 201; ++n) {
       auto& p = log.records[nth(log, lab::Stream::Vicon, n)].payload;
       const uint32_t f = static_cast<uint32_t>(n + by);
-      for (int b = 0; b < 4; ++b) p[static_cast<std::size_t>(b)] = static_cast<uint8_t>(f >> (8 * b));
+      for (int b = 0; b < 4; ++b)
+        p[static_cast<std::size_t>(b)] = static_cast<uint8_t>(f >> (8 * b));
     }
     const test::TempDir dir("replay_renumber");
     const ReplayResult r = replayOf(log, dir);

@@ -112,7 +112,9 @@ TEST(Replay, SegmentsDoNotFlickerWhileAJointSettles) {
     spec.seed = rng();
     spec.duration = 2.0;
     const double a = 0.2 + 0.5 * u(rng), w = 1.0 + 4.0 * u(rng), stop = 0.5 + u(rng);
-    spec.command = [a, w, stop](int l, double t) { return t < stop ? a * std::sin(w * t + l) : 0.0; };
+    spec.command = [a, w, stop](int l, double t) {
+      return t < stop ? a * std::sin(w * t + l) : 0.0;
+    };
     const test::TempDir dir("replay_segments");
     const Replayed x = replayOf(test::makeTwinLog(spec), dir);
     const auto& seg = x.r.summary["segments"];
