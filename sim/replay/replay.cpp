@@ -47,11 +47,14 @@ class Runner {
   long commandsOutOfRange() const { return out_of_range_; }
   long commandsSkipped() const { return skipped_; }
   long commandsTaken() const { return taken_; }
+  long commandsRefused() const { return refused_; }
+  /// Commands whose replay time is after the last step (never fed).
+  long commandsAfterEnd() const;
   const ViconLag& viconLag() const { return lag_; }
 
  private:
   void feedCommands();
-  bool maneuvering() const;
+  bool maneuvering();
   void compareTelemetry(bool moving);
 
   const LogStreams& s_;
@@ -68,7 +71,8 @@ class Runner {
   ViconLag lag_;
   std::size_t n_objects_, n_links_;
   std::vector<uint8_t> feed_pending_;
-  long before_origin_ = 0, skipped_ = 0, fed_ = 0, out_of_range_ = 0, taken_ = 0;
+  double last_active_ = -1e300;  ///< the last time a command or a joint was active [s]
+  long before_origin_ = 0, skipped_ = 0, fed_ = 0, out_of_range_ = 0, taken_ = 0, refused_ = 0;
   double fw_period_;
 };
 
@@ -142,10 +146,14 @@ void Runner::feedCommands() {
   }
 }
 
-bool Runner::maneuvering() const {
+// Maneuvering while a link's latest command is not zero or a joint moves, and kSettleS after.
+bool Runner::maneuvering() {
   for (std::size_t l = 0; l < n_links_; ++l)
-    if (last_cmd_[l] != 0.0f || std::abs(sim_.qdot(static_cast<int>(l))) > kMovingRate) return true;
-  return false;
+    if (last_cmd_[l] != 0.0f || std::abs(sim_.qdot(static_cast<int>(l))) > kMovingRate) {
+      last_active_ = sim_.time();
+      return true;
+    }
+  return sim_.time() - last_active_ < kSettleS - 1e-9;
 }
 
 // Each datagram a firmware emitted now against the log's datagram of that link and tick.
@@ -188,6 +196,13 @@ double Runner::jointCost(std::size_t l) const {
   return c;
 }
 
+long Runner::commandsAfterEnd() const {
+  long n = 0;
+  for (std::size_t l = 0; l < n_links_; ++l)
+    n += static_cast<long>(s_.commands[l].size() - next_cmd_[l]);
+  return n;
+}
+
 long Runner::pending(std::size_t l) const {
   return static_cast<long>(std::count_if(cmd_t_[l].begin(), cmd_t_[l].end(),
                                          [&](double t) { return t < 0 && t > -fw_period_; }));
@@ -198,9 +213,10 @@ void Runner::run(long last) {
   for (long k = 0; k <= last; ++k) {
     feedCommands();
     sim_.updateDevices();
-    for (const devices::CommandEvent& e : sim_.commandEvents())
-      taken_ += e.kind == devices::CommandEvent::Kind::Taken ||
-                e.kind == devices::CommandEvent::Kind::Refused;
+    for (const devices::CommandEvent& e : sim_.commandEvents()) {
+      taken_ += e.kind == devices::CommandEvent::Kind::Taken;
+      refused_ += e.kind == devices::CommandEvent::Kind::Refused;
+    }
     const bool moving = maneuvering();
     seg_.at(sim_.time(), moving);
     compareTelemetry(moving);
@@ -270,7 +286,8 @@ std::vector<uint8_t> choosePending(const LogStreams& s, const Alignment& a, Simu
 
 ReplayResult runReplay(const ReplayOptions& opt) {
   const lab::LabLog log = lab::readLabLog(opt.log_dir);
-  const std::unique_ptr<Simulation> model = openModel(opt, log);
+  ReplayedTestbed tb;
+  const std::unique_ptr<Simulation> model = openModel(opt, log, tb);
   const LogStreams s = decodeStreams(log, opt.log_dir);
   const Scenario& sc = model->scenario();
   const double fw_period = 1.0 / sc.testbed.links.front().servo.firmware_rate_hz;
@@ -293,7 +310,8 @@ ReplayResult runReplay(const ReplayOptions& opt) {
   j["log_testbed"] = layout.testbed;
   j["log_testbed_hash"] = layout.testbed_hash;
   j["scenario"] = opt.scenario.string();
-  j["testbed"] = sc.testbed_file;
+  j["testbed"] = tb.file;
+  j["testbed_hash"] = tb.hash;
   j["timestep_s"] = sc.timestep;
   j["steps"] = sim->totalSteps();
   j["replayed_s"] = r.simulated_s;
@@ -303,6 +321,7 @@ ReplayResult runReplay(const ReplayOptions& opt) {
   j["clocks"]["vicon"]["latency_vs_links_s"] = -lag.shift * a.dt;
   j["clocks"]["vicon"]["latency_vs_links_host_ms"] = -lag.shift * a.dt * a.ns_per_s * 1e-6;
   j["clocks"]["vicon"]["latency_determined"] = lag.determined;
+  j["clocks"]["vicon"]["latency_at_search_edge"] = lag.at_edge;
   j["clocks"]["vicon"]["rate_hz_from_motion"] =
       j["clocks"]["vicon"]["rate_hz"].get<double>() / (1.0 + lag.drift);
   j["clocks"]["vicon"]["lag_cost_m2"] = {{"best", lag.cost_best},
@@ -310,13 +329,17 @@ ReplayResult runReplay(const ReplayOptions& opt) {
   j["initial"] = initial;
   j["commands"] = {{"fed", run.commandsFed()},
                    {"taken", run.commandsTaken()},
+                   {"refused", run.commandsRefused()},
+                   {"after_end", run.commandsAfterEnd()},
                    {"before_t0", run.commandsBeforeOrigin()},
                    {"skipped_before_t0", run.commandsSkipped()},
                    {"out_of_range", run.commandsOutOfRange()}};
   j["dropped"] = {{"command_bad", s.command_bad},
                   {"telemetry_bad", s.telemetry_bad},
                   {"vicon_malformed", s.vicon_malformed},
-                  {"vicon_frame_again", s.vicon_frame_again}};
+                  {"vicon_frame_again", s.vicon_frame_again},
+                  {"duplicates", s.duplicates}};
+  j["clocks"]["vicon"]["renumbered"] = s.vicon_renumbered;
   j["segments"] = run.segments().json(r.simulated_s);
   j["residuals"] = run.stats().json();
   j["provenance"] = provenanceJson();

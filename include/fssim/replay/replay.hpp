@@ -41,11 +41,20 @@ namespace fssim::replay {
 
 /// A joint faster than this counts as moving (a maneuver settling) [rad/s].
 inline constexpr double kMovingRate = 1e-3;
+/// A coasting segment begins only after this long without a command or a moving joint (a joint
+/// settling near kMovingRate crosses it every few ms) [s].
+inline constexpr double kSettleS = 0.05;
 /// A step in the Vicon arrivals' level (the median residual from their fitted line over 9
 /// frames after a frame minus that over the 9 before) beyond this is a host clock jump [s of
 /// host] (clock_fit.hpp; Tracker over Ethernet stays within a few ms of its line, and a burst of
 /// late frames from a loaded twin does not move a 9-frame median).
 inline constexpr double kViconJumpS = 0.01;
+
+/// A gap between two datagrams of one stream (a link's telemetry, the Vicon frames) longer than
+/// this many of the stream's own periods is refused: a host clock that jumped, or an absurd
+/// timestamp (one at the end would lengthen the replay to it) (10 s of 10 Hz telemetry, 1 s of
+/// 100 Hz Vicon).
+inline constexpr double kMaxGapPeriods = 100.0;
 
 struct ReplayOptions {
   std::filesystem::path log_dir;
