@@ -33,6 +33,8 @@ ControlStage::ControlStage(const ControlSpec& spec, const Scenario& s, const Com
   cmd_.qdot_set.assign(static_cast<std::size_t>(n), 0);
   cmd_.qdot_motion.assign(static_cast<std::size_t>(n), std::nan(""));
   cmd_.thrust.assign(s.testbed.base.actuators.thrusters.units.size(), 0.0);
+  send_order_.reserve(static_cast<std::size_t>(n));
+  due_.assign(loops_.size(), 0);
   for (const auto& loop : loops_) {
     period_steps_.push_back(std::max(1L, std::lround(loop->period() / dt_)));
     column_offset_.push_back(static_cast<int>(columns_.size()));
@@ -52,14 +54,15 @@ void ControlStage::update(long k, const mjModel* m, const mjData* d, devices::De
   s.wheel_speed = act != nullptr ? act->wheelSpeed(d) : 0.0;
   for (const std::size_t j : tick_order_) {
     loops_[j]->sense(s);
-    if (k % period_steps_[j] != 0) continue;
+    due_[j] = k % period_steps_[j] == 0;
+    if (!due_[j]) continue;
     loops_[j]->tick(s, cmd_);
-    // Forward what the loop set.
+    // What the ground station sends, as it knows it (a later loop reads it, Sensors::sent).
     for (std::size_t i = 0; i < cmd_.qdot_set.size(); ++i) {
       if (!cmd_.qdot_set[i]) continue;
-      dev.setVelocityCommand(static_cast<int>(i), cmd_.qdot[i], t);
       sent_[i] = std::isnan(cmd_.qdot_motion[i]) ? cmd_.qdot[i] : cmd_.qdot_motion[i];
       cmd_.qdot_set[i] = 0;
+      send_order_.push_back(static_cast<int>(i));  // within its reserve: no allocation
       cmd_.qdot_motion[i] = std::nan("");
     }
     if (act != nullptr && cmd_.thrust_set && act->hasThrusters()) act->demandThrust(cmd_.thrust);
@@ -68,6 +71,12 @@ void ControlStage::update(long k, const mjModel* m, const mjData* d, devices::De
     cmd_.thrust_set = false;
     cmd_.wheel_set = false;
   }
+  for (const std::size_t j : tick_order_)
+    if (due_[j]) loops_[j]->complete(s, cmd_);
+  // The joint commands go out in the order the loops set them.
+  for (const int i : send_order_)
+    dev.setVelocityCommand(i, cmd_.qdot[static_cast<std::size_t>(i)], t);
+  send_order_.clear();
   for (const auto& loop : loops_) loop->observeTruth(t, m, d);
 }
 

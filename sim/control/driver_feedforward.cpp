@@ -44,7 +44,7 @@ DriverFeedforward::DriverFeedforward(const Scenario& s, Trajectory q_d)
 
 DriverFeedforward::~DriverFeedforward() = default;
 
-const Eigen::VectorXd& DriverFeedforward::torques(double t) {
+const Eigen::VectorXd& DriverFeedforward::torques(double t, const Eigen::Vector3d* w_B) {
   qd_(t, q_);
   qd_(t + kDiffStep, qp_);
   qd_(t - kDiffStep, qm_);
@@ -62,7 +62,9 @@ const Eigen::VectorXd& DriverFeedforward::torques(double t) {
   dyn::biasForces(*m_, *ws_, nullptr, c_);
   h.noalias() = dyn::H0m(*ws_) * qddot_;
   h += c_.head<6>();
-  const Eigen::Vector3d a_b = -A.solve(S.transpose() * h);
+  Eigen::Vector3d r = -(S.transpose() * h);
+  if (w_B != nullptr) r += *w_B;  // the base's wrench (pose (0, 0, 0): I is B)
+  const Eigen::Vector3d a_b = A.solve(r);
   const dyn::Vec6 t0dot = S * a_b;
   tau_.noalias() = dyn::Hm(*ws_) * qddot_;
   tau_ += c_.tail(m_->n);
@@ -70,9 +72,9 @@ const Eigen::VectorXd& DriverFeedforward::torques(double t) {
   return tau_;
 }
 
-void DriverFeedforward::advance(double t, double h) {
+void DriverFeedforward::advance(double t, double h, const Eigen::Vector3d* w_B) {
   if (!active_) return;
-  const Eigen::VectorXd& tau = torques(t + 0.5 * h);
+  const Eigen::VectorXd& tau = torques(t + 0.5 * h, w_B);
   // B delta' + K delta = tau over h, tau held: the exact step for K > 0, its K -> 0 limit
   // (delta += tau h / B) for a drive without integral gain, no lead without a loop (B = 0).
   for (int i = 0; i < m_->n; ++i) {

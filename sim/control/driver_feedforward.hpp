@@ -10,8 +10,15 @@
 //
 // the joint torques of that motion on the free-floating base at zero momentum (planar:
 // a_b = -(S^T H0 S)^-1 S^T (H0m qddot_d + c_0), tau_d = Hm qddot_d + c_m + H0m^T S a_b; c the
-// bias forces, dyn::biasForces). Thruster and wheel wrenches on the base (station keeping) load
-// the joints too and are not part of it. Over one tick of h with tau_d held at its mid-tick value,
+// bias forces, dyn::biasForces). A planar wrench w = [f_x, f_y, tau_z] on the base (station
+// keeping's thrusters and wheel, in B, the moment about the base CoM) loads the joints too,
+// through the coupling of the base and the arm:
+//
+//     a_b = (S^T H0 S)^-1 (w - S^T (H0m qddot_d + c_0)),   tau_d = Hm qddot_d + c_m + H0m^T S a_b
+//
+// (w = 0: the free-floating base above; w the base's reaction: the torques of the arm on a
+// held base). The model is evaluated at the base pose (0, 0, 0), so I is B there. Over one tick of
+// h with tau_d held at its mid-tick value (w the tick's),
 // delta(t + h) = tau_d / K + (delta(t) - tau_d / K) exp(-K h / B) per link.
 
 #include <Eigen/Core>
@@ -36,12 +43,13 @@ class DriverFeedforward {
   /// Over the links of `s`'s testbed; none of the lead when the scenario's servos are ideal.
   DriverFeedforward(const Scenario& s, Trajectory q_d);
   ~DriverFeedforward();
-  /// Advances delta from t to t + h (call once per tick, in time order) [s].
-  void advance(double t, double h);
+  /// Advances delta from t to t + h (call once per tick, in time order) [s], the base given the
+  /// planar wrench `w_B` [N, N, N m] (in B, about its CoM) over the tick (none: free floating).
+  void advance(double t, double h, const Eigen::Vector3d* w_B = nullptr);
   /// The lead delta of link i at the last advance's end [rad].
   double lead(int i) const { return delta_[i]; }
-  /// The joint torques tau_d of the motion at time t (all links) [N m].
-  const Eigen::VectorXd& torques(double t);
+  /// The joint torques tau_d of the motion at time t (all links) [N m], the base given `w_B`.
+  const Eigen::VectorXd& torques(double t, const Eigen::Vector3d* w_B = nullptr);
 
  private:
   std::unique_ptr<dyn::Model> m_;

@@ -23,6 +23,7 @@ JointTracking::JointTracking(const JointTrackingSpec& spec, const Scenario& s,
     : spec_(spec), plan_(s.plan), q0_(s.q_initial), qpos_(qpos), h_(1.0 / s.ground_rate_hz) {
   for (const auto& L : s.testbed.links) names_.push_back(L.name);
   err_meas_.assign(spec_.links.size(), 0.0);
+  motion_.assign(spec_.links.size(), 0.0);
   lead_before_.assign(s.testbed.links.size(), 0.0);
   requireStableDelayedGain(s, spec_.line, "control.joint_tracking.gain", spec_.gain, h_,
                            "telemetry");
@@ -59,27 +60,36 @@ double JointTracking::desired(int i, double t) const { return q0_[i] + plan_.dis
 void JointTracking::tick(const Sensors& s, Commands& out) {
   const double t = s.t;
   t_tick_ = t;
-  // The drivers' lead over the coming tick (driver_feedforward.hpp): from delta(t) to
-  // delta(t + h), on top of the plan's own motion.
-  for (int i : spec_.links) lead_before_[static_cast<std::size_t>(i)] = lead_->lead(i);
-  lead_->advance(t, h_);
   for (std::size_t j = 0; j < spec_.links.size(); ++j) {
     const int i = spec_.links[j];
     const HeardLink& hl = s.telemetry[static_cast<std::size_t>(i)];
-    const double motion = (desired(i, t + h_) - desired(i, t)) / h_;
-    const double ff = motion + (lead_->lead(i) - lead_before_[static_cast<std::size_t>(i)]) / h_;
+    motion_[j] = (desired(i, t + h_) - desired(i, t)) / h_;
     double e = 0.0;
     if (hl.t_sent >= 0.0) e = desired(i, hl.t_sent) - hl.position;
     err_meas_[j] = e;
     meas_.add(e);
-    out.qdot[static_cast<std::size_t>(i)] =
-        std::clamp(ff + spec_.gain * e, -spec_.max_speed, spec_.max_speed);
     out.qdot_set[static_cast<std::size_t>(i)] = 1;
     // The motion station keeping feeds forward is the plan's: the lead loads the driver, and
     // the correction answers a telemetry error a tick old (fed forward, it kept the joints and
     // the base in a 0.59 Hz, 0.29 deg oscillation).
     out.qdot_motion[static_cast<std::size_t>(i)] =
-        std::clamp(motion, -spec_.max_speed, spec_.max_speed);
+        std::clamp(motion_[j], -spec_.max_speed, spec_.max_speed);
+  }
+}
+
+// The drivers' lead over the coming tick (driver_feedforward.hpp), from delta(t) to
+// delta(t + h) with the base wrench station keeping has just commanded for it, on top of the
+// plan's own motion.
+void JointTracking::complete(const Sensors&, Commands& out) {
+  for (int i : spec_.links) lead_before_[static_cast<std::size_t>(i)] = lead_->lead(i);
+  const Eigen::Vector3d w(out.base_wrench[0], out.base_wrench[1], out.base_wrench[2]);
+  lead_->advance(t_tick_, h_, out.base_wrench_set ? &w : nullptr);
+  for (std::size_t j = 0; j < spec_.links.size(); ++j) {
+    const int i = spec_.links[j];
+    const double ff =
+        motion_[j] + (lead_->lead(i) - lead_before_[static_cast<std::size_t>(i)]) / h_;
+    out.qdot[static_cast<std::size_t>(i)] =
+        std::clamp(ff + spec_.gain * err_meas_[j], -spec_.max_speed, spec_.max_speed);
   }
 }
 

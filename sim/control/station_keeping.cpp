@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 
 #include "fssim/dynamics/kinematics.hpp"
@@ -12,6 +14,7 @@ namespace fssim::control {
 namespace {
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kTimeEps = 1e-9;
+constexpr double kTorqueSlack = 1e-9;  // relative: a torque cut by less is met
 double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
 }  // namespace
 
@@ -84,6 +87,8 @@ StationKeeping::StationKeeping(const StationKeepingSpec& spec, const Scenario& s
   J_w_ = rw.inertia;
   wheel_limit_ = rw.torque_limit;
   wheel_speed_limit_ = rw.speed_limit;
+  gas_budget_ = gas_left_ = tb.base.actuators.thrusters.propellant;
+  gas_exhaust_ = tb.base.actuators.thrusters.isp * kStandardGravity;
 }
 
 void StationKeeping::sense(const Sensors& s) {
@@ -121,11 +126,26 @@ Eigen::Vector3d StationKeeping::feedforward(const Sensors& s, const dyn::BasePos
   return w_ff_;
 }
 
+// One loop's desired acceleration (station_keeping.hpp): the PD within the errors whose
+// approach the actuators can brake, beyond them the approach at the braking curve's rate.
+// e_p: the error with its integral term; v: its rate; a_max: the braking acceleration;
+// `linear`: the PD's (the integral may integrate).
+template <class V>
+V StationKeeping::approach(const V& e_p, const V& v, double w, double zeta, double a_max,
+                           bool& linear) {
+  const double n = e_p.norm();
+  linear = n <= 8.0 * a_max * zeta * zeta / (w * w);
+  if (linear) return -w * w * e_p - 2.0 * zeta * w * v;
+  return -2.0 * zeta * w * (v + std::sqrt(2.0 * a_max / n) * e_p);
+}
+
 void StationKeeping::tick(const Sensors& s, Commands& out) {
   out.thrust_set = true;
   out.wheel_set = wheel_;
   u_.setZero();
   out.wheel_torque = 0.0;
+  out.base_wrench_set = true;
+  out.base_wrench = {0.0, 0.0, 0.0};
   if (!obs_[0].started()) {
     for (double& v : out.thrust) v = 0.0;
     return;
@@ -134,39 +154,88 @@ void StationKeeping::tick(const Sensors& s, Commands& out) {
   const Eigen::Vector3d p(obs_[0].position(t), obs_[1].position(t), obs_[2].position(t));
   const Eigen::Vector3d v(obs_[0].velocity(), obs_[1].velocity(), obs_[2].velocity());
   err_ << p.x() - hold_.x(), p.y() - hold_.y(), wrap(p.z() - hold_.z());
-  // Desired accelerations [x, y, yaw], then the wrench through the composite inertia.
-  const double w2 = spec_.bandwidth * spec_.bandwidth,
-               wy2 = spec_.yaw_bandwidth * spec_.yaw_bandwidth;
-  const double wi = spec_.integral_bandwidth;
-  const Eigen::Vector3d a_d(
-      -w2 * (err_.x() + wi * err_int_.x()) - 2.0 * spec_.damping * spec_.bandwidth * v.x(),
-      -w2 * (err_.y() + wi * err_int_.y()) - 2.0 * spec_.damping * spec_.bandwidth * v.y(),
-      -wy2 * (err_.z() + wi * err_int_.z()) -
-          2.0 * spec_.yaw_damping * spec_.yaw_bandwidth * v.z());
   const dyn::BasePose pose = dyn::planarPose(p.x(), p.y(), p.z(), z_);
   const Eigen::Vector3d w_ff = feedforward(s, pose);
   const dyn::Mat63 S = dyn::planarSelection();
   const Eigen::Matrix3d M_c = S.transpose() * dyn::H0(*ws_) * S;
+  // What the actuators give now: the thrusters only while the ground station's count of the gas
+  // it commanded says the tank holds some.
+  const bool gas = gas_left_ > 0.0;
+  const double force = gas ? force_authority_ : 0.0;
+  const double torque = gas ? torque_authority_ : (wheel_ ? wheel_limit_ : 0.0);
+  // Desired accelerations [x, y, yaw], braking within kBrakeShare of the authority.
+  const Eigen::Vector3d e_p = err_ + spec_.integral_bandwidth * err_int_;
+  bool linear[2] = {true, true};
+  const Eigen::Vector2d a_xy =
+      approach<Eigen::Vector2d>(e_p.head<2>(), v.head<2>(), spec_.bandwidth, spec_.damping,
+                                kBrakeShare * force / M_c(0, 0), linear[0]);
+  const Eigen::Matrix<double, 1, 1> a_yaw = approach<Eigen::Matrix<double, 1, 1>>(
+      e_p.tail<1>(), v.tail<1>(), spec_.yaw_bandwidth, spec_.yaw_damping,
+      kBrakeShare * torque / M_c(2, 2), linear[1]);
+  const Eigen::Vector3d w_fb = feedback(M_c, Eigen::Vector3d(a_xy.x(), a_xy.y(), a_yaw(0)),
+                                        w_ff, force, torque);
+  w_ = w_fb + w_ff;
+  const double tau_m = gas ? allocate(w_ff, w_fb, p.z(), s.wheel_speed)
+                           : wheelOnly(w_ff.z() + w_fb.z());
+  out.wheel_torque = tau_m;
+  // Anti-windup: the integral integrates a loop's error only while that loop is linear and the
+  // allocation neither saturated nor gated.
+  if (!saturated_ && !gated_ && spec_.integral_bandwidth > 0.0) {
+    if (linear[0]) err_int_.head<2>() += T_ * err_.head<2>();
+    if (linear[1]) err_int_.z() += T_ * err_.z();
+  }
+  ++ticks_;
+  if (saturated_) ++saturated_ticks_;
+  if (gated_) ++gated_ticks_;
+  for (std::size_t k = 0; k < out.thrust.size(); ++k)
+    out.thrust[k] = u_[static_cast<Eigen::Index>(k)];
+  gas_left_ -= T_ * u_.sum() / gas_exhaust_;
+  if (gas && !(gas_left_ > 0.0)) t_gas_out_ = t;
+  // The wrench these demands give the base, in B: the thrusts', less the motor's torque.
+  const Eigen::Vector3d w_B = alloc_.wrench(u_);
+  out.base_wrench = {w_B.x(), w_B.y(), w_B.z() - tau_m};
+}
+
+// The feedback wrench M_c a_d, gated, its force within what the actuators can give: while the
+// arm's reaction alone exceeds what the actuators can give on an axis, the feedback on that axis
+// waits (it would only add impulse out of phase with the reaction, to be taken back later); the
+// base then moves about as it would free, less what the actuators absorb in phase. A force
+// demand beyond what is left for the feedback is cut to it, and the torque is then the one that
+// gives the yaw acceleration with the force delivered: tau = (M_yy - m^T M_t^-1 m) a_yaw +
+// m^T M_t^-1 f (M_c = [M_t m; m^T M_yy]), not the coupling of an acceleration that will not be.
+Eigen::Vector3d StationKeeping::feedback(const Eigen::Matrix3d& M_c, const Eigen::Vector3d& a_d,
+                                         const Eigen::Vector3d& w_ff, double force,
+                                         double torque) {
   Eigen::Vector3d w_fb = M_c * a_d;
-  // Authority gate: while the arm's reaction alone exceeds what the actuators can give on an
-  // axis, the feedback on that axis waits (it would only add impulse out of phase with the
-  // reaction, to be taken back later); the base then moves about as it would free, less what
-  // the actuators absorb in phase.
   gated_ = false;
-  if (w_ff.head<2>().norm() > force_authority_) {
+  if (w_ff.head<2>().norm() > force) {
     w_fb.head<2>().setZero();
     gated_ = true;
   }
-  if (std::abs(w_ff.z()) > torque_authority_) {
+  const double f_left = std::max(0.0, force - w_ff.head<2>().norm());
+  const double f = w_fb.head<2>().norm();
+  if (gated_ || f > f_left) {
+    const Eigen::Vector2d f_del = f > f_left ? Eigen::Vector2d(w_fb.head<2>() * (f_left / f))
+                                             : Eigen::Vector2d(w_fb.head<2>());
+    const Eigen::Matrix2d M_t = M_c.topLeftCorner<2, 2>();
+    const Eigen::Vector2d m = M_c.topRightCorner<2, 1>();
+    const Eigen::Vector2d Mi_m = M_t.ldlt().solve(m);
+    w_fb.head<2>() = f_del;
+    w_fb.z() = (M_c(2, 2) - m.dot(Mi_m)) * a_d.z() + Mi_m.dot(f_del);
+  }
+  if (std::abs(w_ff.z()) > torque) {
     w_fb.z() = 0.0;
     gated_ = true;
   }
-  if (gated_) ++gated_ticks_;
-  w_ = w_fb + w_ff;
-  // The feedforward (the arm's reaction, in phase) takes the actuators first, the feedback what
-  // is left: under saturation the base is not given impulse out of phase with the reaction.
-  const double c = std::cos(p.z()), sn = std::sin(p.z());
-  const double Omega = s.wheel_speed;
+  return w_fb;
+}
+
+// The feedforward (the arm's reaction, in phase) takes the actuators first, the feedback what
+// is left: under saturation the base is not given impulse out of phase with the reaction.
+// Thrusts into u_; returns the wheel motor's torque.
+double StationKeeping::allocate(const Eigen::Vector3d& w_ff, const Eigen::Vector3d& w_fb,
+                                double yaw, double Omega) {
+  const double c = std::cos(yaw), sn = std::sin(yaw);
   double tau_m = 0.0;
   bool sat = false;
   for (int stage = 0; stage < 2; ++stage) {
@@ -192,13 +261,17 @@ void StationKeeping::tick(const Sensors& s, Commands& out) {
     sat = !alloc_.solve(w_B, u_, &hi_) || sat;
     u_ += u_ff_;
   }
-  out.wheel_torque = tau_m;
   saturated_ = sat;
-  if (!sat && !gated_ && wi > 0.0) err_int_ += T_ * err_;  // anti-windup
-  ++ticks_;
-  if (saturated_) ++saturated_ticks_;
-  for (std::size_t k = 0; k < out.thrust.size(); ++k)
-    out.thrust[k] = u_[static_cast<Eigen::Index>(k)];
+  return tau_m;
+}
+
+// The tank counted empty: the wheel alone gives the torque (no unloading: nothing would hold
+// the base against it), the thrusters stay shut; saturated when the wheel's limit cuts it.
+double StationKeeping::wheelOnly(double tau_z) {
+  u_.setZero();
+  const double tau_m = wheel_ ? std::clamp(-tau_z, -wheel_limit_, wheel_limit_) : 0.0;
+  saturated_ = std::abs(tau_m + tau_z) > kTorqueSlack * wheel_limit_ || !wheel_;
+  return tau_m;
 }
 
 void StationKeeping::observeTruth(double, const mjModel*, const mjData* d) {
@@ -250,6 +323,11 @@ ControllerReport StationKeeping::report() const {
         fmt::format("the arm's reaction exceeded the actuators' authority ({:.3g} N, "
                     "{:.3g} N m) in {} ticks: feedback suspended there",
                     force_authority_, torque_authority_, gated_ticks_));
+  if (t_gas_out_ >= 0.0)
+    r.notes.push_back(fmt::format("the gas commanded spent the thrusters' {:.3g} kg at t = {:.4g} s "
+                                  "(the ground station's count): the wheel alone held the yaw "
+                                  "after it, the position was left free",
+                                  gas_budget_, t_gas_out_));
   if (saturated_ticks_ > 0)
     r.notes.push_back(
         fmt::format("the thrusters could not give the demanded wrench in {} of {} "

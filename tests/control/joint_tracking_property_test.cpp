@@ -6,8 +6,9 @@
 // open loop's. Scenarios with ideal servos have no driver lag to remove (the open loop is exact
 // to the wire's float32), those whose end-effector loop owns the arm have no joint plan, those
 // with position targets are refused under joint tracking (a loop of their own): skipped by
-// name in the output. Under station keeping the bound is kStationKept (NOT the 5x: docs/CONTROL.md
-// "Not done"). Each run is cut at kSpan (the plans' first moves).
+// name in the output. Under station keeping the same bounds hold, the lead taking the station
+// keeper's base wrench, except kStationKeptSteps for a stepping plan (below). Each run is cut at
+// kSpan (the plans' first moves).
 
 #include <gtest/gtest.h>
 
@@ -34,13 +35,15 @@ constexpr double kMovedMin = 1e-3;  // [rad] a joint the plan moves by less is n
 // H*_ii dv / B_i within H*_ii / B_i (~40 ms) whatever the ground station sends at 10 Hz
 // (docs/CONTROL.md, "Joint tracking"): there the loop must only be no worse than open loop.
 constexpr double kNoWorse = 1.1;
-// Under station keeping the thrusters' and wheel's wrenches, decided at run time from the base
-// error, load the joints beyond the lead's free-floating model (computed ahead from the plan):
-// there the loop must stay within kStationKept of open loop (measured over the first 6 s:
-// station_keeping 0.069 vs 0.263 deg, station_keeping_default 0.34 vs 0.79, the reactionless
-// plan 0.0225 vs 0.0178; before station keeping fed forward the plan's motion only, not the
-// corrections, 0.29 deg on both of the first two and on the third: a sustained oscillation).
-constexpr double kStationKept = 1.5;
+// Under station keeping the lead takes the base wrench the station keeper commands each tick
+// (driver_feedforward.hpp): a smooth plan is held to kRatio there too (first 6 s: station_keeping
+// 0.0040 vs 0.263 deg, 65x; station_keeping_default 0.064 vs 0.79 deg, 12x; on main, whose lead
+// took the free-floating base, 3.8x and 2.2x). A plan that steps a joint's velocity keeps its
+// steps' floor, but the station keeper's load on the joints (its thrusters firing at the motion
+// capture's noise) is what open loop leaves: kStationKeptSteps there (the reactionless plan,
+// velocity steps at every tick: 0.0038 vs 0.0178 deg, 4.7x, the floor being the 0.0033 deg the
+// same plan leaves without station keeping, reactionless_emulated; 0.8x on main).
+constexpr double kStationKeptSteps = 4.0;
 
 bool stepsVelocity(const CommandPlan& p) {
   for (const VelocitySegment& g : p.segments()) {
@@ -96,8 +99,8 @@ TEST(JointTrackingProperty, OnEveryShippedJointManeuverTheLoopBeatsOpenLoop5x) {
                 kept    ? "; station kept"
                 : steps ? "; the plan steps a joint's velocity"
                         : "");
-    if (kept) {
-      EXPECT_LT(closed_err, kStationKept * open_err) << name;
+    if (kept && steps) {
+      EXPECT_LT(kStationKeptSteps * closed_err, open_err) << name;
     } else if (steps) {
       EXPECT_LT(closed_err, kNoWorse * open_err) << name;
     } else {

@@ -9,13 +9,16 @@
 /// station's plan commands and before the devices run (so a command reaches the firmware tick
 /// of the same step, as the plan's do):
 /// 1. the mocap stream captures and delivers its frames (devices/mocap_stream.hpp);
-/// 2. every loop senses (estimators take new frames), then each loop due at k ticks and its
-///    commands go out: joint velocities as the ground station's UDP commands
-///    (DeviceSet::setVelocityCommand), thrust and wheel-torque demands to the base actuators.
-///    The arm's loops tick before station keeping, whose feedforward takes the arm's reaction
-///    from the planned joint velocities just sent (Commands::qdot_motion: joint tracking's
-///    corrections fed forward sustained a 0.59 Hz, 0.29 deg oscillation of the joints);
-/// 3. every loop observes the true state at t (figures, divergence).
+/// 2. every loop senses (estimators take new frames), then each loop due at k ticks: thrust and
+///    wheel-torque demands go to the base actuators at once. The arm's loops tick before station
+///    keeping, whose feedforward takes the arm's reaction from the planned joint velocities just
+///    set (Commands::qdot_motion: joint tracking's corrections fed forward sustained a 0.59 Hz,
+///    0.29 deg oscillation of the joints);
+/// 3. each loop that ticked completes its commands (Controller::complete: joint tracking's lead
+///    takes the base wrench station keeping has just commanded, Commands::base_wrench), and the
+///    joint velocities go out as the ground station's UDP commands
+///    (DeviceSet::setVelocityCommand), in the order the loops set them;
+/// 4. every loop observes the true state at t (figures, divergence).
 /// Links a loop commands get no plan command (ownsLink). Telemetry accepted by the ground
 /// station is passed in by receive(). Built once; update() does not allocate.
 
@@ -64,6 +67,8 @@ class ControlStage {
   std::vector<std::unique_ptr<Controller>> loops_;  // in column order
   std::vector<std::size_t> tick_order_;              // the arm's loops, then station keeping
   std::vector<long> period_steps_;
+  std::vector<char> due_;         // per loop: ticks at this step
+  std::vector<int> send_order_;   // this step's commanded links, in the order the loops set them
   std::unique_ptr<devices::MocapStream> mocap_;
   std::vector<HeardLink> heard_;
   std::vector<double> sent_;

@@ -9,6 +9,7 @@
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <span>
 #include <string>
@@ -48,6 +49,11 @@ struct Commands {
   bool thrust_set = false;
   double wheel_torque = 0.0;  ///< wheel motor torque demand [N m]
   bool wheel_set = false;
+  /// The planar wrench on the base that the thrust and wheel demands just set give, as
+  /// commanded: [f_x, f_y] = the thrusts' force [N] in B, tau_z = their moment about the base CoM
+  /// less the wheel motor's torque [N m] (station keeping; held until the loop's next tick).
+  std::array<double, 3> base_wrench{};
+  bool base_wrench_set = false;
 };
 
 /// Max and RMS of an error over the samples given.
@@ -94,6 +100,10 @@ class Controller {
   virtual void sense(const Sensors&) {}
   /// One tick at s.t.
   virtual void tick(const Sensors& s, Commands& out) = 0;
+  /// After every loop due at s.t has ticked, before the joint commands go out: a loop whose
+  /// command takes what a later loop commanded (joint tracking's lead takes station keeping's
+  /// base wrench, Commands::base_wrench) completes `out` here.
+  virtual void complete(const Sensors&, Commands&) {}
   /// Every physics step: the true state at time t (figures and divergence only).
   virtual void observeTruth(double t, const mjModel* m, const mjData* d) = 0;
   /// "" while the loop holds, else why it failed (the simulation stops as diverged).

@@ -39,6 +39,8 @@ class JointTracking final : public Controller {
   const char* name() const override { return "joint_tracking"; }
   double period() const override { return h_; }
   void tick(const Sensors& s, Commands& out) override;
+  /// The lead, with the base wrench station keeping commanded at this tick, and the command.
+  void complete(const Sensors& s, Commands& out) override;
   void observeTruth(double t, const mjModel* m, const mjData* d) override;
   std::string divergence() const override { return why_; }
   ControllerReport report() const override;
@@ -59,6 +61,7 @@ class JointTracking final : public Controller {
   double h_ = 0.1;
   double t_tick_ = -1.0;          // last tick [s]
   std::vector<double> err_meas_;  // per tracked link, last tick's telemetry error
+  std::vector<double> motion_;    // per tracked link, the plan's mean rate over the tick [rad/s]
   ErrorStat meas_, truth_;
   std::string why_;
   std::unique_ptr<DriverFeedforward> lead_;  // the drivers' lead (sim/control)

@@ -81,6 +81,9 @@ class StationKeeping final : public Controller {
  public:
   /// Largest bandwidth x period accepted (either loop).
   static constexpr double kMaxBandwidthPeriod = 0.5;
+  /// Share of the actuators' authority the approach brakes with (the rest: the arm's reaction,
+  /// the feedback's own lag behind the braking curve, disturbances).
+  static constexpr double kBrakeShare = 0.5;
 
   StationKeeping(const StationKeepingSpec& spec, const Scenario& s, const CompiledModel& cm,
                  double mocap_rate);
@@ -98,6 +101,13 @@ class StationKeeping final : public Controller {
 
  private:
   Eigen::Vector3d feedforward(const Sensors& s, const dyn::BasePose& pose);
+  template <class V>
+  static V approach(const V& e_p, const V& v, double w, double zeta, double a_max, bool& linear);
+  Eigen::Vector3d feedback(const Eigen::Matrix3d& M_c, const Eigen::Vector3d& a_d,
+                           const Eigen::Vector3d& w_ff, double force, double torque);
+  double allocate(const Eigen::Vector3d& w_ff, const Eigen::Vector3d& w_fb, double yaw,
+                  double Omega);
+  double wheelOnly(double tau_z);
 
   StationKeepingSpec spec_;
   double T_ = 0.1;
@@ -126,6 +136,9 @@ class StationKeeping final : public Controller {
   bool saturated_ = false, gated_ = false;
   long ticks_ = 0, saturated_ticks_ = 0, gated_ticks_ = 0;
   double force_authority_ = 0.0, torque_authority_ = 0.0;  // [N], [N m]
+  // The ground station's count of the gas: the budget less the commanded impulse / (isp g0).
+  double gas_budget_ = 0.0, gas_left_ = 0.0, gas_exhaust_ = 1.0;  // [kg], [kg], [m/s]
+  double t_gas_out_ = -1.0;                    // [s] when the count reached zero; -1: never
   // True-state figures.
   ErrorStat pos_, yaw_;
   std::string why_;
