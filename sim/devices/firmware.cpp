@@ -81,9 +81,12 @@ double LinkFirmware::tick(double t, const FirmwareInputs& in) {
   auto execute = [&](double v) {
     state_.driver_command = std::round(v * counts_per_rad_ * 10.0) / (counts_per_rad_ * 10.0);
   };
-  const auto event = [&](CommandEvent::Kind k, double v) {
-    tick_events_.ev[static_cast<std::size_t>(tick_events_.n++)] = {0, k, tag, t,
-                                                                   static_cast<float>(v)};
+  // An episode beyond the limit: the ticks whose previous reading is beyond it.
+  if (std::fabs(state_.position) < limit_) refused_in_episode_ = stopped_in_episode_ = false;
+  const auto event = [&](CommandEvent::Kind k, double v, bool* in_episode) {
+    tick_events_.ev[static_cast<std::size_t>(tick_events_.n++)] = {
+        0, k, tag, t, static_cast<float>(v), in_episode != nullptr && *in_episode};
+    if (in_episode != nullptr) *in_episode = true;
   };
   if (has) {
     if (dec.forward) {
@@ -91,12 +94,13 @@ double LinkFirmware::tick(double t, const FirmwareInputs& in) {
     } else {
       ++state_.commands_refused;
     }
-    event(dec.forward ? CommandEvent::Kind::Taken : CommandEvent::Kind::Refused, cmd);
+    event(dec.forward ? CommandEvent::Kind::Taken : CommandEvent::Kind::Refused, cmd,
+          dec.forward ? nullptr : &refused_in_episode_);
   }
   if (dec.stop) {
     execute(0.0);
     ++state_.limit_stops;
-    event(CommandEvent::Kind::LimitStop, 0.0);
+    event(CommandEvent::Kind::LimitStop, 0.0, &stopped_in_episode_);
   }
 
   // Readings: torque (already through the HX711 chain), position r0x32, velocity r0x18 in

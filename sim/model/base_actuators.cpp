@@ -146,6 +146,14 @@ ThrusterSet readThrusters(const YAML::Node& n, const YamlCtx& c, const Eigen::Ve
         .fail(n["min_on_time"] ? n["min_on_time"] : n,
               fmt::format("minimum on-time {} s exceeds the pwm period {} s", ts.min_on_time,
                           ts.pwm_period));
+  // A valve that opens only after its period has ended would take each period's pulse in the
+  // next one (and pile up switches the valve cannot hold).
+  if (ts.open_delay > ts.pwm_period)
+    (c / "open_delay")
+        .fail(n["open_delay"] ? n["open_delay"] : n,
+              fmt::format("open delay {} s exceeds the pwm period {} s: the valve would open "
+                          "after the period it was commanded for",
+                          ts.open_delay, ts.pwm_period));
   if (const YAML::Node s = n["schmitt"]) {
     const YamlCtx sc = c / "schmitt";
     checkMap(s, sc, {"on", "off"});

@@ -147,6 +147,52 @@ TEST(LinkFirmware, ReportsEachCommandsFateWithItsTag) {
   }
 }
 
+// Beyond the limit the rule refuses a zero velocity too (only a command toward zero is
+// executed): a ground station holding the link there has every such command refused, each
+// counted, but only the first refusal and the first stop of an episode beyond the limit are
+// the rule's events; the others are marked repeats (rule_events.hpp logs the first). Back inside
+// the limit the episode ends: the next one logs its own. On main every refusal was an event.
+TEST(LinkFirmware, RefusalsAndStopsOfAnEpisodeBeyondTheLimitAreOneEventEach) {
+  using Kind = CommandEvent::Kind;
+  LinkFirmware fw(10.0, kCpr, kLimit, 0.0);
+  fw.tick(0.0, at(1.50, 0.01));  // the link beyond the limit, still creeping out
+  constexpr int kHeld = 6;
+  int refused = 0, refused_first = 0, stops = 0, stops_first = 0;
+  for (int k = 1; k <= kHeld; ++k) {
+    fw.receive(0.0f, 0.1 * k - 0.05);  // the ground station's zero-velocity hold
+    fw.tick(0.1 * k, at(1.50, k <= 1 ? 0.01 : 0.0));  // stopped on ticks 1 and 2
+    for (int e = 0; e < fw.lastTickEvents().n; ++e) {
+      const CommandEvent& ev = fw.lastTickEvents().ev[static_cast<std::size_t>(e)];
+      if (ev.kind == Kind::Refused) {
+        ++refused;
+        refused_first += !ev.repeat;
+      }
+      if (ev.kind == Kind::LimitStop) {
+        ++stops;
+        stops_first += !ev.repeat;
+      }
+    }
+  }
+  EXPECT_EQ(refused, kHeld);
+  EXPECT_EQ(fw.state().commands_refused, kHeld);
+  EXPECT_EQ(refused_first, 1);
+  EXPECT_EQ(stops, 2);
+  EXPECT_EQ(stops_first, 1);
+  // Back toward zero: taken; a tick inside the limit ends the episode.
+  fw.receive(-0.1f, 0.65);
+  fw.tick(0.7, at(1.40, -0.1));
+  ASSERT_EQ(fw.lastTickEvents().n, 1);
+  EXPECT_EQ(fw.lastTickEvents().ev[0].kind, Kind::Taken);
+  fw.receive(0.0f, 0.75);
+  fw.tick(0.8, at(1.50, 0.0));  // inside on its previous reading: the zero is taken
+  EXPECT_EQ(fw.lastTickEvents().ev[0].kind, Kind::Taken);
+  fw.receive(0.0f, 0.85);  // a new episode beyond the limit: its first refusal is an event
+  fw.tick(0.9, at(1.50, 0.0));
+  ASSERT_EQ(fw.lastTickEvents().n, 1);
+  EXPECT_EQ(fw.lastTickEvents().ev[0].kind, Kind::Refused);
+  EXPECT_FALSE(fw.lastTickEvents().ev[0].repeat);
+}
+
 TEST(Telemetry, PacketRoundTripsLittleEndian) {
   const float p = 0.7853982f, v = -0.125f, t = 0.0421f;
   const Datagram d = encodeTelemetry(p, v, t);

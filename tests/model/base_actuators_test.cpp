@@ -120,6 +120,8 @@ const BadActuator kBad[] = {
     {"unknown_key", "    isp: 46 ", "    ips: 46 ", "base.thrusters.ips", "did you mean 'isp'"},
     {"min_on_beyond_period", "    min_on_time: 0.010 ", "    min_on_time: 0.2 ",
      "base.thrusters.min_on_time", "exceeds the pwm period"},
+    {"open_delay_beyond_period", "    open_delay: 0.006 ", "    open_delay: 0.15 ",
+     "base.thrusters.open_delay", "open delay 0.15 s exceeds the pwm period 0.1 s"},
     {"schmitt_inverted", "    pwm_period: 0.1 ",
      "    pwm_period: 0.1\n    schmitt: {on: 0.2, off: 0.5}", "base.thrusters.schmitt",
      "0 <= off < on <= 1", "    schmitt:"},

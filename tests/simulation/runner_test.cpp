@@ -140,8 +140,9 @@ TEST(RunScenario, SingleJointManeuverEndsWhereverItsSpeedWas) {
   EXPECT_GT(std::abs(slow.base_end.z()), 1e-2);  // the maneuver turned the base noticeably
 }
 
-// A joint driven past the firmware's 85 deg limit: the run keeps every rule event (the limit
-// stop, then each refused command), in time order, as many as the summary counts.
+// A joint driven past the firmware's 85 deg limit: the run keeps the rule's events (the limit
+// stop and the first refused command of the episode beyond the limit: the summary counts every
+// refusal), in time order.
 TEST(RunScenario, TheJointLimitRulesEventsAreKeptForTheRenders) {
   test::MujocoWarningGuard guard;
   const Scenario s = parseScenario(
@@ -153,15 +154,13 @@ TEST(RunScenario, TheJointLimitRulesEventsAreKeptForTheRenders) {
   ASSERT_TRUE(r.complete) << r.error;
   ASSERT_EQ(r.links.size(), 4u);
   EXPECT_GE(r.links[1].limit_stops, 1);
-  EXPECT_GE(r.links[1].commands_refused, 1);
-  long counted = 0;
-  for (const LinkSummary& L : r.links) counted += L.commands_refused + L.limit_stops;
-  EXPECT_EQ(static_cast<long>(r.rule_events.size()), counted);
+  EXPECT_GE(r.links[1].commands_refused, 2);  // the step's commands beyond the limit
   using Kind = devices::CommandEvent::Kind;
+  ASSERT_EQ(r.rule_events.size(), 2u);  // one episode: its first refusal and its stop
+  EXPECT_NE(r.rule_events[0].kind, r.rule_events[1].kind);
   for (std::size_t i = 0; i < r.rule_events.size(); ++i) {
     const devices::CommandEvent& e = r.rule_events[i];
     EXPECT_EQ(e.link, 1);
-    EXPECT_TRUE(e.kind == Kind::Refused || e.kind == Kind::LimitStop);
     if (i > 0) {
       EXPECT_GE(e.t, r.rule_events[i - 1].t);
     }
@@ -178,6 +177,34 @@ TEST(RunScenario, TheJointLimitRulesEventsAreKeptForTheRenders) {
   }
   // A run the rule never acted in has no such key.
   EXPECT_FALSE(nlohmann::json::parse(summaryJson(s, RunResult{})).contains("rule_events"));
+}
+
+// A link that starts beyond the firmware's limit (87 deg) while the plan moves another: the
+// ground station holds it with a zero velocity each tick, and the rule refuses each (beyond the
+// limit only a command toward zero is executed, docs/FIRMWARE.md). The summary counts them all;
+// rule_events logs the episode's first refusal and first stop only (on main: one event per
+// refused tick, 97 in a 14 s run).
+TEST(RunScenario, AZeroVelocityHoldBeyondTheLimitIsOneRuleEventPerEpisode) {
+  test::MujocoWarningGuard guard;
+  const Scenario s = parseScenario(
+      YAML::Load("name: hold_beyond\ntestbed: models/fss_marsman_nominal.yaml\nbearing: ideal\n"
+                 "duration: 3\ninitial: {q_deg: {A: 87}}\ncommands:\n"
+                 "  - {type: move, link: B, start: 0.5, to_deg: 20, speed_deg_s: 10}\n"),
+      scenarioPath("hold_beyond"));
+  const RunResult r = runInMemory(s);
+  ASSERT_TRUE(r.complete) << r.error;
+  EXPECT_GE(r.links[0].commands_refused, 20);  // ~10 Hz of zero-velocity holds
+  int refused = 0, stops = 0;
+  for (const devices::CommandEvent& e : r.rule_events) {
+    EXPECT_EQ(e.link, 0);
+    refused += e.kind == devices::CommandEvent::Kind::Refused;
+    stops += e.kind == devices::CommandEvent::Kind::LimitStop;
+  }
+  EXPECT_EQ(refused, 1);
+  EXPECT_LE(stops, 1);
+  const nlohmann::json j = nlohmann::json::parse(summaryJson(s, r));
+  EXPECT_EQ(j["rule_events"].size(), r.rule_events.size());
+  EXPECT_EQ(j["links"][0]["commands_refused"].get<long>(), r.links[0].commands_refused);
 }
 
 TEST(RunScenario, EveryShippedScenarioRunsAndItsOutputsParse) {

@@ -13,6 +13,11 @@
 ///    negative velocity, command zero velocity (stop);
 /// 3. read torque (HX711), position (r0x32, counts / POS_Conversion) and velocity (r0x18, in
 ///    0.1 counts/s, / 10 / VEL_Conversion), and send position, velocity, torque, checksum.
+/// The rule refuses every command that does not point back toward zero, a zero velocity
+/// included (thesis Appendix C: beyond the limit only a command of the sign toward zero is
+/// executed): a ground station holding a link beyond the limit with zero commands has each of
+/// them refused. Its events (CommandEvent) mark all but the first refusal and the first stop
+/// of an episode beyond the limit as repeats.
 /// A command sent to the driver is quantized to its 0.1 counts/s unit.
 ///
 /// The UDP buffer is the Arduino Wi-Fi shield's (its firmware, arduino/wifishield wifiHD
@@ -71,6 +76,10 @@ struct CommandEvent {
   int64_t tag = -1;
   double t = 0.0;       ///< arrival (Queued, Dropped) or tick (the others) [s]
   float value = 0.0f;   ///< the command [rad/s] (0 for LimitStop)
+  /// Refused, LimitStop: not the first of its kind in its episode (the ticks on which the
+  /// reading of the previous tick is beyond the limit). The rule's log keeps the first only
+  /// (isRuleEvent); the command's fate is the same.
+  bool repeat = false;
 };
 const char* toString(CommandEvent::Kind k);
 
@@ -128,6 +137,7 @@ class LinkFirmware {
   std::array<int64_t, kPortCapacity> port_tag_{};
   TickEvents tick_events_;
   int head_ = 0, count_ = 0;
+  bool refused_in_episode_ = false, stopped_in_episode_ = false;  // beyond the limit
   FirmwareState state_;
 };
 

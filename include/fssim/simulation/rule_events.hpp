@@ -12,10 +12,13 @@
 namespace fssim {
 
 /// True for the rule's events: a command refused at a tick (|q| beyond the limit) or the link
-/// stopped at its limit (CommandEvent::Kind::Refused, LimitStop).
+/// stopped at its limit (CommandEvent::Kind::Refused, LimitStop), the first of each kind in an
+/// episode beyond the limit (CommandEvent::repeat): a link held there by zero-velocity commands
+/// logs one refusal, not one per tick.
 inline bool isRuleEvent(const devices::CommandEvent& e) {
-  return e.kind == devices::CommandEvent::Kind::Refused ||
-         e.kind == devices::CommandEvent::Kind::LimitStop;
+  return (e.kind == devices::CommandEvent::Kind::Refused ||
+          e.kind == devices::CommandEvent::Kind::LimitStop) &&
+         !e.repeat;
 }
 
 /// One rule event as an element of summary.json's `rule_events`: `{"kind": "refused" |
