@@ -55,6 +55,31 @@ TEST(FssimRun, CompilesTheModelOnceForTheRunAndItsRenders) {
   EXPECT_THAT(rl.output, HasSubstr("fssim: 1 model compilation(s)"));
 }
 
+// A second run into the same folder drew its stills at other times: the first run's stills
+// stayed beside them as if they were of it (a new user's finding). Other files stay.
+TEST(FssimRun, ASecondRunIntoAFolderRemovesTheFirstRunsOtherStills) {
+  test::TempDir dir("cli_stale");
+  const std::string tb = (test::sourceDir() / "models" / "fss_marsman_nominal.yaml").string();
+  const auto scenario = [&](const char* times) {
+    test::writeText(dir / "s.yaml", "name: s\ntestbed: " + tb +
+                                        "\nduration: 0.3\nrender: [{kind: still, name: a, "
+                                        "camera: top, width: 64, height: 48, times: " +
+                                        times + "}]\n");
+  };
+  const std::string out = (dir / "out").string();
+  scenario("[0.1, 0.2]");
+  ASSERT_EQ(test::runFssim("run '" + (dir / "s.yaml").string() + "' -o '" + out + "'").exit_code,
+            0);
+  test::writeText(dir / "out" / "a_t9.notes.png", "not a still of this run\n");
+  scenario("[0.2, 0.3]");
+  ASSERT_EQ(test::runFssim("run '" + (dir / "s.yaml").string() + "' -o '" + out + "'").exit_code,
+            0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "a_t0.100.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "a_t0.200.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "a_t0.300.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "a_t9.notes.png"));
+}
+
 // Every output of every shipped scenario is byte for byte what it was before the step API
 // (baselines/output_hashes.txt; summary.json without its provenance block).
 TEST(FssimRun, ShippedScenarioOutputsAreUnchanged) {

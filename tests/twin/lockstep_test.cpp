@@ -119,7 +119,13 @@ TEST(TwinLockstep, ReorderedTelemetryUnderATargetEqualsFssimRun) {
   test::writeText(dir / "reordered.yaml", text);
   const auto scenario = std::make_shared<const Scenario>(loadScenario(dir / "reordered.yaml"));
   const Recordings r = runBoth(scenario);
-  EXPECT_GT(r.twin_result.links[0].packets_sent, 0);
+  // The reordering acts: the same scenario without it records another run.
+  RunOptions ro;
+  ro.write_files = false;
+  ro.progress = false;
+  const RunResult plain =
+      runScenario(loadScenario(test::sourceDir() / "scenarios" / "all_joints.yaml"), ro);
+  EXPECT_NE(stateCsv(plain.state), r.run_state) << "the reordering changed nothing";
   EXPECT_TRUE(r.state == r.run_state) << "state.csv differs";
   EXPECT_TRUE(r.telemetry == r.run_telemetry) << "telemetry.csv differs";
 }

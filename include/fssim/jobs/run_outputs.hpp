@@ -14,7 +14,8 @@
 namespace fssim {
 
 /// Writes r's output files into `dir` (r.out_dir, r.files) and renders `reqs` there (files and
-/// notices appended to r).
+/// notices appended to r). An older run's stills of these requests' names that this run did not
+/// draw (other times: NAME_tS.mmm.png) are removed.
 void writeRunAndRenders(const Simulation& sim, RunResult& r, const std::filesystem::path& dir,
                         const std::vector<RenderRequest>& reqs, bool progress);
 /// Same for a run of scenario `s` on compiled model `cm` (the Python module keeps these).
