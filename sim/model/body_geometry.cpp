@@ -120,6 +120,25 @@ Shape linkBar(const Link& L) {
   return s;
 }
 
+std::vector<Shape> toolShapes(const Link& L) {
+  const Tool& t = L.tool;
+  std::vector<Shape> out;
+  if (!t.fitted()) return out;
+  Shape s;
+  s.pos = Eigen::Vector3d(L.length + t.length / 2, 0, 0);
+  if (t.kind == Tool::Kind::Probe) {
+    s.half = Eigen::Vector3d(t.length / 2, t.radius, t.radius);
+    out.push_back(s);
+    return out;
+  }
+  s.half = Eigen::Vector3d(t.length / 2, t.radius, kLinkThickness / 2);
+  for (int side : {-1, 1}) {
+    s.pos.y() = side * (t.finger_gap / 2 + t.radius);
+    out.push_back(s);
+  }
+  return out;
+}
+
 Shape linkHousing() {
   Shape s;
   s.type = Shape::Type::Cylinder;

@@ -98,6 +98,11 @@ std::vector<BasePart> basePartShapes(const Base& B, const std::vector<ArmMount>&
 std::vector<ArmMount> armMounts(const Testbed& tb);
 /// A link's bar from its joint to its distal joint (a, 0, 0), in L (only drawn when a > 0).
 Shape linkBar(const Link& L);
+/// A leaf link's tool (Tool) as boxes in L from its distal point: a probe, one box of the
+/// tool's length and 2 radius square (the MJCF draws it as a capsule with the same tip); a
+/// gripper, its two fingers either side of L x, finger_gap apart, the link's thickness high.
+/// None without a tool.
+std::vector<Shape> toolShapes(const Link& L);
 /// The servo housing: a cylinder on the link frame's z axis at the joint, in L.
 Shape linkHousing();
 /// An air pad's disc: radius of the pad, its bottom face centred on the pad's contact point.

@@ -4,6 +4,8 @@
 
 #include <stdexcept>
 
+#include "model/capture_mjcf.hpp"
+
 namespace fssim {
 
 namespace {
@@ -106,6 +108,23 @@ void indexDevices(const Testbed& tb, const mjModel* m, ModelIndex& ix) {
   }
 }
 
+void indexCapture(const Testbed& tb, const mjModel* m, ModelIndex& ix) {
+  ix.tool_link = tb.toolLinks();
+  for (int i : ix.tool_link)
+    ix.tool_site.push_back(
+        requireId(m, mjOBJ_SITE, tb.links[static_cast<std::size_t>(i)].name + "_tool", "site"));
+  for (const Vehicle& v : tb.vehicles)
+    ix.fixture_site.push_back(
+        v.fixture.fitted() ? requireId(m, mjOBJ_SITE, v.name + "_capture", "site") : -1);
+  for (int i : ix.tool_link)
+    for (const Vehicle& v : tb.vehicles)
+      ix.capture_weld.push_back(
+          v.fixture.fitted()
+              ? requireId(m, mjOBJ_EQUALITY,
+                          detail::weldName(tb.links[static_cast<std::size_t>(i)], v), "weld")
+              : -1);
+}
+
 void indexBaseActuators(const Testbed& tb, const mjModel* m, ModelIndex& ix) {
   for (const Thruster& t : tb.base.actuators.thrusters.units) {
     const std::string name = "base_thruster_" + t.name;
@@ -131,6 +150,7 @@ ModelIndex buildModelIndex(const Testbed& tb, const mjModel* m) {
   ModelIndex ix = jointIndex(tb, m);
   indexDevices(tb, m, ix);
   indexBaseActuators(tb, m, ix);
+  indexCapture(tb, m, ix);
   ix.camera_top = optionalId(m, mjOBJ_CAMERA, "top");
   ix.camera_oblique = optionalId(m, mjOBJ_CAMERA, "oblique");
   ix.camera_track = optionalId(m, mjOBJ_CAMERA, "track");

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "model/base_actuators_mjcf.hpp"
+#include "model/capture_mjcf.hpp"
 #include "model/body_geometry.hpp"
 #include "model/xml_text.hpp"
 #include "fssim/model/names.hpp"
@@ -59,7 +60,8 @@ class Writer {
     line(1, "<compiler angle=\"radian\" autolimits=\"true\" inertiafromgeom=\"false\"/>");
     line(1, fmt::format("<option timestep=\"{}\" integrator=\"{}\" gravity=\"0 0 {}\">", num(dt),
                         toString(opt_.integrator), num(-g)));
-    if (!contact) line(2, "<flag contact=\"disable\"/>");
+    // Contacts: the pads' (contact bearing model) and the capture geometry's.
+    if (!contact && !tb_.hasCaptureGeometry()) line(2, "<flag contact=\"disable\"/>");
     line(1, "</option>");
     line(1, "<visual>");
     line(2,
@@ -103,12 +105,20 @@ class Writer {
     for (const Vehicle& v : tb_.vehicles) writeVehicle(v, contact || free_space, contact);
     line(1, "</worldbody>");
     writeActuators();
+    for (const std::string& s : detail::weldLines(tb_)) line(1, s);
     writeSensors();
     line(0, "</mujoco>");
     return out_;
   }
 
  private:
+  // Contact attributes of a hull, link bar or housing: the capture geometry's when the testbed
+  // has any (capture_mjcf.hpp), else none.
+  std::string hullAttrs(bool servicer) const {
+    return tb_.hasCaptureGeometry() ? detail::captureContactAttrs(tb_.contact, servicer)
+                                    : "contype=\"0\" conaffinity=\"0\"";
+  }
+
   void line(int depth, const std::string& s) {
     out_.append(static_cast<std::size_t>(depth) * 2, ' ');
     out_ += s;
@@ -267,6 +277,12 @@ class Writer {
     line(3, fmt::format("<inertial pos=\"0 0 0\" mass=\"{}\" {}/>", num(B.mass),
                         fullinertia(B.inertia)));
     writeBaseParts(3, name, detail::basePartShapes(B, {}), rgba(B.rgba));
+    // The hull's contact box (collision only, group 3) when the testbed has capture geometry.
+    if (tb_.hasCaptureGeometry())
+      line(3, fmt::format("<geom name=\"{}_box\" type=\"box\" size=\"{}\" group=\"3\" "
+                          "rgba=\"0 0 0 0\" {}/>",
+                          name, vec(detail::baseBox(B).half), hullAttrs(false)));
+    for (const std::string& s : detail::fixtureLines(v, tb_.contact)) line(3, s);
     line(3, fmt::format("<site name=\"{}_marker\" pos=\"{}\" size=\"0.02\" "
                         "rgba=\"0.9 0.1 0.1 1\"/>",
                         name, vec(B.marker)));
@@ -300,13 +316,14 @@ class Writer {
       const detail::Shape bar = detail::linkBar(L);
       line(depth + 1,
            fmt::format("<geom name=\"{}_bar\" type=\"box\" size=\"{}\" pos=\"{}\" "
-                       "material=\"link\" rgba=\"{}\" contype=\"0\" conaffinity=\"0\"/>",
-                       name, vec(bar.half), vec(bar.pos), rgba(L.rgba)));
+                       "material=\"link\" rgba=\"{}\" {}/>",
+                       name, vec(bar.half), vec(bar.pos), rgba(L.rgba), hullAttrs(true)));
     }
     const detail::Shape housing = detail::linkHousing();
     line(depth + 1, fmt::format("<geom name=\"{}_housing\" type=\"cylinder\" size=\"{} {}\" "
-                                "material=\"housing\" contype=\"0\" conaffinity=\"0\"/>",
-                                name, num(housing.half.x()), num(housing.half.y())));
+                                "material=\"housing\" {}/>",
+                                name, num(housing.half.x()), num(housing.half.y()),
+                                hullAttrs(true)));
     if (contact) {
       const Eigen::Vector3d p_I_pad = T_IL.p + T_IL.R * L.pad.position;
       checkPadOnTable("pad of link " + L.name, L.pad, p_I_pad.z());
@@ -316,6 +333,7 @@ class Writer {
       line(depth + 1, fmt::format("<site name=\"{}_ee\" pos=\"{} 0 0\" size=\"0.015\" "
                                   "rgba=\"0.1 0.9 0.2 1\"/>",
                                   name, num(L.length)));
+      for (const std::string& s : detail::toolLines(L, tb_.contact)) line(depth + 1, s);
     }
     for (int c : L.children) writeLink(depth + 1, c, T_IL, contact);
     line(depth, "</body>");

@@ -11,7 +11,7 @@ namespace fssim::detail {
 const std::vector<std::string>& topKeys() {
   static const std::vector<std::string> k = {"name",       "bearing",  "gravity",
                                              "table_size", "timestep", "base",
-                                             "link_types", "arms",     "vehicles"};
+                                             "link_types", "arms",     "vehicles", "capture_contact"};
   return k;
 }
 const std::vector<std::string>& baseKeys() {
@@ -38,7 +38,7 @@ const std::vector<std::string>& baseToJoint1Keys() {
 const std::vector<std::string>& linkFieldKeys() {
   static const std::vector<std::string> k = {"mass",  "inertia",    "length",   "com",
                                              "joint", "offset_deg", "armature", "torque_limit",
-                                             "pad",   "rgba",       "servo",    "attach"};
+                                             "pad",   "rgba",       "servo",    "attach", "tool"};
   return k;
 }
 const std::vector<std::string>& linkEntryKeys() {
@@ -62,7 +62,7 @@ const std::vector<std::string>& attachKeys() {
 const std::vector<std::string>& vehicleKeys() {
   static const std::vector<std::string> k = {"name",      "vicon",      "mass", "inertia",
                                              "footprint", "com_height", "pads", "marker",
-                                             "rgba",      "pose",       "twist"};
+                                             "rgba",      "pose",       "twist", "fixture"};
   return k;
 }
 const std::vector<std::string>& vehiclePoseKeys() {
@@ -273,6 +273,7 @@ Link readLink(const Layered& f) {
   if (f.own["servo"]) applyServoOverrides(f.own["servo"], f.own_ctx / "servo", L.servo);
   // Default armature. Revolute: the rotor inertia reflected through the gear, N^2 J_rotor
   // [kg m^2]. Prismatic: 0 kg (no screw lead is modelled; give `armature` in kg).
+  L.tool = readTool(f);
   if (!f.has("armature") && rev) {
     L.armature = L.servo.gear_ratio * L.servo.gear_ratio * L.servo.motor_inertia *
                  L.servo.motor_inertia_unit;

@@ -64,6 +64,18 @@ void readBodyFields(const YAML::Node& bn, const YamlCtx& bc, Base& B);
 void readVehicles(const YAML::Node& n, const YamlCtx& ctx, std::set<std::string>& names,
                   Testbed& tb);
 
+// Capture interfaces (capture_loader.cpp): a link's `tool` (layered as the other link fields),
+// a vehicle's `fixture` (its mount on or inside `hull`'s footprint box), `capture_contact`;
+// every tool on a leaf link (else an InputError at the tool's entry).
+const std::vector<std::string>& toolKeys();
+const std::vector<std::string>& fixtureKeys();
+const std::vector<std::string>& captureContactKeys();
+struct Layered;
+Tool readTool(const Layered& f);
+Fixture readFixture(const YAML::Node& n, const YamlCtx& c, const Base& hull);
+ContactParams readCaptureContact(const YAML::Node& n, const YamlCtx& c);
+void checkToolsOnLeaves(const Testbed& tb);
+
 // A link's fields come from its own entry first, then from its catalogue type.
 struct Layered {
   YAML::Node own, type;

@@ -278,6 +278,8 @@ Testbed parseTestbed(const YAML::Node& root, const std::string& file) {
   const TypeTable types = readLinkTypes(root["link_types"], top / "link_types");
   std::set<std::string> names = readArms(root, top, types, tb);
   if (root["vehicles"]) detail::readVehicles(root["vehicles"], top / "vehicles", names, tb);
+  tb.contact = detail::readCaptureContact(root["capture_contact"], top / "capture_contact");
+  detail::checkToolsOnLeaves(tb);
   validateTestbed(tb);
   return tb;
 }

@@ -181,6 +181,11 @@ class Writer {
     if (L.length > 0) writeShape(L.name + "_bar", detail::linkBar(L), linkMaterial(L));
     writeShape(L.name + "_housing", detail::linkHousing(), "mat_housing");
     writeShape(L.name + "_pad_disc", detail::padDisc(L.pad), "mat_pad");
+    // A leaf link's capture tool (boxes: URDF has no capsule).
+    const std::vector<detail::Shape> tool = detail::toolShapes(L);
+    for (std::size_t k = 0; k < tool.size(); ++k)
+      writeShape(tool.size() == 1 ? L.name + "_tool" : fmt::format("{}_tool{}", L.name, k),
+                 tool[k], "mat_housing");
     line(1, "</link>");
   }
 

@@ -50,6 +50,7 @@ Vehicle readVehicle(const YAML::Node& e, const YamlCtx& c, std::set<std::string>
   readBodyFields(e, c, v.body);
   v.pose0 = readPlanar(e["pose"], c / "pose", vehiclePoseKeys());
   v.twist0 = readPlanar(e["twist"], c / "twist", vehicleTwistKeys());
+  if (e["fixture"]) v.fixture = readFixture(e["fixture"], c / "fixture", v.body);
   v.source = sourceOf(e, c);
   return v;
 }

@@ -2,12 +2,13 @@
 
 #include "fssim/control/control_spec.hpp"
 #include "fssim/reactionless/maneuver.hpp"
+#include "fssim/scenario/capture_spec.hpp"
 #include "fssim/twin/twin_config.hpp"
 
 namespace fssim {
 
 ScenarioSections builtinSections() {
-  return {control::section(), reactionless::section(), twin::section()};
+  return {captureSection(), control::section(), reactionless::section(), twin::section()};
 }
 
 Scenario loadScenario(const std::filesystem::path& path) {

@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "fssim/scenario/capture_spec.hpp"
 #include "fssim/simulation/rule_events.hpp"
 #include "fssim/util/atomic_file.hpp"
 #include "fssim/util/provenance.hpp"
@@ -53,6 +55,59 @@ nlohmann::json unitsJson(bool vehicles, bool rule_events) {
                    {"_per_s", "1/s"}, {"_rad_s", "rad/s"}, {"_N", "N"},         {"_Nm", "N m"},
                    {"_Ns", "N s"},    {"_kg", "kg"},       {"_kg_m2", "kg m^2"}};
   return u;
+}
+
+// The capture's units (summary.json "capture", only when the scenario has one).
+void addCaptureUnits(nlohmann::json& u) {
+  for (const char* k : {"at", "t_command", "t_latch", "t_first_contact", "settle"})
+    u[std::string("capture.") + k] = "s";
+  u["capture.distance"] = "m";
+  u["capture.angle"] = "rad";
+  u["capture.relative_speed"] = "m/s";
+  u["capture.impulse"] = "N s";
+  u["capture.impulse_norm"] = "N s";
+  u["capture.base_disturbance.dvx"] = "m/s";
+  u["capture.base_disturbance.dvy"] = "m/s";
+  u["capture.base_disturbance.dwz"] = "rad/s";
+  u["capture.peak_joint_torques.*"] = "N m (N for a prismatic joint)";
+  u["capture.envelope.position"] = "m";
+  u["capture.envelope.angle"] = "rad";
+  u["capture.envelope.speed"] = "m/s";
+}
+
+nlohmann::json orNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+// What became of the capture (fssim/simulation/capture.hpp).
+nlohmann::json captureJson(const Scenario& s, const CaptureResult& c) {
+  const CaptureSpec& spec = *captureOf(s);
+  nlohmann::json j = {{"vehicle", c.vehicle},
+                      {"tool", c.tool},
+                      {"mode", spec.at ? "commanded" : "automatic"},
+                      {"at", spec.at ? nlohmann::json(*spec.at) : nlohmann::json()},
+                      {"state", toString(c.state)},
+                      {"success", c.latched()},
+                      {"reason", c.reason},
+                      {"t_command", orNull(c.t_command)},
+                      {"t_latch", orNull(c.t_latch)},
+                      {"t_first_contact", orNull(c.t_first_contact)},
+                      {"distance", c.at_latch.distance},
+                      {"angle", c.at_latch.angle},
+                      {"relative_speed", c.at_latch.speed},
+                      {"envelope",
+                       {{"position", spec.envelope.position},
+                        {"angle", spec.envelope.angle},
+                        {"speed", spec.envelope.speed}}},
+                      {"settle", spec.settle},
+                      {"window_complete", c.window_complete}};
+  j["impulse"] = {c.impulse.x(), c.impulse.y()};
+  j["impulse_norm"] = c.impulse.norm();
+  j["base_disturbance"] = {
+      {"dvx", c.base_dtwist.x()}, {"dvy", c.base_dtwist.y()}, {"dwz", c.base_dtwist.z()}};
+  nlohmann::json peaks = nlohmann::json::object();
+  for (std::size_t i = 0; i < c.peak_torque.size(); ++i)
+    peaks[s.testbed.links[i].name] = c.peak_torque[i];
+  j["peak_joint_torques"] = peaks;
+  return j;
 }
 
 // Per vehicle: names and start, end and drift poses (only written when the testbed has any).
@@ -215,6 +270,7 @@ std::string summaryJson(const Scenario& s, const RunResult& r) {
   // The firmware's joint-limit rule acting (the renders' and the viewer's markers), when it did.
   if (!r.rule_events.empty()) j["rule_events"] = ruleEventsJson(s, r);
   if (!r.vehicles.empty()) j["vehicles"] = vehiclesJson(r.vehicles);
+  if (r.capture) j["capture"] = captureJson(s, *r.capture);
   const auto& p = r.momentum_max_abs;
   j["momentum_max_abs"] = {{"P_x", p[0]}, {"P_y", p[1]}, {"P_z", p[2]},
                            {"L_x", p[3]}, {"L_y", p[4]}, {"L_z", p[5]}};
@@ -237,6 +293,7 @@ std::string summaryJson(const Scenario& s, const RunResult& r) {
   j["input_warnings"] = s.warnings;
   j["flagged"] = !r.physics_flags.empty() || r.mujoco_warnings > 0 || !s.warnings.empty();
   j["units"] = unitsJson(!r.vehicles.empty(), !r.rule_events.empty());
+  if (r.capture) addCaptureUnits(j["units"]);
   j["provenance"] = provenanceJson();
   // Text that is not UTF-8 (a file name) is replaced, not an exception after the run.
   return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";

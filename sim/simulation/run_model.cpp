@@ -1,6 +1,8 @@
 #include "fssim/simulation/run_model.hpp"
 
 #include <stdexcept>
+
+#include "fssim/scenario/capture_spec.hpp"
 #include <utility>
 
 namespace fssim {
@@ -17,6 +19,10 @@ void RunModel::restore() {
   if (copy_) mj_copyModel(copy_.get(), cm_->mj());
 }
 
-bool runNeedsOwnModel(const Scenario& s) { return s.testbed.base.actuators.thrusters.fitted(); }
+// Thrusters spend gas (the base's mass); the capture's latch switches its weld on and writes
+// its relative pose (capture.hpp).
+bool runNeedsOwnModel(const Scenario& s) {
+  return s.testbed.base.actuators.thrusters.fitted() || captureOf(s) != nullptr;
+}
 
 }  // namespace fssim

@@ -230,6 +230,7 @@ void RunRecorder::finish(const Simulation& sim, const std::string& error,
   r_.mujoco_warnings = warnings.count();
   r_.first_mujoco_warning = warnings.first();
   r_.control = control::makeReport(sim.baseActuators(), sim.control(), sim.data());
+  if (sim.capture()) r_.capture = sim.capture()->resultAtEnd(sim.time());
 }
 
 }  // namespace fssim

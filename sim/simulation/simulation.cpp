@@ -119,10 +119,14 @@ void Simulation::makeDevices() {
   if (cm_->testbed().base.actuators.any()) act_ = std::make_unique<devices::BaseActuatorSet>(*cm_);
   if (const control::ControlSpec* cs = control::controlOf(s))
     ctl_ = std::make_unique<control::ControlStage>(*cs, s, *cm_);
+  cap_.reset();
+  if (const CaptureSpec* cap = captureOf(s)) cap_ = std::make_unique<CaptureMonitor>(*cap, *cm_);
   extra_columns_.clear();
   if (act_) extra_columns_ = act_->columns();
   if (ctl_)
     extra_columns_.insert(extra_columns_.end(), ctl_->columns().begin(), ctl_->columns().end());
+  if (cap_)
+    for (const std::string& c : CaptureMonitor::columns()) extra_columns_.push_back(c);
 }
 
 // Initial state: base pose and joint positions, at rest; the vehicles at their pose and twist.
@@ -249,6 +253,9 @@ void Simulation::integrate() {
   std::string why = divergence(m, d);
   if (why.empty() && ctl_) why = ctl_->divergence();  // a closed loop that failed
   if (!why.empty()) error_ = fmt::format("diverged at t = {} s: {}", d->time, why);
+  // A latch at this step: its impulse before the next step (capture.hpp).
+  if (cap_ && why.empty() && cap_->afterStep(rm_.mutableCopy(), d, d->time, tau_))
+    applyLatchImpulse(mj(), d, cap_->weld());
 }
 
 void Simulation::step() {
@@ -311,7 +318,11 @@ void Simulation::sampleExtra(double* out) const {
     act_->sample(d_.get(), out);
     out += act_->columns().size();
   }
-  if (ctl_) ctl_->sample(out);
+  if (ctl_) {
+    ctl_->sample(out);
+    out += ctl_->columns().size();
+  }
+  if (cap_) cap_->sample(mj(), d_.get(), out);
 }
 
 Eigen::Vector3d Simulation::centerOfMass() const {

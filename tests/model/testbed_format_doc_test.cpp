@@ -81,6 +81,9 @@ TEST(TestbedFormatDoc, EverySectionListsExactlyTheLoadersKeys) {
       {"## vehicles[i]", detail::vehicleKeys()},
       {"### vehicles[i].pose", detail::vehiclePoseKeys()},
       {"### vehicles[i].twist", detail::vehicleTwistKeys()},
+      {"### tool", detail::toolKeys()},
+      {"### vehicles[i].fixture", detail::fixtureKeys()},
+      {"## capture_contact", detail::captureContactKeys()},
   };
   for (const auto& [heading, keys] : sections) {
     SCOPED_TRACE(heading);

@@ -58,6 +58,11 @@ struct ModelIndex {
   // 7 and 6 of them; ideal: x, y, yaw), VICON site `<vehicle>_marker` (-1 in jointIndex).
   std::vector<int> vehicle_body, vehicle_qpos, vehicle_dof, vehicle_marker_site;
 
+  // Capture interfaces (sim/model/capture_mjcf.hpp names), when fitted: per tool (link order)
+  // its link and site `<link>_tool`; per vehicle its site `<vehicle>_capture` (-1: no
+  // fixture); the weld of tool t and vehicle v at capture_weld[t * vehicles + v] (-1: none).
+  std::vector<int> tool_link, tool_site, fixture_site, capture_weld;
+
   int nv = 0;  ///< MuJoCo nv
 
   int nbodies() const { return 1 + static_cast<int>(link_body.size()); }  ///< base + links

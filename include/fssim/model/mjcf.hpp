@@ -11,8 +11,9 @@
 /// - sites: `base_marker` (VICON), `<leaf>_ee` at the distal end (a, 0, 0) of every leaf link,
 ///   `<link>_pad` and `base_pad<k>` at the air pads' contact points;
 /// - vehicles (Testbed::vehicles), bodies after the base's subtree: body `<vehicle>`, joints
-///   `<vehicle>_x`, `<vehicle>_y`, `<vehicle>_yaw` (ideal) or `<vehicle>_free`, geom
-///   `<vehicle>_box`, sites `<vehicle>_marker` (VICON) and `<vehicle>_pad<k>`; the body stands at
+///   `<vehicle>_x`, `<vehicle>_y`, `<vehicle>_yaw` (ideal) or `<vehicle>_free`, visual geoms
+///   `<vehicle>_<part>` (the FSS's decks, posts, tank), with capture geometry a collision box
+///   `<vehicle>_box` (group 3), sites `<vehicle>_marker` (VICON) and `<vehicle>_pad<k>`; the body stands at
 ///   the vehicle's t = 0 pose, so its qpos0 is that pose (the slides' qpos is the displacement
 ///   from it);
 /// - cameras: `top` (table from above), `oblique`, `track` (follows the base);

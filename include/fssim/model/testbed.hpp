@@ -76,6 +76,52 @@ struct Base {
   BaseActuators actuators;
 };
 
+/// A capture tool at a leaf link's distal point (docs/TESTBED_FORMAT.md, "tool"). Tool frame T:
+/// origin at the capture point (the tip), axes those of L (x = the approach direction, out of
+/// the link). Its geometry reaches from the distal point (a, 0, 0) to the tip (a + length, 0,
+/// 0) in L and collides with the vehicles' hulls and fixtures (Testbed::contact).
+struct Tool {
+  enum class Kind { None, Probe, Gripper };
+  Kind kind = Kind::None;
+  double length = 0.06;  ///< distal point to tip along L x [m]
+  double radius = 0.008;  ///< probe radius; a finger's half thickness [m]
+  /// Gripper: open distance between the two fingers' inner faces [m] (about L y) and the time
+  /// the jaws take to close once the latch is commanded [s]; the jaws' motion itself is not
+  /// simulated (rigid fingers, no joints), only its duration. Probe: 0.
+  double finger_gap = 0.0, closing_time = 0.0;
+  SourceRef source;  ///< the link's `tool` entry
+  bool fitted() const { return kind != Kind::None; }
+};
+
+/// A capture fixture on a vehicle (docs/TESTBED_FORMAT.md, "fixture"). Capture frame C: origin
+/// at the capture point, x_C = the outward capture axis (the tool approaches along -x_C), z_C =
+/// the vehicle's z. A handle is a vertical bar at the capture point on a stand-off from the
+/// mount; a drogue a funnel opening along x_C whose apex is the capture point.
+struct Fixture {
+  enum class Kind { None, Handle, Drogue };
+  Kind kind = Kind::None;
+  Eigen::Vector3d mount = Eigen::Vector3d::Zero();  ///< where it is fixed on the hull, in V [m]
+  double yaw = 0.0;        ///< direction of x_C about V z [rad]
+  double standoff = 0.05;  ///< mount to capture point along x_C [m]
+  double radius = 0.01;    ///< handle bar radius; drogue mouth radius [m]
+  double height = 0.08;    ///< handle bar length (about z_C); drogue depth along x_C [m]
+  Transform T_V_C;         ///< the capture frame in V (from mount, yaw, standoff)
+  SourceRef source;        ///< the vehicle's `fixture` entry
+  bool fitted() const { return kind != Kind::None; }
+};
+
+/// Contact parameters of the capture geometry (tools, fixtures, vehicle hulls, arm links),
+/// MuJoCo's soft contact (docs/TESTBED_FORMAT.md, "capture_contact"). Stiffness and damping are
+/// MuJoCo's solref = (timeconst, dampratio) with dampratio from the restitution e of a linear
+/// spring-damper, zeta = -ln e / sqrt(pi^2 + ln^2 e) (e = 0: zeta = 1, critical damping).
+struct ContactParams {
+  double timeconst = 0.02;   ///< [s]; MuJoCo's default solref[0]
+  double restitution = 0.0;  ///< normal restitution in [0, 1)
+  std::array<double, 3> solimp{0.9, 0.95, 0.001};      ///< MuJoCo's default solimp
+  std::array<double, 3> friction{0.5, 0.005, 0.0001};  ///< sliding, torsional, rolling
+  double dampratio() const;
+};
+
 /// One link of an arm, catalogue type resolved and per-link overrides applied.
 /// Link frame L: origin on the joint axis at the joint, x toward the distal joint when the joint
 /// is at zero, z = joint axis for the planar MARSMAN (`axis` in general).
@@ -103,6 +149,7 @@ struct Link {
   AirPad pad;                 ///< in L
   std::array<double, 4> rgba{0.2, 0.4, 0.8, 1.0};
   ServoParams servo;  ///< driver/servo settings for the device emulation
+  Tool tool;          ///< capture tool (leaf links only), none by default
 
   bool isLeaf() const { return children.empty(); }
 };
@@ -120,6 +167,7 @@ struct Vehicle {
   Eigen::Vector3d pose0 = Eigen::Vector3d::Zero();
   /// Twist at t = 0: vx, vy [m/s] of the CoM in I, yaw rate [rad/s] about I z.
   Eigen::Vector3d twist0 = Eigen::Vector3d::Zero();
+  Fixture fixture;   ///< capture fixture, none by default
   SourceRef source;  ///< the vehicle's entry in the file
 };
 
@@ -146,6 +194,13 @@ struct Testbed {
   std::vector<Arm> arms;
   /// Other floating vehicles (targets), in file order; MuJoCo bodies after the base's subtree.
   std::vector<Vehicle> vehicles;
+  ContactParams contact;  ///< of the capture geometry (used when a tool or fixture is fitted)
+
+  /// True when a link carries a tool or a vehicle a fixture: the model then has contacts
+  /// between tools, fixtures, vehicle hulls and arm links (and its weld constraints).
+  bool hasCaptureGeometry() const;
+  /// Links with a tool, in link order.
+  std::vector<int> toolLinks() const;
 
   int numJoints() const { return static_cast<int>(links.size()); }
   /// Index of the link called `name`, or -1.

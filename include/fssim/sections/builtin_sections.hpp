@@ -1,6 +1,7 @@
 #pragma once
 /// @file builtin_sections.hpp
-/// @brief The one place that names every part's scenario sections: `control:`
+/// @brief The one place that names every part's scenario sections: `capture:`
+/// (fssim/scenario/capture_spec.hpp), `control:`
 /// (fssim/control/control_spec.hpp), `reactionless:` (fssim/reactionless/maneuver.hpp) and
 /// `twin:` (fssim/twin/twin_config.hpp), and the loader calls with that set. What a load
 /// accepts is this set, passed explicitly: it does not depend on what a program links or calls
@@ -17,7 +18,7 @@
 
 namespace fssim {
 
-/// Every part's sections: control, reactionless, twin (sorted by key).
+/// Every part's sections: capture, control, reactionless, twin (sorted by key).
 ScenarioSections builtinSections();
 
 /// loadScenario(path, builtinSections()): a scenario file as fssim's programs read it.

@@ -41,7 +41,7 @@ class RunModel {
 
 /// Whether a run of `s` changes model fields between steps and so needs its own copy. Each
 /// feature that does names its condition here: base thrusters (the base body's mass falls as
-/// their gas is spent, devices::BaseActuatorSet::spendGas).
+/// their gas is spent, devices::BaseActuatorSet::spendGas) and a `capture:` (its latch's weld).
 bool runNeedsOwnModel(const Scenario& s);
 
 }  // namespace fssim

@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -93,6 +94,7 @@ struct RunResult {
   std::vector<devices::Pose2> ee_end;                    ///< true end-effector poses at t_end
   std::vector<std::string> ee_names;
   std::vector<LinkSummary> links;
+  std::optional<CaptureResult> capture;  ///< the scenario's capture (none without one)
   std::vector<VehicleSummary> vehicles;  ///< per testbed vehicle (none without vehicles)
   Eigen::Matrix<double, 6, 1> momentum_max_abs = Eigen::Matrix<double, 6, 1>::Zero();  ///< P, L
   double com_drift = 0.0;  ///< max |c(t) - c(0)| over the rows [m]

@@ -44,6 +44,7 @@
 #include "fssim/model/compiled_model.hpp"
 #include "fssim/model/mjcf.hpp"
 #include "fssim/scenario/scenario.hpp"
+#include "fssim/simulation/capture.hpp"
 #include "fssim/simulation/ground_station.hpp"
 #include "fssim/simulation/run_model.hpp"
 
@@ -217,8 +218,12 @@ class Simulation {
   /// `control:` section. They run in updateDevices after the plan's commands; a loop's
   /// divergence check stops the simulation like a non-finite state.
   const control::ControlStage* control() const { return ctl_.get(); }
-  /// State-row columns of the base actuators and the loops (empty without either), and their
-  /// values now (after updateDevices: the actuators' output over the coming step).
+  /// The scenario's capture (fssim/simulation/capture.hpp), or nullptr without a `capture:`
+  /// section: watched after every integrate(), its latch switches the weld on in the run's
+  /// own model.
+  const CaptureMonitor* capture() const { return cap_.get(); }
+  /// State-row columns of the base actuators, the loops and the capture (empty without any),
+  /// and their values now (after updateDevices: the actuators' output over the coming step).
   const std::vector<std::string>& extraColumns() const { return extra_columns_; }
   void sampleExtra(double* out) const;
 
@@ -236,6 +241,7 @@ class Simulation {
   std::unique_ptr<devices::DeviceSet> dev_;
   std::unique_ptr<devices::BaseActuatorSet> act_;
   std::unique_ptr<control::ControlStage> ctl_;
+  std::unique_ptr<CaptureMonitor> cap_;
   std::vector<std::string> extra_columns_;
   GroundStation gs_;
   bool run_plan_ = true;

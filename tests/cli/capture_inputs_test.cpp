@@ -1,0 +1,63 @@
+// Bad capture input through `fssim run`: a fixture outside its vehicle, a tool on a link that is
+// not a leaf, a capture of a vehicle that does not exist. Each exits 2 naming the file, the line
+// and the key, and writes nothing.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "support/paths.hpp"
+
+namespace fssim {
+namespace {
+
+using ::testing::HasSubstr;
+
+struct BadCase {
+  std::string name, from, to;  ///< the shipped scenario with `from` replaced by `to`
+  std::string key, what;       ///< expected in the message
+};
+
+// 1-based line of the first occurrence of `needle` in `text`.
+int lineOf(const std::string& text, const std::string& needle) {
+  const auto at = text.find(needle);
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
+}
+
+TEST(CaptureInputs, BadInputExitsWithTwoNamingFileLineAndKeyAndWritesNothing) {
+  const std::string shipped =
+      test::readText(test::sourceDir() / "scenarios" / "capture_drifting.yaml");
+  const std::vector<BadCase> cases = {
+      {"fixture_outside", "mount: [-0.15, 0.0, -0.03]", "mount: [-0.35, 0.0, -0.03]",
+       "vehicles[0].fixture.mount", "outside its vehicle's hull"},
+      {"tool_not_leaf", "{name: B, type: marsman,", "{name: B, type: marsman, tool: {kind: probe},",
+       "links[1].tool", "is not a leaf"},
+      {"no_vehicle", "capture: {vehicle: target}", "capture: {vehicle: targte}", "capture.vehicle",
+       "no vehicle 'targte' in the testbed (did you mean 'target'?)"},
+  };
+  for (const BadCase& c : cases) {
+    SCOPED_TRACE(c.name);
+    ASSERT_NE(shipped.find(c.from), std::string::npos);
+    std::string text = shipped;
+    text.replace(text.find(c.from), c.from.size(), c.to);
+    test::TempDir dir("capture_bad_" + c.name);
+    const auto file = dir / "bad.yaml";
+    test::writeText(file, text);
+    const auto out = dir / "out";
+    const test::CliResult r =
+        test::runFssim("run '" + file.string() + "' -o '" + out.string() + "' --no-render");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_THAT(r.output, HasSubstr(fmt::format("bad.yaml:{}:", lineOf(text, c.to))));
+    EXPECT_THAT(r.output, HasSubstr(c.key));
+    EXPECT_THAT(r.output, HasSubstr(c.what));
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
+}
+
+}  // namespace
+}  // namespace fssim
