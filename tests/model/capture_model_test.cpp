@@ -25,7 +25,7 @@ Testbed testbed(const std::string& tool, const std::string& fixture, const std::
   doc["arms"][0]["links"][3]["tool"] = YAML::Load(tool);
   YAML::Node v = YAML::Load(
       "{name: target, mass: 6.0, inertia: [0.09, 0.09, 0.09], footprint: [0.3, 0.3, 0.3], "
-      "com_height: 0.15, pose: {x: 1.2, y: 0.0}}");
+      "com_height: 0.15, pose: {x: 1.0, y: 1.0}}");
   v["fixture"] = YAML::Load(fixture);
   doc["vehicles"].push_back(v);
   if (!extra.empty())
