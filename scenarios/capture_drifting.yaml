@@ -24,7 +24,7 @@ testbed:
         com_height: 0.15
         rgba: [0.55, 0.62, 0.70, 1.0]
         fixture: {kind: handle, mount: [-0.15, 0.0, -0.03], yaw_deg: 180, standoff: 0.05}
-        pose: {x: 1.68, y: 0.002, yaw_deg: 0}
+        pose: {x: 1.66, y: 0.002, yaw_deg: 0}
         twist: {vx: -0.01, vy: 0.0, yaw_rate_deg_s: 0}
 bearing: ideal
 integrator: RK4

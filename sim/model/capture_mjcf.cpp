@@ -115,10 +115,12 @@ std::vector<std::string> weldLines(const Testbed& tb) {
       if (v.fixture.fitted())
         out.push_back(fmt::format(
             "<weld name=\"{}\" body1=\"{}\" body2=\"{}\" anchor=\"{}\" "
-            "relpose=\"0 0 0 1 0 0 0\" active=\"false\"/>",
+            "relpose=\"0 0 0 1 0 0 0\" active=\"false\" solref=\"{} 1\" "
+            "solimp=\"{} {} 0.001\"/>",
             xmlEscape(weldName(tb.links[static_cast<std::size_t>(i)], v)),
             xmlEscape(tb.links[static_cast<std::size_t>(i)].name), xmlEscape(v.name),
-            vec(v.fixture.T_V_C.p)));
+            vec(v.fixture.T_V_C.p), num(kWeldTimeconst), num(kWeldImpedance),
+            num(kWeldImpedance)));
   if (out.empty()) return out;
   out.insert(out.begin(), "<equality>");
   out.push_back("</equality>");

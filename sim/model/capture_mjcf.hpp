@@ -28,6 +28,15 @@ Eigen::Vector3d toolPoint(const Link& L);
 /// The fixture geoms and the capture-frame site of vehicle `v`, in V (empty without one).
 std::vector<std::string> fixtureLines(const Vehicle& v, const ContactParams& c);
 
+/// The latch's weld as a soft constraint (MuJoCo's solref = (kWeldTimeconst, 1), solimp =
+/// (kWeldImpedance, kWeldImpedance, 0.001)): its rows' acceleration follows
+/// a = d a_ref + (1 - d) a_free, a_ref = -b v - k r, b = 2 / (d tc), k = 1 / (d tc)^2, so the
+/// target is rigid on the tool's link up to the leak (1 - d) of the free relative acceleration
+/// and a lag of about tc. MuJoCo's defaults (0.02 s, 0.95) let 5% leak: the post-latch twists then
+/// missed the rigid-leaf prediction by 2e-4 relative; these give < 1e-6 (capture_test.cpp). tc is
+/// twice the shipped 1 ms step, MuJoCo's stated lower limit for a stable constraint.
+inline constexpr double kWeldTimeconst = 0.002;  ///< [s]
+inline constexpr double kWeldImpedance = 0.9999;  ///< MuJoCo's largest solimp d
 /// The `<equality>` section: one inactive weld per (tool, vehicle with a fixture); empty when
 /// there is none.
 std::vector<std::string> weldLines(const Testbed& tb);

@@ -334,6 +334,12 @@ StateTable stateTableOf(const StateSamples& st, const Testbed& tb, const std::st
     ct.push_back(st.column("thrust_" + th.name));
   }
   const int cw = has("wheel_speed") ? st.column("wheel_speed") : -1;
+  std::vector<int> cv;  // x, y, yaw per recorded vehicle
+  for (const auto& v : tb.vehicles) {
+    if (!has(v.name + "_yaw")) continue;
+    out.vehicles.push_back(v.name);
+    for (const char* k : {"_x", "_y", "_yaw"}) cv.push_back(st.column(v.name + k));
+  }
   out.t.reserve(static_cast<std::size_t>(rows));
   out.base.reserve(static_cast<std::size_t>(rows));
   out.q.reserve(static_cast<std::size_t>(rows) * out.links.size());
@@ -345,6 +351,7 @@ StateTable stateTableOf(const StateSamples& st, const Testbed& tb, const std::st
     for (int c : cq) out.q.push_back(st.at(row, c));
     for (int c : ct) out.thrust.push_back(st.at(row, c));
     if (cw >= 0) out.wheel_speed.push_back(st.at(row, cw));
+    for (int c : cv) out.vehicle_pose.push_back(st.at(row, c));
   }
   return out;
 }

@@ -27,7 +27,28 @@ const char* kBaseColumns[7] = {"base_x",  "base_y",  "base_z", "base_qw",
 struct OptionalColumns {
   std::vector<int> q, thrust;
   int wheel = -1;
+  std::vector<std::array<int, 3>> vehicle;  ///< x, y, yaw columns per vehicle
 };
+
+// Vehicles: a `<name>_yaw` column (not the base's) with `<name>_x` and `<name>_y` beside it.
+void findVehicleColumns(const std::vector<std::string>& header, StateTable& s,
+                        OptionalColumns& out) {
+  const std::string yaw = "_yaw";
+  const auto col = [&](const std::string& c) {
+    return static_cast<int>(std::find(header.begin(), header.end(), c) - header.begin());
+  };
+  const int n = static_cast<int>(header.size());
+  for (const std::string& h : header) {
+    if (h.size() <= yaw.size() || h.compare(h.size() - yaw.size(), yaw.size(), yaw) != 0)
+      continue;
+    const std::string name = h.substr(0, h.size() - yaw.size());
+    if (name == "base") continue;
+    const int cx = col(name + "_x"), cy = col(name + "_y");
+    if (cx == n || cy == n) continue;
+    s.vehicles.push_back(name);
+    out.vehicle.push_back({cx, cy, col(h)});
+  }
+}
 
 OptionalColumns findOptionalColumns(const std::vector<std::string>& header, StateTable& s) {
   OptionalColumns out;
@@ -44,6 +65,7 @@ OptionalColumns findOptionalColumns(const std::vector<std::string>& header, Stat
       out.wheel = static_cast<int>(c);
     }
   }
+  findVehicleColumns(header, s, out);
   return out;
 }
 
@@ -78,6 +100,8 @@ StateTable parseStateCsv(const std::string& text, const std::string& file) {
     for (int c : opt.q) s.q.push_back(csv.number(r, c));
     for (int c : opt.thrust) s.thrust.push_back(csv.number(r, c));
     if (opt.wheel >= 0) s.wheel_speed.push_back(csv.number(r, opt.wheel));
+    for (const auto& cv : opt.vehicle)
+      for (int c : cv) s.vehicle_pose.push_back(csv.number(r, c));
   }
   if (s.t.empty())
     throw InputError(file, csv.header_line, "", "no samples after the header row");
@@ -168,6 +192,37 @@ StatePoser::StatePoser(const CompiledModel& cm, const StateTable& s) : m_(cm.mj(
       throw InputError(s_.source, 1, "q_" + L.name,
                        "missing column: the model's joint '" + L.name + "' has no recorded state");
   }
+  // Recorded vehicles the model has (a table's other `_yaw` columns are not vehicles).
+  for (std::size_t k = 0; k < s_.vehicles.size(); ++k) {
+    for (std::size_t v = 0; v < ix.vehicle_body.size(); ++v) {
+      if (tb.vehicles[v].name != s_.vehicles[k]) continue;
+      const Eigen::Vector3d& p0 = tb.vehicles[v].pose0;
+      vehicles_.push_back({k, ix.vehicle_qpos[v], ix.free_base, {p0.x(), p0.y(), p0.z()}});
+    }
+  }
+}
+
+void StatePoser::setVehicles(int i, double w, mjData* d) const {
+  for (const VehicleAdr& v : vehicles_) {
+    std::array<double, 3> p = s_.vehicleAt(i, v.column);
+    if (w != 0.0) {
+      const std::array<double, 3> c = s_.vehicleAt(i + 1, v.column);
+      for (int k = 0; k < 3; ++k) p[k] += w * (c[k] - p[k]);
+    }
+    mjtNum* q = d->qpos + v.qpos;
+    if (v.free) {  // x, y; the t = 0 height; yaw about z
+      q[0] = p[0];
+      q[1] = p[1];
+      q[2] = m_->qpos0[v.qpos + 2];
+      q[3] = std::cos(0.5 * p[2]);
+      q[4] = q[5] = 0.0;
+      q[6] = std::sin(0.5 * p[2]);
+    } else {  // slides along I x, I y and the hinge from the t = 0 pose
+      q[0] = p[0] - v.pose0[0];
+      q[1] = p[1] - v.pose0[1];
+      q[2] = p[2] - v.pose0[2];
+    }
+  }
 }
 
 void StatePoser::setBase(const std::array<double, 7>& b, mjData* d) const {
@@ -185,6 +240,7 @@ void StatePoser::setBase(const std::array<double, 7>& b, mjData* d) const {
 void StatePoser::setRow(int row, mjData* d) const {
   setBase(s_.base.at(row), d);
   for (std::size_t j = 0; j < link_adr_.size(); ++j) d->qpos[link_adr_[j]] = s_.qAt(row, j);
+  setVehicles(row, 0.0, d);
 }
 
 void StatePoser::setTime(double t, mjData* d) const {
@@ -196,6 +252,7 @@ void StatePoser::setTime(double t, mjData* d) const {
     const double a = s_.qAt(i, j);
     d->qpos[link_adr_[j]] = w == 0.0 ? a : a + w * (s_.qAt(i + 1, j) - a);
   }
+  setVehicles(i, w, d);
 }
 
 void StatePoser::poseAt(double t, mjData* d) const {

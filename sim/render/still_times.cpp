@@ -22,13 +22,21 @@ double jointExcursion(const StateTable& s, int i) {
   return std::sqrt(e2);
 }
 
-// e_b(i) = |p(i) - p(0)| + kYawArm |yaw(i) - yaw(0)| (yaw difference wrapped to [-pi, pi]).
+// e = |p - p0| + kYawArm |yaw - yaw0| (yaw difference wrapped to [-pi, pi]).
+double planarExcursion(double dx, double dy, double dz, double dyaw) {
+  return std::hypot(dx, dy, dz) + kYawArm * std::abs(std::remainder(dyaw, 2.0 * M_PI));
+}
+
+// e_b(i): the base's excursion, or a recorded vehicle's when that is larger.
 double baseExcursion(const StateTable& s, int i) {
   const auto& b = s.base[static_cast<std::size_t>(i)];
   const auto& b0 = s.base.front();
-  const double dp = std::hypot(b[0] - b0[0], b[1] - b0[1], b[2] - b0[2]);
-  const double dyaw = std::remainder(yawOf(b) - yawOf(b0), 2.0 * M_PI);
-  return dp + kYawArm * std::abs(dyaw);
+  double e = planarExcursion(b[0] - b0[0], b[1] - b0[1], b[2] - b0[2], yawOf(b) - yawOf(b0));
+  for (std::size_t k = 0; k < s.vehicles.size(); ++k) {
+    const auto v = s.vehicleAt(i, k), v0 = s.vehicleAt(0, k);
+    e = std::max(e, planarExcursion(v[0] - v0[0], v[1] - v0[1], 0.0, v[2] - v0[2]));
+  }
+  return e;
 }
 
 bool jointsMoving(const StateTable& s, int i) {

@@ -8,7 +8,6 @@
 
 #include <Eigen/Dense>
 
-#include "fssim/simulation/state_sampler.hpp"
 
 namespace fssim {
 
@@ -235,10 +234,14 @@ void CaptureMonitor::sample(const mjModel* m, const mjData* d, double* out) cons
   out[3] = r_.latched() ? 1.0 : 0.0;
 }
 
-Eigen::Vector3d planarMomentum(const mjModel* m, const mjData* d) {
-  Eigen::Vector3d P, L, c;
-  systemMomentum(m, d, P, L, c);
-  return {P.x(), P.y(), L.z()};
+Eigen::Vector3d planarMomentum(const mjModel* m, mjData* d, const Eigen::Vector2d& o) {
+  mj_subtreeVel(m, d);
+  const double M = m->body_subtreemass[0];
+  const Eigen::Map<const Eigen::Vector3d> vc(d->subtree_linvel), Lc(d->subtree_angmom),
+      c(d->subtree_com);
+  const Eigen::Vector3d P = M * vc;
+  const Eigen::Vector2d r = c.head<2>() - o;
+  return {P.x(), P.y(), Lc.z() + r.x() * P.y() - r.y() * P.x()};
 }
 
 LatchPrediction predictLatchedTwists(const CompiledModel& cm, const mjModel* m, const mjData* d,

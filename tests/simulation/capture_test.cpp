@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <random>
@@ -32,18 +33,20 @@ constexpr double kDeg = M_PI / 180.0;
 // P_x, P_y, L_z of arm, base and target: conserved within 1e-9 relative (the bound)
 // through approach and an impulsive latch without contact (measured ~1e-10).
 constexpr double kMomentumRelTol = 1e-9;
-// With contacts before the latch (MuJoCo's soft contact under RK4): measured 2e-9 .. 3.5e-9
-// for a critically damped touch, 3.1e-7 for the bouncy (restitution 0.9) hull contact. NOT the
-// issue's 1e-9: the bound asserted is what is measured, with a margin.
+// Through a contact before the latch (MuJoCo's soft contact under RK4): measured 4.4e-10 for a
+// critically damped touch (the probe on the handle), 2.3e-9 turned off the axis, 3.1e-7 for
+// the bouncy (restitution 0.9) hull contact (see kContactMomentumRelTol's use).
 constexpr double kContactMomentumRelTol = 1e-6;
-// Post-latch twists vs predictLatchedTwists: measured 2e-4 .. 3.5e-4 relative. NOT the issue's
-// 1e-6: the cause (the prediction or the weld's compliance under the servos' loads) is not
-// found; the bound asserted is what is measured, with a margin.
-constexpr double kPredictionRelTol = 1e-3;
+// Post-latch twists vs predictLatchedTwists (the target a rigid leaf of the tool's link, the
+// combined system's momentum that of before the latch): measured 3e-8 .. 4.8e-7 relative with
+// the latch's stiff weld (kWeldTimeconst 2 ms, impedance 0.9999, capture_mjcf.hpp); MuJoCo's
+// default weld (20 ms, 0.95) gave 2e-4 .. 3.5e-4.
+constexpr double kPredictionRelTol = 1e-6;
 // When the twists are compared after the latch [s]. The latch is an impulse
-// (applyLatchImpulse): the relative velocity at the weld is zero from the latch on, so the weld
-// has no transient to settle; 0.5 s later the servos have reacted to the jump of the joint
-// rates (their loops' time constants are tens of ms), which the prediction takes as they are.
+// (applyLatchImpulse): the relative velocity at the weld is zero from the latch on and its
+// error zero, so the weld has no transient of its own beyond its lag (~kWeldTimeconst = 2 ms)
+// behind the servos' reaction to the jump of the joint rates (their loops' time constants are
+// tens of ms); 0.5 s is many of both.
 constexpr double kSettle = 0.5;  // [s]
 // The probe's tip at the zero configuration (the shipped scenario): joint 1 at 0.2, three
 // 0.39 m links, a 0.06 m probe [m]; the capture point 0.2 m behind the target's CoM along its
@@ -88,18 +91,39 @@ struct Outcome {
   CaptureResult capture;
 };
 
+// The momentum's relative change: |dP| / |P0| and |dL_z| / (|L0| + |P0| rho), rho the
+// system's radius of gyration about its CoM at t = 0 (the length that makes L and P
+// commensurable: L about a fixed point is small when the target drifts at the point).
+struct MomentumScale {
+  double P = 0.0, L = 0.0;
+};
+MomentumScale scaleOf(const mjModel* m, const mjData* d, const Eigen::Vector3d& h0) {
+  const Eigen::Map<const Eigen::Vector3d> c(d->subtree_com);
+  double I = 0.0;
+  for (int b = 1; b < m->nbody; ++b) {
+    const Eigen::Map<const Eigen::Vector3d> x(d->xipos + 3 * b);
+    I += m->body_mass[b] * (x - c).head<2>().squaredNorm() + m->body_inertia[3 * b + 2];
+  }
+  const double P0 = h0.head<2>().norm();
+  return {P0, std::abs(h0.z()) + P0 * std::sqrt(I / m->body_subtreemass[0])};
+}
+
 Outcome runCase(const Approach& a, double duration) {
   Simulation sim(std::make_shared<const Scenario>(scenarioFor(a, duration)));
   const mjModel* m = sim.mj();
-  const Eigen::Vector3d h0 = planarMomentum(m, sim.data());
-  const double P0 = h0.head<2>().norm(), L0 = std::max(std::abs(h0.z()), P0 * 0.1);
+  MjDataPtr scratch(mj_makeData(m)), copy(mj_makeData(m));
+  const auto momentum = [&] {
+    mj_copyData(copy.get(), m, sim.data());
+    return planarMomentum(m, copy.get());
+  };
+  const Eigen::Vector3d h0 = momentum();
+  const MomentumScale sc = scaleOf(m, copy.get(), h0);
   Outcome o;
-  MjDataPtr scratch(mj_makeData(m));
   while (!sim.finished()) {
     sim.step();
-    const Eigen::Vector3d h = planarMomentum(m, sim.data());
-    o.momentum = std::max({o.momentum, (h.head<2>() - h0.head<2>()).norm() / P0,
-                           std::abs(h.z() - h0.z()) / L0});
+    const Eigen::Vector3d h = momentum();
+    o.momentum = std::max({o.momentum, (h.head<2>() - h0.head<2>()).norm() / sc.P,
+                           std::abs(h.z() - h0.z()) / sc.L});
     const CaptureResult& c = sim.capture()->result();
     if (c.latched() && o.prediction < 0 && sim.time() >= c.t_latch + kSettle - 1e-9) {
       const CaptureSpec& spec = *captureOf(sim.scenario());
@@ -135,6 +159,7 @@ TEST(Capture, InsideTheEnvelopeMomentumIsConservedAndTheLatchMatchesThePredictio
     const double t_end = (a.at ? *a.at : (a.gap - 0.02) / -a.vx) + kSettle + 0.1;
     const Outcome o = runCase(a, std::ceil(t_end * 10) / 10);
     ASSERT_TRUE(o.capture.latched()) << o.capture.reason;
+    std::printf("MEASURE case %d momentum %.3g prediction %.3g\n", k, o.momentum, o.prediction);
     EXPECT_LE(o.momentum, a.at ? kContactMomentumRelTol : kMomentumRelTol);
     ASSERT_GE(o.prediction, 0.0) << "no prediction made";
     EXPECT_LE(o.prediction, kPredictionRelTol);
@@ -168,6 +193,7 @@ TEST(Capture, OutsideTheEnvelopeItFailsWithItsReason) {
     EXPECT_FALSE(o.capture.latched());
     EXPECT_EQ(o.capture.state, CaptureResult::State::Failed);
     EXPECT_NE(o.capture.reason.find(a.expect), std::string::npos) << o.capture.reason;
+    std::printf("MEASURE outside %s momentum %.3g\n", a.expect.c_str(), o.momentum);
     EXPECT_LE(o.momentum, kContactMomentumRelTol);
   }
 }

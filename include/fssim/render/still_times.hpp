@@ -8,8 +8,9 @@
 /// less than kManeuverGap are one maneuver. Its excursion at row i is the joint-space distance
 /// from the run's first row, e_q(i) = |q(i) - q(0)| (Euclidean over the links) [rad or m]:
 /// largest where the most joints are out. A run in which no
-/// joint moves (the base drifts or is station-kept) has one maneuver, the whole run, and its
-/// excursion is the base's, e_b(i) = |p(i) - p(0)| + kYawArm |yaw(i) - yaw(0)| [m].
+/// joint moves (the base drifts or is station-kept, a target drifts to a still arm) has one
+/// maneuver, the whole run, and its excursion is the base's, e_b(i) = |p(i) - p(0)| +
+/// kYawArm |yaw(i) - yaw(0)| [m], or a recorded vehicle's (the same measure) where larger.
 /// Times are kept in this order: the largest excursion of all, the run's end, then each
 /// maneuver's peak and end (maneuvers with the largest excursions first), and when that leaves
 /// a single time (the largest excursion at the run's end: a base drifting, or a joint moving, up

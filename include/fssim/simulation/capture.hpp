@@ -64,9 +64,9 @@ const char* toString(CaptureResult::State s);
 /// The latch's momentum prediction on ideal bearings (base and vehicles on slides along I x,
 /// I y and a hinge about z). The combined system after the latch is one tree: base, links, and
 /// the target a rigid leaf of the tool's link. Given its joint positions and rates (those of
-/// `d`), the planar momentum h = (P_x, P_y, L_z about the system CoM) is affine in the base's
+/// `d`), the planar momentum h = (P_x, P_y, L_z about the origin of I) is affine in the base's
 /// planar twist v = (vx, vy of the base CoM [m/s], wz [rad/s]): h(v) = h(0) + H v, H from three
-/// unit twists. Conservation through the latch (only internal forces act) gives
+/// unit twists (h: planarMomentum, L_z about the origin of I). Conservation through the latch (only internal forces act) gives
 /// v = H^-1 (h_before - h(0)), and the target's twist is the tool link's rigid motion at the
 /// target's CoM. `scratch` is an mjData of `m` (overwritten).
 struct LatchPrediction {
@@ -86,8 +86,13 @@ LatchPrediction predictLatchedTwists(const CompiledModel& cm, const mjModel* m, 
 /// Allocates (once per latch).
 void applyLatchImpulse(const mjModel* m, mjData* d, int weld);
 
-/// Planar momentum (P_x, P_y [kg m/s], L_z about the system CoM [kg m^2/s]) of `d`.
-Eigen::Vector3d planarMomentum(const mjModel* m, const mjData* d);
+/// Planar momentum of every body (arm, base, vehicles) from MuJoCo's own subtree momenta of
+/// the world body (mj_subtreeVel, its forward pass current): P = M v_c (P_x, P_y [kg m/s]) and
+/// the angular momentum about z through the fixed point `o` of I [kg m^2/s],
+/// L_z = (L_c + (c - o) x P)_z (L_c about the system CoM c). Overwrites `d`'s subtree_linvel
+/// and subtree_angmom (outputs of the forward pass, nothing else).
+Eigen::Vector3d planarMomentum(const mjModel* m, mjData* d,
+                               const Eigen::Vector2d& o = Eigen::Vector2d::Zero());
 
 class CaptureMonitor {
  public:
