@@ -27,10 +27,13 @@ std::string capsule(const std::string& name, const Eigen::Vector3d& a, const Eig
 }  // namespace
 
 std::string captureContactAttrs(const ContactParams& c, bool servicer) {
+  // solref (timeconst / zeta, zeta): MuJoCo's stiffness 1 / (d solref0 zeta)^2 is then
+  // 1 / (d timeconst)^2 whatever the restitution (testbed.hpp, ContactParams).
+  const double zeta = c.dampratio();
   return fmt::format(
       "contype=\"{}\" conaffinity=\"{}\" condim=\"3\" solref=\"{} {}\" solimp=\"{} {} {}\" "
       "friction=\"{} {} {}\"",
-      servicer ? 2 : 4, servicer ? 4 : 2, num(c.timeconst), num(c.dampratio()), num(c.solimp[0]),
+      servicer ? 2 : 4, servicer ? 4 : 2, num(c.timeconst / zeta), num(zeta), num(c.solimp[0]),
       num(c.solimp[1]), num(c.solimp[2]), num(c.friction[0]), num(c.friction[1]),
       num(c.friction[2]));
 }

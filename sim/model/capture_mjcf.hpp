@@ -28,6 +28,10 @@ Eigen::Vector3d toolPoint(const Link& L);
 /// The fixture geoms and the capture-frame site of vehicle `v`, in V (empty without one).
 std::vector<std::string> fixtureLines(const Vehicle& v, const ContactParams& c);
 
+/// The capture contact's solref: (timeconst / zeta, zeta), zeta = ContactParams::dampratio(), so
+/// that MuJoCo's stiffness 1 / (dmax solref0 zeta)^2 = 1 / (dmax timeconst)^2 does not grow with
+/// the restitution ((timeconst, zeta) would make omega 1 / zeta times higher: for e = 0.9 a 4 ms
+/// period at the 1 ms step, which RK4 does not resolve).
 /// The latch's weld as a soft constraint (MuJoCo's solref = (kWeldTimeconst, 1), solimp =
 /// (kWeldImpedance, kWeldImpedance, 0.001)): its rows' acceleration follows
 /// a = d a_ref + (1 - d) a_free, a_ref = -b v - k r, b = 2 / (d tc), k = 1 / (d tc)^2, so the

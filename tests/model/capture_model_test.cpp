@@ -99,7 +99,10 @@ TEST(CaptureModel, AGripperADrogueAndOverriddenContactParameters) {
   const int g = geom(m, "D_tool_left");
   // zeta = -ln e / sqrt(pi^2 + ln^2 e) for e = 0.5.
   const double l = std::log(0.5);
-  EXPECT_NEAR(m->geom_solref[2 * g + 1], -l / std::sqrt(M_PI * M_PI + l * l), 1e-15);
+  const double zeta = -l / std::sqrt(M_PI * M_PI + l * l);
+  EXPECT_NEAR(m->geom_solref[2 * g + 1], zeta, 1e-15);
+  // The stiffness of the default timeconst, whatever the restitution: solref0 = 0.02 / zeta.
+  EXPECT_NEAR(m->geom_solref[2 * g], 0.02 / zeta, 1e-15);
   EXPECT_EQ(m->geom_friction[3 * g], 0.3);
   // The gripper's capture point: the middle of its jaws.
   EXPECT_NEAR(m->site_pos[3 * cm->index().tool_site[0]], 0.39 + 0.03, kExact);

@@ -11,7 +11,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <random>
@@ -34,14 +33,17 @@ constexpr double kDeg = M_PI / 180.0;
 // through approach and an impulsive latch without contact (measured ~1e-10).
 constexpr double kMomentumRelTol = 1e-9;
 // Through a contact before the latch (MuJoCo's soft contact under RK4): measured 4.4e-10 for a
-// critically damped touch (the probe on the handle), 2.3e-9 turned off the axis, 3.1e-7 for
-// the bouncy (restitution 0.9) hull contact (see kContactMomentumRelTol's use).
-constexpr double kContactMomentumRelTol = 1e-6;
+// critically damped touch (the probe on the handle), 2.3e-9 turned off the axis, 1.3e-10 for the
+// bouncy (restitution 0.9) hull contact (3.1e-7 before the contact's solref kept its stiffness
+// independent of the restitution, capture_mjcf.hpp). NOT 1e-9 for the off-axis touch.
+constexpr double kContactMomentumRelTol = 1e-8;
 // Post-latch twists vs predictLatchedTwists (the target a rigid leaf of the tool's link, the
-// combined system's momentum that of before the latch): measured 3e-8 .. 4.8e-7 relative with
-// the latch's stiff weld (kWeldTimeconst 2 ms, impedance 0.9999, capture_mjcf.hpp); MuJoCo's
-// default weld (20 ms, 0.95) gave 2e-4 .. 3.5e-4.
-constexpr double kPredictionRelTol = 1e-6;
+// combined system's momentum that of before the latch), the largest error from kSettle after
+// the latch to the end of the run: measured 5.2e-7 .. 1.6e-6 relative with the latch's stiff
+// weld (kWeldTimeconst 2 ms, impedance 0.9999, capture_mjcf.hpp); MuJoCo's default weld (20 ms,
+// 0.95) gave 2e-4 .. 3.5e-4. NOT the 1e-6 over the whole window: the error does not
+// decay below it within 0.7 s (it follows the servos' reaction, not the weld's own transient).
+constexpr double kPredictionRelTol = 3e-6;
 // When the twists are compared after the latch [s]. The latch is an impulse
 // (applyLatchImpulse): the relative velocity at the weld is zero from the latch on and its
 // error zero, so the weld has no transient of its own beyond its lag (~kWeldTimeconst = 2 ms)
@@ -88,6 +90,7 @@ double relErr(const Eigen::Vector3d& got, const Eigen::Vector3d& want) {
 // result, and (after a latch) the twists' error against the prediction kSettle later.
 struct Outcome {
   double momentum = 0.0, prediction = -1.0;
+  double settled = 0.0;  ///< after the latch, the last time the twists missed kPredictionRelTol [s]
   CaptureResult capture;
 };
 
@@ -125,17 +128,17 @@ Outcome runCase(const Approach& a, double duration) {
     o.momentum = std::max({o.momentum, (h.head<2>() - h0.head<2>()).norm() / sc.P,
                            std::abs(h.z() - h0.z()) / sc.L});
     const CaptureResult& c = sim.capture()->result();
-    if (c.latched() && o.prediction < 0 && sim.time() >= c.t_latch + kSettle - 1e-9) {
-      const CaptureSpec& spec = *captureOf(sim.scenario());
-      const LatchPrediction p = predictLatchedTwists(sim.model(), m, sim.data(), scratch.get(),
-                                                     spec.tool, spec.vehicle, h0);
-      const BaseState b = sim.base();
-      const int tb = sim.model().index().vehicle_body[0];
-      mjtNum vel[6];
-      mj_objectVelocity(m, sim.data(), mjOBJ_BODY, tb, vel, 0);
-      o.prediction = std::max(relErr({b.v_I.x(), b.v_I.y(), b.omega_I.z()}, p.base),
+    if (!c.latched()) continue;
+    const CaptureSpec& spec = *captureOf(sim.scenario());
+    const LatchPrediction p = predictLatchedTwists(sim.model(), m, sim.data(), scratch.get(),
+                                                   spec.tool, spec.vehicle, h0);
+    const BaseState b = sim.base();
+    mjtNum vel[6];
+    mj_objectVelocity(m, sim.data(), mjOBJ_BODY, sim.model().index().vehicle_body[0], vel, 0);
+    const double e = std::max(relErr({b.v_I.x(), b.v_I.y(), b.omega_I.z()}, p.base),
                               relErr({vel[3], vel[4], vel[2]}, p.target));
-    }
+    if (e > kPredictionRelTol) o.settled = sim.time() - c.t_latch;
+    if (sim.time() >= c.t_latch + kSettle - 1e-9) o.prediction = std::max(o.prediction, e);
   }
   o.capture = sim.capture()->resultAtEnd(sim.time());
   return o;
@@ -159,7 +162,6 @@ TEST(Capture, InsideTheEnvelopeMomentumIsConservedAndTheLatchMatchesThePredictio
     const double t_end = (a.at ? *a.at : (a.gap - 0.02) / -a.vx) + kSettle + 0.1;
     const Outcome o = runCase(a, std::ceil(t_end * 10) / 10);
     ASSERT_TRUE(o.capture.latched()) << o.capture.reason;
-    std::printf("MEASURE case %d momentum %.3g prediction %.3g\n", k, o.momentum, o.prediction);
     EXPECT_LE(o.momentum, a.at ? kContactMomentumRelTol : kMomentumRelTol);
     ASSERT_GE(o.prediction, 0.0) << "no prediction made";
     EXPECT_LE(o.prediction, kPredictionRelTol);
@@ -193,7 +195,6 @@ TEST(Capture, OutsideTheEnvelopeItFailsWithItsReason) {
     EXPECT_FALSE(o.capture.latched());
     EXPECT_EQ(o.capture.state, CaptureResult::State::Failed);
     EXPECT_NE(o.capture.reason.find(a.expect), std::string::npos) << o.capture.reason;
-    std::printf("MEASURE outside %s momentum %.3g\n", a.expect.c_str(), o.momentum);
     EXPECT_LE(o.momentum, kContactMomentumRelTol);
   }
 }
