@@ -216,6 +216,20 @@ nlohmann::json ruleEventsJson(const Scenario& s, const RunResult& r) {
 }
 }  // namespace
 
+namespace {
+// The scenario's commands: type, links, start and end [s].
+nlohmann::json commandsJson(const Scenario& s) {
+  using nlohmann::json;
+  json cmds = json::array();
+  for (const auto& c : s.commands) {
+    json names = json::array();
+    for (int l : c.links) names.push_back(s.testbed.links[l].name);
+    cmds.push_back({{"type", c.type}, {"links", names}, {"start", c.t0}, {"end", c.t1}});
+  }
+  return cmds;
+}
+}  // namespace
+
 std::string summaryJson(const Scenario& s, const RunResult& r) {
   using nlohmann::json;
   json j;
@@ -275,13 +289,7 @@ std::string summaryJson(const Scenario& s, const RunResult& r) {
   j["momentum_max_abs"] = {{"P_x", p[0]}, {"P_y", p[1]}, {"P_z", p[2]},
                            {"L_x", p[3]}, {"L_y", p[4]}, {"L_z", p[5]}};
   j["com_drift"] = r.com_drift;
-  json cmds = json::array();
-  for (const auto& c : s.commands) {
-    json names = json::array();
-    for (int l : c.links) names.push_back(s.testbed.links[l].name);
-    cmds.push_back({{"type", c.type}, {"links", names}, {"start", c.t0}, {"end", c.t1}});
-  }
-  j["commands"] = cmds;
+  j["commands"] = commandsJson(s);
   j["captures"] = r.captures.size();
   j["state_rows"] = r.state.rows() + r.streamed_state_rows;
   j["telemetry_rows"] = static_cast<int64_t>(r.telemetry.size()) + r.streamed_telemetry_rows;
