@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 namespace fssim::devices {
 
@@ -69,6 +70,7 @@ void readPads(const YAML::Node& n, const YamlCtx& ctx, std::vector<PadImperfecti
 
 bool DeviceConfig::hasDisturbances() const {
   if (tilt.angle != 0.0 || drag_time_constant > 0.0 || tubing_damping > 0.0) return true;
+  if (table.any() || tube.on()) return true;
   for (const auto& [name, c] : tubing_per_link)
     if (c > 0.0) return true;
   for (const auto& p : pads)
@@ -84,6 +86,7 @@ const std::vector<std::string> kTelemetryKeys = {"loss", "reorder"};
 const std::vector<std::string> kBearingsKeys = {"drag_time_constant", "pads", "tubing_damping"};
 const std::vector<std::string> kTiltKeys = {"angle_urad", "direction_deg"};
 const std::vector<std::string> kMocapKeys = {"position_sigma", "angle_sigma_deg"};
+const std::vector<std::string> kTubeKeys = {"stiffness", "damping", "anchor", "attach"};
 
 // A key of one of the nested maps written at the top of `devices:` (`devices: {drag_time_constant:
 // 90}`) is named with where it belongs, rather than only "unknown key".
@@ -93,6 +96,7 @@ void requireNestedKeysInPlace(const YAML::Node& node, const fssim::YamlCtx& ctx)
       {"bearings", &kBearingsKeys},
       {"telemetry", &kTelemetryKeys},
       {"table_tilt", &kTiltKeys},
+      {"tube", &kTubeKeys},
       {"mocap", &kMocapKeys}};
   for (const auto& kv : node) {
     if (!kv.first.IsScalar()) continue;  // checkMap names a key that is not a plain word
@@ -105,6 +109,27 @@ void requireNestedKeysInPlace(const YAML::Node& node, const fssim::YamlCtx& ctx)
   }
 }
 
+// `table_map: FILE`, relative to the file `devices:` is in; the map's own errors name the map.
+TableField readTableMapKey(const YAML::Node& n, const YamlCtx& ctx) {
+  const std::string name = readString(n, ctx);
+  std::filesystem::path p(name);
+  if (p.is_relative() && !ctx.file.empty())
+    p = std::filesystem::path(ctx.file).parent_path() / p;
+  if (!std::filesystem::is_regular_file(p))
+    ctx.fail(n, fmt::format("no table map file '{}'", p.string()));
+  return loadTableMap(p.string());
+}
+
+TubeConfig readTube(const YAML::Node& t, const YamlCtx& c) {
+  checkMap(t, c, kTubeKeys, {"anchor"});
+  TubeConfig tube;
+  if (t["stiffness"]) tube.stiffness = readNonNegative(t["stiffness"], c / "stiffness");
+  if (t["damping"]) tube.damping = readNonNegative(t["damping"], c / "damping");
+  tube.anchor = readVector(t["anchor"], c / "anchor", 2);
+  if (t["attach"]) tube.attach = readVector(t["attach"], c / "attach", 2);
+  return tube;
+}
+
 }  // namespace
 
 DeviceConfig parseDeviceConfig(const YAML::Node& node, const fssim::YamlCtx& ctx) {
@@ -113,7 +138,7 @@ DeviceConfig parseDeviceConfig(const YAML::Node& node, const fssim::YamlCtx& ctx
   requireNestedKeysInPlace(node, ctx);
   checkMap(node, ctx,
            {"servo", "firmware_phase", "torque_sensor", "telemetry", "bearings", "table_tilt",
-            "mocap"});
+            "table_map", "tube", "mocap"});
   if (node["servo"])
     cfg.servo = readChoice(node["servo"], ctx / "servo", {"emulated", "ideal"}) == "ideal"
                     ? ServoMode::Ideal
@@ -154,6 +179,8 @@ DeviceConfig parseDeviceConfig(const YAML::Node& node, const fssim::YamlCtx& ctx
     if (cfg.tilt.angle > 0.1) (c / "angle_urad").fail(t["angle_urad"], "tilt above 0.1 rad");
     if (t["direction_deg"]) cfg.tilt.direction = readDouble(t["direction_deg"], c / "direction_deg") * kDeg;
   }
+  if (node["table_map"]) cfg.table = readTableMapKey(node["table_map"], ctx / "table_map");
+  if (node["tube"]) cfg.tube = readTube(node["tube"], ctx / "tube");
   if (const YAML::Node mc = node["mocap"]) {
     const YamlCtx c = ctx / "mocap";
     checkMap(mc, c, kMocapKeys);

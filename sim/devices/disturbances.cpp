@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Geometry>
+#include <Eigen/QR>
 #include <cmath>
 
 namespace fssim::devices {
@@ -29,6 +30,7 @@ BodyNames buildBodies(const Testbed& tb, const DeviceConfig& cfg,
   DisturbanceModel::Body base;
   base.name = "base";
   base.mass = tb.base.mass;
+  base.com_B.setZero();  // B's origin is the base CoM
   for (std::size_t k = 0; k < tb.base.pads.size(); ++k) {
     base.pads.push_back({tb.base.pads[k].position, 0.0, Eigen::Vector2d::Zero()});
     names.pads.push_back(fmt::format("base_pad{}", k));
@@ -44,6 +46,7 @@ BodyNames buildBodies(const Testbed& tb, const DeviceConfig& cfg,
     b.parent = L.parent + 1;  // link index -> body index; the base (-1) becomes 0
     b.axis_B = L.axis;
     b.tubing = cfg.tubing_damping;
+    b.com_B = L.com;
     b.pads.push_back({L.pad.position, 0.0, Eigen::Vector2d::Zero()});
     names.pads.push_back(L.name + "_pad");
     names.pad_index.emplace_back(static_cast<int>(i) + 1, 0);
@@ -90,6 +93,24 @@ void applyNamed(const Testbed& tb, const DeviceConfig& cfg, const YamlCtx& ctx,
     bodies[i + 1].tubing = c;
   }
 }
+// The static loads of a body resting on its pads (DisturbanceModel::Pad::load): the shares
+// closest to equal that balance the weight's force and moment, w = w0 + A^T (A A^T)^+ (b - A w0)
+// with A = [1; x_k; y_k], b = m [1; x_com; y_com], w0 = m / n.
+void padLoads(DisturbanceModel::Body& body) {
+  const int n = static_cast<int>(body.pads.size());
+  if (n == 0) return;
+  Eigen::VectorXd w = Eigen::VectorXd::Constant(n, body.mass / n);
+  if (n > 1) {
+    Eigen::MatrixXd A(3, n);
+    for (int k = 0; k < n; ++k) A.col(k) << 1.0, body.pads[k].p_B.x(), body.pads[k].p_B.y();
+    const Eigen::Vector3d b = body.mass * Eigen::Vector3d(1.0, body.com_B.x(), body.com_B.y());
+    const Eigen::MatrixXd AAt = A * A.transpose();
+    const Eigen::VectorXd rhs = b - A * w;
+    w += A.transpose() * AAt.completeOrthogonalDecomposition().solve(rhs);
+  }
+  for (int k = 0; k < n; ++k) body.pads[k].load = w[k];
+}
+
 }  // namespace
 
 DisturbanceModel::DisturbanceModel(const Testbed& tb, const DeviceConfig& cfg,
@@ -105,6 +126,11 @@ DisturbanceModel::DisturbanceModel(const Testbed& tb, const DeviceConfig& cfg,
     }
   }
   applyNamed(tb, cfg, ctx, names, bodies_);
+  for (Body& b : bodies_) padLoads(b);
+  g_ = tb.gravity;
+  table_ = cfg.table;
+  tube_ = cfg.tube;
+  field_on_ = table_.any();
 
   // Tilt: the horizontal component of gravity on a table tilted by `angle` toward `direction`.
   const double a = tb.gravity * std::sin(cfg.tilt.angle);
@@ -115,7 +141,8 @@ DisturbanceModel::DisturbanceModel(const Testbed& tb, const DeviceConfig& cfg,
     for (const Pad& p : b.pads)
       if (p.drag > 0.0 || p.f_B.squaredNorm() > 0.0) state_dependent_ = true;
   }
-  active_ = state_dependent_ || a_tilt_.squaredNorm() > 0.0;
+  if (table_.degree() >= 2 || tube_.on()) state_dependent_ = true;
+  active_ = state_dependent_ || a_tilt_.squaredNorm() > 0.0 || field_on_;
 }
 
 void DisturbanceModel::wrenches(std::span<const BodyKinematics> state,
@@ -140,10 +167,19 @@ void DisturbanceModel::wrenches(std::span<const BodyKinematics> state,
       }
       f += fp;
       n += r.cross(fp);
+      if (field_on_) {  // the pad rides on the surface: its load's weight along -grad z
+        const Eigen::Vector2d gz = table_.gradient(p_I.x(), p_I.y());
+        const Eigen::Vector3d ff(-p.load * g_ * gz.x(), -p.load * g_ * gz.y(), 0.0);
+        // At the pad's horizontal position, at the CoM's height: the pitch and roll moment of a
+        // force at the film is the pads' load shift, as for the tilt (which acts at the CoM).
+        f += ff;
+        n += Eigen::Vector3d(r.x(), r.y(), 0.0).cross(ff);
+      }
     }
     out[b].head<3>() = n;
     out[b].tail<3>() = f;
   }
+  if (tube_.on()) addTube(state[0], out[0]);
   // Tubing: viscous torque along each joint axis, action on the link, reaction on the parent.
   for (int b = 1; b < nb; ++b) {
     const Body& body = bodies_[b];
@@ -154,6 +190,18 @@ void DisturbanceModel::wrenches(std::span<const BodyKinematics> state,
     out[b].head<3>() += tau;
     out[body.parent].head<3>() -= tau;
   }
+}
+
+// The air tube on the base: spring to its anchor and damper, at the attach point.
+void DisturbanceModel::addTube(const BodyKinematics& k, Wrench& w) const {
+  const Eigen::Vector3d r = k.R_IB * Eigen::Vector3d(tube_.attach.x(), tube_.attach.y(), 0.0);
+  const Eigen::Vector3d p = k.p_I_com + r;
+  const Eigen::Vector3d v = k.v_I_com + k.omega_I.cross(r);
+  const Eigen::Vector3d f(-tube_.stiffness * (p.x() - tube_.anchor.x()) - tube_.damping * v.x(),
+                          -tube_.stiffness * (p.y() - tube_.anchor.y()) - tube_.damping * v.y(),
+                          0.0);
+  w.head<3>() += r.cross(f);
+  w.tail<3>() += f;
 }
 
 }  // namespace fssim::devices

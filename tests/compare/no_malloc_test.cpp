@@ -32,6 +32,8 @@ TEST(DisturbedDriftNoMalloc, StepsDoNotAllocate) {
   cfg.drag_time_constant = 30.0;
   cfg.tubing_damping = 0.01;
   cfg.tilt.angle = 1e-4;
+  cfg.table = devices::TableField{"", {0.3, -0.2}, 2.0, {{1, 0, 3e-5}, {2, 0, 8e-5}, {1, 2, -4e-5}}};
+  cfg.tube = {0.2, 0.1, {0.5, 1.0}, {-0.16, 0.0}};  // the field and tube run every step too
   const devices::DisturbanceModel dist(tb, cfg);
   const dyn::FunctionTrajectory traj(
       m.n, [](double t, Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> qd) {

@@ -294,6 +294,8 @@ TEST(DeviceSet, NoHeapAllocationPerStep) {
     cfg.drag_time_constant = 30;
     cfg.tubing_damping = 0.01;
     cfg.tilt.angle = 1e-4;
+    cfg.table = devices::TableField{"", {0.3, -0.2}, 2.0, {{1, 0, 3e-5}, {2, 0, 8e-5}, {1, 2, -4e-5}}};
+    cfg.tube = {0.2, 0.1, {0.5, 1.0}, {-0.16, 0.0}};  // the field and tube run every step too
     cfg.torque_sensor.noise_counts = 100;
     cfg.telemetry_loss = 0.1;
     cfg.telemetry_reorder = 0.1;

@@ -17,6 +17,8 @@
 ///       C_pad: {misalignment: [0.0, -0.001]}
 ///     tubing_damping: 0.001    # [N m s/rad] between each link and its parent, or {A: .., B: ..}
 ///   table_tilt: {angle_urad: 50, direction_deg: 30}  # downhill direction about I z from I x
+///   table_map: granite.yaml    # height field z(x, y) (table_map.hpp), relative to this file
+///   tube: {stiffness: 0.05, damping: 0.1, anchor: [0.0, 1.5], attach: [-0.16, 0.0]}
 ///   mocap: {position_sigma: 0.0005, angle_sigma_deg: 0.05}
 /// ```
 
@@ -26,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "fssim/devices/table_map.hpp"
 #include "fssim/devices/torque_sensor.hpp"
 #include "fssim/model/yaml_util.hpp"
 
@@ -51,6 +54,17 @@ struct TiltConfig {
   double direction = 0.0;  ///< downhill direction in I, about z from x [rad] (YAML: direction_deg)
 };
 
+/// The air tube as a spring-damper from its anchor on the table to its attach point on the base:
+/// f = -k (p_att - anchor)_xy - c (v_att)_xy at the attach point (zero rest length: the tube's
+/// pull grows with the distance from where it hangs), beside `bearings.tubing_damping`.
+struct TubeConfig {
+  double stiffness = 0.0;                            ///< k [N/m]
+  double damping = 0.0;                              ///< c [N s/m]
+  Eigen::Vector2d anchor = Eigen::Vector2d::Zero();  ///< in I [m]
+  Eigen::Vector2d attach = Eigen::Vector2d::Zero();  ///< in the base frame B, at CoM height [m]
+  bool on() const { return stiffness > 0.0 || damping > 0.0; }
+};
+
 struct MocapConfig {
   double position_sigma = 0.0;  ///< VICON position noise, 1 sigma [m]
   double angle_sigma = 0.0;     ///< VICON theta_z noise, 1 sigma [rad] (YAML: angle_sigma_deg)
@@ -67,6 +81,8 @@ struct DeviceConfig {
   double tubing_damping = 0.0;                 ///< default for every link [N m s/rad]
   std::vector<std::pair<std::string, double>> tubing_per_link;  ///< overrides by link name
   TiltConfig tilt;
+  TableField table;  ///< `table_map:` (empty: flat)
+  TubeConfig tube;
   MocapConfig mocap;
 
   /// True when any bearing/table disturbance is on.

@@ -10,8 +10,17 @@
 ///   model);
 /// - each pad at p (body frame): drag f = -c (v_pad)_xy with v_pad = v_com + omega x (p_I - p_com),
 ///   plus the misalignment force R_IB [fx, fy, 0], both applied at the pad point;
+/// - table height field z(x, y) (table_map.hpp): at each pad point p_k, f = -m_k g grad z(p_k)
+///   (horizontal; applied at the pad's horizontal position at the CoM's height: the pitch/roll
+///   moment of a force at the film is carried by a shift of the pads' loads), m_k the pad's share of its body's weight: the static loads, the shares closest
+///   to equal (m / n each) with sum m_k = m and sum m_k (p_k)_xy = m (p_com)_xy (force and moment
+///   balance of the body resting on its pads; a body with one pad puts all its weight on it).
+///   The pads' weighted centroid is then the CoM, so a plane (degree 1) gives m g (-grad z) at the
+///   CoM and no moment: the table tilt is the plane tiltPlane(angle, direction), to round-off;
 /// - tubing: a viscous torque -c (omega_link - omega_parent) . a along the joint axis a (in I)
-///   on the link, and its reaction on the parent.
+///   on the link, and its reaction on the parent;
+/// - air tube (base only): f = -k (p_att - anchor)_xy - c (v_att)_xy at the attach point
+///   p_att = p_com + R_IB (ax, ay, 0) (DeviceConfig::tube).
 /// Wrenches are [n; f] (moment first, about the body CoM, in I).
 
 #include <Eigen/Core>
@@ -41,6 +50,7 @@ class DisturbanceModel {
     Eigen::Vector3d p_B;         ///< pad point in the body frame [m]
     double drag = 0.0;           ///< [N s/m]
     Eigen::Vector2d f_B;         ///< misalignment force in the body frame [N]
+    double load = 0.0;           ///< share of the body's weight it carries [kg]
   };
   struct Body {
     std::string name;
@@ -48,6 +58,7 @@ class DisturbanceModel {
     int parent = -1;             ///< body index of the parent (-1 for the base)
     Eigen::Vector3d axis_B = Eigen::Vector3d::UnitZ();  ///< joint axis in the body frame
     double tubing = 0.0;         ///< [N m s/rad] to the parent
+    Eigen::Vector3d com_B = Eigen::Vector3d::Zero();  ///< CoM in the body frame [m]
     std::vector<Pad> pads;
   };
 
@@ -60,9 +71,13 @@ class DisturbanceModel {
   const Body& body(int b) const { return bodies_[b]; }
   /// Uniform tilt acceleration g sin(angle) along the downhill direction, in I [m/s^2].
   const Eigen::Vector3d& tiltAcceleration() const { return a_tilt_; }
+  /// The table's height field (empty: flat) and the air tube.
+  const TableField& table() const { return table_; }
+  const TubeConfig& tube() const { return tube_; }
   /// True when anything is on; false means every wrench is zero.
   bool active() const { return active_; }
-  /// True when the wrenches depend on the state (drag, misalignment, tubing), not only on tilt.
+  /// True when the wrenches depend on the state (drag, misalignment, tubing, a curved field, the
+  /// tube), not only on a uniform tilt.
   bool stateDependent() const { return state_dependent_; }
 
   /// External wrench on each body for the given state. `state` and `out` have numBodies()
@@ -70,8 +85,14 @@ class DisturbanceModel {
   void wrenches(std::span<const BodyKinematics> state, std::span<Wrench> out) const;
 
  private:
+  void addTube(const BodyKinematics& k, Wrench& w) const;
+
   std::vector<Body> bodies_;
   Eigen::Vector3d a_tilt_ = Eigen::Vector3d::Zero();
+  TableField table_;
+  TubeConfig tube_;
+  double g_ = 0.0;  ///< [m/s^2]
+  bool field_on_ = false;
   bool active_ = false;
   bool state_dependent_ = false;
 };
