@@ -107,7 +107,7 @@ if(TARGET fssim_render)
   target_include_directories(fssim_render PUBLIC $<BUILD_INTERFACE:${OSMESA_INCLUDE_DIR}>)
 endif()
 fssim_part(compare fssim_simulation fssim_render fssim_dynamics)
-fssim_part(calibrate fssim_dynamics Ceres::ceres)
+fssim_part(calibrate fssim_dynamics fssim_compare Ceres::ceres)  # compare: DisturbanceWrenches (table identification)
 fssim_part(twin fssim_simulation fssim_twin_config)
 
 # The viewer (fssim view, the live feed): JavaScript libraries inlined into its pages, read from

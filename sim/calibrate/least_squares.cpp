@@ -208,14 +208,14 @@ constexpr int kPoseSize = 3;
 
 SolveOutcome solveProblem(ceres::Problem& problem, std::vector<double>& x,
                           const std::vector<double*>& nuisance, int residuals,
-                          const SolveSettings& settings) {
+                          const SolveSettings& settings, int nuisance_size = kPoseSize) {
   SolveOutcome out;
   const int p = static_cast<int>(x.size());
   out.residuals = residuals;
   // The Jacobian of x alone, the nuisance parameters eliminated.
   silenceCeresLog();
   auto jacobian = [&](double* cost) {
-    return eliminateSparse(sparseJacobian(problem, x.data(), nuisance, cost), p, kPoseSize);
+    return eliminateSparse(sparseJacobian(problem, x.data(), nuisance, cost), p, nuisance_size);
   };
   double cost = 0;
   out.ident_start = analyzeJacobian(jacobian(&cost), settings.rank_tolerance);
@@ -251,9 +251,9 @@ SolveOutcome solveProblem(ceres::Problem& problem, std::vector<double>& x,
   out.converged = summary.termination_type == ceres::CONVERGENCE;
   out.x = Eigen::Map<const Eigen::VectorXd>(x.data(), p);
   if (!nuisance.empty()) {
-    out.base.resize(static_cast<Eigen::Index>(nuisance.size()), kPoseSize);
+    out.base.resize(static_cast<Eigen::Index>(nuisance.size()), nuisance_size);
     for (std::size_t i = 0; i < nuisance.size(); ++i)
-      for (int k = 0; k < kPoseSize; ++k)
+      for (int k = 0; k < nuisance_size; ++k)
         out.base(static_cast<Eigen::Index>(i), k) = nuisance[i][k];
   }
 
@@ -334,6 +334,46 @@ SolveOutcome solveNumeric(int blocks, const BlockResidual& f, const Eigen::Vecto
   SolveSettings s = settings;
   s.rank_tolerance = kRankToleranceNumeric;
   return solveProblem(problem, x, {}, 3 * blocks, s);
+}
+
+namespace {
+struct RunResidualFunctor {
+  const RunResidual* f;
+  int run;
+  bool operator()(double const* const* p, double* r) const { return (*f)(p[0], p[1], run, r); }
+};
+}  // namespace
+
+SolveOutcome solveNumericRuns(const RunResidual& f, const std::vector<int>& sizes,
+                              const Eigen::VectorXd& x0, const Eigen::VectorXd& lower,
+                              const Eigen::MatrixXd& nuisance0, double relative_step,
+                              const SolveSettings& settings) {
+  std::vector<double> x(x0.data(), x0.data() + x0.size());
+  const int nb = static_cast<int>(nuisance0.cols());
+  std::vector<double> nu(static_cast<std::size_t>(nuisance0.size()));
+  for (Eigen::Index i = 0; i < nuisance0.rows(); ++i)
+    for (int k = 0; k < nb; ++k) nu[static_cast<std::size_t>(i * nb + k)] = nuisance0(i, k);
+  ceres::Problem problem;
+  ceres::NumericDiffOptions nd;
+  nd.relative_step_size = relative_step;
+  std::vector<double*> nuisance;
+  int residuals = 0;
+  for (std::size_t b = 0; b < sizes.size(); ++b) {
+    auto* cf = new ceres::DynamicNumericDiffCostFunction<RunResidualFunctor, ceres::CENTRAL>(
+        new RunResidualFunctor{&f, static_cast<int>(b)}, ceres::TAKE_OWNERSHIP, nd);
+    cf->AddParameterBlock(static_cast<int>(x.size()));
+    cf->AddParameterBlock(nb);
+    cf->SetNumResiduals(sizes[b]);
+    double* n = nu.data() + b * static_cast<std::size_t>(nb);
+    nuisance.push_back(n);
+    problem.AddResidualBlock(cf, makeLoss(settings.robust), {x.data(), n});
+    residuals += sizes[b] - nb;
+  }
+  for (Eigen::Index i = 0; i < lower.size(); ++i)
+    if (std::isfinite(lower[i])) problem.SetParameterLowerBound(x.data(), static_cast<int>(i), lower[i]);
+  SolveSettings s = settings;
+  s.rank_tolerance = kRankToleranceNumeric;
+  return solveProblem(problem, x, nuisance, residuals, s, nb);
 }
 
 }  // namespace fssim::calib

@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 
+#include "cli/calibrate_table.hpp"
 #include "cli/command.hpp"
 #include "fssim/calibrate/design.hpp"
 #include "fssim/jobs/calibrate_job.hpp"
@@ -270,7 +271,22 @@ std::function<int()> setupCalibrate(CLI::App& app) {
   des->add_option("--sigma-angle-deg", g->sigma_angle_deg,
                   "motion-capture angle noise, 1 sigma [deg]")
       ->check(positiveNumber());
-  return [k, d, g, kin, des]() -> int {
+  auto t = std::make_shared<TableArgs>();
+  CLI::App* tab = app.add_subcommand(
+      "table", "table field, pad drags, air tube and base Izz from coasting floats (lab logs)");
+  tab->add_option("logs", t->logs, "lab log folders of coasting floats")->required();
+  tab->add_option("--testbed", t->testbed, "testbed floated (models/*.yaml)")->required();
+  tab->add_option("-o,--output", t->output, "table map to write (.yaml; snippet beside it)")
+      ->required();
+  tab->add_option("--max-degree", t->max_degree, "highest field degree tried");
+  tab->add_option("--held-out", t->held_out, "last runs held out to choose the degree");
+  tab->add_option("--rate-hz", t->rate_hz, "Vicon samples used per second")
+      ->check(positiveNumber());
+  tab->add_option("--sigma-pos", t->sigma_position, "motion-capture position noise [m]")
+      ->check(positiveNumber());
+  tab->add_option("--sigma-angle-deg", t->sigma_angle_deg, "motion-capture angle noise [deg]")
+      ->check(positiveNumber());
+  return [k, d, g, t, kin, des, tab]() -> int {
     try {
       const auto check = [](const std::string& output, const std::string& json) {
         if (!output.empty()) checkOutputFile(output, "-o");
@@ -280,6 +296,7 @@ std::function<int()> setupCalibrate(CLI::App& app) {
       check(d->output, d->json);
       check(g->output, g->json);
       if (des->parsed()) return runDesign(*g);
+      if (tab->parsed()) return runTable(*t);
       return kin->parsed() ? runKinematic(*k) : runDynamic(*d);
     } catch (const calib::UndeterminedError& e) {
       std::fprintf(stderr, "fssim calibrate: error: %s\n", e.what());

@@ -103,4 +103,19 @@ using BlockResidual = std::function<bool(const double* x, int block, double* r)>
 SolveOutcome solveNumeric(int blocks, const BlockResidual& f, const Eigen::VectorXd& x0,
                           double relative_step, const SolveSettings& settings);
 
+/// Residuals of run `run` (its `sizes[run]` noise-normalized values) at the parameters `x` and
+/// the run's own nuisance parameters `n`; false when they cannot be evaluated there.
+using RunResidual = std::function<bool(const double* x, const double* n, int run, double* r)>;
+
+/// Generic calibration over runs, each with its own block of nuisance parameters (e.g. a coasting
+/// run's initial state; `nuisance0` row r starts run r's, its columns the block size), eliminated
+/// in each LM step (DENSE_SCHUR) and marginalized in the covariance and the identifiability
+/// (eliminateNuisance()). `lower` (size of x or empty) bounds x from below (-inf: free).
+/// Derivatives by central differences at `relative_step`. SolveOutcome::base holds the
+/// estimated nuisance, a row per run.
+SolveOutcome solveNumericRuns(const RunResidual& f, const std::vector<int>& sizes,
+                              const Eigen::VectorXd& x0, const Eigen::VectorXd& lower,
+                              const Eigen::MatrixXd& nuisance0, double relative_step,
+                              const SolveSettings& settings);
+
 }  // namespace fssim::calib
