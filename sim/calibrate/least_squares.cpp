@@ -238,7 +238,7 @@ SolveOutcome solveProblem(ceres::Problem& problem, std::vector<double>& x,
     so.linear_solver_ordering = ordering;
   }
   so.max_num_iterations = settings.max_iterations;
-  so.function_tolerance = 1e-16;
+  so.function_tolerance = settings.function_tolerance;
   so.gradient_tolerance = 1e-16;
   so.parameter_tolerance = 1e-14;
   so.logging_type = ceres::SILENT;
@@ -359,7 +359,7 @@ SolveOutcome solveNumericRuns(const RunResidual& f, const std::vector<int>& size
   std::vector<double*> nuisance;
   int residuals = 0;
   for (std::size_t b = 0; b < sizes.size(); ++b) {
-    auto* cf = new ceres::DynamicNumericDiffCostFunction<RunResidualFunctor, ceres::CENTRAL>(
+    auto* cf = new ceres::DynamicNumericDiffCostFunction<RunResidualFunctor, ceres::FORWARD>(
         new RunResidualFunctor{&f, static_cast<int>(b)}, ceres::TAKE_OWNERSHIP, nd);
     cf->AddParameterBlock(static_cast<int>(x.size()));
     cf->AddParameterBlock(nb);

@@ -19,9 +19,15 @@ namespace {
 
 constexpr double kMicro = 1e-6;
 constexpr int kStateSize = 6;  // x, y, yaw, vx, vy, wz of the base CoM at t = 0
-// Propagator tolerance: central differences at a relative step of 1e-6 see its error as about
-// 1e-4 of the derivative, well below the noise's share.
+// Propagator tolerance: forward differences at a relative step of 1e-6 see its error as about
+// 1e-4 of the derivative (their own truncation error is 1e-6), well below the noise's share.
 constexpr double kRtol = 1e-10;
+// LM stops when the cost changes by less than this fraction: far below what the noise moves
+// (a change of 1e-9 of a cost of m/2 is 1e-9 m/2, against the noise's sqrt(m)).
+constexpr double kFunctionTolerance = 1e-9;
+// LM iterations of each fit that ranks a degree by held-out error (the final fit runs to
+// convergence from the chosen one's estimate).
+constexpr int kSelectionIterations = 8;
 
 // Where each parameter sits in x for a field of `degree`.
 struct Layout {
@@ -119,7 +125,7 @@ devices::DeviceConfig deviceConfigOf(const Testbed& tb, const TableIdentParams& 
   cfg.tube = p.tube;
   devices::PadImperfection base;
   base.target = "base";
-  base.drag = p.drag_base * static_cast<double>(tb.base.pads.size());  // a body shares it
+  base.drag = p.drag_base;  // a body name gives each of its pads this drag
   cfg.pads.push_back(base);
   for (const Link& L : tb.links) {
     devices::PadImperfection l;
@@ -207,6 +213,7 @@ Fit fitRuns(const Testbed& tb, const std::vector<const CoastingRun*>& runs, int 
   st.sigma_position = opt.sigma_position;
   st.sigma_angle = opt.sigma_angle;
   st.max_iterations = opt.max_iterations;
+  st.function_tolerance = kFunctionTolerance;
   f.out = solveNumericRuns(res, sizes, xOf(L, start), lower, s0, opt.relative_step, st);
   return f;
 }
@@ -225,6 +232,7 @@ double heldOutRms(const Testbed& tb, const TableIdentParams& p, const CoastingRu
   st.sigma_position = opt.sigma_position;
   st.sigma_angle = opt.sigma_angle;
   st.max_iterations = opt.max_iterations;
+  st.function_tolerance = kFunctionTolerance;
   const BlockResidual f = [&](const double* s, int k, double* r) {
     CoastingRun one = head;  // the prediction up to sample k (short: a few seconds)
     one.t.resize(static_cast<std::size_t>(k) + 1);
@@ -302,10 +310,14 @@ TableIdentResult identifyTable(const Testbed& tb, const std::vector<CoastingRun>
   }
   TableIdentResult res;
   res.degree = opt.max_degree;
+  TableIdentParams warm = start;  // the final fit starts from the chosen degree's estimate
   if (!opt.held_out.empty() && opt.max_degree > 1) {
     double best = INFINITY;
+    TableIdentOptions sel = opt;  // the selection's fits only rank the degrees
+    sel.max_iterations = std::min(opt.max_iterations, kSelectionIterations);
     for (int d = 1; d <= opt.max_degree; ++d) {
-      const Fit f = fitRuns(tb, train, d, start, opt);
+      const Fit f = fitRuns(tb, train, d, start, sel);
+      res.iterations.push_back(f.out.iterations);
       const TableIdentParams p = paramsOf(f.layout, f.out.x.data(), opt, start);
       double ss = 0.0;
       for (int h : opt.held_out)
@@ -314,10 +326,12 @@ TableIdentResult identifyTable(const Testbed& tb, const std::vector<CoastingRun>
       if (res.held_out_rms.back() < best) {
         best = res.held_out_rms.back();
         res.degree = d;
+        warm = p;
       }
     }
   }
-  const Fit f = fitRuns(tb, all, res.degree, start, opt);
+  const Fit f = fitRuns(tb, all, res.degree, warm, opt);
+  res.iterations.push_back(f.out.iterations);
   res.names = namesOf(f.layout);
   res.x = f.out.x;
   res.sigma = Eigen::VectorXd::Constant(res.x.size(), NAN);

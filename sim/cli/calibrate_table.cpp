@@ -109,6 +109,28 @@ void printResult(const calib::TableIdentResult& r) {
 
 }  // namespace
 
+CLI::App* addTableCommand(CLI::App& app, TableArgs& t) {
+  CLI::App* tab = app.add_subcommand(
+      "table", "table field, pad drags, air tube and base Izz from coasting floats (lab logs)");
+  tab->add_option("logs", t.logs, "lab log folders of coasting floats")->required();
+  tab->add_option("--testbed", t.testbed, "testbed floated (models/*.yaml)")->required();
+  tab->add_option("-o,--output", t.output, "table map to write (.yaml; snippet beside it)")
+      ->required();
+  tab->add_option("--max-degree", t.max_degree, "highest field degree tried");
+  tab->add_option("--held-out", t.held_out, "last runs held out to choose the degree");
+  tab->add_option("--anchor", t.anchor, "the air tube's anchor x y on the table [m] (measured)")
+      ->expected(2);
+  tab->add_option("--attach", t.attach, "the tube's attach point x y on the base [m]")
+      ->expected(2);
+  tab->add_option("--rate-hz", t.rate_hz, "Vicon samples used per second")
+      ->check(positiveNumber());
+  tab->add_option("--sigma-pos", t.sigma_position, "motion-capture position noise [m]")
+      ->check(positiveNumber());
+  tab->add_option("--sigma-angle-deg", t.sigma_angle_deg, "motion-capture angle noise [deg]")
+      ->check(positiveNumber());
+  return tab;
+}
+
 int runTable(const TableArgs& a) {
   const Testbed tb = loadTestbed(a.testbed);
   if (a.output.empty() || std::filesystem::path(a.output).extension() != ".yaml")
@@ -127,8 +149,9 @@ int runTable(const TableArgs& a) {
   for (int i = 0; i < held; ++i) opt.held_out.push_back(static_cast<int>(runs.size()) - 1 - i);
   calib::TableIdentParams start;
   start.base_izz = tb.base.inertia(2, 2);
-  start.tube.attach = a.attach;
-  start.tube.stiffness = 0.01;
+  start.tube.attach = Eigen::Vector2d(a.attach[0], a.attach[1]);
+  start.tube.anchor = Eigen::Vector2d(a.anchor[0], a.anchor[1]);
+  start.tube.stiffness = 1e-3;
   start.tube.damping = 0.05;
   start.drag_base = 0.05;
   start.drag_link = 0.05;

@@ -4,6 +4,8 @@
 // with the one lab log reader and the streams' codecs), written as a table map and a devices:
 // snippet (docs/CALIBRATION.md, "Table identification").
 
+#include <CLI/CLI.hpp>
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -23,7 +25,8 @@ struct TableArgs {
   double settle_s = 1.0; ///< skipped after the last non-zero command
   double sigma_position = 0.5e-3;
   double sigma_angle_deg = 0.05;
-  Eigen::Vector2d attach = Eigen::Vector2d(0.0, 0.0);
+  std::vector<double> anchor = {0.0, 0.0};  ///< the tube's anchor, measured [m] in I
+  std::vector<double> attach = {0.0, 0.0};  ///< the tube's attach point [m] in B from the CoM
 };
 
 /// The coasting part of one log: the base marker's Vicon poses from `settle_s` after the last
@@ -33,6 +36,8 @@ struct TableArgs {
 calib::CoastingRun coastingRunOfLog(const std::filesystem::path& dir, const Testbed& tb,
                                     double rate_hz, double settle_s);
 
+/// Adds `table` to `fssim calibrate`, its options into `t`.
+CLI::App* addTableCommand(CLI::App& app, TableArgs& t);
 int runTable(const TableArgs& a);
 
 }  // namespace fssim::cli

@@ -272,20 +272,7 @@ std::function<int()> setupCalibrate(CLI::App& app) {
                   "motion-capture angle noise, 1 sigma [deg]")
       ->check(positiveNumber());
   auto t = std::make_shared<TableArgs>();
-  CLI::App* tab = app.add_subcommand(
-      "table", "table field, pad drags, air tube and base Izz from coasting floats (lab logs)");
-  tab->add_option("logs", t->logs, "lab log folders of coasting floats")->required();
-  tab->add_option("--testbed", t->testbed, "testbed floated (models/*.yaml)")->required();
-  tab->add_option("-o,--output", t->output, "table map to write (.yaml; snippet beside it)")
-      ->required();
-  tab->add_option("--max-degree", t->max_degree, "highest field degree tried");
-  tab->add_option("--held-out", t->held_out, "last runs held out to choose the degree");
-  tab->add_option("--rate-hz", t->rate_hz, "Vicon samples used per second")
-      ->check(positiveNumber());
-  tab->add_option("--sigma-pos", t->sigma_position, "motion-capture position noise [m]")
-      ->check(positiveNumber());
-  tab->add_option("--sigma-angle-deg", t->sigma_angle_deg, "motion-capture angle noise [deg]")
-      ->check(positiveNumber());
+  CLI::App* tab = addTableCommand(app, *t);
   return [k, d, g, t, kin, des, tab]() -> int {
     try {
       const auto check = [](const std::string& output, const std::string& json) {

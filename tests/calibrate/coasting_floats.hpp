@@ -37,8 +37,8 @@ inline FloatTruth drawTruth(std::mt19937_64& rng, const std::filesystem::path& d
   std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, 1.0);
   FloatTruth t;
   t.p.field.scale = 2.0;
-  // Degree 1: a tilt of 5-20 urad: c = slope * L [um].
-  const double slope = 5e-6 + 15e-6 * pos(rng), dir_ang = M_PI * u(rng);
+  // Degree 1: a tilt of 10-20 urad (18-35 cm of drift in 60 s alone): c = slope * L [um].
+  const double slope = 10e-6 + 10e-6 * pos(rng), dir_ang = M_PI * u(rng);
   t.p.field.terms.push_back({1, 0, -slope * std::cos(dir_ang) * 2.0});
   t.p.field.terms.push_back({0, 1, -slope * std::sin(dir_ang) * 2.0});
   for (int d = 2; d <= degree; ++d)

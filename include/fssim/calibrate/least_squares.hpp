@@ -32,6 +32,7 @@ struct SolveSettings {
   double sigma_position = 0.5e-3;            ///< [m]
   double sigma_angle = 0.05 * M_PI / 180.0;  ///< [rad]
   int max_iterations = 200;
+  double function_tolerance = 1e-16;  ///< Ceres: stop when the cost changes by less (relative)
   double rank_tolerance = kRankTolerance;  ///< set by solveNumeric to kRankToleranceNumeric
 };
 
@@ -111,7 +112,8 @@ using RunResidual = std::function<bool(const double* x, const double* n, int run
 /// run's initial state; `nuisance0` row r starts run r's, its columns the block size), eliminated
 /// in each LM step (DENSE_SCHUR) and marginalized in the covariance and the identifiability
 /// (eliminateNuisance()). `lower` (size of x or empty) bounds x from below (-inf: free).
-/// Derivatives by central differences at `relative_step`. SolveOutcome::base holds the
+/// Derivatives by forward differences at `relative_step` (half the evaluations of central
+/// ones: each run is a long propagation). SolveOutcome::base holds the
 /// estimated nuisance, a row per run.
 SolveOutcome solveNumericRuns(const RunResidual& f, const std::vector<int>& sizes,
                               const Eigen::VectorXd& x0, const Eigen::VectorXd& lower,

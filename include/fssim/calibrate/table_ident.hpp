@@ -76,6 +76,7 @@ struct TableIdentResult {
   double sigma0 = 0.0;
   bool converged = false;
   std::string termination;
+  std::vector<int> iterations;          ///< LM iterations of each fit (degrees tried, then final)
   double tilt_angle = 0.0;              ///< [rad]: asin |grad z| of the degree-1 terms at x0
   double tilt_direction = 0.0;          ///< downhill, about I z from I x [rad]
   Eigen::Matrix2d tilt_cov = Eigen::Matrix2d::Zero();  ///< of (angle, direction)
