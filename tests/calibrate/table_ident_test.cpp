@@ -54,6 +54,7 @@ struct Campaign {
   double train_s;
   int truth_degree, max_degree;
   uint64_t seed;
+  bool flat_misses = true;  // the truth makes the held-out floats drift beyond kFlatTableMiss
 };
 
 // Simulates a campaign of a seeded random truth, identifies it, and checks the claims; returns
@@ -126,7 +127,9 @@ double identifyCampaign(const Campaign& c) {
     std::printf("held-out %s: drift %.3f m, identified misses %.4f m, flat table %.3f m\n",
                 run.label.c_str(), drift, miss, miss_flat);
     EXPECT_LT(miss, kHeldOutDriftTol);
-    EXPECT_GT(miss_flat, kFlatTableMiss);
+    if (c.flat_misses) {
+      EXPECT_GT(miss_flat, kFlatTableMiss);
+    }
   }
   return wall;
 }
@@ -139,7 +142,8 @@ TEST(TableIdent, RecoversARandomTruthAndPredictsHeldOutFloats) {
 // identified in under a minute. Minutes of simulation: run it by hand,
 //   build/test_calibrate --gtest_also_run_disabled_tests --gtest_filter='*ThirtyRun*'
 TEST(TableIdent, DISABLED_ThirtyRunCampaignInUnderAMinute) {
-  const double wall = identifyCampaign({26, 4, 60.0, 3, 3, 7});
+  // (Its cubic truth of seed 7 drifts the held-out floats by 1-8 cm only: no flat-table bound.)
+  const double wall = identifyCampaign({26, 4, 60.0, 3, 3, 7, false});
   EXPECT_LT(wall, 60.0);
 }
 
