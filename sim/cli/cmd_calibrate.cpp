@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 
+#include "cli/calibrate_table.hpp"
 #include "cli/command.hpp"
 #include "fssim/calibrate/design.hpp"
 #include "fssim/jobs/calibrate_job.hpp"
@@ -270,7 +271,9 @@ std::function<int()> setupCalibrate(CLI::App& app) {
   des->add_option("--sigma-angle-deg", g->sigma_angle_deg,
                   "motion-capture angle noise, 1 sigma [deg]")
       ->check(positiveNumber());
-  return [k, d, g, kin, des]() -> int {
+  auto t = std::make_shared<TableArgs>();
+  CLI::App* tab = addTableCommand(app, *t);
+  return [k, d, g, t, kin, des, tab]() -> int {
     try {
       const auto check = [](const std::string& output, const std::string& json) {
         if (!output.empty()) checkOutputFile(output, "-o");
@@ -280,6 +283,7 @@ std::function<int()> setupCalibrate(CLI::App& app) {
       check(d->output, d->json);
       check(g->output, g->json);
       if (des->parsed()) return runDesign(*g);
+      if (tab->parsed()) return runTable(*t);
       return kin->parsed() ? runKinematic(*k) : runDynamic(*d);
     } catch (const calib::UndeterminedError& e) {
       std::fprintf(stderr, "fssim calibrate: error: %s\n", e.what());
