@@ -12,8 +12,10 @@
 /// clamped to +-max_speed: the plan's mean velocity over the coming tick (what the open-loop
 /// ground station sends), the change of the drivers' lead delta over it (the setpoint must run
 /// ahead of the link by what the driver's PI velocity loop needs to give the motion's joint
-/// torques on the free-floating base: B delta' + K delta = tau_d, sim/control/
-/// driver_feedforward.hpp; none with `devices: {servo: ideal}`), plus a proportional correction on
+/// torques on the base: B delta' + K delta = tau_d, sim/control/driver_feedforward.hpp; the base
+/// free, or given the planar wrench station keeping commands for the same tick,
+/// Commands::base_wrench, which is why the command is completed in complete(), after station
+/// keeping has ticked; none with `devices: {servo: ideal}`), plus a proportional correction on
 /// the newest accepted telemetry position q_m, compared with the trajectory at its own time stamp
 /// t_m. With the measurement one tick old the loop's error obeys e_{k+1} = e_k - gain h e_{k-1},
 /// stable for gain h < 1 (checked on load). Figures: the error against the telemetry at each tick,
