@@ -62,9 +62,11 @@ int runGround(const GroundArgs& a) {
   try {
     gc = std::make_unique<twin::GroundClient>(s, o);
   } catch (const twin::SocketError& e) {
-    if (e.code() != EADDRINUSE) throw;
+    if (e.code() != EADDRINUSE && e.code() != EADDRNOTAVAIL && e.code() != EACCES) throw;
     throw InputError("command line", 0, "--listen",
-                     std::string(e.what()) + " (another ground station running?)");
+                     std::string(e.what()) + (e.code() == EADDRINUSE
+                                                  ? " (another ground station running?)"
+                                                  : " (not an address this machine can listen on)"));
   }
   {
     const twin::StopSignals signals(gc->stopEvent());

@@ -163,9 +163,16 @@ int runTwin(const TwinArgs& a) {
   try {
     t = std::make_unique<twin::Twin>(*sim, opt);
   } catch (const twin::SocketError& e) {
-    if (e.code() != EADDRINUSE) throw;
-    throw InputError("command line", 0, flagFor(e.role()),
-                     std::string(e.what()) + " (another twin or ground station running?)");
+    // The configuration's address or port: in use, not this machine's, or privileged.
+    if (e.code() == EADDRINUSE)
+      throw InputError("command line", 0, flagFor(e.role()),
+                       std::string(e.what()) + " (another twin or ground station running?)");
+    if (e.code() == EADDRNOTAVAIL || e.code() == EACCES)
+      throw InputError("command line", 0, flagFor(e.role()),
+                       std::string(e.what()) + (e.code() == EADDRNOTAVAIL
+                                                    ? " (not an address of this machine)"
+                                                    : " (a port below 1024 needs privileges)"));
+    throw;
   }
   checkWritable(out);
   if (a.given("--view")) live = attachLiveView(a, *t, *sim, is_scenario);

@@ -73,6 +73,26 @@ void readGroundStation(const YAML::Node& root, const YamlCtx& top, Scenario& s) 
 }
 
 // Everything a section may read: name, testbed, options, devices, ground station, initial.
+// The table's disturbances act on the servicer's bodies only (devices::DisturbanceModel): a
+// vehicle would float level and without drag beside a servicer that feels them (a new user saw a
+// target keep its speed on a tilted table). Refused until vehicles feel them too.
+void refuseVehicleDisturbances(const YAML::Node& dev, const YamlCtx& ctx, const Scenario& s) {
+  if (s.testbed.vehicles.empty() || !dev || !dev.IsMap()) return;
+  const auto refuse = [&](const YAML::Node& n, const YamlCtx& c, const char* what) {
+    c.fail(n, fmt::format("{} acts on the servicer's base and links only: vehicle '{}' of testbed "
+                          "'{}' would not feel it (not modelled for vehicles)",
+                          what, s.testbed.vehicles.front().name, s.testbed.name));
+  };
+  if (s.devices.tilt.angle != 0.0 && dev["table_tilt"])
+    refuse(dev["table_tilt"], ctx / "table_tilt", "the table tilt");
+  if (s.devices.table.any() && dev["table_map"])
+    refuse(dev["table_map"], ctx / "table_map", "the table map");
+  const YAML::Node b = dev["bearings"];
+  if (s.devices.drag_time_constant > 0.0 && b && b.IsMap() && b["drag_time_constant"])
+    refuse(b["drag_time_constant"], ctx / "bearings" / "drag_time_constant",
+           "the pads' drag time constant");
+}
+
 void readCore(const YAML::Node& root, const YamlCtx& top, const std::filesystem::path& file,
               Scenario& s) {
   s.file = file.string();
@@ -106,6 +126,7 @@ void readCore(const YAML::Node& root, const YamlCtx& top, const std::filesystem:
   if (root["seed"]) readSeed(root["seed"], top / "seed", s);
   s.devices_ctx = top / "devices";
   if (root["devices"]) s.devices = devices::parseDeviceConfig(root["devices"], s.devices_ctx);
+  refuseVehicleDisturbances(root["devices"], s.devices_ctx, s);
   readGroundStation(root, top, s);
   s.q_initial = Eigen::VectorXd::Zero(s.testbed.numJoints());
   if (root["initial"]) readInitial(root["initial"], top / "initial", s.testbed, s);

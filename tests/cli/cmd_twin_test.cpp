@@ -41,6 +41,20 @@ TEST(FssimTwin, APortInUseExitsWithTwoNamingItAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
+// An address that is not this machine's (a new user typed the lab's 10.0.0.1 on a laptop):
+// exit 1 from the bind. A configuration error: exit 2 naming the flag, nothing written. The
+// address is TEST-NET-1 (RFC 5737), never a local one; no datagram is sent.
+TEST(FssimTwin, AnAddressNotOfThisMachineExitsWithTwoNamingTheFlag) {
+  test::TempDir dir("cli_twin_addr");
+  const test::CliResult r =
+      test::runFssim("twin models/fss_marsman_nominal.yaml --lockstep --links-base 192.0.2.1 -o '" +
+                     (dir / "out").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("key '--links-base': cannot bind UDP 192.0.2.1:4097"));
+  EXPECT_THAT(r.output, HasSubstr("not an address of this machine"));
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
 // Issue 26 item 3: an unwritable -o was found only at the end, after the whole run (a lockstep
 // twin nobody drives would wait for good). It is refused before the first tick: exit 2, named.
 TEST(FssimTwin, AnUnwritableOutputFolderIsRefusedBeforeTheFirstTick) {

@@ -77,6 +77,32 @@ TEST(ScenarioLoad, MovesChainFromThePlannedPositionAndDelaysFollowThePreviousCom
   EXPECT_EQ(s.outputs.dir, std::filesystem::path("out") / "s");
 }
 
+// The table's disturbances act on the servicer only: a target on a tilted table kept its speed
+// (a new user's finding). Refused at the key until vehicles feel them; the tube (on the base
+// only by definition) and per-pad drag by name stay accepted.
+TEST(ScenarioLoad, TableDisturbancesAreRefusedWithVehicles) {
+  const std::string tb =
+      "testbed:\n  file: models/fss_marsman_nominal.yaml\n  overrides:\n    vehicles:\n"
+      "      - {name: target, mass: 5.0, inertia: [0.05, 0.05, 0.08], footprint: [0.3, 0.2, "
+      "0.3], com_height: 0.15, pose: {x: -1.0, y: 1.0, yaw_deg: 30}}\nduration: 1\n";
+  const struct {
+    const char *devices, *key;
+    int line;
+  } cases[] = {
+      {"devices: {table_tilt: {angle_urad: 1000, direction_deg: 0}}\n", "devices.table_tilt", 7},
+      {"devices:\n  bearings: {drag_time_constant: 3}\n", "devices.bearings.drag_time_constant",
+       8}};
+  for (const auto& c : cases) {
+    const InputError e = loadError(tb + c.devices);
+    EXPECT_EQ(e.key(), c.key) << e.what();
+    EXPECT_EQ(e.line(), c.line) << e.what();
+    EXPECT_THAT(std::string(e.what()), HasSubstr("vehicle 'target'")) << e.what();
+  }
+  Loaded l;
+  EXPECT_NO_THROW(l.load(tb + "devices: {bearings: {pads: {base: {drag: 1}}}}\n"));
+  EXPECT_NO_THROW(l.load(tb + "devices: {table_tilt: {angle_urad: 0, direction_deg: 0}}\n"));
+}
+
 TEST(ScenarioLoad, InlineTestbedOverridesApply) {
   Loaded l;
   const Scenario s = l.load(
