@@ -83,7 +83,7 @@ Record recordOf(const CsvTable& t, std::size_t r, const std::vector<int>& c, int
         t.file, t.lines[r], "record",
         fmt::format("record {} out of order (rows are numbered 0, 1, ...)", t.text(r, c[0])));
   Record rec;
-  rec.t_ns = integerCell(t, r, c[1], INT64_MIN, INT64_MAX);
+  rec.t_ns = integerCell(t, r, c[1], 0, INT64_MAX);  // a host clock since 1970
   rec.stream = streamCell(t, r, c[2]);
   if (rec.stream == Stream::Vicon)
     rec.link = static_cast<int>(integerCell(t, r, c[3], -1, -1));

@@ -15,6 +15,8 @@ namespace {
 
 // Datagrams on each side of a clock jump whose median residuals are compared.
 constexpr std::size_t kJumpWindow = 9;
+// Datagrams after (and before) a long gap that show it is a pause, not one absurd timestamp.
+constexpr std::size_t kGapConfirm = 3;
 
 // One stream's samples for a fit: index n, host time h, record.
 struct Series {
@@ -31,8 +33,11 @@ double medianOf(const std::vector<double>& v, std::size_t from, std::size_t n) {
 }
 
 // A gap between two datagrams of a stream beyond kMaxGapPeriods of its own period (the median
-// interval per index): a host clock that jumped, or an absurd timestamp (one would lengthen the
-// replay to it). Refused at the datagram after the gap.
+// interval per index) with fewer than kGapConfirm datagrams on one side of it: an absurd
+// timestamp (its neighbours disagree with it; at a stream's end it would lengthen the replay to
+// it) or a host clock that jumped. A pause followed by more data is accepted, but the stream's
+// span must stay within kMaxIndicesPerDatagram of its datagrams (the per-tick arrays are sized
+// from it). Refused at the datagram after the gap, or at the last one.
 void checkGaps(const LogStreams& s, const Series& x, const std::string& what) {
   std::vector<double> per;
   for (std::size_t i = 1; i < x.h.size(); ++i)
@@ -40,15 +45,24 @@ void checkGaps(const LogStreams& s, const Series& x, const std::string& what) {
       per.push_back(static_cast<double>(x.h[i] - x.h[i - 1]) / (x.n[i] - x.n[i - 1]));
   if (per.empty()) return;
   const double p = medianOf(per, 0, per.size());
-  for (std::size_t i = 1; i < x.h.size(); ++i) {
+  const std::size_t n = x.h.size();
+  for (std::size_t i = 1; i < n; ++i) {
     const double gap = static_cast<double>(x.h[i] - x.h[i - 1]);
-    if (gap > kMaxGapPeriods * std::max(p, 1.0))
+    if (gap > kMaxGapPeriods * std::max(p, 1.0) && std::min(i, n - i) < kGapConfirm)
       recordError(s, x.rec[i],
                   fmt::format("{}: nothing for {:.3f} s after record {} (more than {:.0f} of its "
-                              "periods of {:.3f} ms): the host clock jumped, or a timestamp is "
-                              "absurd; cut the log there",
-                              what, gap * 1e-9, x.rec[i - 1], kMaxGapPeriods, p * 1e-6));
+                              "periods of {:.3f} ms) with {} datagram(s) on its far side: the host "
+                              "clock jumped, or a timestamp is absurd; cut the log there",
+                              what, gap * 1e-9, x.rec[i - 1], kMaxGapPeriods, p * 1e-6,
+                              std::min(i, n - i)));
   }
+  const double span = x.n.back() - x.n.front();
+  if (span > kMaxIndicesPerDatagram * static_cast<double>(n))
+    recordError(s, x.rec.back(),
+                fmt::format("{}: {:.0f} periods from the first datagram to the last for {} "
+                            "datagrams (more than {:.0f} per datagram): the host clock jumped, or "
+                            "a timestamp is absurd; cut the log there",
+                            what, span, n, kMaxIndicesPerDatagram));
 }
 
 // A host clock jump is a step in the level of the residuals: the median of the kJumpWindow
@@ -175,7 +189,7 @@ void fitVicon(const LogStreams& s, Alignment& a, double dt) {
   for (const double n : x.n) {
     const double t = (a.vicon.at(n) - a.h0_ns) / a.ns_per_s;
     a.frame_at.push_back(t / dt);
-    const auto k = std::llround(t / dt);
+    const auto k = std::llround(std::clamp(t / dt, -1e15, 1e15));  // absurd t: refused after
     a.frame_step.push_back(k >= 0 ? static_cast<long>(k) : -1);
   }
   nlohmann::ordered_json j = fitJson(a.vicon);
@@ -187,6 +201,24 @@ void fitVicon(const LogStreams& s, Alignment& a, double dt) {
   // frame grid from the links' ticks, their latency difference modulo a frame.
   j["vs_links_ms"] = (std::round(f_origin) - f_origin) * a.vicon.period_ns * 1e-6;
   a.json["vicon"] = j;
+}
+
+// The replay's span: to the links' last tick plus kSpanMarginS (a Vicon frame after it is not
+// compared); refused when no Vicon frame falls within it (a Vicon host clock offset from the
+// links').
+void boundSpan(const LogStreams& s, Alignment& a) {
+  int64_t last = 0;
+  for (const auto& ticks : a.tel_tick)
+    for (const int64_t m : ticks) last = std::max(last, m);
+  a.end_s = static_cast<double>(last) * a.period_ns / a.ns_per_s + kSpanMarginS;
+  const double end = a.end_s / a.dt;
+  for (const double f : a.frame_at)
+    if (f >= 0.0 && f <= end) return;
+  recordError(s, s.frames.front().record,
+              fmt::format("Vicon frames: none within the links' span (t = 0 to {:.3f} s), the "
+                          "first at t = {:.6g} s, the last at t = {:.6g} s: the Vicon timestamps "
+                          "are offset from the links'; cut or re-stamp the log",
+                          a.end_s, a.frame_at.front() * a.dt, a.frame_at.back() * a.dt));
 }
 
 }  // namespace
@@ -212,6 +244,7 @@ Alignment align(const LogStreams& s, double fw_period_s, double dt) {
   placeOrigin(s, a, fw_period_s);
   mapTicks(s, a);
   fitVicon(s, a, dt);
+  boundSpan(s, a);
   a.json["host_ns_per_replay_s"] = a.ns_per_s;
   a.json["speed"] = 1e9 / a.ns_per_s;  // replay seconds per host second (a twin's --speed)
   a.json["telemetry_same_tick"] = a.same_tick;

@@ -26,6 +26,7 @@ struct Alignment {
   ClockFit vicon;
   std::vector<double> frame_at;  ///< per frame, its fitted replay time / dt (not rounded)
   std::vector<long> frame_step;  ///< per frame, the replay step it is compared at; -1 before 0
+  double end_s = 0.0;            ///< the replay's end: the links' last tick plus kSpanMarginS [s]
   nlohmann::ordered_json json;   ///< summary.json's `clocks`
   /// The replay time at which a command sent to link k at host time h reaches its firmware
   /// [s]: between the ticks whose telemetry arrived just before and just after h (linear in h

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <optional>
 
 #include "fssim/devices/telemetry.hpp"
 #include "fssim/twin/vicon_stream.hpp"
@@ -73,6 +74,9 @@ void addTelemetry(LogStreams& s, const lab::Record& r, int64_t record) {
 // The Vicon frames' numbering: the host period of one frame number [ns] (the median over
 // consecutive frames of the arrival interval per number, increments of 1 to 10) and the offset
 // added to Tracker's numbers since the last jump in them.
+// A frame period below this is no Vicon rate (Tracker streams at most a few kHz) [ns].
+constexpr double kMinPeriodNs = 1e4;
+
 struct ViconNumbering {
   double period_ns = 0.0;
   int64_t offset = 0;
@@ -96,21 +100,50 @@ ViconNumbering viconNumbering(const lab::LabLog& log) {
   std::nth_element(per.begin(), per.begin() + static_cast<std::ptrdiff_t>(per.size() / 2),
                    per.end());
   n.period_ns = per[per.size() / 2];
+  if (n.period_ns < kMinPeriodNs) n.period_ns = 0.0;  // not a frame rate: no re-basing
   return n;
 }
 
-// The index of a frame numbered `frame` arriving at h: Tracker's number plus the offset, unless
-// the number jumps against the arrivals (ahead of what they say by more than kViconNumberJumpS,
-// or back by more than that: a renumbered stream, a corrupt number): then the count continues
-// from the previous frame by its arrival interval (a gap, as a lost telemetry tick is).
-int64_t frameIndex(LogStreams& s, ViconNumbering& num, uint32_t frame, int64_t h) {
-  int64_t idx = static_cast<int64_t>(frame) + num.offset;
+// Whether frame number df ahead of a frame (negative: behind) arriving dh [ns] after it agrees
+// with the arrivals: not ahead of them by more than tol frames, not behind by more than tol.
+bool agrees(const ViconNumbering& num, int64_t df, int64_t dh, double tol) {
+  const double by_time = static_cast<double>(dh) / num.period_ns;
+  return static_cast<double>(df) <= by_time + tol && static_cast<double>(df) >= -tol;
+}
+
+// Whether the next kViconConfirmFrames Vicon frames after record i (other numbers than `frame`:
+// not its other parts) agree with frame `frame` arriving at h: a numbering they continue.
+bool confirmed(const lab::LabLog& log, std::size_t i, uint32_t frame, int64_t h,
+               const ViconNumbering& num, double tol) {
+  int seen = 0;
+  for (std::size_t j = i + 1; j < log.records.size() && seen < kViconConfirmFrames; ++j) {
+    const lab::Record& r = log.records[j];
+    if (r.stream != lab::Stream::Vicon) continue;
+    const auto d = twin::decodeViconDatagram(r.payload);
+    if (!d || d->frame == frame) continue;
+    const int64_t df = static_cast<int64_t>(d->frame) - static_cast<int64_t>(frame);
+    if (!agrees(num, df, r.t_ns - h, tol)) return false;
+    ++seen;
+  }
+  return seen > 0;
+}
+
+// The index of the frame of record i, numbered `frame`, arriving at h: Tracker's number plus the
+// offset, unless the number jumps against the arrivals (ahead of what they say by more than
+// kViconNumberJumpS, or back by more than that). Then, when the next frames confirm the new
+// numbering (a renumbered stream), the count continues from the previous frame by its arrival
+// interval (a gap, as a lost telemetry tick is); when they do not (a stale or corrupt number),
+// none: the datagram is dropped.
+std::optional<int64_t> frameIndex(LogStreams& s, ViconNumbering& num, const lab::LabLog& log,
+                                  std::size_t i, uint32_t frame, int64_t h) {
+  const int64_t idx = static_cast<int64_t>(frame) + num.offset;
   if (s.frames.empty() || num.period_ns <= 0.0) return idx;
   const ViconFrame& prev = s.frames.back();
-  const double by_time = static_cast<double>(h - prev.t_ns) / num.period_ns;
   const double tol = kViconNumberJumpS * 1e9 / num.period_ns;
-  const auto df = static_cast<double>(idx - prev.index);
-  if (df <= by_time + tol && df >= -tol) return idx;
+  if (agrees(num, idx - prev.index, h - prev.t_ns, tol)) return idx;
+  if (!confirmed(log, i, frame, h, num, tol)) return std::nullopt;
+  // h >= prev.t_ns (checkTime) and period_ns >= kMinPeriodNs: by_time < 1e15, clamped anyway.
+  const double by_time = std::clamp(static_cast<double>(h - prev.t_ns) / num.period_ns, 0.0, 1e15);
   const int64_t fixed = prev.index + std::max<int64_t>(1, std::llround(by_time));
   num.offset += fixed - idx;
   ++s.vicon_renumbered;
@@ -118,16 +151,19 @@ int64_t frameIndex(LogStreams& s, ViconNumbering& num, uint32_t frame, int64_t h
 }
 
 // A frame's datagram: a new frame, the next part of the current one, or a repeat (dropped).
-void addVicon(LogStreams& s, const lab::Record& r, int64_t record,
+void addVicon(LogStreams& s, const lab::LabLog& log, std::size_t i,
               const std::vector<std::string>& names, ViconNumbering& num) {
+  const lab::Record& r = log.records[i];
+  const auto record = static_cast<int64_t>(i);
   const auto d = twin::decodeViconDatagram(r.payload);
   if (!d) {
     ++s.vicon_malformed;
     return;
   }
-  const int64_t idx = frameIndex(s, num, d->frame, r.t_ns);
+  const std::optional<int64_t> at = frameIndex(s, num, log, i, d->frame, r.t_ns);
+  const int64_t idx = at.value_or(-1);
   const bool same = !s.frames.empty() && idx == s.frames.back().index;
-  if (!s.frames.empty() && idx < s.frames.back().index) {
+  if (!at || (!s.frames.empty() && idx < s.frames.back().index)) {
     ++s.vicon_frame_again;  // reordered or stale
     return;
   }
@@ -155,8 +191,8 @@ void addVicon(LogStreams& s, const lab::Record& r, int64_t record,
     ViconPose& p = f->objects[static_cast<std::size_t>(indexOf(names, o.nameView()))];
     // A pose that is not a number (a Tracker's "occluded" or a corrupt datagram) is not seen:
     // it takes no part in the lag search, the residuals or the initial pose.
-    const bool finite = std::isfinite(o.trans_mm[0]) && std::isfinite(o.trans_mm[1]) &&
-                        std::isfinite(o.rot_rad[2]);
+    const bool finite =
+        std::isfinite(o.trans_mm[0]) && std::isfinite(o.trans_mm[1]) && std::isfinite(o.rot_rad[2]);
     p = {finite, o.trans_mm[0] * 1e-3, o.trans_mm[1] * 1e-3, o.rot_rad[2]};
   }
 }
@@ -167,9 +203,10 @@ const twin::Endpoint& linkSide(const lab::Record& r) {
 }
 
 // The `link` column against the addresses: every link is its own host (TWIN.md, "Addresses and
-// ports"; both recorders refuse two links on one endpoint), so the rows of one link-side
-// endpoint are one link's. A row labelled otherwise than most of its endpoint's rows is a
-// relabelled row: refused (it would be compared as another link's).
+// ports"; `fssim log import` refuses two links sending from one endpoint, the Python lab client
+// does not check it), so the rows of one link-side endpoint are one link's. A row labelled
+// otherwise than most of its endpoint's rows is a relabelled row: refused (it would be compared as
+// another link's).
 void checkLinkLabels(const LogStreams& s, const lab::LabLog& log) {
   std::map<std::pair<std::string, int>, std::vector<int64_t>> rows;  // endpoint -> per link
   const std::size_t nl = log.manifest.layout.links.size();
@@ -202,6 +239,34 @@ void checkLinkLabels(const LogStreams& s, const lab::LabLog& log) {
 bool exactCopy(const lab::Record& r, const lab::Record* prev) {
   return prev && r.t_ns - prev->t_ns <= kDuplicateNs && r.payload == prev->payload &&
          r.src == prev->src && r.dst == prev->dst;
+}
+
+// Per stream and link (Vicon: link -1, slot 0), a socket's slot.
+std::size_t slotOf(const lab::Record& r, std::size_t links) {
+  return static_cast<std::size_t>(r.stream) * (links + 1) + static_cast<std::size_t>(r.link + 1);
+}
+
+// Per record, whether it is an exact copy (exactCopy) to drop: telemetry and Vicon always;
+// commands only in a mirrored log (kMirroredShare of the telemetry and Vicon datagrams are
+// copies), since a ground station that sends one command twice back to back is fed twice.
+std::vector<uint8_t> copiesToDrop(const lab::LabLog& log, std::size_t links) {
+  std::vector<const lab::Record*> kept(3 * (links + 1), nullptr);
+  std::vector<uint8_t> copy(log.records.size(), 0);
+  std::size_t others = 0, other_copies = 0;
+  for (std::size_t i = 0; i < log.records.size(); ++i) {
+    const lab::Record& r = log.records[i];
+    const std::size_t slot = slotOf(r, links);
+    copy[i] = exactCopy(r, kept[slot]) ? 1 : 0;
+    if (!copy[i]) kept[slot] = &r;
+    if (r.stream == lab::Stream::Command) continue;
+    ++others;
+    other_copies += copy[i];
+  }
+  const bool mirrored =
+      other_copies > 0 && static_cast<double>(other_copies) >= kMirroredShare * others;
+  for (std::size_t i = 0; i < log.records.size(); ++i)
+    if (!mirrored && log.records[i].stream == lab::Stream::Command) copy[i] = 0;
+  return copy;
 }
 
 void checkComplete(const LogStreams& s, const std::vector<std::string>& links) {
@@ -248,21 +313,18 @@ LogStreams decodeStreams(const lab::LabLog& log, const std::filesystem::path& di
   s.commands.resize(layout.links.size());
   s.telemetry.resize(layout.links.size());
   checkLinkLabels(s, log);
-  // Per stream and link (Vicon: link -1, slot 0): the last timestamp, the last record kept.
+  // Per socket (slotOf): the last timestamp.
   std::vector<int64_t> last(3 * (layout.links.size() + 1), INT64_MIN);
-  std::vector<const lab::Record*> kept(last.size(), nullptr);
+  const std::vector<uint8_t> copy = copiesToDrop(log, layout.links.size());
   ViconNumbering num = viconNumbering(log);
   for (std::size_t i = 0; i < log.records.size(); ++i) {
     const lab::Record& r = log.records[i];
     const auto rec = static_cast<int64_t>(i);
-    const std::size_t slot = static_cast<std::size_t>(r.stream) * (layout.links.size() + 1) +
-                             static_cast<std::size_t>(r.link + 1);
-    checkTime(s, r, rec, last[slot]);
-    if (exactCopy(r, kept[slot])) {
+    checkTime(s, r, rec, last[slotOf(r, layout.links.size())]);
+    if (copy[i]) {
       ++s.duplicates;
       continue;
     }
-    kept[slot] = &r;
     switch (r.stream) {
       case lab::Stream::Command:
         addCommand(s, r, rec);
@@ -271,7 +333,7 @@ LogStreams decodeStreams(const lab::LabLog& log, const std::filesystem::path& di
         addTelemetry(s, r, rec);
         break;
       case lab::Stream::Vicon:
-        addVicon(s, r, rec, layout.vicon_objects, num);
+        addVicon(s, log, i, layout.vicon_objects, num);
         break;
     }
   }

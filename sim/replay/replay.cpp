@@ -242,12 +242,15 @@ void Runner::run(long last) {
   vicon_.compare(s_, a_, lag_, r_, stats_);
 }
 
-// The replay's last step: the latest telemetry tick or Vicon frame it compares.
+// The replay's last step: the latest telemetry tick or Vicon frame it compares (within
+// Alignment::end_s).
 long lastStep(const Alignment& a, long steps_per_tick) {
   long last = 0;
   for (const auto& ticks : a.tel_tick)
     for (const int64_t m : ticks) last = std::max(last, static_cast<long>(m) * steps_per_tick);
-  for (const long k : a.frame_step) last = std::max(last, k);
+  const long end = std::lround(a.end_s / a.dt);
+  for (const long k : a.frame_step)
+    if (k <= end) last = std::max(last, k);
   return last;
 }
 

@@ -37,7 +37,7 @@ LabLog randomLog(uint64_t seed, int n) {
   log.manifest.extra = {{"note", "seeded"}};
   for (int i = 0; i < n; ++i) {
     Record r;
-    r.t_ns = static_cast<int64_t>(rng() >> 1) - (int64_t{1} << 61);
+    r.t_ns = static_cast<int64_t>(rng() >> 1);  // [0, INT64_MAX]: a host clock is not negative
     r.stream = static_cast<Stream>(rng() % 3);
     r.link = r.stream == Stream::Vicon ? -1 : static_cast<int>(rng() % 4);
     r.src = {twin::Ipv4{static_cast<uint32_t>(rng())}, static_cast<int>(rng() % 65536)};
@@ -128,6 +128,7 @@ TEST(LabLog, ABrokenDatagramsFileIsRefusedNamingLineAndColumn) {
   EXPECT_THAT(badCell("src_addr", "1.2.3").message(), HasSubstr("not an IPv4 address"));
   EXPECT_THAT(badCell("dst_port", "65536").message(), HasSubstr("not an integer"));
   EXPECT_THAT(badCell("t_ns", "1.5e18").message(), HasSubstr("not an integer"));
+  EXPECT_THAT(badCell("t_ns", "-1").message(), HasSubstr("not an integer in [0, "));
 }
 
 TEST(LabLog, ABrokenManifestIsRefusedNamingTheKey) {

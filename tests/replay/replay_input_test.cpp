@@ -13,6 +13,7 @@
 
 #include "fssim/replay/replay.hpp"
 #include "fssim/util/error.hpp"
+#include "replay/replay_checks.hpp"
 #include "replay/twin_log.hpp"
 #include "support/paths.hpp"
 
@@ -21,49 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
-
-constexpr double kViconRoundOff = 1e-12;  // [m, rad] (replay_test.cpp)
-
-ReplayResult replayOf(const lab::LabLog& log, const test::TempDir& dir) {
-  lab::writeLabLog(dir.path() / "log", log);
-  ReplayOptions opt;
-  opt.log_dir = dir.path() / "log";
-  return runReplay(opt);
-}
-
-// The refusal's message, checked to name `file` (datagrams.csv or manifest.json).
-std::string refusal(const lab::LabLog& log, const std::string& file) {
-  const test::TempDir dir("replay_bad");
-  try {
-    replayOf(log, dir);
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.file(), HasSubstr(file));
-    return e.what();
-  }
-  ADD_FAILURE() << "not refused";
-  return "";
-}
-
-// Refused at record `i` of datagrams.csv (its line and key), the message holding `what`.
-std::string expectRefusedAt(const lab::LabLog& log, std::size_t i, const std::string& what) {
-  const std::string m = refusal(log, "datagrams.csv");
-  EXPECT_THAT(m, HasSubstr(fmt::format(":{}: key 'record {}'", i + 2, i)));
-  EXPECT_THAT(m, HasSubstr(what));
-  return m;
-}
-
-void expectRoundOff(const ReplayResult& r) {
-  for (const auto& [name, v] : r.summary["residuals"].items())
-    EXPECT_LE(v["all"]["max_abs"].get<double>(), name[0] == 'q' ? 0.0 : kViconRoundOff) << name;
-}
-
-// Index of the n-th record of `stream` (and link, unless -2).
-std::size_t nth(const lab::LabLog& log, lab::Stream stream, int n, int link = -2) {
-  for (std::size_t i = 0; i < log.records.size(); ++i)
-    if (log.records[i].stream == stream && (link == -2 || log.records[i].link == link) && n-- == 0)
-      return i;
-  return log.records.size();
-}
+using namespace checks;  // NOLINT: replay_checks.hpp
 
 TEST(ReplayInput, ALogOfAnotherTestbedIsRefused) {
   test::TwinLogSpec spec;
@@ -158,19 +117,6 @@ TEST(ReplayInput, GapsDuplicatesAndReorderedDatagramsAreRepaired) {
   EXPECT_EQ(static_cast<long>(r.joint_rows.size() / r.joint_columns.size()), tel - 6);
 }
 
-// Index of the last record of `stream` (and link, unless -2).
-std::size_t lastOf(const lab::LabLog& log, lab::Stream stream, int link = -2) {
-  for (std::size_t i = log.records.size(); i-- > 0;)
-    if (log.records[i].stream == stream && (link == -2 || log.records[i].link == link)) return i;
-  return log.records.size();
-}
-
-std::size_t countOf(const lab::LabLog& log, lab::Stream stream) {
-  return static_cast<std::size_t>(
-      std::count_if(log.records.begin(), log.records.end(),
-                    [&](const lab::Record& x) { return x.stream == stream; }));
-}
-
 // One absurd timestamp at a stream's end lengthened the replay to it (+1e6 s: std::bad_alloc,
 // exit 1): a gap beyond kMaxGapPeriods of the stream's period is refused at the record after it.
 TEST(ReplayInput, AGapFarBeyondAStreamsRateIsRefused) {
@@ -195,9 +141,10 @@ TEST(ReplayInput, AViconFrameNumberThatJumpsIsRebasedOnTheArrivals) {
   spec.duration = 2.0;
   const lab::LabLog good = test::makeTwinLog(spec);
   // (first frame, frames, by): the rest renumbered from the middle; from 5 frames before the
-  // end (fewer than a clock-jump window); one corrupt number; a restart from 0 (back).
+  // end (fewer than a clock-jump window); a restart from 0 (back). One corrupt or stale number:
+  // replay_limits_test.cpp.
   for (const auto& [from, count, by] :
-       {std::tuple{100, 1000, 1000}, {196, 1000, 1000}, {120, 1, 1000}, {150, 1000, -150}}) {
+       {std::tuple{100, 1000, 1000}, {196, 1000, 1000}, {150, 1000, -150}}) {
     SCOPED_TRACE(::testing::Message() << "from " << from << " by " << by);
     lab::LabLog log = good;
     for (int n = from; n < from + count && n < 201; ++n) {
@@ -210,7 +157,7 @@ TEST(ReplayInput, AViconFrameNumberThatJumpsIsRebasedOnTheArrivals) {
     const ReplayResult r = replayOf(log, dir);
     expectRoundOff(r);
     EXPECT_NEAR(r.summary["clocks"]["vicon"]["rate_hz"].get<double>(), spec.vicon_rate_hz, 0.01);
-    EXPECT_EQ(r.summary["clocks"]["vicon"]["renumbered"].get<long>(), count == 1 ? 2 : 1);
+    EXPECT_EQ(r.summary["clocks"]["vicon"]["renumbered"].get<long>(), 1);
     EXPECT_EQ(r.vicon_rows.size() / r.vicon_columns.size(), countOf(log, lab::Stream::Vicon));
   }
 }

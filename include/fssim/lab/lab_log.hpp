@@ -46,7 +46,7 @@ const char* toString(Stream s);
 
 /// One datagram.
 struct Record {
-  int64_t t_ns = 0;  ///< timestamp [ns] on the manifest's clock of its stream
+  int64_t t_ns = 0;  ///< timestamp [ns] on the manifest's clock of its stream; >= 0 (read)
   Stream stream = Stream::Telemetry;
   int link = -1;  ///< 0-based link of a command or telemetry datagram; -1 for Vicon
   twin::Endpoint src, dst;

@@ -30,12 +30,23 @@ namespace fssim::replay {
 /// A datagram that repeats the previous one of its socket (stream and link) byte for byte, with
 /// the same addresses, within this host time, is one datagram delivered twice (a mirrored
 /// switch port, a capture on two interfaces): dropped, counted (`duplicates`) [ns]. Telemetry
-/// repeats its bytes legitimately at rest, but a tick (100 ms) apart.
+/// repeats its bytes legitimately at rest, but a tick (100 ms) apart. Commands are not: a ground
+/// station may send one command twice back to back (the firmware takes both), unless the log is
+/// mirrored (kMirroredShare).
 inline constexpr int64_t kDuplicateNs = 100'000;
+/// A log in which at least this share of the telemetry and Vicon datagrams are exact copies
+/// (every datagram twice: one half) was delivered twice as a whole: its command copies are
+/// dropped too.
+inline constexpr double kMirroredShare = 0.25;
+/// A Vicon frame number that jumps (kViconNumberJumpS) is a renumbering only when the next
+/// this many frames (fewer at the log's end, at least one) continue it; otherwise it is a stale
+/// or corrupt number and its datagram is dropped (`vicon_frame_again`).
+inline constexpr int kViconConfirmFrames = 3;
 /// A Vicon frame number ahead of what the arrival interval since the previous frame says by
 /// more than this, or behind the previous frame's by more than this [s of host, in frames of
 /// the stream's median period], is a jump in Tracker's numbering (a restart, a corrupt number),
-/// not lost or reordered frames: the count continues from the previous frame by the arrival
+/// not lost or reordered frames: when the next frames confirm it (kViconConfirmFrames), the count
+/// continues from the previous frame by the arrival
 /// interval (ViconFrame::index). A late burst (the arrivals ahead of the numbers) is not one.
 inline constexpr double kViconNumberJumpS = 0.1;
 
@@ -58,9 +69,9 @@ struct ViconPose {
 };
 
 struct ViconFrame {
-  int64_t record = 0;              ///< the frame's first datagram
-  int64_t t_ns = 0;                ///< host clock (arrival of its first datagram) [ns]
-  uint32_t frame = 0;              ///< Tracker's frame number
+  int64_t record = 0;  ///< the frame's first datagram
+  int64_t t_ns = 0;    ///< host clock (arrival of its first datagram) [ns]
+  uint32_t frame = 0;  ///< Tracker's frame number
   /// The frame's place in the stream's count: Tracker's number, re-based after a jump in the
   /// numbers (kViconNumberJumpS); the clock fit's index.
   int64_t index = 0;

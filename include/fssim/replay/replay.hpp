@@ -51,10 +51,17 @@ inline constexpr double kSettleS = 0.05;
 inline constexpr double kViconJumpS = 0.01;
 
 /// A gap between two datagrams of one stream (a link's telemetry, the Vicon frames) longer than
-/// this many of the stream's own periods is refused: a host clock that jumped, or an absurd
-/// timestamp (one at the end would lengthen the replay to it) (10 s of 10 Hz telemetry, 1 s of
-/// 100 Hz Vicon).
+/// this many of the stream's own periods (10 s of 10 Hz telemetry, 1 s of 100 Hz Vicon) with
+/// fewer than 3 datagrams on one side of it is refused: an absurd timestamp (one at the end
+/// would lengthen the replay to it) or a host clock that jumped. With more after it, a pause
+/// (a Tracker restart, a Wi-Fi dropout): accepted.
 inline constexpr double kMaxGapPeriods = 100.0;
+/// A stream whose indices (ticks, frames) from its first datagram to its last outnumber its
+/// datagrams by more than this is refused (the replay's per-tick arrays are sized from it).
+inline constexpr double kMaxIndicesPerDatagram = 100.0;
+/// The replay runs to the links' last telemetry tick plus this; Vicon frames after it are not
+/// compared, and a log none of whose Vicon frames fall within it is refused [s].
+inline constexpr double kSpanMarginS = 1.0;
 
 struct ReplayOptions {
   std::filesystem::path log_dir;
