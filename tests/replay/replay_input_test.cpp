@@ -118,7 +118,8 @@ TEST(ReplayInput, GapsDuplicatesAndReorderedDatagramsAreRepaired) {
 }
 
 // One absurd timestamp at a stream's end lengthened the replay to it (+1e6 s: std::bad_alloc,
-// exit 1): a gap beyond kMaxGapPeriods of the stream's period is refused at the record after it.
+// exit 1): a gap beyond kMaxGapPeriods of the stream's period with fewer than 3 datagrams after
+// it is refused at the record after it (a pause followed by data: replay_limits_test.cpp).
 TEST(ReplayInput, AGapFarBeyondAStreamsRateIsRefused) {
   test::TwinLogSpec spec;
   spec.duration = 1.0;

@@ -9,7 +9,8 @@
 /// dropped is dropped here too, and counted (`dropped`): a datagram delivered twice
 /// (kDuplicateNs), a command that is not 4 bytes or not a finite float32, telemetry of the wrong
 /// size or whose checksum fails, a Vicon datagram that does not decode, a Vicon frame number
-/// seen before (a duplicated or reordered frame: frames are kept in increasing index).
+/// seen before (a duplicated or reordered frame: frames are kept in increasing index) or one
+/// that jumps without the next frames continuing it (stale or corrupt: kViconConfirmFrames).
 /// Refused (InputError naming datagrams.csv, the record's line and `record N`, or manifest.json
 /// and its key): a log of another testbed (its links or Vicon objects are not the replayed
 /// testbed's), a Vicon object name that is not the testbed's, a row whose `link` is not its
