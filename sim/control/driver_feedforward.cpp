@@ -52,20 +52,24 @@ const Eigen::VectorXd& DriverFeedforward::torques(double t, const Eigen::Vector3
   qddot_ = (qp_ - 2.0 * q_ + qm_) / (kDiffStep * kDiffStep);
   dyn::forwardKinematics(*m_, dyn::planarPose(0, 0, 0, m_->base_com_height), q_, *ws_);
   dyn::massMatrix(*m_, *ws_);
-  // Zero momentum: the base rate b = -(S^T H0 S)^-1 S^T H0m qdot (dyn::planarBaseJacobian).
+  // The base rate b of the velocity terms: free floating, that of zero momentum,
+  // b = -(S^T H0 S)^-1 S^T H0m qdot (dyn::planarBaseJacobian); held by the wrench, at rest.
   const dyn::Mat63 S = dyn::planarSelection();
   const Eigen::LLT<Eigen::Matrix3d> A(S.transpose() * dyn::H0(*ws_) * S);
   dyn::Vec6 h;
-  h.noalias() = dyn::H0m(*ws_) * qdot_;
-  const Eigen::Vector3d b = -A.solve(S.transpose() * h);
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  if (w_B == nullptr) {
+    h.noalias() = dyn::H0m(*ws_) * qdot_;
+    b = -A.solve(S.transpose() * h);
+  }
   dyn::twists(*m_, S * b, qdot_, *ws_);
   dyn::biasForces(*m_, *ws_, nullptr, c_);
   h.noalias() = dyn::H0m(*ws_) * qddot_;
   h += c_.head<6>();
   Eigen::Vector3d r = -(S.transpose() * h);
   if (w_B != nullptr) r += *w_B;  // the base's wrench (pose (0, 0, 0): I is B)
-  const Eigen::Vector3d a_b = A.solve(r);
-  const dyn::Vec6 t0dot = S * a_b;
+  a_b_ = A.solve(r);
+  const dyn::Vec6 t0dot = S * a_b_;
   tau_.noalias() = dyn::Hm(*ws_) * qddot_;
   tau_ += c_.tail(m_->n);
   tau_.noalias() += dyn::H0m(*ws_).transpose() * t0dot;

@@ -16,8 +16,15 @@
 //
 //     a_b = (S^T H0 S)^-1 (w - S^T (H0m qddot_d + c_0)),   tau_d = Hm qddot_d + c_m + H0m^T S a_b
 //
-// (w = 0: the free-floating base above; w the base's reaction: the torques of the arm on a
-// held base). The model is evaluated at the base pose (0, 0, 0), so I is B there. Over one tick of
+// c_0, c_m evaluated at the base rate b: free floating, that of zero momentum,
+// b = -(S^T H0 S)^-1 S^T H0m qdot_d; given w, at rest (b = 0), the rate station keeping holds
+// (its hold pose, rate 0: the lead is a plan's feedforward, of the motion the loops aim for, and
+// this class is given no measured base rate; the residual rate under station keeping, mm/s and
+// mrad/s, gives Coriolis terms of order b qdot, below the rest). With b = 0,
+// w = S^T (H0m qddot_d + c_0) the base's reaction (the wrench that holds it still) gives a_b = 0
+// and tau_d = Hm qddot_d + c_m, the fixed-base inverse dynamics (tests/control/
+// driver_feedforward_test.cpp). The model is evaluated at the base pose (0, 0, 0), so I is B
+// there. Over one tick of
 // h with tau_d held at its mid-tick value (w the tick's),
 // delta(t + h) = tau_d / K + (delta(t) - tau_d / K) exp(-K h / B) per link.
 
@@ -50,6 +57,8 @@ class DriverFeedforward {
   double lead(int i) const { return delta_[i]; }
   /// The joint torques tau_d of the motion at time t (all links) [N m], the base given `w_B`.
   const Eigen::VectorXd& torques(double t, const Eigen::Vector3d* w_B = nullptr);
+  /// The base's planar acceleration a_b of the last torques(), in B [m/s^2, m/s^2, rad/s^2].
+  const Eigen::Vector3d& baseAcceleration() const { return a_b_; }
 
  private:
   std::unique_ptr<dyn::Model> m_;
@@ -57,6 +66,7 @@ class DriverFeedforward {
   Trajectory qd_;
   bool active_ = true;
   Eigen::VectorXd B_, K_, delta_, q_, qp_, qm_, qdot_, qddot_, c_, tau_;
+  Eigen::Vector3d a_b_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace fssim::control

@@ -37,7 +37,7 @@ constexpr double kMovedMin = 1e-3;  // [rad] a joint the plan moves by less is n
 constexpr double kNoWorse = 1.1;
 // Under station keeping the lead takes the base wrench the station keeper commands each tick
 // (driver_feedforward.hpp): a smooth plan is held to kRatio there too (first 6 s: station_keeping
-// 0.0040 vs 0.263 deg, 65x; station_keeping_default 0.064 vs 0.79 deg, 12x; on main, whose lead
+// 0.0042 vs 0.263 deg, 62x; station_keeping_default 0.065 vs 0.79 deg, 12x; on main, whose lead
 // took the free-floating base, 3.8x and 2.2x). A plan that steps a joint's velocity keeps its
 // steps' floor, but the station keeper's load on the joints (its thrusters firing at the motion
 // capture's noise) is what open loop leaves: kStationKeptSteps there (the reactionless plan,
