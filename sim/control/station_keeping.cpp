@@ -88,7 +88,9 @@ StationKeeping::StationKeeping(const StationKeepingSpec& spec, const Scenario& s
   wheel_limit_ = rw.torque_limit;
   wheel_speed_limit_ = rw.speed_limit;
   gas_budget_ = gas_left_ = tb.base.actuators.thrusters.propellant;
-  gas_exhaust_ = tb.base.actuators.thrusters.isp * kStandardGravity;
+  // Exhaust speed [m/s]: a valve's thrust over its gas flow (force > 0, checked on load).
+  const ThrusterSet& ts = tb.base.actuators.thrusters;
+  gas_exhaust_ = ts.force / ts.massFlow();
 }
 
 void StationKeeping::sense(const Sensors& s) {

@@ -15,6 +15,7 @@
 #include <random>
 
 #include "control/control_test_util.hpp"
+#include "fssim/dynamics/kinematics.hpp"
 #include "support/mujoco_guard.hpp"
 #include "support/sanitizer.hpp"
 
@@ -46,13 +47,15 @@ Hold draw(int i) {
   h.x = r * std::cos(dir);
   h.y = r * std::sin(dir);
   // Log-uniform, alternately a tank spent within the first seconds (0.2 g to 5 g) and one that
-  // lasts (5 g to 100 g).
-  h.tank = i % 2 == 0 ? 2e-4 * std::pow(25.0, u(rng)) : 5e-3 * std::pow(20.0, u(rng));
+  // lasts (60 g to 100 g: the approach and the firing at the mocap noise spend over 20 g in the
+  // 50 s, so tanks of 5-25 g ran out before settling and left no case bounding the position).
+  h.tank = i % 2 == 0 ? 2e-4 * std::pow(25.0, u(rng)) : 6e-2 * std::pow(5.0 / 3.0, u(rng));
   return h;
 }
 
 TEST(StationKeepingSaturation, LargeHoldsDoNotOvershootAndTheYawSettlesWhateverTheTank) {
   test::MujocoWarningGuard guard;
+  int with_gas = 0;
   for (int i = 0; i < kCases; ++i) {
     const Hold h = draw(i);
     const Scenario s = test::editedScenario("station_keeping", [&](YAML::Node& n) {
@@ -82,9 +85,13 @@ TEST(StationKeepingSaturation, LargeHoldsDoNotOvershootAndTheYawSettlesWhateverT
     const bool gas_left = gas.back() < kGasLeft * h.tank;
     const double sgn = h.yaw > h.yaw0 ? 1.0 : -1.0;
     const double ex0 = h.x - x[0], ey0 = h.y - y[0], e0 = std::hypot(ex0, ey0);
-    // Printed, not bounded: the base's CoM swings about the system's as the base turns, so its
-    // path past the hold is the turn's as much as the position loop's.
-    double yaw_over = 0.0, pos_over = 0.0, yaw_end = 0.0, pos_end = 0.0;
+    // Position overshoot: the base CoM's path past the hold along the approach. The base CoM
+    // swings about the system's as the base turns (below), so what the test can claim with gas
+    // left is that the overshoot stays within that swing (the position loop adds none of its
+    // own; measured 5-131 mm against swings of 250-400 mm: loose, the loop counters part of the
+    // swing) and that, settled, the base CoM stays within kPosSettled of the hold at every row.
+    // With the gas spent the position is free (the base circles the system CoM): not bounded.
+    double yaw_over = 0.0, pos_over = 0.0, yaw_end = 0.0, pos_end = 0.0, pos_peak = 0.0;
     int n_end = 0;
     for (std::size_t k = 0; k < t.size(); ++k) {
       const double ey = std::remainder(yaw[k] - h.yaw, 2.0 * M_PI);
@@ -93,22 +100,36 @@ TEST(StationKeepingSaturation, LargeHoldsDoNotOvershootAndTheYawSettlesWhateverT
       if (t[k] < kSettledFrom) continue;
       yaw_end += ey;
       pos_end += std::hypot(x[k] - h.x, y[k] - h.y);
+      pos_peak = std::max(pos_peak, std::hypot(x[k] - h.x, y[k] - h.y));
       ++n_end;
     }
     ASSERT_GT(n_end, 0);
+    // The base CoM's distance d from the system's (the arm held at its start): over a turn by
+    // dpsi it swings by up to the chord 2 d sin(dpsi / 2) about the system CoM, which only the
+    // thrusters move.
+    const dyn::Model m(s.testbed, dyn::gravityFor(s.testbed, BearingModel::Ideal));
+    dyn::Workspace ws(m);
+    dyn::forwardKinematics(m, dyn::planarPose(0, 0, 0, m.base_com_height), s.q_initial, ws);
+    const double d = (dyn::systemCom(m, ws) - ws.body[0].r_I).head<2>().norm();
+    const double swing = 2.0 * d * std::sin(0.5 * std::abs(h.yaw - h.yaw0));
     yaw_end /= n_end;
     pos_end /= n_end;
     std::printf("hold %d: yaw %.1f -> %.1f deg, (%.3f, %.3f) m, tank %.2f g%s: yaw overshoot "
-                "%.3g deg, settled %.3g deg; position overshoot %.3g mm, settled %.3g mm\n",
+                "%.3g deg, settled %.3g deg; position overshoot %.3g mm (swing %.3g mm), settled %.3g mm "
+                "(peak %.3g mm)\n",
                 i, h.yaw0 / kDeg, h.yaw / kDeg, h.x, h.y, h.tank * 1e3,
                 gas_left ? "" : " (spent)", yaw_over / kDeg, yaw_end / kDeg, pos_over * 1e3,
-                pos_end * 1e3);
+                swing * 1e3, pos_end * 1e3, pos_peak * 1e3);
     EXPECT_LT(yaw_over, kYawOvershoot) << i;
     EXPECT_LT(std::abs(yaw_end), kYawSettled) << i;
     if (gas_left) {
+      ++with_gas;
       EXPECT_LT(pos_end, kPosSettled) << i;
+      EXPECT_LT(pos_peak, kPosSettled) << i;
+      EXPECT_LT(pos_over, swing + kPosSettled) << i;
     }
   }
+  EXPECT_GT(with_gas, 0) << "no hold kept its gas: the position bounds asserted nothing";
 }
 
 // The user's case (from -30 deg, hold 60 deg, 0.3 g tank, arm still): on main 87.5 deg peak.

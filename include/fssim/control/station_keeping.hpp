@@ -10,39 +10,45 @@
 /// at a tick the estimate is carried forward over the frame's latency.
 ///
 /// Control, at each tick (period T): with e = estimate - hold and the planar composite inertia
-/// of the base with the arm held by its servos, M_c = S^T H0 S (analytic model at the heard
-/// joint positions), the demanded planar wrench in I is
+/// of the base with the arm held by its servos, M_c = S^T H0 S = [M_t m; m^T M_yy] (analytic
+/// model at the heard joint positions), the demanded planar wrench in I is w = w_fb + w_ff,
 ///
-///     w = M_c a_d + w_ff,   a_d = -omega^2 (e + omega_i int e dt) - 2 zeta omega edot
-///                                                              (per axis; yaw its own),
 ///     w_ff = (S^T H0m qmdot_k - S^T H0m qmdot_{k-1}) / T_ff,   T_ff = max(T, T_g),
 ///
-/// w_ff the arm's reaction over the coming period: the change of the arm's momentum relative
-/// to the base, at the joint velocities qmdot_k the ground station has just commanded (its own
-/// knowledge) and the configuration from telemetry (zero with feedforward: none). Both change
-/// only once per ground-station tick T_g (commands and telemetry at the ground rate): a loop
-/// faster than that (a whole number of its periods per ground tick, checked on load) evaluates
-/// the change once per ground tick and holds it over the tick, so the impulse is the change,
-/// rather than giving it all within one of its own periods (a spike of T_g / T times the
-/// reaction that saturates the thrusters). The encoder
-/// velocities in the telemetry are too coarse to differentiate (one count per servo update). The
-/// torque goes to the wheel first (motor torque tau_m = tau_u - tau_z within its limit, tau_u =
-/// -wheel_unload J_w Omega once |Omega| exceeds half the speed limit, so the thrusters spin it
-/// down); the thrusters take the force (in B) and the torque the wheel does not give
-/// (thruster_allocation.hpp). The feedforward is allocated first and the feedback gets what is
-/// left of the wheel's torque range and of each thruster's force: when the reaction exceeds
-/// the actuators, they give it in phase, and the feedback adds no impulse out of phase with it.
-/// While the feedforward alone exceeds the actuators' authority on an axis (the smallest pure
-/// force along +-x, +-y in B; the thrusters' pure torque plus the wheel's limit), the feedback on
-/// that axis is suspended: the base then moves about as it would free, less what the actuators
-/// absorb in phase, and is brought back once the reaction is within reach. A tick whose
-/// wrench the thrusters cannot give counts as saturated.
+/// the arm's reaction over the coming period: the change of the arm's momentum relative to the
+/// base at the joint velocities qmdot_k the ground station has just commanded and the
+/// configuration from telemetry. Both change once per ground tick T_g: a faster loop (a whole
+/// number of periods per ground tick, checked on load) evaluates the change once per ground tick
+/// and holds it over the tick (not a spike of T_g / T times the reaction in one period).
 ///
-/// The integral term (integral_bandwidth omega_i, 0: none) estimates a constant disturbance
-/// force and torque (table tilt, air-tube drag): a constant force F leaves e = F / (M omega^2)
-/// under the PD alone and none with it (issue 27). It integrates only while the allocation is
-/// neither saturated nor gated (anti-windup) and needs omega_i <= omega / 2 (checked on load:
-/// the closed loop (s + omega_i)-like third pole stays real and slower than the PD's pair).
+/// Desired acceleration, per loop (the position vector; the yaw, its own omega, zeta), with
+/// e_p = e + omega_i int e dt: the PD a_d = -omega^2 e_p - 2 zeta omega edot while
+/// |e_p| <= 8 a_max zeta^2 / omega^2, the errors whose approach the actuators can brake; beyond,
+/// the braking curve a_d = -2 zeta omega (edot + sqrt(2 a_max / |e_p|) e_p), with
+/// a_max = kBrakeShare x authority / inertia (the force authority over M_t's entry, the torque
+/// authority over M_yy; the rest left to the arm's reaction). w_fb = M_c a_d, unless the force
+/// must be cut (its loop gated, or beyond what the feedforward left of the force authority): then
+/// f is what is left and the torque is the one that gives a_yaw with the force delivered,
+/// tau = (M_yy - m^T M_t^-1 m) a_yaw + m^T M_t^-1 f (the Schur complement; M_c a_d's coupling
+/// m^T a_xy would ask yaw torque for a translation that will not happen).
+///
+/// Allocation: the torque goes to the wheel first (motor torque tau_m = tau_u - tau_z within its
+/// limit, tau_u = -wheel_unload J_w Omega once |Omega| exceeds half the speed limit); the
+/// thrusters take the force (in B) and the rest of the torque (thruster_allocation.hpp). w_ff is
+/// allocated first and w_fb gets what is left: beyond the actuators they give the reaction in
+/// phase. While w_ff alone exceeds the authority on an axis (the smallest pure force along +-x,
+/// +-y in B; the thrusters' pure torque plus the wheel's limit) that axis' feedback is gated. A
+/// tick whose wrench the thrusters cannot give counts as saturated.
+///
+/// Gas: the ground station counts what it commands, budget - sum T sum_k u_k / c_e, c_e =
+/// force / massFlow() = isp g0 the exhaust speed. Once the count reaches zero the thrusters stay
+/// shut, the force authority is zero, and the wheel alone holds the yaw (no unloading; a note
+/// says when).
+///
+/// Integral (integral_bandwidth omega_i, 0: none; omega_i <= omega / 2, checked on load): it
+/// removes the offset F / (M omega^2) a constant force F (table tilt, air-tube drag) leaves under
+/// the PD (issue 27). Anti-windup: it integrates a loop's error only while that loop is linear
+/// (within its PD range) and the allocation neither saturated nor gated.
 ///
 /// Stability is checked on load: bandwidth x period at most kMaxBandwidthPeriod (the sampled
 /// PD with the one-period valve schedule keeps its damping). Divergence: the true base farther
