@@ -112,7 +112,7 @@ Eigen::Matrix<double, kStateSize, 1> startState(const Testbed& tb, const Coastin
   if (k < r.t.size() && r.t[k] > r.t[0]) {
     const double dt = r.t[k] - r.t[0];
     s.segment<2>(3) = (r.marker[k] - m0).head<2>() / dt;
-    s[5] = (r.marker[k].z() - m0.z()) / dt;
+    s[5] = std::remainder(r.marker[k].z() - m0.z(), 2.0 * M_PI) / dt;  // across +-pi too
   }
   return s;
 }
@@ -288,7 +288,8 @@ void fillTilt(const Layout& L, const SolveOutcome& o, double scale, TableIdentRe
   r.tilt_direction = std::atan2(-c01, -c10);
   if (o.covariance.size() == 0 || c == 0.0) return;
   Eigen::Matrix2d J;
-  J << c10 / c * k, c01 / c * k, c01 / (c * c), -c10 / (c * c);
+  // d(direction)/d(c10, c01) of direction = atan2(-c01, -c10): (-c01, c10) / c^2.
+  J << c10 / c * k, c01 / c * k, -c01 / (c * c), c10 / (c * c);
   r.tilt_cov = J * o.covariance.topLeftCorner<2, 2>() * J.transpose();
 }
 
@@ -297,6 +298,9 @@ void fillTilt(const Layout& L, const SolveOutcome& o, double scale, TableIdentRe
 TableIdentResult identifyTable(const Testbed& tb, const std::vector<CoastingRun>& runs,
                                const TableIdentParams& start, const TableIdentOptions& opt) {
   if (runs.empty()) throw InputError("", 0, "runs", "no coasting run to identify from");
+  if (opt.max_degree < 1 || opt.max_degree > devices::kMaxTableDegree)
+    throw InputError("", 0, "max_degree",
+                     fmt::format("{} is outside 1 to {}", opt.max_degree, devices::kMaxTableDegree));
   for (const CoastingRun& r : runs)
     if (r.t.size() < 3 || r.t.size() != r.marker.size() ||
         r.q.size() != static_cast<Eigen::Index>(tb.links.size()))

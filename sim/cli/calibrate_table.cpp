@@ -118,10 +118,14 @@ CLI::App* addTableCommand(CLI::App& app, TableArgs& t) {
       ->required();
   tab->add_option("--max-degree", t.max_degree, "highest field degree tried");
   tab->add_option("--held-out", t.held_out, "last runs held out to choose the degree");
+  // Required: with the anchor free (or silently 0, 0) the tube's constant pull k (anchor - p)
+  // would pass for a tilt.
   tab->add_option("--anchor", t.anchor, "the air tube's anchor x y on the table [m] (measured)")
-      ->expected(2);
+      ->expected(2)
+      ->required();
   tab->add_option("--attach", t.attach, "the tube's attach point x y on the base [m]")
-      ->expected(2);
+      ->expected(2)
+      ->required();
   tab->add_option("--rate-hz", t.rate_hz, "Vicon samples used per second")
       ->check(positiveNumber());
   tab->add_option("--sigma-pos", t.sigma_position, "motion-capture position noise [m]")

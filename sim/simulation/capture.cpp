@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <Eigen/Dense>
@@ -216,9 +217,15 @@ CaptureResult CaptureMonitor::resultAtEnd(double t) const {
   CaptureResult r = r_;
   if (r.state != CaptureResult::State::Approach && r.state != CaptureResult::State::Closing)
     return r;
+  const bool closing = r.state == CaptureResult::State::Closing;
   r.state = CaptureResult::State::Failed;
   r.reason = fmt::format("no latch by the end of the run (t = {:.4g} s){}", t,
-                         spec_.at ? "" : ": the tool never came inside the envelope");
+                         closing     ? ": it ended while the tool closed"
+                         : spec_.at ? ""
+                                    : ": the tool never came inside the envelope");
+  // No latch and no failure judged: no geometry of one (0 would read as a perfect alignment).
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  r.at_latch.distance = r.at_latch.angle = r.at_latch.speed = nan;
   return r;
 }
 

@@ -90,15 +90,24 @@ TEST(CmdCalibrateTable, IdentifiesLogsIntoATableMapAndADevicesSnippet) {
 
   // Bad input: exit 2, nothing written.
   const fs::path out2 = dir.path() / "other.yaml";
-  for (const std::string& bad :
-       {"calibrate table '" + (dir.path() / "nowhere").string() +
-            "' --testbed models/fss_marsman_nominal.yaml -o '" + out2.string() + "'",
-        "calibrate table" + logs + " --testbed models/fss_marsman_nominal.yaml -o '" +
-            (dir.path() / "map.txt").string() + "'",
-        "calibrate table" + logs + " --testbed models/fss_marsman_nominal.yaml --max-degree 9 -o '" +
-            out2.string() + "'"}) {
+  const std::pair<std::string, std::string> bads[] = {
+      {"calibrate table '" + (dir.path() / "nowhere").string() +
+           "' --testbed models/fss_marsman_nominal.yaml" + anchor + " -o '" + out2.string() + "'",
+       "nowhere"},
+      {"calibrate table" + logs + " --testbed models/fss_marsman_nominal.yaml" + anchor + " -o '" +
+           (dir.path() / "map.txt").string() + "'",
+       "-o"},
+      {"calibrate table" + logs + " --testbed models/fss_marsman_nominal.yaml --max-degree 9" +
+           anchor + " -o '" + out2.string() + "'",
+       "--max-degree"},
+      // Without the measured anchor the tube's pull would pass for a tilt: required.
+      {"calibrate table" + logs + " --testbed models/fss_marsman_nominal.yaml -o '" +
+           out2.string() + "'",
+       "--anchor"}};
+  for (const auto& [bad, named] : bads) {
     const auto b = test::runFssim(bad);
     EXPECT_EQ(b.exit_code, 2) << bad << "\n" << b.output;
+    EXPECT_NE(b.output.find(named), std::string::npos) << bad << "\n" << b.output;
   }
   EXPECT_FALSE(fs::exists(out2));
   EXPECT_FALSE(fs::exists(dir.path() / "map.txt"));

@@ -11,12 +11,12 @@
 /// - each pad at p (body frame): drag f = -c (v_pad)_xy with v_pad = v_com + omega x (p_I - p_com),
 ///   plus the misalignment force R_IB [fx, fy, 0], both applied at the pad point;
 /// - table height field z(x, y) (table_map.hpp): at each pad point p_k, f = -m_k g grad z(p_k)
-///   (horizontal; applied at the pad's horizontal position at the CoM's height: the pitch/roll
-///   moment of a force at the film is carried by a shift of the pads' loads), m_k the pad's share of its body's weight: the static loads, the shares closest
-///   to equal (m / n each) with sum m_k = m and sum m_k (p_k)_xy = m (p_com)_xy (force and moment
-///   balance of the body resting on its pads; a body with one pad puts all its weight on it).
-///   The pads' weighted centroid is then the CoM, so a plane (degree 1) gives m g (-grad z) at the
-///   CoM and no moment: the table tilt is the plane tiltPlane(angle, direction), to round-off;
+///   (horizontal, at the pad's xy at CoM height), m_k the pad's static load: closest to m / n
+///   each, with sum m_k = m and sum m_k (p_k)_xy = m (p_com)_xy in the body frame (one pad: all).
+///   Where that holds (one pad under the CoM, or 3+ pads around it, body z vertical: every
+///   shipped testbed) a plane (degree 1) gives m g (-grad z) at the CoM, no moment: the tilt is
+///   tiltPlane(angle, direction) to round-off; elsewhere (pad off the CoM, 2 or collinear pads:
+///   a least-squares balance) a plane adds the moment of the loads' offset, the tilt does not;
 /// - tubing: a viscous torque -c (omega_link - omega_parent) . a along the joint axis a (in I)
 ///   on the link, and its reaction on the parent;
 /// - air tube (base only): f = -k (p_att - anchor)_xy - c (v_att)_xy at the attach point

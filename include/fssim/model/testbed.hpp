@@ -112,7 +112,7 @@ struct Fixture {
 
 /// Contact parameters of the capture geometry (tools, fixtures, vehicle hulls, arm links),
 /// MuJoCo's soft contact (docs/TESTBED_FORMAT.md, "capture_contact"). Stiffness and damping are
-/// MuJoCo's solref = (timeconst, dampratio) with dampratio from the restitution e of a linear
+/// MuJoCo's solref = (timeconst / zeta, zeta) with zeta from the restitution e of a linear
 /// spring-damper, zeta = -ln e / sqrt(pi^2 + ln^2 e) (e = 0: zeta = 1, critical damping).
 struct ContactParams {
   double timeconst = 0.02;   ///< [s]; MuJoCo's default solref[0]

@@ -50,7 +50,7 @@ struct CaptureResult {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   double t_command = kNaN;  ///< latch commanded or triggered [s]
   double t_latch = kNaN;    ///< weld switched on [s]
-  CaptureGeometry at_latch;  ///< at the latch (a failure: at the failing check)
+  CaptureGeometry at_latch;  ///< at the latch (a failure: at the failing check; none judged: NaN)
   double t_first_contact = kNaN;   ///< first tool-target contact [s]
   Eigen::Vector3d impulse = Eigen::Vector3d::Zero();  ///< on the target over the window [N s]
   Eigen::Vector3d base_dtwist = Eigen::Vector3d::Zero();  ///< dvx, dvy [m/s], dwz [rad/s]
