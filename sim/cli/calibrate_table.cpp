@@ -21,12 +21,41 @@ namespace {
 constexpr double kMinCoastS = 10.0;      // [s]
 constexpr double kHeldJointRad = 2e-3;   // a joint that moves more is not held [rad]
 constexpr double kNs = 1e-9;
+constexpr double kUnitSpeedTol = 0.02;  // a log timed within 2 % of the firmware is at speed 1
+}  // namespace
+
+namespace {
+
+// Simulated seconds per host second of `log`: the firmware's tick period over the median
+// interval of link 0's telemetry arrivals (a twin at --speed K logs K; the lab 1, within the
+// clocks' drift). fssim replay fits the same scale from every link's tick line (docs/REPLAY.md);
+// here a median is enough to refuse or rescale a sped-up log.
+double logSpeed(const lab::LabLog& log, const Testbed& tb, const std::string& where) {
+  std::vector<int64_t> t;
+  for (const lab::Record& r : log.records)
+    if (r.stream == lab::Stream::Telemetry && r.link == 0) t.push_back(r.t_ns);
+  if (t.size() < 3) throw InputError(where, 0, "link 0", "too little telemetry to time the log");
+  std::vector<int64_t> dt;
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (t[i] > t[i - 1]) dt.push_back(t[i] - t[i - 1]);
+  if (dt.empty()) throw InputError(where, 0, "link 0", "telemetry with no time between datagrams");
+  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+  const double median_s = static_cast<double>(dt[dt.size() / 2]) * kNs;
+  return 1.0 / (tb.links.front().servo.firmware_rate_hz * median_s);
+}
+
 }  // namespace
 
 calib::CoastingRun coastingRunOfLog(const std::filesystem::path& dir, const Testbed& tb,
                                     double rate_hz, double settle_s) {
   const lab::LabLog log = lab::readLabLog(dir);
   const std::string where = (dir / lab::kDatagramsFile).string();
+  // Host time runs 1 / speed of the floated system's (a twin at --speed K): times, the settle
+  // and the sampling are taken in the system's seconds. Within 2 % the log is the lab's own.
+  double speed = logSpeed(log, tb, where);
+  if (std::abs(speed - 1.0) < kUnitSpeedTol) speed = 1.0;
+  settle_s /= speed;
+  rate_hz *= speed;
   // The coast starts settle_s after the last command that was not zero.
   int64_t t_start = INT64_MIN;
   for (const lab::Record& r : log.records) {
@@ -66,7 +95,7 @@ calib::CoastingRun coastingRunOfLog(const std::filesystem::path& dir, const Test
       if (o.nameView() != "base" || !std::isfinite(o.trans_mm[0]) || !std::isfinite(o.rot_rad[2]))
         continue;
       if (t0 == INT64_MIN) t0 = r.t_ns;
-      run.t.push_back(static_cast<double>(r.t_ns - t0) * kNs);
+      run.t.push_back(static_cast<double>(r.t_ns - t0) * kNs * speed);
       run.marker.emplace_back(o.trans_mm[0] * 1e-3, o.trans_mm[1] * 1e-3, o.rot_rad[2]);
       next = r.t_ns + every;
     }

@@ -11,6 +11,7 @@
 #include "fssim/compare/baseline.hpp"
 #include "fssim/jobs/compare_job.hpp"
 #include "fssim/model/yaml_util.hpp"
+#include "fssim/scenario/capture_spec.hpp"
 #include "fssim/scenario/scenario.hpp"
 #include "fssim/sections/builtin_sections.hpp"
 
@@ -67,6 +68,13 @@ int runCompare(CompareArgs& a) {
   jobs::CompareJob job;
   job.scenario = std::make_shared<const Scenario>(loadScenario(a.scenario));
   const Scenario& s = *job.scenario;
+  // The analytic side of a capture is not built (issue 28 item 3): after the latch the target
+  // moves with the arm, which the servicer's drift propagator does not include.
+  if (captureOf(s))
+    throw InputError(s.file, YamlCtx::line(loadYamlFile(s.file)["capture"]), "capture",
+                     "fssim compare does not model a capture yet: after the latch the target "
+                     "moves with the arm, which the analytic drift leaves out (fssim run "
+                     "simulates it)");
   const std::optional<compare::Baseline> base = readBaselineArg(a);
   if (a.video && a.ghost == "informed" && !s.devices.hasDisturbances())
     throw InputError(a.scenario, 0, "devices",

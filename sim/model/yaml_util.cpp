@@ -29,15 +29,10 @@ int editDistance(const std::string& a, const std::string& b) {
 }
 
 std::string closestMatch(const std::string& word, const std::vector<std::string>& candidates) {
-  // The key with its unit ("direction" for "direction_deg"), when only one candidate extends it.
-  std::string with_unit;
-  int extending = 0;
+  // The key with its unit ("direction" for "direction_deg") or its family ("table" for
+  // "table_tilt", the first in the candidates' order when several extend it).
   for (const auto& c : candidates)
-    if (!word.empty() && c.size() > word.size() + 1 && c.rfind(word + "_", 0) == 0) {
-      with_unit = c;
-      ++extending;
-    }
-  if (extending == 1) return with_unit;
+    if (!word.empty() && c.size() > word.size() + 1 && c.rfind(word + "_", 0) == 0) return c;
   std::string best;
   int best_d = 1 << 30;
   for (const auto& c : candidates) {

@@ -59,7 +59,9 @@ SectionOutput parse(const YAML::Node& n, const YamlCtx& c, const SectionInput& i
   if (n["at"]) {
     spec->at = readNonNegative(n["at"], c / "at");
     out.min_duration = *spec->at;
-    out.min_duration_why = "the latch is commanded at capture.at";
+    // Read after the duration: "6 s ends before capture.at = 100 s, ...".
+    out.min_duration_why =
+        fmt::format("ends before capture.at = {:.9g} s, when the latch is commanded", *spec->at);
   }
   if (n["settle"]) spec->settle = readPositive(n["settle"], c / "settle");
   if (const YAML::Node e = n["envelope"]) {

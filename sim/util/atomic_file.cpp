@@ -156,7 +156,8 @@ std::string outputFolderProblem(const fs::path& folder) {
   }
   if (::mkdir(missing.c_str(), 0755) != 0) {
     if (errno == EEXIST) return "";  // made meanwhile by another run
-    return fmt::format("'{}' cannot be made: {}", missing.string(), std::strerror(errno));
+    return fmt::format("'{}' cannot be made ('{}': {})", dir.string(), missing.string(),
+                       std::strerror(errno));
   }
   ::rmdir(missing.c_str());
   return "";

@@ -39,12 +39,19 @@ TEST(CaptureInputs, BadInputExitsWithTwoNamingFileLineAndKeyAndWritesNothing) {
        "links[1].tool", "is not a leaf"},
       {"no_vehicle", "capture: {vehicle: target}", "capture: {vehicle: targte}", "capture.vehicle",
        "no vehicle 'targte' in the testbed (did you mean 'target'?)"},
+      // The message read "6 s the latch is commanded at capture.at" (a new user's finding).
+      {"at_after_end", "duration: 6\n", "duration: 6\n", "key 'duration'",
+       "6 s ends before capture.at = 100 s, when the latch is commanded"},
   };
   for (const BadCase& c : cases) {
     SCOPED_TRACE(c.name);
     ASSERT_NE(shipped.find(c.from), std::string::npos);
     std::string text = shipped;
     text.replace(text.find(c.from), c.from.size(), c.to);
+    if (c.name == "at_after_end") {
+      const std::string cap = "capture: {vehicle: target}";
+      text.replace(text.find(cap), cap.size(), "capture: {vehicle: target, at: 100}");
+    }
     test::TempDir dir("capture_bad_" + c.name);
     const auto file = dir / "bad.yaml";
     test::writeText(file, text);
@@ -62,6 +69,20 @@ TEST(CaptureInputs, BadInputExitsWithTwoNamingFileLineAndKeyAndWritesNothing) {
     EXPECT_THAT(r.output, HasSubstr(c.what));
     EXPECT_FALSE(std::filesystem::exists(out));
   }
+}
+
+// fssim compare on a capture printed an analytic error of 1.1 cm after the latch, which it does
+// not model: refused at the capture key until the combined system's drift is built.
+TEST(CaptureInputs, CompareRefusesACaptureAtItsKey) {
+  test::TempDir dir("capture_compare");
+  const test::CliResult r = test::runFssim("compare scenarios/capture_drifting.yaml --no-plots -o '" +
+                                           (dir / "out").string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  const std::string text =
+      test::readText(test::sourceDir() / "scenarios" / "capture_drifting.yaml");
+  EXPECT_THAT(r.output, HasSubstr(fmt::format("capture_drifting.yaml:{}: key 'capture'",
+                                              lineOf(text, "\ncapture:") + 1)));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
 }
 
 }  // namespace

@@ -103,7 +103,7 @@ TEST(CliHardening, OutputThatCannotBeMadeIsRefusedBeforeTheRun) {
                                 "compare scenarios/joint_B.yaml --max-duration 0.1 --no-plots"}) {
     const test::CliResult r = test::runFssim(cmd + " -o " + out);
     EXPECT_EQ(r.exit_code, 2) << cmd << ": " << r.output;
-    EXPECT_THAT(r.output, HasSubstr("-o: '/proc/fssim_cannot_make' cannot be made")) << cmd;
+    EXPECT_THAT(r.output, HasSubstr("-o: '/proc/fssim_cannot_make/run' cannot be made ('/proc/fssim_cannot_make': ")) << cmd;
     EXPECT_THAT(r.output, Not(HasSubstr("simulated"))) << cmd;
   }
   // A folder that can be made is not left behind by the check.

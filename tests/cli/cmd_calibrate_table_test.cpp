@@ -21,14 +21,16 @@ namespace fs = std::filesystem;
 constexpr double kFloatS = 60.0;
 
 // A lab log of one float: the base's Vicon frames (10 Hz here) and each link's telemetry at
-// 10 Hz, on a host clock starting at 1.7e18 ns.
-void writeFloatLog(const fs::path& dir, const Testbed& tb, const calib::CoastingRun& run) {
+// 10 Hz, on a host clock starting at 1.7e18 ns that runs 1 / speed of the float's (a twin at
+// --speed K).
+void writeFloatLog(const fs::path& dir, const Testbed& tb, const calib::CoastingRun& run,
+                   double speed = 1.0) {
   lab::LabLog log;
   log.manifest.layout = lab::layoutOf(test::modelPath("fss_marsman_nominal.yaml").string());
   log.manifest.source = "fssim.lab client";
   const int64_t t0 = 1'700'000'000'000'000'000;
   for (std::size_t k = 0; k < run.t.size(); ++k) {
-    const int64_t t = t0 + static_cast<int64_t>(std::llround(run.t[k] * 1e9));
+    const int64_t t = t0 + static_cast<int64_t>(std::llround(run.t[k] / speed * 1e9));
     twin::ViconObject o;
     o.setName("base");
     o.trans_mm = {run.marker[k].x() * 1e3, run.marker[k].y() * 1e3, 200.0};
@@ -63,7 +65,9 @@ TEST(CmdCalibrateTable, IdentifiesLogsIntoATableMapAndADevicesSnippet) {
     const auto run = test::simulateFloat(dir.path(), tb, truth, test::drawRelease(rng, 4),
                                          kFloatS, 10.0, 40 + r);
     const fs::path d = dir.path() / ("float" + std::to_string(r));
-    writeFloatLog(d, tb, run);
+    // Every other float from a twin at --speed 2: calibrate table reads it in the float's own
+    // seconds (it read host time: a tilt speed^2 too large, a new user's finding).
+    writeFloatLog(d, tb, run, r % 2 == 1 ? 2.0 : 1.0);
     logs += " '" + d.string() + "'";
   }
   const std::string anchor = fmt::format(" --anchor {} {} --attach {} {}", truth.p.tube.anchor.x(),

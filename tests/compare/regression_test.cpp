@@ -12,6 +12,7 @@
 #include "fssim/reactionless/maneuver.hpp"
 #include "fssim/compare/baseline.hpp"
 #include "fssim/compare/comparison.hpp"
+#include "fssim/scenario/capture_spec.hpp"
 #include "fssim/sections/builtin_sections.hpp"
 #include "fssim/util/atomic_file.hpp"
 #include "support/mujoco_guard.hpp"
@@ -36,10 +37,13 @@ std::vector<std::string> shippedScenarios() {
 fs::path baselineOf(const std::string& stem) { return kSource / "baselines" / (stem + ".json"); }
 
 TEST(ShippedScenarios, EveryScenarioHasABaseline) {
-  for (const std::string& s : shippedScenarios())
+  for (const std::string& s : shippedScenarios()) {
+    // fssim compare refuses a capture (its analytic side is not built: issue 28 item 3).
+    if (captureOf(loadScenario(kSource / "scenarios" / (s + ".yaml")))) continue;
     EXPECT_TRUE(fs::is_regular_file(baselineOf(s)))
         << "scenarios/" << s << ".yaml has no baseline: fssim compare scenarios/" << s
         << ".yaml --write-baseline baselines/" << s << ".json";
+  }
 }
 
 class ScenarioRegression : public ::testing::TestWithParam<std::string> {};

@@ -51,10 +51,10 @@ SectionSpec extraSection() {
           }};
 }
 
-TEST(BuiltinSections, AreControlReactionlessAndTwinInKeyOrder) {
+TEST(BuiltinSections, AreCaptureControlReactionlessAndTwinInKeyOrder) {
   std::vector<std::string> keys;
   for (const SectionSpec& s : builtinSections()) keys.push_back(s.key);
-  EXPECT_EQ(keys, (std::vector<std::string>{"control", "reactionless", "twin"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"capture", "control", "reactionless", "twin"}));
 }
 
 TEST(BuiltinSections, ASetRefusesTwoSectionsOfOneKey) {

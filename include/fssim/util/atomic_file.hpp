@@ -45,7 +45,7 @@ std::vector<std::filesystem::path> writeFileSetAtomic(const std::filesystem::pat
                                                       const std::vector<std::string>& stale = {});
 
 /// Why `dir` cannot become an output folder ("'x' is an existing file, not a folder", "'x' is
-/// inside 'p', an existing file", "'x' cannot be made: Read-only file system"), "" when it can:
+/// inside 'p', an existing file", "'x' cannot be made ('m': Permission denied)"), "" if it can:
 /// checked before a run, so that a run is never lost to a folder its writer cannot create. The
 /// folder's first missing component is made and removed again (mkdir/rmdir) to learn that.
 std::string outputFolderProblem(const std::filesystem::path& dir);
