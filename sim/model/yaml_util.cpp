@@ -29,10 +29,18 @@ int editDistance(const std::string& a, const std::string& b) {
 }
 
 std::string closestMatch(const std::string& word, const std::vector<std::string>& candidates) {
-  // The key with its unit ("direction" for "direction_deg") or its family ("table" for
-  // "table_tilt", the first in the candidates' order when several extend it).
+  // The key with its unit ("direction" for "direction_deg"), when only one candidate extends
+  // it; several ("speed_deg_s", "speed_rad_s"; "table_tilt", "table_map"): none, rather than a
+  // closer typo of another family ('tube' for 'table').
+  std::string with_unit;
+  int extending = 0;
   for (const auto& c : candidates)
-    if (!word.empty() && c.size() > word.size() + 1 && c.rfind(word + "_", 0) == 0) return c;
+    if (!word.empty() && c.size() > word.size() + 1 && c.rfind(word + "_", 0) == 0) {
+      with_unit = c;
+      ++extending;
+    }
+  if (extending == 1) return with_unit;
+  if (extending > 1) return "";
   std::string best;
   int best_d = 1 << 30;
   for (const auto& c : candidates) {

@@ -93,13 +93,13 @@ TEST(FssimSweep, UnknownPathIsRefusedBeforeAnythingRuns) {
   fssim::test::writeText(f.file(),
                          "scenario: scenario.yaml\nparameters:\n"
                          "  - {name: m, path: testbed.base.mass, values: [12, 13]}\n"
-                         "  - name: tilt\n    path: scenario.devices.table.tilt_deg\n"
+                         "  - name: tilt\n    path: scenario.devices.table_tlt.angle_urad\n"
                          "    values: [0.01]\n");
   const fs::path out = f.dir() / "out";
   const auto r = sweep({f.file(), "-o", out});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("sweep.yaml:5: key 'parameters[1].path': unknown parameter path "
-                                  "'scenario.devices.table.tilt_deg'"));
+                                  "'scenario.devices.table_tlt.angle_urad'"));
   EXPECT_THAT(r.output, HasSubstr("did you mean 'table_tilt'"));
   EXPECT_FALSE(fs::exists(out));
 }

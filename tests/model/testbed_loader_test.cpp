@@ -227,6 +227,8 @@ TEST(YamlUtil, ClosestMatchOnlyForTypos) {
   EXPECT_EQ(closestMatch("direction", {"duration", "direction_deg", "length"}), "direction_deg");
   EXPECT_EQ(closestMatch("speed", {"speed_deg_s", "speed_rad_s"}), "");  // two: ambiguous
   EXPECT_EQ(closestMatch("tab", {"table_a", "table_b"}), "");                  // of two: none
+  // Two extend it: none, not a closer typo of another key ('tube' was offered for 'table').
+  EXPECT_EQ(closestMatch("table", {"table_tilt", "table_map", "tube"}), "");
   EXPECT_EQ(editDistance("kitten", "sitting"), 3);
 }
 

@@ -90,13 +90,13 @@ TEST(CaseBuilder, UnknownScenarioKeyGetsTheLoadersSuggestion) {
   const std::string e = refusal(R"(parameters:
   - {name: m, path: testbed.base.mass, values: [20]}
   - name: tilt
-    path: scenario.devices.table.tilt_deg
+    path: scenario.devices.table_tlt.angle_urad
     values: [0.01]
 )",
                                 &line);
   EXPECT_EQ(line, 5);  // the path's line in the sweep file (after the scenario line)
   EXPECT_THAT(e, HasSubstr("key 'parameters[1].path'"));
-  EXPECT_THAT(e, HasSubstr("unknown parameter path 'scenario.devices.table.tilt_deg'"));
+  EXPECT_THAT(e, HasSubstr("unknown parameter path 'scenario.devices.table_tlt.angle_urad'"));
   EXPECT_THAT(e, HasSubstr("did you mean 'table_tilt'"));
 }
 

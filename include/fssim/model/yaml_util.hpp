@@ -18,8 +18,8 @@ namespace fssim {
 
 /// Levenshtein distance, for "did you mean" suggestions.
 int editDistance(const std::string& a, const std::string& b);
-/// The first candidate that is `word` with a suffix ("direction_deg" for "direction": the key
-/// with its unit; "table_tilt" for "table"); else the closest of `candidates` to `word` if it is close enough to be a
+/// The one candidate that is `word` with a suffix ("direction_deg" for "direction"; "" when
+/// several are), else the closest of `candidates` to `word` if it is close enough to be a
 /// likely typo (edit distance at most max(2, |word|/3)), else the one candidate that starts with
 /// `word` (at least 3 characters), else "".
 std::string closestMatch(const std::string& word, const std::vector<std::string>& candidates);
